@@ -1,0 +1,3 @@
+from vilain_tamp.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""The motion level: a task constructor of stages and containers with stored failures."""

@@ -1,0 +1,187 @@
+"""The task-constructor core: interface states, solutions, stages.
+
+A stage maps an interface state to a lazy stream of outcomes (the states it can reach, with
+the trajectory pieces that get there). Streams are Python generators, so a container that
+pulls a second outcome from an earlier stage *is* backtracking. Every stage keeps the
+outcomes it produced and the failures it met, so the whole tree can be inspected after
+planning (MoveIt Task Constructor keeps this in a GUI; here it is plain data).
+
+Stage roles follow MTC: generators create new candidate goals (grasp poses), propagators
+compute a state forward from the previous one or backward from a goal carried in the
+properties (the pre-grasp of an approach), connectors join the current arm configuration to
+a goal configuration (transit).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from typing import Any, Iterator, Mapping
+
+import numpy as np
+
+from vilain_tamp.motion.failures import Failure
+
+
+class BudgetExceeded(Exception):
+    """Raised inside the search when the time or attempt budget is spent."""
+
+
+@dataclass
+class SearchContext:
+    """What every stage may consult while planning: the budget and a seeded RNG."""
+
+    deadline: float
+    max_attempts: int
+    rng: np.random.Generator
+    attempts: int = 0
+
+    @staticmethod
+    def create(time_budget_s: float, max_attempts: int, seed: int) -> "SearchContext":
+        return SearchContext(
+            deadline=time.monotonic() + time_budget_s,
+            max_attempts=max_attempts,
+            rng=np.random.default_rng(seed),
+        )
+
+    def spend(self) -> None:
+        """Count one stage attempt; abort the search when the budget is gone."""
+        self.attempts += 1
+        if self.attempts > self.max_attempts:
+            raise BudgetExceeded(f"attempt limit of {self.max_attempts} stage attempts reached")
+        if time.monotonic() > self.deadline:
+            raise BudgetExceeded("time budget exhausted")
+
+    def seconds_left(self) -> float:
+        return max(0.0, self.deadline - time.monotonic())
+
+
+@dataclass(frozen=True)
+class InterfaceState:
+    """A state between stages: the planning scene (a `WorldState`) plus named properties."""
+
+    world: Any
+    properties: Mapping[str, Any] = field(default_factory=dict)
+
+    def with_world(self, world: Any) -> "InterfaceState":
+        return replace(self, world=world)
+
+    def with_properties(self, **updates: Any) -> "InterfaceState":
+        merged = dict(self.properties)
+        merged.update(updates)
+        return replace(self, properties=merged)
+
+    def prop(self, name: str) -> Any:
+        try:
+            return self.properties[name]
+        except KeyError:  # a wiring bug in a container, not bad input
+            raise KeyError(f"interface state has no property {name!r}") from None
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One piece of motion: the waypoints of one arm, a learned skill, or a scene change.
+
+    `waypoints` are joint vectors of `robot`; the other arm stands still meanwhile.
+    """
+
+    stage_path: tuple[str, ...]
+    kind: str  # "transit", "cartesian", "skill", "gripper", "scene"
+    robot: str | None
+    waypoints: tuple[np.ndarray, ...] = ()
+    comment: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "stage": "/".join(self.stage_path),
+            "kind": self.kind,
+            "robot": self.robot,
+            "waypoints": [[round(float(v), 6) for v in q] for q in self.waypoints],
+            "comment": self.comment,
+        }
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A solution of a stage for one input state: where it ends, how it gets there, its cost."""
+
+    state: InterfaceState
+    segments: tuple[Segment, ...] = ()
+    cost: float = 0.0
+
+
+class Stage:
+    """Base class: `expand(state, ctx)` yields outcomes and records failures.
+
+    Subclasses implement `_expand`. Bookkeeping (attempt counting, solution and failure
+    records) lives here so every stage is inspectable the same way.
+    """
+
+    type_name = "Stage"
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.parent: Stage | None = None
+        self.solutions: list[Outcome] = []
+        self.failures: list[Failure] = []
+        self.calls = 0
+
+    # -- tree -------------------------------------------------------------------------
+    @property
+    def path(self) -> tuple[str, ...]:
+        names: list[str] = []
+        stage: Stage | None = self
+        while stage is not None:
+            names.append(stage.name)
+            stage = stage.parent
+        return tuple(reversed(names))
+
+    @property
+    def children(self) -> tuple["Stage", ...]:
+        return ()
+
+    def walk(self) -> Iterator["Stage"]:
+        yield self
+        for child in self.children:
+            yield from child.walk()
+
+    # -- planning ---------------------------------------------------------------------
+    def expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        self.calls += 1
+        ctx.spend()
+        for outcome in self._expand(state, ctx):
+            self.solutions.append(outcome)
+            yield outcome
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        raise NotImplementedError
+
+    def fail(self, kind: str, comment: str, **fields: Any) -> None:
+        """Record one failed attempt of this stage."""
+        self.failures.append(
+            Failure(stage_path=self.path, kind=kind, comment=comment, stage_type=self.type_name, **fields)
+        )
+
+    def reset(self) -> None:
+        for stage in self.walk():
+            stage.solutions.clear()
+            stage.failures.clear()
+            stage.calls = 0
+
+    def __repr__(self) -> str:
+        return f"{self.type_name}({self.name!r})"
+
+
+class FunctionStage(Stage):
+    """A stage from a plain callable `fn(stage, state, ctx) -> iterable of Outcome`.
+
+    The callable reports failures through `stage.fail(...)`. Handy for small stages and tests.
+    """
+
+    def __init__(self, name: str, fn: Any, type_name: str = "FunctionStage") -> None:
+        super().__init__(name)
+        self._fn = fn
+        self.type_name = type_name
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        yield from self._fn(self, state, ctx)
