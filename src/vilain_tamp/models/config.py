@@ -1,0 +1,225 @@
+"""Which endpoint and model to call, and how patiently.
+
+Settings come, field by field and in priority order, from explicit flags, the `[model]` table of
+a TOML config file, the environment (`OPENAI_BASE_URL`), then defaults. The object detector has
+its own `[detector]` table and flags, and falls back to the main settings for every field it does
+not set. A config never holds the API key: it names the environment variable (`api_key_env`),
+which is read only when a client is built, so keys cannot leak through reprs, records or caches.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import ipaddress
+import os
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+from urllib.parse import urlsplit
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.models.base import ModelError
+
+RESPONSE_FORMATS = ("json_schema", "json_object", "none", "auto")
+MAX_TOKENS_PARAMS = ("max_tokens", "max_completion_tokens")
+
+# Sent to local servers (llama.cpp, Ollama, vLLM) that ignore the key but whose clients need one.
+LOCAL_PLACEHOLDER_KEY = "local-server-needs-no-key"
+
+_ENV_BASE_URL = "OPENAI_BASE_URL"
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    """One model endpoint. `api_key_env` is the *name* of the variable holding the key."""
+
+    base_url: str
+    model: str = "gpt-4o"
+    api_key_env: str = "OPENAI_API_KEY"
+    timeout_s: float = 60.0
+    max_retries: int = 3
+    backoff_initial_s: float = 1.0  # first retry delay; doubles each retry
+    backoff_max_s: float = 30.0
+    retry_after_cap_s: float = 60.0  # a server's Retry-After is honoured up to this
+    jitter: float = 0.0  # fraction of the delay added, derived from the request key (deterministic)
+    response_format: str = "json_schema"  # how json_schema is sent: see RESPONSE_FORMATS
+    strict_schema: bool = False  # OpenAI "strict" structured outputs (needs a strict-ready schema)
+    schema_in_prompt: bool = True  # without json_schema support, state the schema in the prompt
+    max_tokens_param: str = "max_tokens"  # newer OpenAI models want max_completion_tokens
+    extra_body: dict[str, Any] = field(default_factory=dict, hash=False)  # vendor extras
+
+    def __post_init__(self) -> None:
+        _check_url(self.base_url)
+        if not isinstance(self.model, str) or not self.model.strip():
+            raise InputError("model must be a non-empty model name")
+        if not isinstance(self.api_key_env, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", self.api_key_env):
+            raise InputError(f"api_key_env must be an environment variable name, got {self.api_key_env!r}")
+        for name in ("timeout_s", "backoff_initial_s", "backoff_max_s", "retry_after_cap_s", "jitter"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0:
+                raise InputError(f"{name} must be a non-negative number, got {value!r}")
+            object.__setattr__(self, name, float(value))
+        if self.timeout_s <= 0:
+            raise InputError(f"timeout_s must be positive, got {self.timeout_s}")
+        if isinstance(self.max_retries, bool) or not isinstance(self.max_retries, int) or not 0 <= self.max_retries <= 20:
+            raise InputError(f"max_retries must be an integer from 0 to 20, got {self.max_retries!r}")
+        if self.response_format not in RESPONSE_FORMATS:
+            raise InputError(
+                f"response_format must be one of {', '.join(RESPONSE_FORMATS)}, got {self.response_format!r}"
+            )
+        if self.max_tokens_param not in MAX_TOKENS_PARAMS:
+            raise InputError(
+                f"max_tokens_param must be one of {', '.join(MAX_TOKENS_PARAMS)}, got {self.max_tokens_param!r}"
+            )
+        for name in ("strict_schema", "schema_in_prompt"):
+            if not isinstance(getattr(self, name), bool):
+                raise InputError(f"{name} must be true or false, got {getattr(self, name)!r}")
+        if not isinstance(self.extra_body, Mapping):
+            raise InputError("extra_body must be a table of extra request fields")
+        object.__setattr__(self, "extra_body", dict(self.extra_body))
+
+    @property
+    def is_local(self) -> bool:
+        """True for loopback endpoints, which may run without a key."""
+        return is_local_url(self.base_url)
+
+    def read_api_key(self, environ: Mapping[str, str] | None = None) -> str:
+        """The key from the environment, now; a placeholder for local servers; else a clear error."""
+        env = os.environ if environ is None else environ
+        value = (env.get(self.api_key_env) or "").strip()
+        if value:
+            return value
+        if self.is_local:
+            return LOCAL_PLACEHOLDER_KEY
+        raise ModelError(
+            "auth",
+            f"no API key for {self.base_url}: set the environment variable {self.api_key_env}",
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """For run records; holds the variable name, never the key."""
+        return dataclasses.asdict(self)
+
+    def replace(self, **changes: Any) -> "ModelConfig":
+        return dataclasses.replace(self, **changes)
+
+
+@dataclass(frozen=True)
+class ModelSettings:
+    """The main (interpreter) model and the object-detector model."""
+
+    model: ModelConfig
+    detector: ModelConfig
+
+
+def is_local_url(url: str) -> bool:
+    host = (urlsplit(url).hostname or "").lower()
+    if host == "localhost" or host.endswith(".localhost"):
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def _check_url(url: Any) -> None:
+    if not isinstance(url, str):
+        raise InputError(f"base_url must be a URL string, got {type(url).__name__}")
+    try:
+        parts = urlsplit(url)
+        has_credentials = bool(parts.username or parts.password)
+        host = parts.hostname
+    except ValueError:
+        raise InputError("base_url is not a valid URL") from None
+    if has_credentials or "@" in parts.netloc:
+        raise InputError("base_url must not contain credentials; use api_key_env")
+    if parts.scheme not in ("http", "https") or not host:
+        raise InputError(f"base_url must be an http(s) URL such as http://127.0.0.1:8000/v1, got {url!r}")
+
+
+_FIELDS = {f.name: f for f in dataclasses.fields(ModelConfig)}
+_NUMBER_FIELDS = {"timeout_s", "backoff_initial_s", "backoff_max_s", "retry_after_cap_s", "jitter"}
+
+
+def _check_types(values: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """Unknown names and wrong types in a table are user errors, named with where they are."""
+    checked: dict[str, Any] = {}
+    for name, value in values.items():
+        if name not in _FIELDS:
+            if "key" in name.lower() or "token" in name.lower() or "secret" in name.lower():
+                raise InputError(
+                    f"{name!r}: API keys do not belong in config files; put the key in an environment"
+                    " variable and name it with api_key_env",
+                    where=where,
+                )
+            raise InputError(f"unknown setting {name!r}; known: {', '.join(sorted(_FIELDS))}", where=where)
+        if name in _NUMBER_FIELDS:
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+        elif name == "max_retries":
+            ok = isinstance(value, int) and not isinstance(value, bool)
+        elif name in ("strict_schema", "schema_in_prompt"):
+            ok = isinstance(value, bool)
+        elif name == "extra_body":
+            ok = isinstance(value, Mapping)
+        else:
+            ok = isinstance(value, str)
+        if not ok:
+            raise InputError(f"{name!r} has the wrong type ({type(value).__name__})", where=where)
+        checked[name] = value
+    return checked
+
+
+def load_config_file(path: str | Path) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The `[model]` and `[detector]` tables of a TOML file (other tables belong to other layers)."""
+    p = Path(path)
+    try:
+        with p.open("rb") as handle:
+            data = tomllib.load(handle)
+    except OSError as error:
+        raise InputError(f"cannot read config file: {error.strerror or error}", where=str(p)) from None
+    except tomllib.TOMLDecodeError as error:
+        raise InputError(f"not valid TOML: {error}", where=str(p)) from None
+    tables = []
+    for name in ("model", "detector"):
+        table = data.get(name, {})
+        if not isinstance(table, dict):
+            raise InputError(f"[{name}] must be a table", where=str(p))
+        tables.append(_check_types(table, f"{p} [{name}]"))
+    return tables[0], tables[1]
+
+
+def _given(flags: Mapping[str, Any] | None, where: str) -> dict[str, Any]:
+    """Flags left at None (argparse's default) do not override anything."""
+    return _check_types({k: v for k, v in (flags or {}).items() if v is not None}, where)
+
+
+def resolve_model_settings(
+    flags: Mapping[str, Any] | None = None,
+    *,
+    detector_flags: Mapping[str, Any] | None = None,
+    config_file: str | Path | None = None,
+    environ: Mapping[str, str] | None = None,
+) -> ModelSettings:
+    """Resolve both configs: flags > config file > environment > defaults; detector > main."""
+    env = os.environ if environ is None else environ
+    file_model, file_detector = load_config_file(config_file) if config_file is not None else ({}, {})
+
+    values: dict[str, Any] = {}
+    if env.get(_ENV_BASE_URL):
+        values["base_url"] = env[_ENV_BASE_URL]
+    values.update(file_model)
+    values.update(_given(flags, "model flags"))
+    if "base_url" not in values:
+        raise InputError(
+            "no model endpoint configured: pass --base-url, set base_url in the [model] table of the"
+            f" config file, or set {_ENV_BASE_URL}"
+        )
+    main = ModelConfig(**values)
+
+    detector_values = main.to_dict()
+    detector_values.update(file_detector)
+    detector_values.update(_given(detector_flags, "detector flags"))
+    detector = ModelConfig(**detector_values)
+    return ModelSettings(model=main, detector=detector)

@@ -1,0 +1,49 @@
+"""Assemble the model a run uses from its settings, in the one order that keeps replays complete.
+
+    LoggingModel( RecordingModel( CachingModel( OpenAICompatModel ) ) )
+
+Recording sits outside the cache so cassettes hold cache hits too and replay never misses on a
+rerun; the log is outermost so it sees every call, answered or failed. With `replay_from` the
+stack is `LoggingModel(ReplayModel)`: no client is built, no key is read, nothing goes out.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable, Mapping
+
+from vilain_tamp.models.base import ChatModel
+from vilain_tamp.models.cache import CachingModel
+from vilain_tamp.models.calllog import CallLog, LoggingModel
+from vilain_tamp.models.config import ModelConfig
+from vilain_tamp.models.replay import RecordingModel, ReplayModel
+
+
+def build_chat_model(
+    config: ModelConfig | None,
+    *,
+    cache_dir: str | Path | None = None,
+    record_to: str | Path | None = None,
+    replay_from: str | Path | None = None,
+    log: CallLog | None = None,
+    environ: Mapping[str, str] | None = None,
+    sleep: Callable[[float], None] | None = None,
+) -> ChatModel:
+    """A ready `ChatModel`; `config` may be None only when replaying."""
+    model: ChatModel
+    if replay_from is not None:
+        model = ReplayModel(replay_from)
+    else:
+        if config is None:
+            raise ValueError("a live model needs a ModelConfig")
+        from vilain_tamp.models.openai_compat import OpenAICompatModel  # imports openai only when live
+
+        extra = {"sleep": sleep} if sleep is not None else {}
+        model = OpenAICompatModel(config, environ=dict(environ) if environ is not None else None, **extra)
+        if cache_dir is not None:
+            model = CachingModel(model, cache_dir)
+        if record_to is not None:
+            model = RecordingModel(model, record_to)
+    if log is not None:
+        model = LoggingModel(model, log)
+    return model

@@ -1,0 +1,1 @@
+"""Reusable test helpers: a fake OpenAI-compatible HTTP server and tiny images."""
