@@ -8,9 +8,11 @@ action containers) therefore backtrack across action boundaries for free.
 
 from __future__ import annotations
 
+import time
+from dataclasses import dataclass
 from typing import Iterator, Sequence
 
-from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Stage
+from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
 
 
 class Container(Stage):
@@ -98,3 +100,79 @@ class Limit(Container):
             if count >= self.n:
                 return
             yield outcome
+
+
+@dataclass(frozen=True)
+class StepRef:
+    """One symbolic step as the motion level knows it: action name and arguments."""
+
+    index: int  # 1-based position in the plan
+    action: str
+    args: tuple[str, ...]
+
+    def text(self) -> str:
+        return " ".join((self.action,) + self.args)
+
+
+class ActionContainer(Serial):
+    """The serial container that realises one symbolic step, named `<action>_<index>`.
+
+    Backtracking across actions can revisit the same situation many times, so each action
+    remembers the input states for which it found nothing (`signature` makes a state
+    hashable) and answers them at once; at most `max_calls` fresh attempts are made. When a
+    failure cannot depend on earlier choices (`hopeless` says so, e.g. the target is simply out
+    of the arm's reach where it has always stood), the whole search stops: backtracking into
+    earlier actions could not help.
+    """
+
+    def __init__(self, step: StepRef, children: Sequence[Stage], type_name: str, *,
+                 signature=None, hopeless=None, max_calls: int = 24) -> None:
+        super().__init__(f"{step.action}_{step.index}", children, type_name=type_name)
+        self.step = step
+        self.signature = signature
+        self.hopeless = hopeless
+        self.max_calls = max_calls
+        self._dead: set = set()
+        self.skipped = 0
+        self.time_s = 0.0  # wall time spent inside this action (its own stages only)
+
+    def reset(self) -> None:
+        super().reset()
+        self._dead.clear()
+        self.skipped = 0
+        self.time_s = 0.0
+
+    def expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        stream = super().expand(state, ctx)
+        while True:
+            began = time.perf_counter()
+            try:
+                outcome = next(stream)
+            except StopIteration:
+                self.time_s += time.perf_counter() - began
+                return
+            self.time_s += time.perf_counter() - began
+            yield outcome
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        key = self.signature(state) if self.signature else None
+        if (key is not None and key in self._dead) or self.calls > self.max_calls:
+            self.skipped += 1
+            return
+        before = {id(stage): len(stage.failures) for stage in self.walk()}
+        produced = False
+        for outcome in super()._expand(state, ctx):
+            produced = True
+            yield outcome
+        if produced:
+            return
+        if key is not None:
+            self._dead.add(key)
+        if self.hopeless is not None:
+            fresh = [f for stage in self.walk() for f in stage.failures[before.get(id(stage), 0):]]
+            if fresh and self.hopeless(state, fresh):
+                raise HopelessFailure(f"{self.name} cannot succeed whatever the earlier actions chose")
+
+
+class HopelessFailure(BudgetExceeded):
+    """The search stops: a failure that no earlier choice can change."""

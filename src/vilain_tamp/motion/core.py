@@ -90,6 +90,9 @@ class Segment:
     robot: str | None
     waypoints: tuple[np.ndarray, ...] = ()
     comment: str = ""
+    #: the planning scene the waypoints were checked in (the moving arm's joints aside);
+    #: kept in memory for re-checking and execution, not serialised.
+    context: Any = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {

@@ -45,7 +45,7 @@ def plan_stages(
     stream = root.expand(start, ctx)
     try:
         solution = next(stream, None)
-    except BudgetExceeded as error:
+    except BudgetExceeded as error:  # includes HopelessFailure
         stopped = str(error)
     finally:
         stream.close()

@@ -1,0 +1,1 @@
+"""Interpreters: from an instruction and an observation to a PDDL problem, and its revision."""

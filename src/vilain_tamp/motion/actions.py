@@ -1,0 +1,390 @@
+"""Every domain action as a container of stages (paper IV-B: each symbolic action maps to a
+serial container of grasp generation, IK, trajectory planning and collision checking).
+
+Containers are named `<action>_<index>` after the plan step; the arm is the action's robot
+argument. Sub-containers follow MTC's names (`grasp_<action>_<i>` is a SimpleGrasp,
+`place_<action>_<i>` a SimplePlace) so the feedback tree reads like the paper's.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Iterator
+
+import numpy as np
+
+from vilain_tamp.motion.containers import ActionContainer, Fallbacks, Serial, StepRef
+from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
+from vilain_tamp.motion.grasps import place_positions, top_grasps
+from vilain_tamp.motion.stages import (
+    ComputeIK,
+    ExecuteSkill,
+    GeneratePoses,
+    ModifyScene,
+    MoveCartesian,
+    SkillPoses,
+    transit,
+)
+from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.world.model import slices_name
+from vilain_tamp.world.pose import inverse, rot_z
+from vilain_tamp.world.robots import GRIPPER_OPEN
+from vilain_tamp.world.state import WorldState
+
+APPROACH = 0.08  # m, pre-grasp distance along the approach axis
+LIFT = 0.10  # m, straight up after a grasp
+RETREAT = 0.10  # m, straight up after releasing
+SLICE_CLEARANCE = 0.02  # m, blade above the food at the skill's start
+
+
+class UnknownAction(ValueError):
+    """The plan names an action this motion level has no container for."""
+
+
+# ------------------------------------------------------------------ scene edits
+def _fingers(world: MotionWorld, robot: str) -> tuple[str, ...]:
+    return world.model.gripper_links(robot)
+
+
+def allow_fingers(world: MotionWorld, robot: str, obj: str) -> Callable[[WorldState], WorldState]:
+    def edit(state: WorldState) -> WorldState:
+        for link in _fingers(world, robot):
+            state = state.with_allowed(obj, link)
+        return state
+    return edit
+
+
+def forbid_fingers(world: MotionWorld, robot: str, obj: str) -> Callable[[WorldState], WorldState]:
+    def edit(state: WorldState) -> WorldState:
+        for link in _fingers(world, robot):
+            state = state.without_allowed(obj, link)
+        return state
+    return edit
+
+
+def _grip_width(world: MotionWorld, state: WorldState, obj: str) -> float:
+    item = world.item_now(state, obj)
+    return float(min(GRIPPER_OPEN, max(0.0, min(item.size[0], item.size[1]) - 0.002)))
+
+
+def _chain(*edits: Callable[[WorldState], WorldState]) -> Callable[[WorldState], WorldState]:
+    def edit(state: WorldState) -> WorldState:
+        for e in edits:
+            state = e(state)
+        return state
+    return edit
+
+
+# ------------------------------------------------------------------ pose sources
+def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25)):
+    def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
+        if not state.world.is_present(obj):
+            return
+        item = world.item_now(state.world, obj)
+        surface = world.support_surface(state.world, obj)
+        for cand in top_grasps(item, np.asarray(item.pose.xyz), surface, offsets=offsets):
+            yield cand.tcp, cand.label, cand.cost
+    return source
+
+
+def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
+    """Poses of the TCP that put the held object inside `location` (or at `exact_pose`)."""
+    def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
+        ws = state.world
+        attachment = ws.attachments.get(obj)
+        if attachment is None:
+            return
+        obj_T_tcp = inverse(attachment.tcp_T_object)
+        if exact_pose is not None:
+            yield exact_pose @ obj_T_tcp, "back to its place", 0.0
+            return
+        loc = world.scene.location(location)
+        T_obj = ws.object_pose(obj)
+        item = world.item_now(ws, obj)
+        zmin, _ = item.z_range()
+        height_above = T_obj[2, 3] - zmin
+        z = loc.surface_z + height_above + 0.002
+        positions = [loc.centre] if loc.round else list(place_positions(loc, item))
+        for k, (x, y) in enumerate(positions):
+            for j, dyaw in enumerate((0.0, math.pi / 6, -math.pi / 6, math.pi / 2, math.pi / 3, -math.pi / 3)):
+                T = np.eye(4)
+                T[:3, :3] = rot_z(dyaw)[:3, :3] @ T_obj[:3, :3]
+                T[:3, 3] = (x, y, z)
+                yield T @ obj_T_tcp, f"at ({x:+.2f}, {y:+.2f}), turned {math.degrees(dyaw):.0f} deg", k + 0.2 * j
+    return source
+
+
+def slice_source(robot: str, tool: str, food: str):
+    """Start and end TCP poses of the slicing skill: blade across the food, away from the fixture."""
+    def source(state: InterfaceState, world: MotionWorld):
+        ws = state.world
+        attachment = ws.attachments.get(tool)
+        if attachment is None or not ws.is_present(food):
+            return
+        knife = world.scene.item(tool)
+        blade = knife.parts[0] if knife.parts else None
+        blade_offset = np.asarray(blade.offset if blade else (0.0, 0.0, 0.0))
+        blade_half = (blade.size[2] if blade else knife.size[2]) / 2.0
+        item = world.item_now(ws, food)
+        T_food = ws.object_pose(food)
+        axis = T_food[:3, 0] if item.size[0] >= item.size[1] else T_food[:3, 1]
+        axis = np.array([axis[0], axis[1], 0.0]) / max(1e-9, math.hypot(axis[0], axis[1]))
+        length = max(item.size[0], item.size[1])
+        _, top = item.z_range()
+        surface = world.support_surface(ws, food)
+        holders = [r for r in world.model.robots if r != robot]
+        holder_xy = [ws.tcp_pose(r)[:2, 3] for r in holders]
+        across = math.atan2(axis[1], axis[0]) + math.pi / 2
+        tcp_from_knife = inverse(attachment.tcp_T_object)
+        for k, frac in enumerate((0.3, -0.3, 0.15, -0.15)):
+            point = np.asarray(item.pose.xyz) + axis * (frac * length)
+            if any(np.linalg.norm(point[:2] - xy) < 0.06 for xy in holder_xy):
+                continue
+            for j, heading in enumerate((across, across + math.pi)):
+                R = rot_z(heading)[:3, :3]
+                start = np.eye(4)
+                start[:3, :3] = R
+                start[:3, 3] = point - R @ blade_offset
+                start[2, 3] = top + SLICE_CLEARANCE + blade_half - blade_offset[2]
+                end = start.copy()
+                end[2, 3] = surface + 0.003 + blade_half - blade_offset[2]
+                yield start @ tcp_from_knife, end @ tcp_from_knife, f"cut at {frac:+.2f} length, heading {math.degrees(heading) % 360:.0f} deg"
+    return source
+
+
+# ------------------------------------------------------------------ building blocks
+def _stay(name: str = "stay") -> Stage:
+    return FunctionStage(name, lambda stage, state, ctx: iter([Outcome(state)]), type_name="CurrentState")
+
+
+def _return_home(world: MotionWorld, robot: str) -> Stage:
+    return Fallbacks("return home", [transit("move home", world, robot, "home"), _stay("stay where it is")])
+
+
+def _up_from_here(world: MotionWorld, robot: str, height: float):
+    def target(state: InterfaceState) -> np.ndarray:
+        T = world.kinematics(robot).fk(state.world.joint_values(robot))
+        T = T.copy()
+        T[2, 3] += height
+        return T
+    return target
+
+
+def _to_target(state: InterfaceState) -> np.ndarray:
+    return state.prop("target_tcp")
+
+
+def _grasp_phase(name: str, world: MotionWorld, robot: str, obj: str, objects: tuple[str, ...],
+                 offsets=(0.0, 0.25, -0.25)) -> list[Stage]:
+    """Choose a grasp, reach its pre-grasp and approach it (fingers may touch the object)."""
+    touch = allow_fingers(world, robot, obj)
+    return [
+        Serial(f"grasp_{name}", [
+            GeneratePoses("generate grasp pose", world, robot, grasp_source(obj, offsets), objects, type_name="GenerateGraspPose"),
+            ComputeIK("compute ik", world, robot, objects, approach=APPROACH, edit=touch),
+        ], type_name="SimpleGrasp"),
+        transit("move to pre-grasp", world, robot, "pre_q"),
+        MoveCartesian("approach object", world, robot, _to_target, objects, edit=touch),
+    ]
+
+
+def _place_phase(name: str, world: MotionWorld, robot: str, obj: str, location: str, objects: tuple[str, ...],
+                 exact_pose: np.ndarray | None = None) -> list[Stage]:
+    """Choose a place pose, reach the pose above it, lower, release, retreat."""
+    touch_support = lambda s: s.with_allowed(obj, location)  # noqa: E731
+    release = _chain(lambda s: s.detach(obj, on=location), lambda s: s.with_gripper(robot, GRIPPER_OPEN),
+                     allow_fingers(world, robot, obj))
+    return [
+        Serial(f"place_{name}", [
+            GeneratePoses("generate place pose", world, robot, place_source(obj, location, exact_pose), objects,
+                          empty_kind="no_place_pose", type_name="GeneratePlacePose"),
+            ComputeIK("compute ik", world, robot, objects, approach=APPROACH, edit=touch_support, approach_world_z=True),
+        ], type_name="SimplePlace"),
+        transit("move to pre-place", world, robot, "pre_q"),
+        MoveCartesian("lower object", world, robot, _to_target, objects, edit=touch_support),
+        ModifyScene("release object", release, robot, kind="gripper"),
+        MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), objects),
+        ModifyScene("forget contact", _chain(forbid_fingers(world, robot, obj), lambda s: s.without_allowed(obj, location)), robot),
+    ]
+
+
+def _close_and_attach(world: MotionWorld, robot: str, obj: str) -> Stage:
+    def edit(state: WorldState) -> WorldState:
+        return forbid_fingers(world, robot, obj)(state.with_gripper(robot, _grip_width(world, state, obj)).attach(obj, robot))
+    return ModifyScene("close gripper and attach", edit, robot, kind="gripper")
+
+
+def _lift(world: MotionWorld, robot: str, obj: str, support: str, objects) -> list[Stage]:
+    return [
+        ModifyScene("allow support contact", lambda s: s.with_allowed(obj, support), robot),
+        MoveCartesian("lift object", world, robot, _up_from_here(world, robot, LIFT), objects),
+        ModifyScene("forget support contact", lambda s: s.without_allowed(obj, support), robot),
+    ]
+
+
+# ------------------------------------------------------------------ search helpers
+def state_signature(state: InterfaceState):
+    """A hashable summary of the planning scene (rounded), to recognise a situation seen before."""
+    ws = state.world
+    parts: list = []
+    for robot in sorted(ws.joints):
+        parts.append(np.round(ws.joints[robot], 5).tobytes())
+        parts.append(round(ws.grippers[robot], 4))
+    for name in sorted(ws.poses):
+        parts.append((name, np.round(ws.poses[name], 5).tobytes(), ws.supports.get(name)))
+    for name in sorted(ws.attachments):
+        a = ws.attachments[name]
+        parts.append((name, a.robot, np.round(a.tcp_T_object, 5).tobytes()))
+    parts.append(tuple(sorted(tuple(sorted(p)) for p in ws.allowed)))
+    return hash(tuple(parts))
+
+
+def unreachable_where_it_stood(start: WorldState, obj: str):
+    """`hopeless` test: only IK-reachability failures, and the object still stands where it began.
+
+    An empty IK answer depends on the target pose alone, and the target follows from the
+    object's pose; if no earlier action moved the object, no earlier choice can change it.
+    """
+    def hopeless(state: InterfaceState, failures) -> bool:
+        if any(f.kind != "no_ik" for f in failures):
+            return False
+        ws = state.world
+        if not ws.is_present(obj) or ws.attached_to(obj) or not start.is_present(obj) or start.attached_to(obj):
+            return False
+        return bool(np.allclose(ws.object_pose(obj), start.object_pose(obj), atol=1e-6))
+    return hopeless
+
+
+# ------------------------------------------------------------------ the actions
+def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = None) -> ActionContainer:
+    """The container realising one plan step (`start`: the plan's first state, for `hopeless`)."""
+    builder = _BUILDERS.get(step.action)
+    if builder is None:
+        raise UnknownAction(f"no motion container for action {step.action!r}")
+    action = builder(step, world)
+    action.signature = state_signature
+    if start is not None and len(step.args) > 1:
+        action.hopeless = unreachable_where_it_stood(start, step.args[1])
+    return action
+
+
+def _pick(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, obj, loc = step.args
+    name = f"{step.action}_{step.index}"
+    objects = (obj, loc)
+    stages = _grasp_phase(name, world, robot, obj, objects) + [_close_and_attach(world, robot, obj)]
+    stages += _lift(world, robot, obj, loc, objects) + [_return_home(world, robot)]
+    return ActionContainer(step, stages, type_name="Pick")
+
+
+def _place(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, obj, loc = step.args
+    name = f"{step.action}_{step.index}"
+    stages = _place_phase(name, world, robot, obj, loc, (obj, loc)) + [_return_home(world, robot)]
+    return ActionContainer(step, stages, type_name="Place")
+
+
+def _equip_tool(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, tool, holder, _food = step.args
+    name = f"{step.action}_{step.index}"
+    objects = (tool, holder)
+    stages = _grasp_phase(name, world, robot, tool, objects, offsets=(0.0, 0.2, -0.2))
+    stages += [_close_and_attach(world, robot, tool)] + _lift(world, robot, tool, holder, objects)
+    stages.append(_return_home(world, robot))
+    return ActionContainer(step, stages, type_name="Pick")
+
+
+def _unequip_tool(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, tool, holder = step.args
+    name = f"{step.action}_{step.index}"
+    slot = world.scene.item(tool).pose.matrix() if world.scene.has(tool) and world.scene.item(tool).on == holder else None
+    stages = _place_phase(name, world, robot, tool, holder, (tool, holder), exact_pose=slot) + [_return_home(world, robot)]
+    return ActionContainer(step, stages, type_name="Place")
+
+
+def _fixture(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, food, ws = step.args
+    name = f"{step.action}_{step.index}"
+    objects = (food, ws)
+    stages = _grasp_phase(name, world, robot, food, objects, offsets=(0.3, -0.3, 0.2, -0.2))
+    hold = lambda s: allow_fingers(world, robot, food)(s.with_gripper(robot, _grip_width(world, s, food)))  # noqa: E731
+    stages.append(ModifyScene("close gripper (hold down)", hold, robot, kind="gripper"))
+    return ActionContainer(step, stages, type_name="Fixture")
+
+
+def _slice(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, tool, food, ws = step.args
+    name = f"{step.action}_{step.index}"
+    objects = (food, ws)
+    cutting = _chain(lambda s: s.with_allowed(tool, food), lambda s: s.with_allowed(tool, ws))
+
+    def into_slices(state: WorldState) -> WorldState:
+        pose = state.object_pose(food)
+        slices = slices_name(food)
+        thickness = world.model.objects[slices].size[2]
+        T = np.eye(4)
+        T[:3, :3] = rot_z(math.atan2(pose[1, 0], pose[0, 0]))[:3, :3]
+        T[:3, 3] = (pose[0, 3], pose[1, 3], world.support_surface(state, food) + thickness / 2 + 0.001)
+        support = state.support_of(food) or ws
+        state = state.remove_object(food).add_object(slices, T, on=support)
+        state = state.with_allowed(tool, slices)
+        for other in world.model.robots:
+            if other != robot:
+                state = allow_fingers(world, other, slices)(state)
+        return state
+
+    stages: list[Stage] = [
+        SkillPoses(f"slice poses {name}", world, robot, slice_source(robot, tool, food), objects, edit=cutting),
+        transit("move to skill start", world, robot, "goal_q"),
+        ExecuteSkill("slice (learned skill)", robot, edit=cutting),
+        ModifyScene("food becomes slices", into_slices, robot),
+        MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), objects),
+        ModifyScene("forget cutting contact", _chain(lambda s: s.without_allowed(tool, food), lambda s: s.without_allowed(tool, ws)), robot),
+    ]
+    return ActionContainer(step, stages, type_name="Slice")
+
+
+def _clean_up(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, food = step.args
+    held = slices_name(food)
+
+    def release(state: WorldState) -> WorldState:
+        state = state.with_gripper(robot, GRIPPER_OPEN)
+        return state
+
+    stages: list[Stage] = [
+        ModifyScene("open gripper", release, robot, kind="gripper"),
+        MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), (food,)),
+        ModifyScene("forget contact", lambda s: forbid_fingers(world, robot, held)(s) if s.is_present(held) else forbid_fingers(world, robot, food)(s), robot),
+        _return_home(world, robot),
+    ]
+    return ActionContainer(step, stages, type_name="CleanUp")
+
+
+def _serve_food(step: StepRef, world: MotionWorld) -> ActionContainer:
+    robot, food, src, dst = step.args
+    name = f"{step.action}_{step.index}"
+    slices = slices_name(food)
+    stages = _grasp_phase(name, world, robot, slices, (food, src), offsets=(0.0,))
+    stages += [_close_and_attach(world, robot, slices)] + _lift(world, robot, slices, src, (food, src))
+    stages += _place_phase(name, world, robot, slices, dst, (food, dst)) + [_return_home(world, robot)]
+    return ActionContainer(step, stages, type_name="ServeFood")
+
+
+_BUILDERS = {
+    "pick": _pick,
+    "place": _place,
+    "equip_tool": _equip_tool,
+    "unequip_tool": _unequip_tool,
+    "fixture": _fixture,
+    "slice": _slice,
+    "clean_up": _clean_up,
+    "serve_food": _serve_food,
+}
+
+ACTION_NAMES = tuple(_BUILDERS)
+
+
+def build_plan(steps: list[StepRef], world: MotionWorld, start: WorldState | None = None) -> Serial:
+    """The whole plan as one serial container: each action starts where the previous ended."""
+    return Serial("plan", [build_action(step, world, start) for step in steps], type_name="Task")

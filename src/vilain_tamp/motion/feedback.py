@@ -1,0 +1,227 @@
+"""Feedback at three levels, rendered from the stored failures of a planned stage tree.
+
+(a) the summary of stages with complete failures, as an indented tree with failure comments;
+(b) the execution trace of the symbolic plan with `[FAILURE]` on the failed step;
+(c) a synthesized message naming the action, the arm, the objects and the reason.
+The paper's Fig. "Motion Planning Failure Feedback" shows the same three parts. The task
+planner's failures use the same `Feedback` type (built by the TAMP layer), so whoever
+reads feedback handles one type.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from vilain_tamp.motion.containers import ActionContainer, StepRef
+from vilain_tamp.motion.core import Stage
+from vilain_tamp.motion.failures import Failure
+
+# What each action does, as a sentence to complete with "failed to ...": the arguments of the
+# symbolic step fill the braces. Keys are the domain's action names.
+_ACTION_PHRASES = {
+    "pick": "pick the {1} from the {2}",
+    "place": "place the {1} at the {2}",
+    "equip_tool": "equip the {1} from the {2}",
+    "unequip_tool": "return the {1} to the {2}",
+    "fixture": "fixture the {1} on the {2}",
+    "slice": "slice the {2} on the {3} with the {1}",
+    "clean_up": "release the {1}",
+    "serve_food": "serve the {1} from the {2} to the {3}",
+}
+
+
+@dataclass
+class Feedback:
+    """Why a plan could not be realised, as data plus the three rendered levels."""
+
+    source: str  # "motion", "task_planner", "grounding", "interpreter"
+    kind: str  # e.g. motion_failure, invalid_problem, unsolvable, timeout, unknown_object
+    summary: str
+    trace: str
+    message: str
+    failures: list[Failure] = field(default_factory=list)
+    failed_step: int | None = None
+    failed_action: str | None = None
+    robot: str | None = None
+    objects: tuple[str, ...] = ()
+    reason: str | None = None  # the failure kind chosen as the reason (no_ik, collision, ...)
+    collision: tuple[str, str] | None = None
+    details: dict[str, Any] = field(default_factory=dict)
+
+    def render(self) -> str:
+        """The whole feedback as one text, section by section, as a model will read it."""
+        parts = []
+        if self.summary:
+            parts.append("--- Failure Comments ---\n" + self.summary)
+        if self.trace:
+            parts.append("--- Task Execution Trace ---\n" + self.trace)
+        parts.append("--- Failure Message ---\n" + self.message)
+        return "\n\n".join(parts)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "source": self.source,
+            "kind": self.kind,
+            "summary": self.summary,
+            "trace": self.trace,
+            "message": self.message,
+            "failures": [f.to_dict() for f in self.failures],
+            "failed_step": self.failed_step,
+            "failed_action": self.failed_action,
+            "robot": self.robot,
+            "objects": list(self.objects),
+            "reason": self.reason,
+            "collision": list(self.collision) if self.collision else None,
+            "details": dict(self.details),
+        }
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> "Feedback":
+        return Feedback(
+            source=data["source"],
+            kind=data["kind"],
+            summary=data.get("summary", ""),
+            trace=data.get("trace", ""),
+            message=data.get("message", ""),
+            failures=[Failure.from_dict(f) for f in data.get("failures", [])],
+            failed_step=data.get("failed_step"),
+            failed_action=data.get("failed_action"),
+            robot=data.get("robot"),
+            objects=tuple(data.get("objects", ())),
+            reason=data.get("reason"),
+            collision=tuple(data["collision"]) if data.get("collision") else None,  # type: ignore[arg-type]
+            details=dict(data.get("details", {})),
+        )
+
+
+def render_trace(steps: Sequence[StepRef], failed_step: int | None) -> str:
+    """Level (b): the symbolic plan, numbered, with `[FAILURE]` on the failed step."""
+    lines = []
+    for step in steps:
+        mark = " [FAILURE]" if step.index == failed_step else ""
+        lines.append(f" {step.index}) {step.text()}{mark}")
+    return "\n".join(lines)
+
+
+def complete_failures(stage: Stage) -> bool:
+    return not stage.solutions and (bool(stage.failures) or any(complete_failures(c) for c in stage.children))
+
+
+def render_summary(stage: Stage) -> str:
+    """Level (a): the stages with complete failures below `stage`, as an indented tree."""
+    lines = ["Summary of stages with complete failures:"]
+    _summarise(stage, 0, lines)
+    return "\n".join(lines)
+
+
+def _summarise(stage: Stage, depth: int, lines: list[str]) -> None:
+    arrow = "" if depth == 0 else "  " * (depth - 1) + "-> "
+    counts = f" [{stage.calls} attempt{'s' if stage.calls != 1 else ''}, {len(stage.failures)} failed]" if stage.failures else ""
+    lines.append(f"{arrow}{stage.name} ({stage.type_name}){counts}")
+    if stage.failures:
+        comments = Counter(f.comment for f in stage.failures)
+        rendered = "; ".join(c if n == 1 else f"{c} (x{n})" for c, n in comments.most_common(4))
+        more = len(comments) - 4
+        if more > 0:
+            rendered += f"; and {more} other comment{'s' if more > 1 else ''}"
+        lines.append("  " * depth + "  Failure comments: " + rendered)
+    for child in stage.children:
+        if complete_failures(child):
+            _summarise(child, depth + 1, lines)
+
+
+def choose_reason(failures: Sequence[Failure]) -> Failure | None:
+    """The failure that best explains an action's failure.
+
+    A collision of a reachable pose says more than an unreachable one, so collisions come
+    first (the most frequent pair); then the most frequent other kind. Budget stops last.
+    """
+    if not failures:
+        return None
+    collisions = [f for f in failures if f.kind == "collision" and f.collisions]
+    if collisions:
+        pairs = Counter(f.collisions[0] for f in collisions)
+        top = pairs.most_common(1)[0][0]
+        return next(f for f in collisions if f.collisions[0] == top)
+    ranked = Counter(f.kind for f in failures if f.kind != "budget")
+    if ranked:
+        kind = ranked.most_common(1)[0][0]
+        return next(f for f in failures if f.kind == kind)
+    return failures[0]
+
+
+def reason_sentence(reason: Failure, step: StepRef) -> str:
+    """Why, in words, from the chosen failure record."""
+    robot = reason.robot or (step.args[0] if step.args else "the robot")
+    if reason.kind == "collision" and reason.collisions:
+        a, b = reason.collisions[0]
+        return f"there is a collision between {a} and {b}"
+    if reason.kind == "no_ik":
+        if len(reason.objects) >= 2:
+            what = f"the {reason.objects[0]} at the {reason.objects[1]}"
+        else:
+            what = f"the {reason.objects[0]}" if reason.objects else "the target"
+        return f"{robot} cannot reach {what}: no inverse kinematics solution exists for any candidate pose"
+    if reason.kind == "cartesian_incomplete":
+        return f"the straight-line motion of {robot} could not be completed ({reason.comment})"
+    if reason.kind == "no_path":
+        return f"no collision-free path was found for {robot} ({reason.comment})"
+    if reason.kind == "skill_pose_infeasible":
+        return f"the start or end pose of the learned skill is infeasible for {robot} ({reason.comment})"
+    return reason.comment
+
+
+def failed_action_sentence(step: StepRef) -> str:
+    robot = step.args[0] if step.args else "the robot"
+    phrase = _ACTION_PHRASES.get(step.action)
+    if phrase is None:
+        return f"{robot} failed to perform '{step.text()}'."
+    try:
+        return f"{robot} failed to " + phrase.format(*step.args) + "."
+    except IndexError:  # a step with fewer arguments than its action has
+        return f"{robot} failed to perform '{step.text()}'."
+
+
+def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | None = None) -> Feedback:
+    """Build the three-level feedback for a plan whose stage tree found no solution.
+
+    The failed step is the furthest action the search reached without a solution: every
+    action before it had solutions, and none of them could be continued past it.
+    """
+    actions = [s for s in root.walk() if isinstance(s, ActionContainer)]
+    failed = None
+    for action in actions:
+        if action.calls and not action.solutions:
+            failed = action if failed is None or action.step.index > failed.step.index else failed
+    if failed is None:  # nothing was even attempted, or everything ran out of budget
+        failed = next((a for a in reversed(actions) if a.calls), actions[0] if actions else None)
+    if failed is None:
+        return Feedback("motion", "motion_failure", "", "", "Motion planning has failed: the plan has no actions.")
+    step = failed.step
+    failures = [f for s in failed.walk() for f in s.failures]
+    reason = choose_reason(failures)
+    robot = step.args[0] if step.args else None
+    lines = ["Motion planning has failed.", f"Motion failed during the '{step.action}' action.",
+             "During motion planning, " + failed_action_sentence(step)]
+    if reason is not None:
+        lines.append("From the motion planner feedback, the reason for the action failure is because "
+                     + reason_sentence(reason, step) + ".")
+    if budget_note:
+        lines.append(f"The search stopped early: {budget_note}.")
+    return Feedback(
+        source="motion",
+        kind="motion_failure",
+        summary=render_summary(failed),
+        trace=render_trace(steps, step.index),
+        message="\n".join(lines),
+        failures=failures,
+        failed_step=step.index,
+        failed_action=step.action,
+        robot=(reason.robot if reason and reason.robot else robot),
+        objects=tuple(step.args[1:]),
+        reason=reason.kind if reason else None,
+        collision=reason.collisions[0] if reason and reason.collisions else None,
+        details={"budget_exhausted": budget_note} if budget_note else {},
+    )

@@ -1,0 +1,160 @@
+"""Grasp and place candidates from an item's shape: pure geometry, no collision checking.
+
+Conventions (world/robots.py): the TCP lies between the finger pads, its z axis is the
+approach direction and the fingers close along its y axis. Candidates come best first:
+straight down before tilted, the item's middle before its ends.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Iterator
+
+import numpy as np
+
+from vilain_tamp.world.pose import from_rotation, rot_x, rot_z, translation
+from vilain_tamp.world.robots import GRIPPER_OPEN
+from vilain_tamp.world.scene import Item, Location
+
+#: Clearance kept between the fingertips and the surface an item stands on (m).
+FINGERTIP_CLEARANCE = 0.012
+#: Distance from the TCP down to the fingertips along the approach axis (world/robots.py).
+TCP_TO_TIP = 0.015
+#: Tilts of the approach about the item's long axis, tried after straight down (rad).
+TILTS = (0.0, math.radians(20.0), -math.radians(20.0))
+_WIDTH_MARGIN = 0.008
+
+
+@dataclass(frozen=True)
+class GraspCandidate:
+    """A TCP pose that would hold the item, with the grasp width and a label for feedback."""
+
+    tcp: np.ndarray  # world pose of the TCP
+    width: float  # extent across the fingers
+    label: str
+    cost: float
+
+
+def _down_frame(closing_dir: np.ndarray) -> np.ndarray:
+    """Rotation with z pointing down and y along the (horizontal) closing direction."""
+    y = np.array([closing_dir[0], closing_dir[1], 0.0])
+    y /= np.linalg.norm(y)
+    z = np.array([0.0, 0.0, -1.0])
+    x = np.cross(y, z)
+    return np.column_stack([x, y, z])
+
+
+def _horizontal_axes(item: Item) -> list[tuple[np.ndarray, float, float]]:
+    """(long axis direction, length along it, width across it) for the item's two horizontal axes."""
+    c, s = math.cos(item.pose.yaw), math.sin(item.pose.yaw)
+    ax, ay = np.array([c, s, 0.0]), np.array([-s, c, 0.0])
+    sx, sy = item.size[0], item.size[1]
+    pairs = [(ax, sx, sy), (ay, sy, sx)]
+    pairs.sort(key=lambda p: -p[1])  # the longer horizontal extent is the long axis
+    return pairs
+
+
+def grasp_height(item: Item, surface_z: float) -> float:
+    """TCP height for a top grasp: the item's centre, but never so low the tips touch down."""
+    zmin, zmax = item.z_range()
+    centre = 0.5 * (zmin + zmax)
+    return max(centre, surface_z + TCP_TO_TIP + FINGERTIP_CLEARANCE)
+
+
+def top_grasps(
+    item: Item,
+    centre: np.ndarray,
+    surface_z: float,
+    *,
+    offsets: tuple[float, ...] = (0.0, 0.25, -0.25),
+    yaw_steps: int = 4,
+) -> Iterator[GraspCandidate]:
+    """Top-down (and slightly tilted) grasps of the item's main shape standing at `centre`.
+
+    Elongated items are grasped across their width at a few positions along their length
+    (`offsets` as fractions of the length); round ones from `yaw_steps` directions.
+    """
+    z = grasp_height(item, surface_z)
+    pairs = _horizontal_axes(item)
+    long_dir, length, width = pairs[0]
+    elongated = length > 1.4 * width
+    cands: list[GraspCandidate] = []
+    if elongated and width <= GRIPPER_OPEN - _WIDTH_MARGIN:
+        for i, off in enumerate(offsets):
+            point = np.array([centre[0], centre[1], z]) + long_dir * (off * length)
+            closing = np.array([-long_dir[1], long_dir[0], 0.0])
+            for flip in (0.0, math.pi):
+                for j, tilt in enumerate(TILTS):
+                    R = _down_frame(closing) @ rot_z(flip)[:3, :3]
+                    R = _tilt_about(R, long_dir, tilt)
+                    cost = i * 1.0 + j * 0.5 + (0.1 if flip else 0.0)
+                    cands.append(GraspCandidate(from_rotation(R, point), width, f"across at {off:+.2f} length, tilt {math.degrees(tilt):.0f} deg", cost))
+    else:
+        across = min(item.size[0], item.size[1])
+        if across > GRIPPER_OPEN - _WIDTH_MARGIN:
+            return
+        point = np.array([centre[0], centre[1], z])
+        for k in range(yaw_steps):
+            yaw = item.pose.yaw + k * math.pi / yaw_steps
+            closing = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+            for flip in (0.0, math.pi):
+                for j, tilt in enumerate(TILTS):
+                    R = _down_frame(closing) @ rot_z(flip)[:3, :3]
+                    R = _tilt_about(R, np.array([-closing[1], closing[0], 0.0]), tilt)
+                    cost = k * 0.3 + j * 0.5 + (0.1 if flip else 0.0)
+                    cands.append(GraspCandidate(from_rotation(R, point), across, f"from {math.degrees(yaw) % 180:.0f} deg, tilt {math.degrees(tilt):.0f} deg", cost))
+    cands.sort(key=lambda c: c.cost)
+    yield from cands
+
+
+def _tilt_about(R: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
+    if angle == 0.0:
+        return R
+    axis = axis / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    rot = np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * (K @ K)
+    return rot @ R
+
+
+def item_centre(item: Item) -> np.ndarray:
+    return np.asarray(item.pose.xyz, dtype=float)
+
+
+def place_positions(location: Location, item: Item, rings: int = 2) -> Iterator[tuple[float, float]]:
+    """Candidate (x, y) for the item's centre inside the location, centre first, then rings."""
+    cx, cy = location.centre
+    yield (cx, cy)
+    xmin, ymin, xmax, ymax = item.footprint()
+    half = 0.5 * max(xmax - xmin, ymax - ymin)
+    for ring in range(1, rings + 1):
+        radius = ring * 0.05
+        for k in range(8):
+            a = k * math.pi / 4 + ring * math.pi / 8
+            x, y = cx + radius * math.cos(a), cy + radius * math.sin(a)
+            if location.contains_xy(x, y, margin=min(half, 0.5 * min(location.size[0], location.size[1]) - 1e-3)):
+                yield (x, y)
+
+
+def approach_offset(tcp: np.ndarray, distance: float) -> np.ndarray:
+    """The TCP pose `distance` back along its approach axis (the pre-grasp)."""
+    return tcp @ translation((0.0, 0.0, -distance))
+
+
+def lifted(tcp: np.ndarray, height: float) -> np.ndarray:
+    """The TCP pose `height` straight up in the world."""
+    T = tcp.copy()
+    T[2, 3] += height
+    return T
+
+
+__all__ = [
+    "GraspCandidate",
+    "top_grasps",
+    "grasp_height",
+    "place_positions",
+    "approach_offset",
+    "lifted",
+    "item_centre",
+    "rot_x",
+]

@@ -1,0 +1,120 @@
+"""Path planners as small functions over plain callables (after caelan's motion-planners).
+
+`is_valid(q) -> bool` is all a planner knows about the world. Paths are lists of numpy
+joint vectors. Joint interpolation is tried first; OMPL's RRT-Connect is the fallback, its
+path then shortened deterministically and re-checked densely.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Callable, Sequence
+
+import numpy as np
+
+Config = np.ndarray
+Validity = Callable[[Config], bool]
+
+#: Largest joint step (rad) between two collision checks along a path.
+CHECK_RESOLUTION = 0.03
+
+
+def interpolate(q0: Config, q1: Config, max_step: float = CHECK_RESOLUTION) -> list[Config]:
+    """Waypoints from q0 to q1 (both included) with no joint moving more than max_step."""
+    q0 = np.asarray(q0, dtype=float)
+    q1 = np.asarray(q1, dtype=float)
+    steps = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / max_step)))
+    return [q0 + (q1 - q0) * (i / steps) for i in range(steps + 1)]
+
+
+def first_invalid(path: Sequence[Config], is_valid: Validity, max_step: float = CHECK_RESOLUTION) -> Config | None:
+    """The first configuration along the densely interpolated path that is invalid, if any."""
+    for a, b in zip(path, path[1:]):
+        for q in interpolate(a, b, max_step)[1:]:
+            if not is_valid(q):
+                return q
+    if path and not is_valid(path[0]):
+        return path[0]
+    return None
+
+
+def plan_straight(q0: Config, q1: Config, is_valid: Validity) -> list[Config] | None:
+    """The joint-space straight line, if it is collision-free."""
+    path = [np.asarray(q0, float), np.asarray(q1, float)]
+    return path if first_invalid(path, is_valid) is None else None
+
+
+def shortcut(path: list[Config], is_valid: Validity, rng: np.random.Generator, rounds: int = 60) -> list[Config]:
+    """Deterministic random shortcutting: replace a sub-path by a straight segment when valid."""
+    path = [np.asarray(q, float) for q in path]
+    for _ in range(rounds):
+        if len(path) <= 2:
+            break
+        i, j = sorted(rng.choice(len(path), size=2, replace=False))
+        if j - i < 2:
+            continue
+        if first_invalid([path[i], path[j]], is_valid) is None:
+            path = path[: i + 1] + path[j:]
+    return path
+
+
+def plan_rrt_connect(
+    q0: Config,
+    q1: Config,
+    is_valid: Validity,
+    lower: Sequence[float],
+    upper: Sequence[float],
+    time_limit_s: float,
+    rng: np.random.Generator,
+) -> list[Config] | None:
+    """OMPL RRT-Connect in joint space, then shortcutting; None when no path was found."""
+    ompl = _ompl()
+    if ompl is None:
+        return None
+    ob, og = ompl
+    dim = len(q0)
+    space = ob.RealVectorStateSpace(dim)
+    bounds = ob.RealVectorBounds(dim)
+    for i in range(dim):
+        bounds.setLow(i, float(lower[i]))
+        bounds.setHigh(i, float(upper[i]))
+    space.setBounds(bounds)
+    space.setLongestValidSegmentFraction(CHECK_RESOLUTION / max(1e-9, space.getMaximumExtent()))
+    setup = og.SimpleSetup(space)
+    setup.setStateValidityChecker(lambda s: bool(is_valid(np.array([s[i] for i in range(dim)]))))
+    start, goal = space.allocState(), space.allocState()
+    for i in range(dim):
+        start[i] = float(q0[i])
+        goal[i] = float(q1[i])
+    setup.setStartAndGoalStates(start, goal)
+    setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
+    solved = setup.solve(float(time_limit_s))
+    if not solved or "Exact" not in str(solved):
+        return None
+    found = setup.getSolutionPath()
+    path = [np.array([found.getState(k)[i] for i in range(dim)]) for k in range(found.getStateCount())]
+    path = shortcut(path, is_valid, rng)
+    if first_invalid(path, is_valid) is not None:  # OMPL checks at its own resolution; be strict
+        return None
+    return path
+
+
+_OMPL_MODULES = None
+
+
+def _ompl():
+    """Import OMPL once, quietly, and seed its global RNG from VILAIN_TAMP_OMPL_SEED (default 0).
+
+    OMPL's planners draw their seeds from one process-wide generator, so a fresh process
+    with the same seed replays the same sequence of RRT-Connect queries exactly.
+    """
+    global _OMPL_MODULES
+    if _OMPL_MODULES is None:
+        try:
+            from ompl import base as ob, geometric as og, util as ou
+        except ImportError:  # pragma: no cover - ompl is a hard dependency
+            return None
+        ou.setLogLevel(ou.LOG_ERROR)
+        ou.RNG.setSeed(int(os.environ.get("VILAIN_TAMP_OMPL_SEED", "0")) or 1)
+        _OMPL_MODULES = (ob, og)
+    return _OMPL_MODULES

@@ -1,0 +1,368 @@
+"""The standard stages: grasp and place generation, IK, straight-line moves, transit,
+scene changes and learned-skill placeholders.
+
+Properties passed between stages (on the interface state):
+  target_tcp  world pose the TCP should reach (from a generator)
+  goal_q      arm configuration at target_tcp (from ComputeIK)
+  pre_q       arm configuration at the approach pose before it (from ComputeIK)
+  label       what the generator chose, for feedback
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Iterable, Iterator
+
+import numpy as np
+
+from vilain_tamp.motion.containers import Fallbacks, Limit
+from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Segment, Stage
+from vilain_tamp.motion.failures import collision_comment
+from vilain_tamp.motion.planners import first_invalid, interpolate, plan_rrt_connect, plan_straight
+from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.world.state import WorldState
+
+#: Largest joint jump (rad) allowed between two IK steps of a straight-line move.
+MAX_CARTESIAN_JUMP = 0.35
+#: Step length (m) of straight-line moves.
+CARTESIAN_STEP = 0.01
+
+SceneEdit = Callable[[WorldState], WorldState]
+PoseSource = Callable[[InterfaceState, MotionWorld], Iterable[tuple[np.ndarray, str, float]]]
+
+
+def _cost(q0: np.ndarray, q1: np.ndarray) -> float:
+    return float(np.sum(np.abs(np.asarray(q1) - np.asarray(q0))))
+
+
+class GeneratePoses(Stage):
+    """Generator: one outcome per candidate TCP pose (grasp, place or skill start), best first."""
+
+    type_name = "GeneratePose"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, source: PoseSource, objects: tuple[str, ...],
+                 empty_kind: str = "no_grasp", type_name: str | None = None) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.source, self.objects, self.empty_kind = world, robot, source, objects, empty_kind
+        if type_name:
+            self.type_name = type_name
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        produced = False
+        for tcp, label, cost in self.source(state, self.world):
+            produced = True
+            yield Outcome(state.with_properties(target_tcp=tcp, label=label), cost=0.01 * cost)
+        if not produced:
+            self.fail(self.empty_kind, f"no candidate pose for {' '.join(self.objects)}", robot=self.robot,
+                      objects=self.objects)
+
+
+class ComputeIK(Stage):
+    """IK over every analytic branch of target_tcp, keeping collision-free ones (and their approach).
+
+    `edit` adjusts the planning scene at the goal (e.g. fingers may touch the grasped food);
+    `approach` is the distance back along the TCP's z axis whose configuration must also be free.
+    """
+
+    type_name = "ComputeIK"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, objects: tuple[str, ...], *,
+                 approach: float = 0.08, edit: SceneEdit | None = None, max_solutions: int = 3,
+                 approach_world_z: bool = False) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.objects = world, robot, objects
+        self.approach, self.edit, self.max_solutions = approach, edit, max_solutions
+        self.approach_world_z = approach_world_z
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        kin = self.world.kinematics(self.robot)
+        target = state.prop("target_tcp")
+        world = state.world
+        q_now = world.joint_values(self.robot)
+        solutions = kin.ik(target, q_ref=q_now)
+        label = state.properties.get("label", "")
+        if not solutions:
+            self.fail("no_ik", f"no IK solution for {self.robot} at the pose for {' '.join(self.objects)} ({label})",
+                      robot=self.robot, objects=self.objects)
+            return
+        goal_world = self.edit(world) if self.edit else world
+        pre_target = _back_off(target, self.approach, self.approach_world_z)
+        found = 0
+        for q in solutions:
+            pairs = self.world.colliding_pairs(goal_world.with_joints(self.robot, q))
+            if pairs:
+                self.fail("collision", collision_comment(pairs), robot=self.robot, objects=self.objects, collisions=pairs)
+                continue
+            pre = _nearest_ik(kin, pre_target, q)
+            if pre is None:
+                self.fail("no_ik", f"no IK solution for the approach pose of {self.robot} ({label})",
+                          robot=self.robot, objects=self.objects)
+                continue
+            pre_pairs = self.world.colliding_pairs(world.with_joints(self.robot, pre))
+            if pre_pairs:
+                self.fail("collision", collision_comment(pre_pairs) + " (at the approach pose)", robot=self.robot,
+                          objects=self.objects, collisions=pre_pairs)
+                continue
+            found += 1
+            yield Outcome(state.with_properties(goal_q=np.array(q), pre_q=np.array(pre)), cost=0.01 * _cost(q_now, pre))
+            if found >= self.max_solutions:
+                return
+
+
+def _back_off(tcp: np.ndarray, distance: float, world_z: bool) -> np.ndarray:
+    out = tcp.copy()
+    if world_z:
+        out[2, 3] += distance
+    else:
+        out[:3, 3] -= tcp[:3, 2] * distance
+    return out
+
+
+def _nearest_ik(kin, T: np.ndarray, q_ref: np.ndarray, max_jump: float | None = None) -> np.ndarray | None:
+    solutions = kin.ik(T, q_ref=q_ref)
+    if not solutions:
+        return None
+    best = solutions[0]
+    if max_jump is not None and np.max(np.abs(best - q_ref)) > max_jump:
+        return None
+    return best
+
+
+class JointInterpolation(Stage):
+    """Connect: the straight joint-space line from the current configuration to a goal property."""
+
+    type_name = "JointInterpolation"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, goal: str) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.goal = world, robot, goal
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        q0 = state.world.joint_values(self.robot)
+        q1 = _goal_config(state, self.goal, self.world, self.robot)
+        is_valid = self.world.validity(state.world, self.robot)
+        path = plan_straight(q0, q1, is_valid)
+        if path is None:
+            bad = first_invalid([q0, q1], is_valid)
+            pairs = self.world.colliding_pairs(state.world.with_joints(self.robot, bad)) if bad is not None else ()
+            self.fail("collision", collision_comment(pairs) + " (on the straight joint path)", robot=self.robot,
+                      collisions=pairs)
+            return
+        yield _moved(state, self.robot, path, self.path, "transit")
+
+
+class RRTConnect(Stage):
+    """Connect: OMPL RRT-Connect plus shortcutting when the straight line is blocked."""
+
+    type_name = "RRTConnect"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, goal: str, time_limit_s: float = 1.0) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.goal, self.time_limit_s = world, robot, goal, time_limit_s
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        q0 = state.world.joint_values(self.robot)
+        q1 = _goal_config(state, self.goal, self.world, self.robot)
+        is_valid = self.world.validity(state.world, self.robot)
+        if not is_valid(q1):
+            pairs = self.world.colliding_pairs(state.world.with_joints(self.robot, q1))
+            self.fail("collision", collision_comment(pairs) + " (at the goal of the transit)", robot=self.robot,
+                      collisions=pairs)
+            return
+        limits = self.world.kinematics(self.robot).limits
+        lower = np.maximum(limits[:, 0], np.minimum(q0, q1) - np.pi)
+        upper = np.minimum(limits[:, 1], np.maximum(q0, q1) + np.pi)
+        budget = min(self.time_limit_s, max(0.05, ctx.seconds_left()))
+        path = plan_rrt_connect(q0, q1, is_valid, lower, upper, budget, ctx.rng)
+        if path is None:
+            self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} in {budget:.2f} s",
+                      robot=self.robot)
+            return
+        yield _moved(state, self.robot, path, self.path, "transit")
+
+
+def _goal_config(state: InterfaceState, goal: str, world: MotionWorld, robot: str) -> np.ndarray:
+    if goal == "home":
+        return np.array(world.home(robot))
+    return np.asarray(state.prop(goal))
+
+
+def _moved(state: InterfaceState, robot: str, path: list[np.ndarray], stage_path: tuple[str, ...], kind: str,
+           comment: str = "") -> Outcome:
+    seg = Segment(stage_path, kind, robot, tuple(np.array(q) for q in path), comment, context=state.world)
+    end = state.with_world(state.world.with_joints(robot, path[-1]))
+    cost = sum(_cost(a, b) for a, b in zip(path, path[1:]))
+    return Outcome(end, (seg,), cost)
+
+
+def transit(name: str, world: MotionWorld, robot: str, goal: str, rrt_time_s: float = 1.0) -> Stage:
+    """Move to a goal configuration: interpolation first, RRT-Connect as the fallback, one answer."""
+    return Limit(name, Fallbacks(f"{name} planners", [
+        JointInterpolation("interpolate", world, robot, goal),
+        RRTConnect("rrt connect", world, robot, goal, rrt_time_s),
+    ]), 1)
+
+
+class MoveCartesian(Stage):
+    """Move the TCP along a straight line to a target pose (absolute or relative to now).
+
+    `target(state) -> pose`; fails with how far it got. `edit` sets the scene used for the
+    check (e.g. the fingers may touch the food they approach).
+    """
+
+    type_name = "MoveRelative"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, target: Callable[[InterfaceState], np.ndarray],
+                 objects: tuple[str, ...] = (), edit: SceneEdit | None = None, kind: str = "cartesian",
+                 type_name: str | None = None) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.target, self.objects, self.edit, self.kind = world, robot, target, objects, edit, kind
+        if type_name:
+            self.type_name = type_name
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        kin = self.world.kinematics(self.robot)
+        world = self.edit(state.world) if self.edit else state.world
+        q = np.array(world.joint_values(self.robot))
+        start = kin.fk(q)
+        goal = self.target(state)
+        distance = float(np.linalg.norm(goal[:3, 3] - start[:3, 3]))
+        steps = max(1, int(np.ceil(distance / CARTESIAN_STEP)))
+        path = [q]
+        for i in range(1, steps + 1):
+            T = _interpolate_pose(start, goal, i / steps)
+            nxt = _nearest_ik(kin, T, path[-1], MAX_CARTESIAN_JUMP)
+            reason = None
+            pairs: tuple[tuple[str, str], ...] = ()
+            if nxt is None:
+                reason = "no IK solution close to the previous configuration"
+            else:
+                bad = first_invalid([path[-1], nxt], self.world.validity(world, self.robot))
+                if bad is not None:
+                    pairs = self.world.colliding_pairs(world.with_joints(self.robot, bad))
+                    reason = collision_comment(pairs)
+            if reason is not None:
+                done = distance * (i - 1) / steps
+                self.fail("cartesian_incomplete",
+                          f"straight-line motion stopped at {100 * (i - 1) / steps:.0f}% ({100 * done:.1f} of {100 * distance:.1f} cm): {reason}",
+                          robot=self.robot, objects=self.objects, collisions=pairs,
+                          details={"fraction": (i - 1) / steps})
+                return
+            path.append(nxt)
+        seg = Segment(self.path, self.kind, self.robot, tuple(path), context=world)
+        yield Outcome(state.with_world(world.with_joints(self.robot, path[-1])), (seg,),
+                      sum(_cost(a, b) for a, b in zip(path, path[1:])))
+
+
+def _interpolate_pose(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
+    """Linear in position, spherical-linear in rotation."""
+    out = np.eye(4)
+    out[:3, 3] = (1 - t) * a[:3, 3] + t * b[:3, 3]
+    R = a[:3, :3].T @ b[:3, :3]
+    angle = float(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)))
+    if angle < 1e-9:
+        out[:3, :3] = a[:3, :3]
+        return out
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2 * np.sin(angle))
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    step = np.eye(3) + np.sin(t * angle) * K + (1 - np.cos(t * angle)) * (K @ K)
+    out[:3, :3] = a[:3, :3] @ step
+    return out
+
+
+class ModifyScene(Stage):
+    """A scene change: attach, detach, open or close a gripper, allow a contact, slice a food."""
+
+    type_name = "ModifyPlanningScene"
+
+    def __init__(self, name: str, edit: SceneEdit, robot: str | None = None, kind: str = "scene",
+                 check: MotionWorld | None = None) -> None:
+        super().__init__(name)
+        self.edit, self.robot, self.kind, self.check = edit, robot, kind, check
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        try:
+            world = self.edit(state.world)
+        except (KeyError, ValueError) as error:  # the scene contradicts the action
+            self.fail("precondition", f"cannot {self.name}: {error}", robot=self.robot)
+            return
+        if self.check is not None:
+            pairs = self.check.colliding_pairs(world)
+            if pairs:
+                self.fail("collision", collision_comment(pairs) + f" (after {self.name})", robot=self.robot,
+                          collisions=pairs)
+                return
+        seg = Segment(self.path, self.kind, self.robot, (), self.name, context=world)
+        yield Outcome(state.with_world(world), (seg,))
+
+
+class SkillPoses(Stage):
+    """A learned skill as a black box: its object-centric start and end poses must be reachable
+    and collision-free; the trajectory between them is a placeholder (paper IV-B, mock stages).
+
+    `poses(state, world)` yields (start_tcp, end_tcp, label). Outcome properties: goal_q (start
+    configuration, for the transit) and skill_end_q.
+    """
+
+    type_name = "SkillPoses"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, poses: Callable, objects: tuple[str, ...],
+                 edit: SceneEdit | None = None, max_solutions: int = 2) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.poses, self.objects, self.edit = world, robot, poses, objects, edit
+        self.max_solutions = max_solutions
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        kin = self.world.kinematics(self.robot)
+        world = state.world
+        skill_world = self.edit(world) if self.edit else world
+        q_now = world.joint_values(self.robot)
+        found = 0
+        any_pose = False
+        for start, end, label in self.poses(state, self.world):
+            any_pose = True
+            for q_start in kin.ik(start, q_ref=q_now):
+                pairs = self.world.colliding_pairs(world.with_joints(self.robot, q_start))
+                if pairs:
+                    self.fail("skill_pose_infeasible", "start pose: " + collision_comment(pairs) + f" ({label})",
+                              robot=self.robot, objects=self.objects, collisions=pairs)
+                    continue
+                q_end = _nearest_ik(kin, end, q_start, max_jump=1.0)
+                if q_end is None:
+                    self.fail("skill_pose_infeasible", f"end pose out of reach of {self.robot} ({label})",
+                              robot=self.robot, objects=self.objects)
+                    continue
+                bad = first_invalid([q_start, q_end], self.world.validity(skill_world, self.robot))
+                if bad is not None:
+                    pairs = self.world.colliding_pairs(skill_world.with_joints(self.robot, bad))
+                    self.fail("skill_pose_infeasible", "skill motion: " + collision_comment(pairs) + f" ({label})",
+                              robot=self.robot, objects=self.objects, collisions=pairs)
+                    continue
+                found += 1
+                yield Outcome(state.with_properties(goal_q=q_start, skill_end_q=q_end, label=label),
+                              cost=0.01 * _cost(q_now, q_start))
+                if found >= self.max_solutions:
+                    return
+                break  # one IK branch per pose: the next pose is a more different choice
+            else:
+                if not kin.ik(start, q_ref=q_now):
+                    self.fail("skill_pose_infeasible", f"start pose out of reach of {self.robot} ({label})",
+                              robot=self.robot, objects=self.objects)
+        if not any_pose:
+            self.fail("skill_pose_infeasible", "no start pose for the skill", robot=self.robot, objects=self.objects)
+
+
+class ExecuteSkill(Stage):
+    """The placeholder trajectory of a learned skill: joint interpolation to skill_end_q."""
+
+    type_name = "LearnedSkill"
+
+    def __init__(self, name: str, robot: str, edit: SceneEdit | None = None) -> None:
+        super().__init__(name)
+        self.robot, self.edit = robot, edit
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        world = self.edit(state.world) if self.edit else state.world
+        q0 = world.joint_values(self.robot)
+        path = interpolate(q0, state.prop("skill_end_q"), 0.05)
+        seg = Segment(self.path, "skill", self.robot, tuple(path), "learned skill (placeholder trajectory)", context=world)
+        yield Outcome(state.with_world(world.with_joints(self.robot, path[-1])), (seg,))

@@ -1,0 +1,1 @@
+"""TAMP: sequence-before-satisfy over the symbolic and the motion level."""

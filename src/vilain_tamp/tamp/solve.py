@@ -1,0 +1,147 @@
+"""Sequence-before-satisfy TAMP: Fast Downward finds a skeleton, the task constructor satisfies it.
+
+`solve` is the paper's TAMP(P): validate the problem, plan symbolically, ground the plan in the
+scene and plan every action's motions; on any failure the result carries structured
+feedback. `realise_plan` is the motion half alone (the VLM-as-a-planner baseline uses it).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from vilain_tamp.motion.actions import ACTION_NAMES, build_plan
+from vilain_tamp.motion.containers import StepRef
+from vilain_tamp.motion.core import InterfaceState, Segment
+from vilain_tamp.motion.feedback import Feedback, motion_feedback
+from vilain_tamp.motion.planning import plan_stages
+from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolically
+from vilain_tamp.symbolic.plans import PlanStep
+from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.tamp.task_feedback import task_planner_feedback, unknown_objects_feedback
+from vilain_tamp.world.model import build_model
+from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.state import WorldState, initial_state
+
+
+@dataclass(frozen=True)
+class TampBudget:
+    """Limits of one TAMP call."""
+
+    task_time_limit_s: float = 20.0
+    task_memory_limit_mb: int = 2048
+    motion_time_s: float = 30.0
+    max_stage_attempts: int = 200_000
+    seed: int = 0
+    search: str = DEFAULT_SEARCH
+
+
+@dataclass
+class TampResult:
+    """A verified plan with its trajectories, or the feedback explaining why there is none."""
+
+    success: bool
+    plan: list[PlanStep]
+    trajectories: list[Segment]
+    feedback: Feedback | None
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self, with_trajectories: bool = False) -> dict[str, Any]:
+        data: dict[str, Any] = {
+            "success": self.success,
+            "plan": [str(step) for step in self.plan],
+            "feedback": self.feedback.to_dict() if self.feedback else None,
+            "stats": dict(self.stats),
+        }
+        if with_trajectories:
+            data["trajectories"] = [segment.to_dict() for segment in self.trajectories]
+        return data
+
+
+class KitchenCache:
+    """Compiled models per scene, so repeated TAMP calls on one scene compile it once."""
+
+    def __init__(self) -> None:
+        self._worlds: dict[int, tuple[Scene, MotionWorld]] = {}
+
+    def world(self, scene: Scene) -> MotionWorld:
+        key = id(scene)
+        hit = self._worlds.get(key)
+        if hit is None or hit[0] is not scene:
+            hit = (scene, MotionWorld(build_model(scene)))
+            self._worlds[key] = hit
+        return hit[1]
+
+
+_DEFAULT_CACHE = KitchenCache()
+
+
+def solve(
+    domain: Domain,
+    problem: Problem | str,
+    scene: Scene,
+    budget: TampBudget = TampBudget(),
+    *,
+    start: WorldState | None = None,
+    cache: KitchenCache | None = None,
+) -> TampResult:
+    """TAMP(P): symbolic plan, then motions for it; feedback from whichever level failed."""
+    began = time.perf_counter()
+    planned = plan_symbolically(domain, problem, time_limit_s=budget.task_time_limit_s,
+                                memory_limit_mb=budget.task_memory_limit_mb, search=budget.search)
+    stats: dict[str, Any] = {
+        "task_planning_s": round(planned.time_s, 6),
+        "motion_planning_s": 0.0,
+        "tp_attempts": 1,
+        "mp_attempts": 0,
+        "planner_status": planned.status,
+        "planner_exit_code": planned.exit_code,
+        "plan_length": len(planned.steps),
+    }
+    if not planned.solved:
+        stats["total_s"] = round(time.perf_counter() - began, 6)
+        return TampResult(False, [], [], task_planner_feedback(planned), stats)
+    result = realise_plan(planned.steps, scene, budget, start=start, cache=cache)
+    result.stats = {**stats, **{k: v for k, v in result.stats.items() if k not in ("task_planning_s", "tp_attempts")}}
+    result.stats["total_s"] = round(time.perf_counter() - began, 6)
+    return result
+
+
+def realise_plan(
+    steps: Sequence[PlanStep],
+    scene: Scene,
+    budget: TampBudget = TampBudget(),
+    *,
+    start: WorldState | None = None,
+    cache: KitchenCache | None = None,
+) -> TampResult:
+    """The motion level for a given symbolic plan: ground it, then plan every action's motions."""
+    began = time.perf_counter()
+    steps = [PlanStep(s.action.lower(), tuple(a.lower() for a in s.args)) for s in steps]
+    refs = [StepRef(i + 1, s.action, s.args) for i, s in enumerate(steps)]
+    stats: dict[str, Any] = {"task_planning_s": 0.0, "tp_attempts": 0, "mp_attempts": 0, "motion_planning_s": 0.0}
+    missing = [(r.index, r.text(), name) for r in refs for name in r.args if not scene.has(name)]
+    unknown_actions = [r for r in refs if r.action not in ACTION_NAMES]
+    if missing or unknown_actions:
+        if unknown_actions:  # only the baseline can propose these; the task planner cannot
+            missing += [(r.index, r.text(), r.action) for r in unknown_actions]
+            missing.sort()
+        return TampResult(False, list(steps), [], unknown_objects_feedback(missing, [r.text() for r in refs]), stats)
+    world = (cache or _DEFAULT_CACHE).world(scene)
+    state = start if start is not None else initial_state(world.model, scene)
+    root = build_plan(refs, world, state)
+    motion = plan_stages(root, InterfaceState(state), time_budget_s=budget.motion_time_s,
+                         max_attempts=budget.max_stage_attempts, seed=budget.seed)
+    stats.update(motion.stats())
+    stats["mp_attempts"] = 1
+    stats["motion_planning_s"] = round(time.perf_counter() - began, 6)
+    stats["actions"] = [
+        {"name": a.name, "action": a.step.action, "calls": a.calls, "solutions": len(a.solutions), "time_s": round(a.time_s, 6)}
+        for a in root.children
+    ]
+    if motion.success and motion.solution is not None:
+        return TampResult(True, list(steps), list(motion.solution.segments), None, stats)
+    return TampResult(False, list(steps), [], motion_feedback(root, refs, motion.budget_exhausted), stats)
