@@ -7,7 +7,6 @@ path then shortened deterministically and re-checked densely.
 
 from __future__ import annotations
 
-import os
 from typing import Callable, Sequence
 
 import numpy as np
@@ -71,7 +70,10 @@ def plan_rrt_connect(
     ompl = _ompl()
     if ompl is None:
         return None
-    ob, og = ompl
+    ob, og, ou = ompl
+    # OMPL seeds every planner from one process-wide generator; reseeding it before each query
+    # (it warns, silenced below, and reseeds) makes each query depend on our seed alone.
+    ou.RNG.setSeed(int(rng.integers(1, 2**31 - 1)))
     dim = len(q0)
     space = ob.RealVectorStateSpace(dim)
     bounds = ob.RealVectorBounds(dim)
@@ -103,18 +105,13 @@ _OMPL_MODULES = None
 
 
 def _ompl():
-    """Import OMPL once, quietly, and seed its global RNG from VILAIN_TAMP_OMPL_SEED (default 0).
-
-    OMPL's planners draw their seeds from one process-wide generator, so a fresh process
-    with the same seed replays the same sequence of RRT-Connect queries exactly.
-    """
+    """Import OMPL once, with its console output off (failures are reported as data instead)."""
     global _OMPL_MODULES
     if _OMPL_MODULES is None:
         try:
             from ompl import base as ob, geometric as og, util as ou
         except ImportError:  # pragma: no cover - ompl is a hard dependency
             return None
-        ou.setLogLevel(ou.LOG_ERROR)
-        ou.RNG.setSeed(int(os.environ.get("VILAIN_TAMP_OMPL_SEED", "0")) or 1)
-        _OMPL_MODULES = (ob, og)
+        ou.setLogLevel(ou.LOG_NONE)
+        _OMPL_MODULES = (ob, og, ou)
     return _OMPL_MODULES

@@ -150,6 +150,33 @@ class JointInterpolation(Stage):
         yield _moved(state, self.robot, path, self.path, "transit")
 
 
+class ViaHome(Stage):
+    """Connect: two straight joint-space lines through the arm's home configuration.
+
+    Cheap and deterministic; clears most obstacles on the table because home is high above it.
+    """
+
+    type_name = "ViaHome"
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, goal: str) -> None:
+        super().__init__(name)
+        self.world, self.robot, self.goal = world, robot, goal
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        q0 = state.world.joint_values(self.robot)
+        q1 = _goal_config(state, self.goal, self.world, self.robot)
+        home = np.array(self.world.home(self.robot))
+        is_valid = self.world.validity(state.world, self.robot)
+        path = [np.array(q0), home, np.array(q1)]
+        bad = first_invalid(path, is_valid)
+        if bad is not None:
+            pairs = self.world.colliding_pairs(state.world.with_joints(self.robot, bad))
+            self.fail("collision", collision_comment(pairs) + " (on the path through home)", robot=self.robot,
+                      collisions=pairs)
+            return
+        yield _moved(state, self.robot, path, self.path, "transit")
+
+
 class RRTConnect(Stage):
     """Connect: OMPL RRT-Connect plus shortcutting when the straight line is blocked."""
 
@@ -198,6 +225,7 @@ def transit(name: str, world: MotionWorld, robot: str, goal: str, rrt_time_s: fl
     """Move to a goal configuration: interpolation first, RRT-Connect as the fallback, one answer."""
     return Limit(name, Fallbacks(f"{name} planners", [
         JointInterpolation("interpolate", world, robot, goal),
+        ViaHome("via home", world, robot, goal),
         RRTConnect("rrt connect", world, robot, goal, rrt_time_s),
     ]), 1)
 
