@@ -1,0 +1,254 @@
+"""The VLM-as-a-planner baseline (paper V-A): the model writes the action sequence itself.
+
+From the objects O (ViLaIn's object estimator, so both methods see the same objects), the
+instruction L and the domain D (actions with their descriptions, object characteristics), the
+model answers with a JSON list of actions. The list is read strictly and every step checked
+against the domain (action name, arity, argument types) and the objects; a step that does not
+fit is sent back with the reason and a suggestion, a bounded number of times. No PDDL problem
+and no task planner are involved: the pipeline runs the motion level on the proposal, and its
+feedback drives the same corrective loop (`revise_plan`). Errors follow ViLaIn's rules: an
+unusable answer is a proposal with `error` set; a failed model call raises `ModelError`.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.interpreter.answers import PLAN_FORM, PLAN_SCHEMA, parse_plan
+from vilain_tamp.interpreter.base import Observation
+from vilain_tamp.interpreter.estimators.conversation import CallLedger, converse, speaker_for
+from vilain_tamp.interpreter.estimators.examples import parse_examples
+from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS, ObjectEstimate, ObjectEstimator
+from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_objects, describe_types, render
+from vilain_tamp.models.base import ChatMessage, ChatModel, ImagePart
+from vilain_tamp.motion.feedback import Feedback
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
+from vilain_tamp.symbolic.plans import PlanStep
+
+PLANNER_PURPOSE = "baseline_planner"
+REVISER_PURPOSE = "baseline_reviser"
+EXPECTED = f"Answer again with only the JSON object, like {PLAN_FORM}, using only the listed actions and objects."
+
+
+@dataclass
+class PlanProposal:
+    """A plan written by the model, with the objects it may use and what it cost."""
+
+    steps: list[PlanStep]
+    objects: dict[str, str]  # name -> type, from the object estimator
+    notes: list[str] = field(default_factory=list)
+    model_calls: list[dict[str, Any]] = field(default_factory=list)
+    model_time_s: float = 0.0
+    error: str | None = None  # set when no usable plan was written (steps then hold none)
+
+
+@dataclass(frozen=True)
+class PlanHistory:
+    """Earlier rounds of the baseline's corrective loop; `feedbacks[i]` is what `plans[i]` answered."""
+
+    plans: tuple[tuple[PlanStep, ...], ...] = ()
+    feedbacks: tuple[Feedback, ...] = ()
+
+    def appended(self, plan: Sequence[PlanStep], feedback: Feedback) -> "PlanHistory":
+        return PlanHistory(self.plans + (tuple(plan),), self.feedbacks + (feedback,))
+
+
+@dataclass(frozen=True)
+class PlanExample:
+    """An in-context example: an instruction, its problem's objects and a plan that solves it."""
+
+    instruction: str
+    objects: dict[str, str]
+    plan: tuple[PlanStep, ...]
+
+
+@dataclass(frozen=True)
+class _Task:
+    instruction: str
+    knowledge: DomainKnowledge
+    objects: ObjectEstimate
+
+
+def plan_lines(steps: Sequence[PlanStep]) -> str:
+    return "\n".join(f"{number}. {step}" for number, step in enumerate(steps, start=1)) or "(no steps)"
+
+
+class BaselinePlanner:
+    """The model as the task planner; same models, object estimator and retries as ViLaIn."""
+
+    name = "baseline"
+
+    def __init__(
+        self,
+        model: ChatModel,
+        detector: ChatModel | None = None,
+        domain: Domain | None = None,
+        knowledge: DomainKnowledge | None = None,
+        icl_examples: Sequence[tuple[str, str, Sequence[PlanStep]]] = (),
+        max_answer_retries: int = 2,
+        *,
+        model_name: str | None = None,
+        detector_model_name: str | None = None,
+        temperature: float = 0.0,
+        seed: int | None = None,
+        max_tokens: int | None = None,
+        fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
+        include_image: bool = False,
+    ) -> None:
+        if isinstance(max_answer_retries, bool) or not isinstance(max_answer_retries, int) or max_answer_retries < 0:
+            raise ValueError(f"max_answer_retries must be a non-negative integer, got {max_answer_retries!r}")
+        self.domain = domain if domain is not None else load_domain()
+        self.knowledge = knowledge
+        self.retries = max_answer_retries
+        self.include_image = include_image
+        settings = dict(temperature=temperature, seed=seed, max_tokens=max_tokens)
+        self.speaker = speaker_for(model, model_name, "model", **settings)
+        if detector is None:
+            detector_speaker = self.speaker if detector_model_name is None else speaker_for(model, detector_model_name, "detector_model", **settings)
+        else:
+            detector_speaker = speaker_for(detector, detector_model_name, "detector_model", **settings)
+        self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=max_answer_retries)
+        self.examples = self._examples(icl_examples)
+        self._tasks: dict[tuple[PlanStep, ...], _Task] = {}
+        self._lock = threading.Lock()
+
+    def _examples(self, triples: Sequence[tuple[str, str, Sequence[PlanStep]]]) -> tuple[PlanExample, ...]:
+        examples = []
+        for number, triple in enumerate(triples, start=1):
+            if not (isinstance(triple, (tuple, list)) and len(triple) == 3):
+                raise InputError(f"baseline example {number} must be an (instruction, problem_text, plan_steps) triple")
+            instruction, text, steps = triple
+            (parsed,) = parse_examples([(instruction, text)], self.domain)
+            if not all(isinstance(step, PlanStep) for step in steps):
+                raise InputError(f"baseline example {number}: the plan must be a list of PlanStep")
+            examples.append(PlanExample(parsed.instruction, dict(parsed.problem.objects), tuple(steps)))
+        return tuple(examples)
+
+    # -- prompts -------------------------------------------------------------------------------
+
+    def _objects_block(self, objects: ObjectEstimate, knowledge: DomainKnowledge) -> str:
+        lines = []
+        for obj in objects.objects:
+            entry = knowledge.objects.get(obj.label)
+            where = f" Seen at [{', '.join(f'{v:.3f}' for v in obj.box)}]." if obj.box else ""
+            about = f": {entry.description}" if entry is not None else ""
+            lines.append(f"- {obj.name} - {obj.type}{about}{where}")
+        return "\n".join(lines)
+
+    def _examples_block(self) -> str:
+        if not self.examples:
+            return ""
+        shown = [
+            render(
+                "example_plan",
+                number=str(number),
+                instruction=example.instruction,
+                objects=describe_objects(example.objects),
+                plan=json.dumps({"plan": [str(step) for step in example.plan]}),
+            )
+            for number, example in enumerate(self.examples, start=1)
+        ]
+        return render("examples_block", examples="\n".join(shown))
+
+    def planner_prompt(self, instruction: str, objects: ObjectEstimate, knowledge: DomainKnowledge) -> str:
+        return render(
+            "baseline_planner",
+            instruction=instruction.strip(),
+            types=describe_types(self.domain),
+            actions=describe_actions(self.domain, knowledge),
+            objects=self._objects_block(objects, knowledge),
+            examples=self._examples_block(),
+        )
+
+    def reviser_prompt(
+        self, task: _Task, initial_plan: Sequence[PlanStep], feedback: Feedback, history: PlanHistory
+    ) -> str:
+        rounds = "\n".join(
+            render("baseline_round", number=str(number), feedback=earlier.render(), revision=plan_lines(plan))
+            for number, (plan, earlier) in enumerate(zip(history.plans, history.feedbacks), start=1)
+        )
+        return render(
+            "baseline_reviser",
+            instruction=task.instruction.strip(),
+            types=describe_types(self.domain),
+            actions=describe_actions(self.domain, task.knowledge),
+            objects=self._objects_block(task.objects, task.knowledge),
+            first_plan=plan_lines(initial_plan),
+            rounds=rounds or "(none: this is the first revision)",
+            feedback=feedback.render(),
+        )
+
+    # -- the two operations --------------------------------------------------------------------
+
+    def initial_plan(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> PlanProposal:
+        """Detect the objects, then ask for the plan; raises `ModelError` if a call fails."""
+        if not isinstance(instruction, str) or not instruction.strip():
+            raise InputError("the instruction is empty")
+        if not observation.image_png:
+            raise InputError("the baseline detects objects in the scene image, but the observation has none")
+        ledger = CallLedger()
+        objects = self.objects.estimate(observation.image_png, knowledge, observation.robots, ledger)
+        notes = list(objects.notes)
+        if objects.error is not None:
+            proposal = PlanProposal([], objects.types, notes, ledger.dicts(), ledger.time_s, f"object estimator: {objects.error}")
+            self._remember(proposal.steps, _Task(instruction, knowledge, objects))
+            return proposal
+        parts: list[Any] = [self.planner_prompt(instruction, objects, knowledge)]
+        if self.include_image:
+            parts.append(ImagePart(observation.image_png))
+        messages = [ChatMessage.system(render("baseline_planner_system")), ChatMessage.user(*parts)]
+        proposal = self._ask(PLANNER_PURPOSE, messages, objects, ledger, notes)
+        self._remember(proposal.steps, _Task(instruction, knowledge, objects))
+        return proposal
+
+    def revise_plan(
+        self, initial_plan_steps: Sequence[PlanStep], feedback: Feedback, history: PlanHistory
+    ) -> PlanProposal:
+        """A complete revised plan from the motion-level feedback; raises `ModelError` if a call fails."""
+        with self._lock:
+            task = self._tasks.get(tuple(initial_plan_steps))
+        if task is None:
+            raise ValueError("revise_plan() got an initial plan this planner did not write; call initial_plan() first")
+        ledger = CallLedger()
+        messages = [
+            ChatMessage.system(render("baseline_planner_system")),
+            ChatMessage.user(self.reviser_prompt(task, initial_plan_steps, feedback, history)),
+        ]
+        return self._ask(REVISER_PURPOSE, messages, task.objects, ledger, [])
+
+    def _ask(
+        self, purpose: str, messages: list[ChatMessage], objects: ObjectEstimate, ledger: CallLedger, notes: list[str]
+    ) -> PlanProposal:
+        types = objects.types
+        exchange = converse(
+            self.speaker,
+            purpose,
+            messages,
+            lambda text: parse_plan(text, self.domain, types),
+            ledger,
+            expected=EXPECTED,
+            retries=self.retries,
+            json_schema=PLAN_SCHEMA,
+            schema_name="plan",
+        )
+        if exchange.value is None:
+            notes.append(f"{purpose}: no usable plan after {exchange.rounds} rounds")
+            return PlanProposal([], types, notes, ledger.dicts(), ledger.time_s, f"{purpose}: {exchange.error}")
+        notes.append(f"{purpose}: {len(exchange.value)} steps (answer round {exchange.rounds})")
+        return PlanProposal(list(exchange.value), types, notes, ledger.dicts(), ledger.time_s, None)
+
+    def _remember(self, steps: Sequence[PlanStep], task: _Task) -> None:
+        with self._lock:
+            self._tasks[tuple(steps)] = task
+
+    def remember(
+        self, initial_plan_steps: Sequence[PlanStep], instruction: str, objects: ObjectEstimate,
+        knowledge: DomainKnowledge | None = None,
+    ) -> None:
+        """Tell `revise_plan` the task of an initial plan (done by `initial_plan`; for resumed episodes)."""
+        self._remember(initial_plan_steps, _Task(instruction, knowledge or self.knowledge or load_knowledge(), objects))

@@ -1,0 +1,191 @@
+"""Ask a model, read its answer strictly, and ask again (a bounded number of times) when it is unusable.
+
+Every stage of ViLaIn, the reviser and the baseline talk to models the same way: a request, a
+strict reader for the answer, and on an `AnswerError` the rejected answer plus the reason sent
+back in the same conversation. Every call lands in a `CallLedger`, which becomes
+`Interpretation.model_calls` and `model_time_s`. A `ModelError` (endpoint down, time-out, retries
+used up) is not the model's mistake and is not retried here: it propagates, carrying the ledger.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass, field
+from typing import Any, Callable, Generic, Sequence, TypeVar
+
+from vilain_tamp.interpreter.answers import AnswerError
+from vilain_tamp.interpreter.estimators.prompting import render
+from vilain_tamp.models.base import ChatMessage, ChatModel, ChatRequest, ModelError, one_line
+from vilain_tamp.models.config import ModelConfig
+
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class ModelCall:
+    """One answered (or failed) request, for the episode record."""
+
+    purpose: str
+    model: str
+    round: int  # 1 for the first answer of a stage, 2 for its first retry, ...
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
+    latency_s: float = 0.0  # of the original call, also for cached or replayed answers
+    cached: bool = False
+    attempts: int = 1  # HTTP attempts inside the backend (rate limits, 5xx)
+    request_key: str | None = None
+    accepted: bool = False
+    rejection: str | None = None  # why the answer was not usable (first line)
+    error_kind: str | None = None  # a ModelError kind when the call itself failed
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+@dataclass
+class CallLedger:
+    """The calls of one interpretation, in order."""
+
+    calls: list[ModelCall] = field(default_factory=list)
+
+    @property
+    def time_s(self) -> float:
+        """Sum of recorded latencies: replays report the same time as the run they replay."""
+        return sum(call.latency_s for call in self.calls)
+
+    def dicts(self) -> list[dict[str, Any]]:
+        return [call.to_dict() for call in self.calls]
+
+    def attach_to(self, error: ModelError) -> ModelError:
+        """Let whoever catches the error account for the calls made before it."""
+        error.model_calls = self.dicts()  # type: ignore[attr-defined]
+        error.model_time_s = self.time_s  # type: ignore[attr-defined]
+        return error
+
+
+@dataclass(frozen=True)
+class Speaker:
+    """A model and the request settings used with it."""
+
+    model: ChatModel
+    name: str  # the model name put in requests (part of every cache and cassette key)
+    temperature: float = 0.0
+    seed: int | None = None
+    max_tokens: int | None = None
+
+
+def model_name_of(model: ChatModel) -> str | None:
+    """The configured model name of a backend, looking through wrappers (log, record, cache)."""
+    current: Any = model
+    for _ in range(16):
+        if current is None:
+            return None
+        config = getattr(current, "config", None)
+        if isinstance(config, ModelConfig):
+            return config.model
+        current = getattr(current, "inner", None)
+    return None
+
+
+def speaker_for(model: ChatModel, name: str | None, what: str, **settings: Any) -> Speaker:
+    resolved = name or model_name_of(model)
+    if not resolved:
+        raise ValueError(
+            f"cannot tell which model name to send for the {what}: pass {what}_name= "
+            "(needed for replayed and scripted models, which carry no config)"
+        )
+    return Speaker(model, resolved, **settings)
+
+
+@dataclass
+class Exchange(Generic[T]):
+    """The outcome of one stage: the accepted value, or the last answer and why it was rejected."""
+
+    value: T | None
+    answer: str  # the last answer's text
+    error: AnswerError | None
+    rounds: int
+    messages: tuple[ChatMessage, ...] = ()  # the conversation as sent last, for tests and records
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+
+def converse(
+    speaker: Speaker,
+    purpose: str,
+    messages: Sequence[ChatMessage],
+    read: Callable[[str], T],
+    ledger: CallLedger,
+    *,
+    expected: str,
+    retries: int = 2,
+    json_schema: dict[str, Any] | None = None,
+    schema_name: str = "answer",
+) -> Exchange[T]:
+    """Ask until `read` accepts an answer or `retries` re-asks are used up.
+
+    `expected` says, in one sentence, what a correct answer looks like; it ends every retry
+    message. Raises `ModelError` (with the ledger attached) when a call fails.
+    """
+    conversation = list(messages)
+    answer = ""
+    error: AnswerError | None = None
+    for round_number in range(1, retries + 2):
+        request = ChatRequest(
+            model=speaker.name,
+            messages=conversation,
+            temperature=speaker.temperature,
+            max_tokens=speaker.max_tokens,
+            seed=speaker.seed,
+            json_schema=json_schema,
+            schema_name=schema_name,
+            purpose=purpose,
+        )
+        started = time.perf_counter()
+        try:
+            response = speaker.model.complete(request)
+        except ModelError as failure:
+            ledger.calls.append(
+                ModelCall(
+                    purpose=purpose,
+                    model=speaker.name,
+                    round=round_number,
+                    latency_s=time.perf_counter() - started,
+                    attempts=failure.attempts or 1,
+                    request_key=getattr(failure, "key", None),
+                    error_kind=failure.kind,
+                )
+            )
+            raise ledger.attach_to(failure)
+        answer = response.text
+        try:
+            value = read(answer)
+        except AnswerError as rejected:
+            error = rejected
+        else:
+            error = None
+        ledger.calls.append(
+            ModelCall(
+                purpose=purpose,
+                model=response.model,
+                round=round_number,
+                prompt_tokens=response.usage.prompt_tokens,
+                completion_tokens=response.usage.completion_tokens,
+                latency_s=response.latency_s,
+                cached=response.cached,
+                attempts=response.attempts,
+                request_key=response.request_key,
+                accepted=error is None,
+                rejection=None if error is None else one_line(str(error), 300),
+            )
+        )
+        if error is None:
+            return Exchange(value, answer, None, round_number, tuple(conversation))
+        if round_number <= retries:
+            conversation = conversation + [
+                ChatMessage.assistant(answer if answer.strip() else "(an empty answer)"),
+                ChatMessage.user(render("retry", problems=str(error), expected=expected)),
+            ]
+    return Exchange(None, answer, error, retries + 1, tuple(conversation))

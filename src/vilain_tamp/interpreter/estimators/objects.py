@@ -1,0 +1,216 @@
+"""The object estimator (paper IV-A): labelled boxes from the detector model, then the objects O.
+
+The detector is asked only for the objects that change from task to task (foods, tools, plates,
+bowls); the fixed objects of the kitchen, whose positions are known (paper V-A), are added
+without asking: the arms (all robots of the knowledge, or only `observation.robots` for a task
+that restricts them, so a single-arm problem never mentions the other arm) and the tray, the
+cutting board and the knife holder, which every scene of the benchmark has in the same place.
+Boxes of one label that overlap by IoU > 0.5 are one object seen twice; the rest are numbered in
+the order the detector listed them (plate, plate2, ...), as the domain's problems name them.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from vilain_tamp.interpreter.answers import BOXES_FORM, BOXES_SCHEMA, AnswerError, LabelledBox, parse_boxes
+from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
+from vilain_tamp.interpreter.estimators.prompting import render
+from vilain_tamp.models.base import ChatMessage, ImagePart
+from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge
+
+PURPOSE = "object_estimator"
+ROBOT_TYPE = "robot"
+FIXED_LOCATIONS = ("tray", "cutting_board", "knife_holder")
+DUPLICATE_IOU = 0.5
+
+_NUMBERED = re.compile(r"(.*?[a-z])_?(\d+)\Z")
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """An object of the problem: its PDDL name, the label it was detected as, and its box if detected."""
+
+    name: str
+    label: str
+    type: str
+    box: tuple[float, float, float, float] | None = None  # normalised; None for fixed objects
+
+    @property
+    def fixed(self) -> bool:
+        return self.box is None
+
+
+@dataclass
+class ObjectEstimate:
+    """O, with the boxes the initial-state estimator is shown; `error` when detection failed."""
+
+    objects: list[SceneObject]
+    notes: list[str] = field(default_factory=list)
+    error: AnswerError | None = None
+    answer: str = ""
+
+    @property
+    def types(self) -> dict[str, str]:
+        """name -> type, in problem order."""
+        return {obj.name: obj.type for obj in self.objects}
+
+    @property
+    def detected(self) -> list[SceneObject]:
+        return [obj for obj in self.objects if not obj.fixed]
+
+
+def _label_key(label: str) -> str:
+    return re.sub(r"[\s\-]+", "_", label.strip().lower())
+
+
+class ObjectEstimator:
+    """Detects the task's objects in the image and adds the fixed ones."""
+
+    def __init__(
+        self,
+        speaker: Speaker,
+        domain: Domain,
+        *,
+        fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
+        retries: int = 2,
+    ) -> None:
+        self.speaker = speaker
+        self.domain = domain
+        self.fixed_locations = tuple(fixed_locations)
+        self.retries = retries
+
+    # -- what to detect and what is known -------------------------------------------------------
+
+    def _type(self, knowledge: DomainKnowledge, name: str) -> str | None:
+        entry = knowledge.objects.get(name)
+        return self.domain.type_name(entry.type) if entry is not None else None
+
+    def robots(self, knowledge: DomainKnowledge, allowed: tuple[str, ...] | None) -> list[str]:
+        if allowed is not None:
+            return list(dict.fromkeys(allowed))
+        return [name for name in knowledge.objects if self._type(knowledge, name) == ROBOT_TYPE]
+
+    def fixed(self, knowledge: DomainKnowledge) -> list[str]:
+        return [name for name in self.fixed_locations if self._type(knowledge, name) is not None]
+
+    def labels(self, knowledge: DomainKnowledge) -> dict[str, str]:
+        """Detectable labels -> their types: the knowledge's objects that are neither fixed, robots
+        nor numbered copies of another object (plate2 is a second plate, not a label)."""
+        excluded = set(self.fixed_locations)
+        found: dict[str, str] = {}
+        for name in knowledge.objects:
+            kind = self._type(knowledge, name)
+            numbered = _NUMBERED.match(name.lower())
+            if kind is None or kind == ROBOT_TYPE or name in excluded:
+                continue
+            if numbered and numbered.group(1) in {key.lower() for key in knowledge.objects}:
+                continue
+            found[name] = kind
+        return found
+
+    # -- asking ---------------------------------------------------------------------------------
+
+    def _reader(self, labels: dict[str, str], ignorable: set[str]):
+        index = names.index(labels)
+        ignorable_keys = {name.lower() for name in ignorable}
+
+        def read(text: str) -> tuple[list[LabelledBox], list[str]]:
+            boxes = parse_boxes(text)
+            kept: list[LabelledBox] = []
+            ignored: list[str] = []
+            unknown: list[str] = []
+            for box in boxes:
+                key = _label_key(box.label)
+                numbered = _NUMBERED.match(key)
+                base = names.lookup(index, key) or (names.lookup(index, numbered.group(1)) if numbered else None)
+                if base is not None:
+                    kept.append(LabelledBox(base, *box.box))
+                elif key in ignorable_keys or (numbered and numbered.group(1) in ignorable_keys):
+                    ignored.append(box.label)
+                else:
+                    suggestion = names.closest(key, labels)
+                    hint = f" (did you mean '{suggestion}'?)" if suggestion else ""
+                    unknown.append(f"- '{box.label}' is not one of the labels{hint}")
+            if unknown:
+                raise AnswerError(
+                    "use only the listed labels:\n" + "\n".join(unknown) + "\nThe labels are: " + ", ".join(labels)
+                )
+            if not kept:
+                raise AnswerError("no object of the list was detected; every scene shows at least one of them")
+            return kept, ignored
+
+        return read
+
+    def estimate(
+        self,
+        image_png: bytes,
+        knowledge: DomainKnowledge,
+        robots: tuple[str, ...] | None,
+        ledger: CallLedger,
+    ) -> ObjectEstimate:
+        labels = self.labels(knowledge)
+        robot_names = self.robots(knowledge, robots)
+        fixed_names = self.fixed(knowledge)
+        fixed_objects = [SceneObject(name, name, ROBOT_TYPE) for name in robot_names] + [
+            SceneObject(name, name, self._type(knowledge, name) or "") for name in fixed_names
+        ]
+        listing = "\n".join(f"- {name}: {knowledge.objects[name].description}" for name in labels)
+        messages = [
+            ChatMessage.system(render("object_estimator_system")),
+            ChatMessage.user(render("object_estimator", labels=listing), ImagePart(image_png)),
+        ]
+        every_robot = [name for name in knowledge.objects if self._type(knowledge, name) == ROBOT_TYPE]
+        exchange = converse(
+            self.speaker,
+            PURPOSE,
+            messages,
+            self._reader(labels, set(fixed_names) | set(every_robot) | set(robot_names)),
+            ledger,
+            expected=f"Answer again with only the JSON object, like {BOXES_FORM}, using only the listed labels "
+            "and boxes normalised to 0..1.",
+            retries=self.retries,
+            json_schema=BOXES_SCHEMA,
+            schema_name="detected_objects",
+        )
+        notes = [
+            "object estimator: fixed objects with known positions, not detected: "
+            + " ".join(obj.name for obj in fixed_objects)
+        ]
+        if exchange.value is None:
+            notes.append(f"object estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}")
+            return ObjectEstimate(self._ordered(fixed_objects), notes, exchange.error, exchange.answer)
+        boxes, ignored = exchange.value
+        if ignored:
+            notes.append("object estimator: ignored detections of fixed objects: " + " ".join(ignored))
+        detected = self._deduplicate_and_name(boxes, labels, notes)
+        notes.append(
+            "object estimator: detected "
+            + " ".join(f"{obj.name}[{', '.join(f'{v:.3f}' for v in obj.box or ())}]" for obj in detected)
+        )
+        return ObjectEstimate(self._ordered(fixed_objects + detected), notes, None, exchange.answer)
+
+    @staticmethod
+    def _deduplicate_and_name(boxes: list[LabelledBox], labels: dict[str, str], notes: list[str]) -> list[SceneObject]:
+        kept: list[LabelledBox] = []
+        for box in boxes:
+            twin = next((k for k in kept if k.label == box.label and k.iou(box) > DUPLICATE_IOU), None)
+            if twin is not None:
+                notes.append(f"object estimator: removed a duplicate {box.label} box (IoU {twin.iou(box):.2f} with an earlier one)")
+                continue
+            kept.append(box)
+        counts: dict[str, int] = {}
+        objects: list[SceneObject] = []
+        for box in kept:
+            counts[box.label] = counts.get(box.label, 0) + 1
+            name = box.label if counts[box.label] == 1 else f"{box.label}{counts[box.label]}"
+            objects.append(SceneObject(name, box.label, labels[box.label], box.box))
+        return objects
+
+    def _ordered(self, objects: list[SceneObject]) -> list[SceneObject]:
+        """Robots first, then by the domain's type order (stable), so the :objects lines group by type."""
+        order = {name: position for position, name in enumerate(self.domain.types)}
+        return sorted(objects, key=lambda obj: (obj.type != ROBOT_TYPE, order.get(obj.type, len(order))))

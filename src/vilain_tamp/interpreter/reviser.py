@@ -1,0 +1,108 @@
+"""The reviser (paper IV-C): re-prompt with the failure feedback, get back a complete revised problem.
+
+The prompt restates the task, the predicates and actions with their descriptions, the first
+problem, every earlier round (the feedback and the revision that answered it) and the latest
+feedback; the model answers with a whole `(define (problem ...))`, read and validated like every
+answer. A revision that does not validate is asked for again with the validator's issues; after
+the retries it is returned as text with `error` set, and the pipeline's validation turns it into
+task-planner feedback for the next round.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from vilain_tamp.interpreter.answers import AnswerError, parse_problem_answer, strip_fences
+from vilain_tamp.interpreter.base import History
+from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
+from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates, describe_types, render
+from vilain_tamp.models.base import ChatMessage
+from vilain_tamp.motion.feedback import Feedback
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge
+from vilain_tamp.symbolic.problem import parse_problem, write_problem
+
+PURPOSE = "reviser"
+EXPECTED = "Answer again with only the complete revised problem, (define (problem ...) ...), and nothing else."
+
+
+@dataclass
+class Revision:
+    problem_text: str
+    error: str | None = None
+    notes: list[str] = field(default_factory=list)
+
+
+def render_rounds(history: History, template: str, show) -> str:
+    """Earlier rounds, oldest first: the feedback of each and the revision that answered it."""
+    return "\n".join(
+        render(template, number=str(number), feedback=feedback.render(), revision=show(revision))
+        for number, (revision, feedback) in enumerate(zip(history.problems, history.feedbacks), start=1)
+    )
+
+
+class Reviser:
+    def __init__(self, speaker: Speaker, domain: Domain, *, retries: int = 2) -> None:
+        self.speaker = speaker
+        self.domain = domain
+        self.retries = retries
+
+    def prompt(
+        self, instruction: str, knowledge: DomainKnowledge, initial_problem: str, feedback: Feedback, history: History
+    ) -> str:
+        rounds = render_rounds(history, "reviser_round", lambda text: text.strip())
+        return render(
+            "reviser",
+            instruction=instruction.strip(),
+            types=describe_types(self.domain),
+            predicates=describe_predicates(self.domain, knowledge),
+            actions=describe_actions(self.domain, knowledge),
+            first_problem=initial_problem.strip(),
+            rounds=rounds or "(none: this is the first revision)",
+            feedback=feedback.render(),
+        )
+
+    def revise(
+        self,
+        instruction: str,
+        knowledge: DomainKnowledge,
+        initial_problem: str,
+        feedback: Feedback,
+        history: History,
+        ledger: CallLedger,
+    ) -> Revision:
+        messages = [
+            ChatMessage.system(render("reviser_system")),
+            ChatMessage.user(self.prompt(instruction, knowledge, initial_problem, feedback, history)),
+        ]
+        exchange = converse(
+            self.speaker,
+            PURPOSE,
+            messages,
+            lambda text: parse_problem_answer(text, self.domain),
+            ledger,
+            expected=EXPECTED,
+            retries=self.retries,
+        )
+        if exchange.value is None:
+            error = exchange.error
+            return Revision(
+                _best_text(exchange.answer, error),
+                f"reviser: {error}" if error else "reviser: no answer",
+                [f"reviser: no usable revision after {exchange.rounds} rounds"],
+            )
+        text = write_problem(exchange.value)
+        notes = [f"reviser: revised problem accepted (answer round {exchange.rounds})"]
+        previous = parse_problem(history.problems[-1] if history.problems else initial_problem, self.domain).problem
+        if previous is not None and write_problem(previous) == text:
+            notes.append("reviser: the revision is identical to the problem it revises")
+        return Revision(text, None, notes)
+
+
+def _best_text(answer: str, error: AnswerError | None) -> str:
+    if error is not None and error.section is not None:
+        return error.section
+    try:
+        return strip_fences(answer)
+    except AnswerError:
+        return answer

@@ -1,0 +1,93 @@
+"""The rules interpreter: ViLaIn's two operations without a model, for offline runs and tests.
+
+It reads what a model cannot: the scene description the observation was rendered from. Objects
+and initial facts come from `tamp.facts` (the one place that relates scene geometry to symbols),
+the goal from the instruction grammar, and revisions from the rules reviser. It deliberately
+does not know which arm can reach what (`CanNotReach`): like ViLaIn, it learns that from motion
+feedback, so the corrective loop of Algorithm 1 is exercised rather than bypassed.
+"""
+
+from __future__ import annotations
+
+import re
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
+from vilain_tamp.interpreter.instructions import parse_goal
+from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.motion.feedback import Feedback
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
+from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
+from vilain_tamp.tamp.facts import scene_facts, scene_objects
+
+__all__ = ["RulesInterpreter"]
+
+
+def _problem_name(scene_name: str) -> str:
+    """A PDDL name from a scene name (letters, digits, '_' and '-', starting with a letter)."""
+    name = re.sub(r"[^A-Za-z0-9_-]", "_", scene_name or "scene")
+    return name if name[:1].isalpha() else f"p_{name}"
+
+
+class RulesInterpreter(Interpreter):
+    """Scene description + instruction grammar -> problem; feedback -> rule-based revision."""
+
+    name = "rules"
+
+    def __init__(self, domain: Domain | None = None, knowledge: DomainKnowledge | None = None) -> None:
+        self.domain = domain if domain is not None else load_domain()
+        self.knowledge = knowledge
+        # Scene object names per initial problem text: revise() is given only problems and
+        # feedback, and needs them to tell an unknown object from a step's other arguments.
+        self._scene_objects: dict[str, frozenset[str]] = {}
+
+    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Interpretation:
+        """Objects and initial facts from the scene, goals from the instruction; no CanNotReach facts."""
+        scene = observation.scene
+        if scene is None:
+            raise InputError("the rules interpreter reads the scene description, but the observation has none")
+        robots = observation.robots
+        if robots is not None:
+            unknown = [robot for robot in robots if robot not in scene.robot_names]
+            if unknown:
+                raise InputError(
+                    f"the task allows robot(s) {', '.join(unknown)}, which scene {scene.name!r} does not have "
+                    f"(it has {', '.join(scene.robot_names)})"
+                )
+        knowledge = knowledge if knowledge is not None else self.knowledge or load_knowledge()
+        objects = scene_objects(scene, robots)
+        init = scene_facts(scene, robots)
+        locations_of_items = {item.name: item.on for item in scene.items if item.on in objects}
+        goal = parse_goal(instruction, objects, knowledge, locations_of_items)
+        problem = Problem(_problem_name(scene.name), self.domain.name, objects, init, goal.literals)
+        text = write_problem(problem)
+        notes = [
+            f"objects from scene {scene.name!r}: {len(objects)} ({', '.join(objects)})",
+            f"initial state from the scene: {len(init)} facts; no CanNotReach facts (they are learnt from "
+            "motion feedback)",
+        ]
+        if robots is not None:
+            notes.append(f"arms restricted to {', '.join(robots)}")
+        notes.append("goal: " + " ".join(str(literal) for literal in goal.literals))
+        notes.extend(goal.notes)
+        error = None
+        parsed = parse_problem(text, self.domain)
+        if not parsed.ok:  # a bug here, or a scene/instruction the domain cannot express
+            error = "the problem does not validate: " + "; ".join(issue.render() for issue in parsed.issues[:3])
+            notes.append(error)
+        self._scene_objects[text] = frozenset(
+            [robot.name for robot in scene.robots] + list(scene.location_names) + list(scene.item_names)
+        )
+        return Interpretation(problem_text=text, notes=notes, error=error)
+
+    def revise(self, initial_problem: str, feedback: Feedback, history: History) -> Interpretation:
+        """Apply the rules reviser to the latest problem; the notes list every fact added or removed."""
+        revision = revise_problem(
+            initial_problem,
+            feedback,
+            history,
+            self.domain,
+            scene_objects=self._scene_objects.get(initial_problem),
+        )
+        return Interpretation(problem_text=revision.problem_text, notes=list(revision.notes), error=revision.error)

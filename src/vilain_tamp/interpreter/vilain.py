@@ -1,0 +1,187 @@
+"""ViLaIn: the model-driven interpreter of Algorithm 1 (ViLaIn-INITIAL and ViLaIn-REVISE).
+
+INITIAL runs the three estimators in turn (objects from the image, then the initial state from
+the image and the boxes, then the goal from the instruction) and assembles the problem with
+`write_problem`. REVISE asks the reviser for a complete new problem from the feedback.
+
+What can go wrong, and where it goes:
+- an answer that stays unusable after the retries: the `Interpretation` has `error` set and the
+  best-effort problem text (the model's last section where it had one), which the pipeline's
+  validation turns into task-planner feedback for the reviser;
+- a model call that fails (`ModelError`: endpoint down, rate limit or 5xx after the backend's
+  retries, time-out, replay miss) is not the model's mistake and no revision can fix it: it is
+  raised, with `error.model_calls` and `error.model_time_s` holding the calls made before it, so
+  the pipeline can record the episode as failed by the model and go on with the next one.
+The interpreter never reads `observation.scene`: it sees the scene through the image only.
+"""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from typing import Sequence
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.interpreter.answers import goal_text, init_text, problem_text
+from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
+from vilain_tamp.interpreter.estimators.conversation import CallLedger, speaker_for
+from vilain_tamp.interpreter.estimators.examples import parse_examples
+from vilain_tamp.interpreter.estimators.goal import GoalEstimator
+from vilain_tamp.interpreter.estimators.initial_state import InitialStateEstimator
+from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS, ObjectEstimator
+from vilain_tamp.interpreter.reviser import Reviser
+from vilain_tamp.models.base import ChatModel
+from vilain_tamp.motion.feedback import Feedback
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
+from vilain_tamp.symbolic.names import is_name
+from vilain_tamp.symbolic.problem import Problem, write_problem
+
+
+@dataclass(frozen=True)
+class _Task:
+    """What REVISE needs but the interface does not pass again: the instruction and the knowledge."""
+
+    instruction: str
+    knowledge: DomainKnowledge
+
+
+class ViLaInInterpreter(Interpreter):
+    """Vision-language interpreter: a VLM writes O, I and G; the same or another model revises.
+
+    `detector` is the object-detection model (the paper used Qwen2.5-VL there and GPT-4o
+    elsewhere); None uses `model`. `icl_examples` are (instruction, problem_text) pairs of other
+    problems of the same task, shown to the initial-state and goal estimators. `model_name` and
+    `detector_model_name` are read from the backends' configs when not given (a replayed or
+    scripted model has none, so pass them then).
+    """
+
+    name = "vilain"
+
+    def __init__(
+        self,
+        model: ChatModel,
+        detector: ChatModel | None = None,
+        domain: Domain | None = None,
+        knowledge: DomainKnowledge | None = None,
+        icl_examples: Sequence[tuple[str, str]] = (),
+        max_answer_retries: int = 2,
+        *,
+        model_name: str | None = None,
+        detector_model_name: str | None = None,
+        temperature: float = 0.0,
+        seed: int | None = None,
+        max_tokens: int | None = None,
+        fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
+        problem_name: str = "vilain_problem",
+    ) -> None:
+        if isinstance(max_answer_retries, bool) or not isinstance(max_answer_retries, int) or max_answer_retries < 0:
+            raise ValueError(f"max_answer_retries must be a non-negative integer, got {max_answer_retries!r}")
+        if not is_name(problem_name):
+            raise ValueError(f"problem_name must be a PDDL name, got {problem_name!r}")
+        self.domain = domain if domain is not None else load_domain()
+        self.knowledge = knowledge
+        self.problem_name = problem_name
+        settings = dict(temperature=temperature, seed=seed, max_tokens=max_tokens)
+        speaker = speaker_for(model, model_name, "model", **settings)
+        if detector is None:
+            detector_speaker = speaker if detector_model_name is None else speaker_for(model, detector_model_name, "detector_model", **settings)
+        else:
+            detector_speaker = speaker_for(detector, detector_model_name, "detector_model", **settings)
+        self.examples = parse_examples(icl_examples, self.domain)
+        retries = max_answer_retries
+        self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=retries)
+        self.initial_state = InitialStateEstimator(speaker, self.domain, examples=self.examples, retries=retries)
+        self.goal = GoalEstimator(speaker, self.domain, examples=self.examples, retries=retries)
+        self.reviser = Reviser(speaker, self.domain, retries=retries)
+        self._tasks: dict[str, _Task] = {}
+        self._lock = threading.Lock()
+
+    # -- ViLaIn-INITIAL ------------------------------------------------------------------------
+
+    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Interpretation:
+        """Write (O, I, G) from the image and the instruction; raises `ModelError` if a call fails."""
+        if not isinstance(instruction, str) or not instruction.strip():
+            raise InputError("the instruction is empty")
+        if not observation.image_png:
+            raise InputError("the ViLaIn interpreter sees the scene through its image, but the observation has none")
+        ledger = CallLedger()
+        notes: list[str] = []
+        errors: list[str] = []
+        objects = self.objects.estimate(observation.image_png, knowledge, observation.robots, ledger)
+        notes += objects.notes
+        types = objects.types
+        if objects.error is not None:
+            errors.append(f"object estimator: {objects.error}")
+            text = problem_text(
+                self.problem_name, self.domain.name, types, "(:init)", "(:goal (and))",
+                comments=["the object estimator gave no usable answer; initial state and goal were not estimated"],
+            )
+            return self._remember(text, instruction, knowledge, notes, ledger, errors)
+
+        init = self.initial_state.estimate(observation.image_png, objects, knowledge, ledger)
+        notes += init.notes
+        if init.error is not None:
+            errors.append(f"initial-state estimator: {init.error}")
+        init_shown = init_text(init.value) if init.value is not None else (init.section or "(:init)")
+
+        goal = self.goal.estimate(instruction, types, init.value, init_shown, knowledge, ledger)
+        notes += goal.notes
+        if goal.error is not None:
+            errors.append(f"goal estimator: {goal.error}")
+
+        if init.value is not None and goal.value is not None:
+            text = write_problem(Problem(self.problem_name, self.domain.name, types, init.value, goal.value))
+        else:
+            goal_shown = goal_text(goal.value) if goal.value is not None else (goal.section or "(:goal (and))")
+            failed = [stage for stage, part in (("initial-state", init.value), ("goal", goal.value)) if part is None]
+            text = problem_text(
+                self.problem_name, self.domain.name, types, init_shown, goal_shown,
+                comments=[f"best effort: the {' and '.join(failed)} estimator gave no valid answer"],
+            )
+        return self._remember(text, instruction, knowledge, notes, ledger, errors)
+
+    def _remember(
+        self,
+        text: str,
+        instruction: str,
+        knowledge: DomainKnowledge,
+        notes: list[str],
+        ledger: CallLedger,
+        errors: list[str],
+    ) -> Interpretation:
+        self.remember(text, instruction, knowledge)
+        return Interpretation(
+            problem_text=text,
+            notes=notes,
+            model_calls=ledger.dicts(),
+            model_time_s=ledger.time_s,
+            error="\n".join(errors) if errors else None,
+        )
+
+    def remember(self, initial_problem: str, instruction: str, knowledge: DomainKnowledge | None = None) -> None:
+        """Tell REVISE the task of an initial problem (done by `initial`; call it when resuming an episode)."""
+        chosen = knowledge if knowledge is not None else (self.knowledge or load_knowledge())
+        with self._lock:
+            self._tasks[initial_problem] = _Task(instruction, chosen)
+
+    # -- ViLaIn-REVISE -------------------------------------------------------------------------
+
+    def revise(self, initial_problem: str, feedback: Feedback, history: History) -> Interpretation:
+        """A complete revised problem from the latest feedback; raises `ModelError` if a call fails."""
+        with self._lock:
+            task = self._tasks.get(initial_problem)
+        if task is None:
+            raise ValueError(
+                "revise() got an initial problem this interpreter did not write; call initial() first, "
+                "or remember(initial_problem, instruction) when resuming an episode"
+            )
+        ledger = CallLedger()
+        revision = self.reviser.revise(task.instruction, task.knowledge, initial_problem, feedback, history, ledger)
+        return Interpretation(
+            problem_text=revision.problem_text,
+            notes=revision.notes,
+            model_calls=ledger.dicts(),
+            model_time_s=ledger.time_s,
+            error=revision.error,
+        )

@@ -1,0 +1,295 @@
+"""The geometric state of the kitchen as an immutable value.
+
+The motion planner keeps one state per interface state of its task graph and branches from it
+freely, so a state never changes: every edit (`with_joints`, `attach`, ...) returns a copy that
+shares everything it did not change. Arrays inside are read-only.
+
+What a state holds: joint values and gripper opening per robot; the world pose of every present,
+free (not held) object and what it stands on; for held objects the robot and the object's pose in
+that robot's TCP frame (so the object follows the arm); which optional objects are present (slices
+appear after slicing); and extra allowed-collision pairs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.pose import inverse, to_xyz_quat
+from vilain_tamp.world.robots import GRIPPER_CLOSED, GRIPPER_OPEN
+from vilain_tamp.world.scene import Scene
+
+__all__ = ["Attachment", "WorldState", "initial_state", "KEEP"]
+
+
+class _Keep:
+    def __repr__(self) -> str:
+        return "KEEP"
+
+
+KEEP: Any = _Keep()  # "leave the support as it is" marker for `with_object_pose`
+
+
+def _frozen(array: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
+    out = np.array(array, dtype=float)
+    if out.shape != shape:
+        raise ValueError(f"{what}: expected shape {shape}, got {out.shape}")
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{what}: expected finite numbers")
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """An object held by a robot: its pose in the robot's TCP frame."""
+
+    robot: str
+    tcp_T_object: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class WorldState:
+    """Joint values, gripper openings, object poses, attachments, presence, extra allowed pairs."""
+
+    model: KitchenModel = field(repr=False)
+    joints: Mapping[str, np.ndarray]
+    grippers: Mapping[str, float]
+    poses: Mapping[str, np.ndarray]
+    supports: Mapping[str, str]
+    attachments: Mapping[str, Attachment]
+    present: frozenset[str]
+    allowed: frozenset[frozenset[str]] = frozenset()
+    # derived data shared between copies that did not change it (qpos of free objects, ACM mask)
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    # ------------------------------------------------------------------ reading
+    def joint_values(self, robot: str) -> np.ndarray:
+        """The six joint angles of `robot` (read-only array)."""
+        return self.joints[robot]
+
+    def gripper_opening(self, robot: str) -> float:
+        """Distance between the finger pads of `robot`'s gripper, in metres."""
+        return self.grippers[robot]
+
+    def tcp_pose(self, robot: str) -> np.ndarray:
+        """World pose of `robot`'s TCP (z approach, y closing axis)."""
+        return self.model.kinematics(robot).fk(self.joints[robot])
+
+    def is_present(self, name: str) -> bool:
+        """True if the object exists in the world now (slices only after slicing)."""
+        return name in self.present
+
+    def attached_to(self, name: str) -> str | None:
+        """The robot holding `name`, or None."""
+        attachment = self.attachments.get(name)
+        return attachment.robot if attachment else None
+
+    def held_by(self, robot: str) -> tuple[str, ...]:
+        """Objects `robot` holds, sorted by name."""
+        return tuple(sorted(n for n, a in self.attachments.items() if a.robot == robot))
+
+    def support_of(self, name: str) -> str | None:
+        """What a free object stands on (None while held or if unknown)."""
+        return self.supports.get(name)
+
+    def object_pose(self, name: str) -> np.ndarray:
+        """World pose of a present object, following the arm if it is held."""
+        attachment = self.attachments.get(name)
+        if attachment is not None:
+            return self.tcp_pose(attachment.robot) @ attachment.tcp_T_object
+        try:
+            return self.poses[name]
+        except KeyError:
+            if name in self.model.objects:
+                raise KeyError(f"object {name!r} is not present") from None
+            raise KeyError(f"no movable object {name!r}") from None
+
+    def objects_on(self, support: str) -> tuple[str, ...]:
+        """Free objects standing on a location or fixture, sorted."""
+        return tuple(sorted(n for n, s in self.supports.items() if s == support))
+
+    # ------------------------------------------------------------------ editing
+    def _evolve(self, keep_objects: bool, keep_allowed: bool, **changes: Any) -> "WorldState":
+        new = object.__new__(WorldState)
+        new.__dict__.update(self.__dict__)
+        new.__dict__.update(changes)
+        cache: dict = {}
+        if keep_objects and "objects_qpos" in self._cache:
+            cache["objects_qpos"] = self._cache["objects_qpos"]
+        if keep_allowed and "allowed_mask" in self._cache:
+            cache["allowed_mask"] = self._cache["allowed_mask"]
+        new.__dict__["_cache"] = cache
+        return new
+
+    def with_joints(self, robot: str, q: Sequence[float]) -> "WorldState":
+        """Copy with `robot`'s six joint angles set to `q`."""
+        if robot not in self.joints:
+            raise KeyError(f"no robot {robot!r}")
+        joints = dict(self.joints)
+        joints[robot] = _frozen(q, (6,), f"joint values of {robot}")
+        return self._evolve(True, True, joints=MappingProxyType(joints))
+
+    def with_gripper(self, robot: str, opening: float) -> "WorldState":
+        """Copy with `robot`'s gripper opened to `opening` metres (0 = closed, 0.085 = open)."""
+        if robot not in self.grippers:
+            raise KeyError(f"no robot {robot!r}")
+        value = float(opening)
+        if not (GRIPPER_CLOSED - 1e-9 <= value <= GRIPPER_OPEN + 1e-9) or math.isnan(value):
+            raise ValueError(f"gripper opening of {robot}: expected {GRIPPER_CLOSED}..{GRIPPER_OPEN} m, got {opening}")
+        grippers = dict(self.grippers)
+        grippers[robot] = min(max(value, GRIPPER_CLOSED), GRIPPER_OPEN)
+        return self._evolve(True, True, grippers=MappingProxyType(grippers))
+
+    def with_object_pose(self, name: str, pose: np.ndarray, on: str | None = KEEP) -> "WorldState":
+        """Copy with a free, present object moved to world `pose`; `on` sets what it stands on."""
+        self._require_present(name)
+        if name in self.attachments:
+            raise ValueError(f"{name!r} is held by {self.attachments[name].robot}; detach it first")
+        poses = dict(self.poses)
+        poses[name] = _frozen(pose, (4, 4), f"pose of {name}")
+        supports = self._supports_with(name, on)
+        return self._evolve(False, on is KEEP, poses=MappingProxyType(poses), supports=supports)
+
+    def attach(self, name: str, robot: str) -> "WorldState":
+        """Copy where `robot` holds `name`, keeping the object's current pose relative to the TCP."""
+        self._require_present(name)
+        if robot not in self.joints:
+            raise KeyError(f"no robot {robot!r}")
+        if name in self.attachments:
+            raise ValueError(f"{name!r} is already held by {self.attachments[name].robot}")
+        relative = inverse(self.tcp_pose(robot)) @ self.poses[name]
+        attachments = dict(self.attachments)
+        attachments[name] = Attachment(robot, _frozen(relative, (4, 4), f"grasp of {name}"))
+        poses = dict(self.poses)
+        del poses[name]
+        supports = dict(self.supports)
+        supports.pop(name, None)
+        return self._evolve(
+            False, False, poses=MappingProxyType(poses), supports=MappingProxyType(supports), attachments=MappingProxyType(attachments)
+        )
+
+    def detach(self, name: str, on: str | None = None) -> "WorldState":
+        """Copy where the held object `name` is released where it is now; `on` is what it now stands on."""
+        if name not in self.attachments:
+            raise ValueError(f"{name!r} is not held")
+        pose = self.object_pose(name)
+        attachments = dict(self.attachments)
+        del attachments[name]
+        poses = dict(self.poses)
+        poses[name] = _frozen(pose, (4, 4), f"pose of {name}")
+        supports = self._supports_with(name, on)
+        return self._evolve(
+            False, False, poses=MappingProxyType(poses), supports=supports, attachments=MappingProxyType(attachments)
+        )
+
+    def add_object(self, name: str, pose: np.ndarray, on: str | None = None) -> "WorldState":
+        """Copy where a pre-allocated absent object (e.g. `cucumber_slices`) appears at `pose`."""
+        if name not in self.model.objects:
+            raise KeyError(f"no movable object {name!r} in the model (new objects need build_model)")
+        if name in self.present:
+            raise ValueError(f"{name!r} is already present")
+        poses = dict(self.poses)
+        poses[name] = _frozen(pose, (4, 4), f"pose of {name}")
+        supports = self._supports_with(name, on)
+        return self._evolve(
+            False, False, poses=MappingProxyType(poses), supports=supports, present=self.present | {name}
+        )
+
+    def remove_object(self, name: str) -> "WorldState":
+        """Copy without the object `name` (it is parked out of the world; also released if held)."""
+        self._require_present(name)
+        poses = dict(self.poses)
+        poses.pop(name, None)
+        supports = dict(self.supports)
+        supports.pop(name, None)
+        attachments = dict(self.attachments)
+        attachments.pop(name, None)
+        return self._evolve(
+            False,
+            False,
+            poses=MappingProxyType(poses),
+            supports=MappingProxyType(supports),
+            attachments=MappingProxyType(attachments),
+            present=self.present - {name},
+        )
+
+    def with_allowed(self, a: str, b: str) -> "WorldState":
+        """Copy where bodies `a` and `b` may touch (robot names mean all their links)."""
+        for name in (a, b):
+            self.model.expand(name)
+        return self._evolve(True, False, allowed=self.allowed | {frozenset((a, b))})
+
+    def without_allowed(self, a: str, b: str) -> "WorldState":
+        """Copy where an extra allowed pair added with `with_allowed` is removed again."""
+        return self._evolve(True, False, allowed=self.allowed - {frozenset((a, b))})
+
+    def _require_present(self, name: str) -> None:
+        if name not in self.model.objects:
+            raise KeyError(f"no movable object {name!r}")
+        if name not in self.present:
+            raise KeyError(f"object {name!r} is not present")
+
+    def _supports_with(self, name: str, on: Any) -> Mapping[str, str]:
+        if on is KEEP:
+            return self.supports
+        supports = dict(self.supports)
+        if on is None:
+            supports.pop(name, None)
+        else:
+            if on not in self.model.support_names() and on not in self.model.objects:
+                raise KeyError(f"{on!r} is not a location, fixture or object to stand on")
+            supports[name] = on
+        return MappingProxyType(supports)
+
+    # ------------------------------------------------------------------ MuJoCo boundary
+    def objects_qpos(self) -> np.ndarray:
+        """qpos with every free object at its pose (held and absent ones parked); arms at zero.
+
+        Cached, and shared by copies that only moved arms or grippers, so collision checks of
+        many arm configurations do not recompute it.
+        """
+        cached = self._cache.get("objects_qpos")
+        if cached is not None:
+            return cached
+        qpos = np.array(self.model.mj.qpos0, dtype=float)
+        for name, obj in self.model.objects.items():
+            pose = self.poses.get(name)
+            if pose is None:
+                pose = obj.parked
+            pos, quat = to_xyz_quat(pose)
+            qpos[obj.qpos_adr : obj.qpos_adr + 3] = pos
+            qpos[obj.qpos_adr + 3 : obj.qpos_adr + 7] = quat
+        qpos.setflags(write=False)
+        self._cache["objects_qpos"] = qpos
+        return qpos
+
+
+def initial_state(model: KitchenModel, scene: Scene | None = None) -> WorldState:
+    """Arms at home, grippers open, every item at its pose in `scene` (default: the model's scene)."""
+    scene = model.scene if scene is None else scene
+    for item in scene.items:
+        if item.name not in model.objects:
+            raise KeyError(f"item {item.name!r} of scene {scene.name!r} is not in the model; build_model(scene) first")
+    joints = {robot: model.home(robot) for robot in model.robots}
+    grippers = {robot: GRIPPER_OPEN for robot in model.robots}
+    poses = {}
+    for item in scene.items:
+        pose = item.pose.matrix()
+        pose.setflags(write=False)
+        poses[item.name] = pose
+    supports = {item.name: item.on for item in scene.items}
+    return WorldState(
+        model=model,
+        joints=MappingProxyType(joints),
+        grippers=MappingProxyType(grippers),
+        poses=MappingProxyType(poses),
+        supports=MappingProxyType(supports),
+        attachments=MappingProxyType({}),
+        present=frozenset(item.name for item in scene.items),
+    )
