@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from typing import Sequence
 
@@ -19,6 +20,10 @@ from vilain_tamp.errors import InputError
 # Modules under vilain_tamp.cli that contribute subcommands, in help order.
 COMMAND_MODULES = [
     "symbolic_commands",
+    "render_command",
+    "tamp_command",
+    "dataset_command",
+    "episode_commands",
 ]
 
 
@@ -42,6 +47,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    code = _run(argv)
+    if argv is None and "ompl" in sys.modules:
+        # OMPL's nanobind bindings print dozens of harmless "leaked" lines at interpreter exit;
+        # a console run ends here instead, after flushing, so users see only our output.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    return code
+
+
+def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -340,6 +340,7 @@ def _slice(step: StepRef, world: MotionWorld) -> ActionContainer:
         ModifyScene("food becomes slices", into_slices, robot),
         MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), objects),
         ModifyScene("forget cutting contact", _chain(lambda s: s.without_allowed(tool, food), lambda s: s.without_allowed(tool, ws)), robot),
+        _return_home(world, robot),
     ]
     return ActionContainer(step, stages, type_name="Slice")
 

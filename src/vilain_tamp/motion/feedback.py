@@ -223,5 +223,5 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         objects=tuple(step.args[1:]),
         reason=reason.kind if reason else None,
         collision=reason.collisions[0] if reason and reason.collisions else None,
-        details={"budget_exhausted": budget_note} if budget_note else {},
+        details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {})},
     )

@@ -70,5 +70,5 @@ def unknown_objects_feedback(missing: list[tuple[int, str, str]], steps_text: li
         failed_step=missing[0][0],
         objects=tuple(names),
         reason="unknown_object",
-        details={"missing": names},
+        details={"unknown_objects": names},
     )

@@ -1,7 +1,9 @@
 ; The cooking domain of vilain-tamp: two arms that pick, place, fixture, slice and serve food.
 ; Written for this project after the predicates and actions described for ViLaIn-TAMP
 ; (Siburian et al.); every requirement used is declared, and CanNotReach always has three
-; arguments (robot, item, location).
+; arguments (robot, item, location). isFixtured and isSliced take any item (only foods ever
+; become fixtured or sliced) so that pick, whose ?obj is an item, type-checks; isNotFree follows
+; the knife in and out of its holder; food is served only to a free location, as it is placed.
 (define (domain cooking)
   (:requirements :strips :typing :negative-preconditions)
 
@@ -16,8 +18,8 @@
     (Equipped ?robot - robot ?tool - tool)
     (CanNotReach ?robot - robot ?obj - item ?loc - location)
     (isFixturing ?robot - robot ?obj - food)
-    (isFixtured ?obj - food)
-    (isSliced ?obj - food)
+    (isFixtured ?obj - item)
+    (isSliced ?obj - item)
     (Served ?obj - food ?loc - location)
     (isNotFree ?loc - location)
     (ToolHolder ?loc - location)
@@ -56,7 +58,8 @@
                        (not (CanNotReach ?robot ?tool ?holder)))
     :effect (and (Equipped ?robot ?tool)
                  (not (HandEmpty ?robot))
-                 (not (At ?tool ?holder))))
+                 (not (At ?tool ?holder))
+                 (not (isNotFree ?holder))))
 
   (:action unequip_tool
     :parameters (?robot - robot ?tool - tool ?holder - location)
@@ -64,6 +67,7 @@
                        (ToolHolder ?holder)
                        (not (CanNotReach ?robot ?tool ?holder)))
     :effect (and (At ?tool ?holder)
+                 (isNotFree ?holder)
                  (HandEmpty ?robot)
                  (not (Equipped ?robot ?tool))))
 
@@ -104,6 +108,7 @@
                        (At ?obj ?from)
                        (not (isFixtured ?obj))
                        (not (ToolHolder ?to))
+                       (not (isNotFree ?to))
                        (not (CanNotReach ?robot ?obj ?from))
                        (not (CanNotReach ?robot ?obj ?to)))
     :effect (and (Served ?obj ?to)

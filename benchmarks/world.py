@@ -1,0 +1,93 @@
+"""Benchmarks of the world layer: collision query, IK, rendering. Prints medians.
+
+Run: python benchmarks/world.py [--quick]. Targets: dual-arm collision query <= 50 us median.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
+from vilain_tamp.world.collision import CollisionChecker
+from vilain_tamp.world.model import build_model
+from vilain_tamp.world.pose import from_xyz_yaw, rot_x
+from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.state import initial_state
+
+
+def _median_us(fn, arguments, repeat: int) -> float:
+    """Median wall time of fn(arg) over `repeat` calls cycling through `arguments`, in microseconds."""
+    times = []
+    n = len(arguments)
+    for i in range(repeat):
+        arg = arguments[i % n]
+        start = time.perf_counter()
+        fn(arg)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e6
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    args = parser.parse_args(argv)
+    repeat = 500 if args.quick else 5000
+
+    scene = resolve_scene("slice_serve_cucumber")
+    model = build_model(scene)
+    state = initial_state(model)
+    checker = CollisionChecker(model)
+    rng = np.random.default_rng(0)
+
+    # collision queries: both arms near home (mostly free, the common case while planning)
+    states = []
+    for _ in range(200):
+        s = state
+        for robot in model.robots:
+            s = s.with_joints(robot, model.home(robot) + rng.normal(0.0, 0.15, 6))
+        states.append(s)
+    checker.is_collision_free(states[0])
+    free_us = _median_us(checker.is_collision_free, states, repeat)
+
+    # ... and with the cucumber held by a_bot (the second kinematics pass)
+    q_grasp = model.kinematics("a_bot").ik(
+        from_xyz_yaw(state.object_pose("cucumber")[:3, 3], 0.0) @ rot_x(math.pi), model.home("a_bot")
+    )[0]
+    held = state.with_joints("a_bot", q_grasp).with_gripper("a_bot", 0.045).attach("cucumber", "a_bot")
+    held_states = [held.with_joints("a_bot", q_grasp + rng.normal(0.0, 0.05, 6)) for _ in range(200)]
+    held_us = _median_us(checker.is_collision_free, held_states, repeat)
+    named_us = _median_us(checker.collisions, states, max(200, repeat // 10))
+
+    # IK: random reachable poses for a_bot
+    kin = model.kinematics("a_bot")
+    poses = [kin.fk(rng.uniform(-math.pi, math.pi, 6)) for _ in range(200)]
+    ik_us = _median_us(kin.ik, poses, max(500, repeat // 5))
+    fk_us = _median_us(kin.fk, [rng.uniform(-math.pi, math.pi, 6) for _ in range(200)], repeat)
+
+    print(f"collision query, dual arm (is_collision_free): median {free_us:8.1f} us   (target <= 50 us)")
+    print(f"collision query, object held:                 median {held_us:8.1f} us")
+    print(f"named collision pairs (collisions):           median {named_us:8.1f} us")
+    print(f"UR5e IK, all solutions:                       median {ik_us:8.1f} us")
+    print(f"UR5e FK (TCP):                                median {fk_us:8.1f} us")
+
+    try:
+        from vilain_tamp.world.camera import Camera, RenderingUnavailable
+
+        camera = Camera(model, (1280, 720))
+        camera.render(state)
+        renders = 5 if args.quick else 15
+        render_ms = _median_us(camera.render, [state], renders) / 1000.0
+        print(f"render 1280x720 (rgb + depth + segmentation): median {render_ms:8.1f} ms")
+    except RenderingUnavailable as error:
+        print(f"render: skipped ({error})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

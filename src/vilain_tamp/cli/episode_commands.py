@@ -1,0 +1,207 @@
+"""`vilain-tamp run` and `vilain-tamp demo`: one episode of Algorithm 1, offline by default."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings, render_observation_png, run_with
+from vilain_tamp.tamp.solve import TampBudget
+
+DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 1
+
+
+def add_model_arguments(parser: argparse.ArgumentParser) -> None:
+    """Flags that select and reach a model (shared with `eval`)."""
+    group = parser.add_argument_group("model (for --interpreter vilain and --method baseline)")
+    group.add_argument("--model", help="model name, e.g. gpt-4o (default from the config file or gpt-4o)")
+    group.add_argument("--base-url", help="OpenAI-compatible endpoint (default: $OPENAI_BASE_URL)")
+    group.add_argument("--api-key-env", help="name of the environment variable holding the key (default OPENAI_API_KEY)")
+    group.add_argument("--detector-model", help="model for the object estimator (default: --model)")
+    group.add_argument("--detector-base-url", help="endpoint of the detector model (default: --base-url)")
+    group.add_argument("--model-config", metavar="FILE", help="TOML file with [model] and [detector] tables")
+    group.add_argument("--cache-dir", default=".vilain-cache", help="on-disk response cache (default .vilain-cache)")
+    group.add_argument("--no-cache", action="store_true", help="do not read or write the response cache")
+    group.add_argument("--record", metavar="CASSETTE", help="record every model call to this cassette")
+    group.add_argument("--replay", metavar="CASSETTE", help="answer model calls from this cassette, offline")
+    group.add_argument("--icl", type=int, default=0, metavar="N", help="in-context examples from other problems of the task")
+
+
+def method_settings(args: argparse.Namespace, interpreter: str | None = None, method: str | None = None) -> MethodSettings:
+    def given(**values):
+        return {k: v for k, v in values.items() if v is not None}
+
+    return MethodSettings(
+        method=method or args.method,
+        interpreter=interpreter or args.interpreter,
+        icl=args.icl,
+        model_flags=given(model=args.model, base_url=args.base_url, api_key_env=args.api_key_env),
+        detector_flags=given(model=args.detector_model, base_url=args.detector_base_url),
+        config_file=args.model_config,
+        cache_dir=None if args.no_cache else args.cache_dir,
+        record=args.record,
+        replay=args.replay,
+    )
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    run = subparsers.add_parser(
+        "run", help="run one episode (interpret, plan, correct) on a benchmark problem or a scene",
+        description="Run Algorithm 1 of the paper once: the interpreter writes a PDDL problem, TAMP plans "
+        "it, and failures go back to the interpreter for up to --max-cp revisions. Exit 0 on success, "
+        "1 when no verified plan reaching the goal was found, 2 on bad input.")
+    where = run.add_argument_group("what to solve (a benchmark problem, or a scene and an instruction)")
+    where.add_argument("--task", help="benchmark task (see `vilain-tamp dataset list`)")
+    where.add_argument("--problem", type=int, metavar="N", help="problem number within the task")
+    where.add_argument("--scene", help="a scene file or example scene name, instead of --task/--problem")
+    where.add_argument("--instruction", help="the instruction (default: the problem's own)")
+    where.add_argument("--paraphrase", type=int, metavar="K", help="use the problem's K-th paraphrase (from 1)")
+    where.add_argument("--robots", help="comma-separated arms the task may use (default: both, or the problem's)")
+    run.add_argument("--interpreter", choices=INTERPRETERS, default="rules", help="rules (offline) or vilain (a model)")
+    run.add_argument("--method", choices=METHODS, default="vilain-tamp", help="vilain-tamp or the VLM-as-a-planner baseline")
+    run.add_argument("--max-cp", type=int, default=3, metavar="N", help="corrective planning rounds N_CP,max (default 3)")
+    run.add_argument("--seed", type=int, default=0, help="seed of the motion planner")
+    run.add_argument("--motion-time", type=float, default=30.0, metavar="S", help="motion planning budget per attempt (s)")
+    run.add_argument("--json", action="store_true", help="print the episode summary as JSON")
+    run.add_argument("--out", metavar="DIR", help="write episode.json (and observation.png) here")
+    add_model_arguments(run)
+    run.set_defaults(func=run_run)
+
+    demo = subparsers.add_parser(
+        "demo", help="one offline slice-and-serve episode with corrective planning",
+        description="Run the rules interpreter on a slice-and-serve problem, print each attempt's feedback "
+        "and the final plan, and write the episode record and the observation image.")
+    demo.add_argument("--out", default="out/demo", metavar="DIR", help="where to write (default out/demo)")
+    demo.add_argument("--seed", type=int, default=0, help="seed of the motion planner")
+    demo.set_defaults(func=run_demo)
+
+
+def _spec(args: argparse.Namespace) -> tuple[EpisodeSpec, str]:
+    from vilain_tamp.benchmark.dataset import load_problem
+    from vilain_tamp.world.scene import resolve_scene
+
+    robots = tuple(r.strip() for r in args.robots.split(",") if r.strip()) if args.robots else None
+    if args.scene:
+        if args.task or args.problem is not None:
+            raise InputError("give either --scene or --task/--problem, not both")
+        if not args.instruction:
+            raise InputError("--scene needs --instruction")
+        scene = resolve_scene(args.scene)
+        for robot in robots or ():
+            if robot not in scene.robot_names:
+                raise InputError(f"--robots: no robot '{robot}' in the scene (robots: {', '.join(scene.robot_names)})")
+        return EpisodeSpec(args.instruction, scene, None, robots, scene_source=str(args.scene)), str(args.scene)
+    if not args.task or args.problem is None:
+        raise InputError("say what to solve: --task TASK --problem N, or --scene SCENE --instruction TEXT")
+    problem = load_problem(args.task, args.problem)
+    instruction = args.instruction or problem.instruction
+    if args.paraphrase is not None:
+        if not 1 <= args.paraphrase <= len(problem.paraphrases):
+            raise InputError(f"--paraphrase: problem {problem.id} has paraphrases 1 to {len(problem.paraphrases)}")
+        instruction = problem.paraphrases[args.paraphrase - 1]
+    spec = EpisodeSpec(instruction, problem.scene(), problem.ground_truth(), robots or problem.robots,
+                       task=problem.task, problem_id=problem.number, scene_source=problem.id)
+    return spec, problem.id
+
+
+def _print_attempt(attempt) -> None:
+    label = "initial problem" if attempt.index == 0 else f"revision {attempt.index}"
+    verdict = "verified plan found" if attempt.success else "failed"
+    print(f"== attempt {attempt.index + 1} ({label}): {verdict}")
+    for note in attempt.notes:
+        print(f"   note: {note}")
+    if attempt.feedback:
+        text = "\n".join("   " + line for line in _render(attempt.feedback).splitlines())
+        print(text)
+
+
+def _render(feedback: dict) -> str:
+    from vilain_tamp.motion.feedback import Feedback
+
+    return Feedback.from_dict(feedback).render()
+
+
+def summary(record: EpisodeRecord) -> dict:
+    return {
+        "success": record.success,
+        "plan": record.plan,
+        "tp_attempts": record.tp_attempts,
+        "mp_attempts": record.mp_attempts,
+        "time": record.time,
+        "attempts": [
+            {"index": a.index, "success": a.success, "plan": a.plan, "notes": a.notes,
+             "feedback": a.feedback, "problem": a.problem_text, "time": a.time}
+            for a in record.attempts
+        ],
+        "goal_reached_on_ground_truth": record.goal_reached_on_ground_truth,
+        "failure_mode": record.failure_mode,
+        "error": record.error,
+    }
+
+
+def _episode(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettings, out: str | None,
+             verbose: bool) -> EpisodeRecord:
+    if args.max_cp < 0:
+        raise InputError(f"--max-cp must be 0 or more, got {args.max_cp}")
+    settings.check()
+    image = None
+    if out:
+        Path(out).mkdir(parents=True, exist_ok=True)
+        try:
+            image = render_observation_png(spec.scene)
+            (Path(out) / "observation.png").write_bytes(image)
+        except Exception as error:  # rendering is optional for the rules interpreter
+            if settings.needs_model():
+                raise
+            print(f"note: no observation image ({error})")
+    budget = TampBudget(motion_time_s=args.motion_time, seed=args.seed)
+    record = run_with(settings, spec, max_cp=args.max_cp, seed=args.seed, budget=budget, image_png=image,
+                      progress=_print_attempt if verbose else None)
+    if out:
+        record.write(Path(out) / "episode.json")
+    return record
+
+
+def run_run(args: argparse.Namespace) -> int:
+    spec, shown = _spec(args)
+    settings = method_settings(args)
+    if not args.json:
+        print(f"{shown}: {spec.instruction}")
+    record = _episode(args, spec, settings, args.out, verbose=not args.json)
+    if args.json:
+        print(json.dumps(summary(record), indent=2))
+    else:
+        _print_verdict(record)
+    return 0 if record.success else 1
+
+
+def _print_verdict(record: EpisodeRecord) -> None:
+    if record.error:
+        print(f"episode ended early: {record.error}")
+    if record.plan_found:
+        print("final plan:")
+        for i, step in enumerate(record.plan, 1):
+            print(f" {i}) {step}")
+    if record.goal_reached_on_ground_truth is not None:
+        print(f"goal reached on the ground truth: {'yes' if record.goal_reached_on_ground_truth else 'no'}")
+    t = record.time
+    print(f"success: {'yes' if record.success else 'no'}; attempts: {len(record.attempts)} "
+          f"(#TP {record.tp_attempts}, #MP {record.mp_attempts}); time {t['total_s']:.2f} s "
+          f"(task planning {t['task_planning_s']:.2f} s, motion planning {t['motion_planning_s']:.2f} s)")
+
+
+def run_demo(args: argparse.Namespace) -> int:
+    from vilain_tamp.benchmark.dataset import load_problem
+
+    problem = load_problem(DEMO_TASK, DEMO_PROBLEM)
+    spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
+                       task=problem.task, problem_id=problem.number, scene_source=problem.id)
+    print(f"vilain-tamp demo: {problem.id}: \"{problem.instruction}\" (rules interpreter, offline, N_CP,max = 3)")
+    ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=30.0)
+    record = _episode(ns, spec, MethodSettings(), args.out, verbose=True)
+    _print_verdict(record)
+    print(f"wrote {Path(args.out) / 'episode.json'} and {Path(args.out) / 'observation.png'}")
+    return 0 if record.success else 1

@@ -1,0 +1,152 @@
+"""`vilain-tamp validate` and `vilain-tamp plan`: the symbolic layer from the command line.
+
+Both read a problem file (or a built-in example by name) against a domain (default: the built-in
+cooking domain). Exit codes: 0 valid / solved, 1 invalid / not solved, 2 usage errors and
+unreadable files. `--json` prints the same records the library returns.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.examples import example_problem_path, list_example_problems
+from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, read_limited
+from vilain_tamp.symbolic.issues import render_issues
+from vilain_tamp.symbolic.planner import DEFAULT_MEMORY_LIMIT_MB, DEFAULT_SEARCH, DEFAULT_TIME_LIMIT_S, plan
+from vilain_tamp.symbolic.validate import validate_problem
+
+PROBLEM_HELP = "a PDDL problem file, '-' for standard input, or the name of a built-in example problem ({})"
+
+
+def _positive_seconds(value: str) -> float:
+    try:
+        seconds = float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got '{value}'") from None
+    if not seconds > 0 or math.isinf(seconds):
+        raise argparse.ArgumentTypeError(f"the time limit must be a positive number of seconds, got '{value}'")
+    return seconds
+
+
+def _megabytes(value: str) -> int:
+    try:
+        megabytes = int(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of MiB, got '{value}'") from None
+    if megabytes < 64:
+        raise argparse.ArgumentTypeError(f"the memory limit must be at least 64 MiB, got '{value}'")
+    return megabytes
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `validate` and `plan` subcommands."""
+    examples = ", ".join(list_example_problems())
+
+    validate = subparsers.add_parser(
+        "validate",
+        help="check a PDDL problem against the domain",
+        description="Check a PDDL problem against the domain and report every issue with its line and "
+        "column. Exit code 0 when valid, 1 when not, 2 for usage errors and unreadable files.",
+    )
+    validate.add_argument("problem", metavar="PROBLEM", help=PROBLEM_HELP.format(examples))
+    validate.add_argument("--domain", metavar="D", help="PDDL domain file (default: the built-in cooking domain)")
+    validate.add_argument("--json", action="store_true", help="print {valid, issues} as JSON")
+    validate.set_defaults(func=run_validate)
+
+    planner = subparsers.add_parser(
+        "plan",
+        help="solve a PDDL problem with Fast Downward",
+        description="Validate a PDDL problem and solve it with Fast Downward. Exit code 0 when a plan "
+        "was found, 1 when not (invalid, unsolvable, time-out, ...), 2 for usage errors.",
+    )
+    planner.add_argument("problem", metavar="PROBLEM", help=PROBLEM_HELP.format(examples))
+    planner.add_argument("--domain", metavar="D", help="PDDL domain file (default: the built-in cooking domain)")
+    planner.add_argument(
+        "--time-limit",
+        metavar="S",
+        type=_positive_seconds,
+        default=DEFAULT_TIME_LIMIT_S,
+        help=f"planner CPU time limit in seconds, rounded up to whole seconds (default {DEFAULT_TIME_LIMIT_S:g})",
+    )
+    planner.add_argument(
+        "--memory-limit",
+        metavar="MB",
+        type=_megabytes,
+        default=DEFAULT_MEMORY_LIMIT_MB,
+        help=f"planner memory limit in MiB (default {DEFAULT_MEMORY_LIMIT_MB})",
+    )
+    planner.add_argument(
+        "--search", metavar="CONFIG", default=DEFAULT_SEARCH, help=f"Fast Downward search (default {DEFAULT_SEARCH})"
+    )
+    planner.add_argument("--json", action="store_true", help="print the planner result as JSON")
+    planner.set_defaults(func=run_plan)
+
+
+def _read_problem(argument: str) -> tuple[str, bytes]:
+    """(name to show, bytes) of a problem file or a built-in example."""
+    if argument == "-":
+        return "<stdin>", sys.stdin.buffer.read(MAX_PROBLEM_BYTES + 1)
+    path = Path(argument)
+    if path.exists():
+        return argument, read_limited(path)
+    if "/" not in argument and "\\" not in argument:
+        try:
+            example = example_problem_path(argument)
+        except InputError:
+            raise InputError(
+                f"no such file or built-in example problem: '{argument}' "
+                f"(built-in: {', '.join(list_example_problems())})"
+            ) from None
+        return example.name, read_limited(example)
+    raise InputError("no such file", where=argument)
+
+
+def _domain(argument: str | None) -> Domain:
+    return load_domain(argument)
+
+
+def _print_json(data: object) -> None:
+    print(json.dumps(data, indent=2, ensure_ascii=False))
+
+
+def run_validate(args: argparse.Namespace) -> int:
+    domain = _domain(args.domain)
+    shown, data = _read_problem(args.problem)
+    report = validate_problem(data, domain)
+    if args.json:
+        _print_json(report.to_dict())
+    elif report.valid and report.problem is not None:
+        problem = report.problem
+        print(
+            f"{shown}: valid problem '{problem.name}' for domain {domain.name} "
+            f"({len(problem.objects)} objects, {len(problem.init)} initial facts, {len(problem.goal)} goal literals)"
+        )
+    else:
+        print(render_issues(report.issues, shown))
+        count = len(report.issues)
+        print(f"{shown}: invalid ({count} issue{'s' if count != 1 else ''})")
+    return 0 if report.valid else 1
+
+
+def run_plan(args: argparse.Namespace) -> int:
+    domain = _domain(args.domain)
+    shown, data = _read_problem(args.problem)
+    result = plan(domain, data, time_limit_s=args.time_limit, memory_limit_mb=args.memory_limit, search=args.search)
+    if args.json:
+        _print_json(result.to_dict())
+    elif result.solved:
+        for step in result.steps:
+            print(step)
+        count = len(result.steps)
+        print(f"; {shown}: solved, {count} step{'s' if count != 1 else ''} in {result.time_s:.2f} s ({result.search})")
+    else:
+        print(f"{shown}: {result.status}: {result.exit_meaning}")
+        if result.issues:
+            print(render_issues(result.issues, shown))
+    return 0 if result.solved else 1

@@ -1,0 +1,53 @@
+"""`vilain-tamp tamp PROBLEM --scene SCENE`: task and motion planning for one problem.
+
+Exit codes: 0 a verified plan was found, 1 planning failed (the feedback says why), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from vilain_tamp.cli.symbolic_commands import _read_problem
+from vilain_tamp.symbolic.domain import load_domain
+from vilain_tamp.tamp.solve import TampBudget, solve
+from vilain_tamp.world.scene import list_example_scenes, resolve_scene
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "tamp",
+        help="plan actions and collision-free motions for a problem in a scene",
+        description="Solve a PDDL problem with Fast Downward, then plan the motions of both arms for "
+        "every action in the scene. On failure, print the three-level feedback (failed stages, "
+        "execution trace, message). Exit 0 on success, 1 on planning failure, 2 on bad input.",
+    )
+    parser.add_argument("problem", metavar="PROBLEM", help="a PDDL problem file or a built-in example name")
+    parser.add_argument("--scene", required=True, metavar="SCENE",
+                        help=f"a scene file or an example scene ({', '.join(list_example_scenes())})")
+    parser.add_argument("--domain", metavar="D", help="PDDL domain file (default: the built-in cooking domain)")
+    parser.add_argument("--motion-time", type=float, default=30.0, metavar="S", help="motion planning budget (s)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the motion planner")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--trajectories", action="store_true", help="include the joint trajectories in the JSON")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    domain = load_domain(args.domain)
+    scene = resolve_scene(args.scene)
+    _, data = _read_problem(args.problem)
+    text = data.decode("utf-8", errors="replace")
+    result = solve(domain, text, scene, TampBudget(motion_time_s=args.motion_time, seed=args.seed))
+    if args.json:
+        print(json.dumps(result.to_dict(with_trajectories=args.trajectories), indent=2))
+        return 0 if result.success else 1
+    if result.success:
+        print(f"verified plan, {len(result.plan)} steps, {len(result.trajectories)} trajectory segments:")
+        for i, step in enumerate(result.plan, 1):
+            print(f" {i}) {step}")
+    else:
+        print(result.feedback.render() if result.feedback else "planning failed")
+    s = result.stats
+    print(f"; task planning {s.get('task_planning_s', 0):.2f} s, motion planning {s.get('motion_planning_s', 0):.2f} s")
+    return 0 if result.success else 1

@@ -1,0 +1,305 @@
+"""Fast Downward as a subprocess: validated problem in, `PlannerResult` record out.
+
+We run the driver script of the `up-fast-downward` wheel directly (no shell, our own Python, a
+fresh temporary directory that is always removed) rather than through unified-planning's
+engine API, because we need the planner's exit code and log verbatim: they become feedback for
+the model. The planner's own limits (`--overall-time-limit`, CPU seconds, and
+`--overall-memory-limit`) are backed by a wall-clock timeout on our side that kills the whole
+process group, so a wedged planner cannot hang the pipeline.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from vilain_tamp.symbolic import fd_exit_codes as fd
+from vilain_tamp.symbolic import issues as kinds
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.issues import Issue
+from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text, validate_plan
+from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.symbolic.validate import internal_error, validate_problem
+
+DEFAULT_SEARCH = "astar(lmcut())"  # optimal: plans here are short, and shortest plans are easiest to execute
+DEFAULT_TIME_LIMIT_S = 30.0
+DEFAULT_MEMORY_LIMIT_MB = 2048
+LOG_TAIL_LINES = 40
+
+
+@dataclass(frozen=True)
+class PlannerResult:
+    """What one planner call did: status, plan, the planner's exit code in words, time, issues."""
+
+    status: str  # one of fd_exit_codes.STATUSES
+    steps: list[PlanStep] = field(default_factory=list)
+    exit_code: int | None = None  # None when Fast Downward was not started or did not finish
+    exit_meaning: str = ""
+    time_s: float = 0.0
+    issues: list[Issue] = field(default_factory=list)
+    log_tail: str = ""
+    search: str = DEFAULT_SEARCH
+
+    @property
+    def solved(self) -> bool:
+        return self.status == fd.SOLVED
+
+    def to_dict(self) -> dict[str, Any]:
+        """The CLI's JSON form."""
+        return {
+            "status": self.status,
+            "plan": [str(step) for step in self.steps],
+            "time_s": round(self.time_s, 3),
+            "exit_code": self.exit_code,
+            "exit_meaning": self.exit_meaning,
+            "issues": [issue.to_dict() for issue in self.issues],
+            "search": self.search,
+            "log_tail": self.log_tail,
+        }
+
+
+def find_fast_downward() -> Path | None:
+    """The driver script `fast-downward.py` inside the installed up-fast-downward wheel."""
+    spec = importlib.util.find_spec("up_fast_downward")  # finds the package without importing it
+    if spec is None or not spec.submodule_search_locations:
+        return None
+    for location in spec.submodule_search_locations:
+        driver = Path(location) / "downward" / "fast-downward.py"
+        if driver.is_file():
+            return driver
+    return None
+
+
+def fast_downward_command(
+    driver: Path,
+    domain_file: str,
+    problem_file: str,
+    plan_file: str,
+    time_limit_s: float,
+    memory_limit_mb: int,
+    search: str,
+) -> list[str]:
+    """The argument vector (no shell) for one planner call."""
+    return [
+        sys.executable,
+        str(driver),
+        "--overall-time-limit",
+        f"{max(1, math.ceil(time_limit_s))}s",
+        "--overall-memory-limit",
+        f"{int(memory_limit_mb)}M",
+        "--plan-file",
+        plan_file,
+        domain_file,
+        problem_file,
+        "--search",
+        search,
+    ]
+
+
+def _outer_timeout(time_limit_s: float) -> float:
+    """Wall-clock safety net: FD's limit is CPU time, and start-up and translation come on top."""
+    return 2.0 * max(1.0, math.ceil(time_limit_s)) + 15.0
+
+
+def _tail(log: str, lines: int = LOG_TAIL_LINES) -> str:
+    kept = [line[:300] for line in log.splitlines()[-lines:]]
+    return "\n".join(kept)
+
+
+def _error_lines(log: str) -> str:
+    """The lines of a Fast Downward log that explain a failure: what came before the exit code."""
+    lines = log.splitlines()
+    end = max((i for i, line in enumerate(lines) if "exit code:" in line), default=len(lines))
+    noise = ("INFO", "Peak memory", "Remove intermediate", "[t=", "Driver aborting")
+    wanted = [line.strip() for line in lines[:end] if line.strip() and not line.startswith(noise)]
+    return " | ".join(wanted[-8:])[:800] or "the planner log says nothing more"
+
+
+def _check_arguments(time_limit_s: float, memory_limit_mb: int, search: str) -> None:
+    if not isinstance(time_limit_s, (int, float)) or not time_limit_s > 0 or math.isinf(time_limit_s):
+        raise ValueError(f"time_limit_s must be a positive number of seconds, got {time_limit_s!r}")
+    if not isinstance(memory_limit_mb, int) or memory_limit_mb < 64:
+        raise ValueError(f"memory_limit_mb must be an integer of at least 64, got {memory_limit_mb!r}")
+    if not isinstance(search, str) or not search.strip() or "\x00" in search or len(search) > 2000:
+        raise ValueError("search must be a non-empty Fast Downward search configuration such as 'astar(lmcut())'")
+
+
+def plan(
+    domain: Domain,
+    problem: Problem | str | bytes,
+    time_limit_s: float = DEFAULT_TIME_LIMIT_S,
+    memory_limit_mb: int = DEFAULT_MEMORY_LIMIT_MB,
+    search: str = DEFAULT_SEARCH,
+    *,
+    cross_check: bool = False,
+) -> PlannerResult:
+    """Validate a problem, and if it is valid, solve it with Fast Downward.
+
+    Never raises for a bad problem: an invalid one comes back as status `invalid_input` with the
+    validation issues and Fast Downward is not started. Raises `ValueError` only for bad
+    arguments (limits, search), which are programming errors.
+    """
+    _check_arguments(time_limit_s, memory_limit_mb, search)
+    started = time.perf_counter()
+    try:
+        result = _plan(domain, problem, time_limit_s, memory_limit_mb, search, cross_check)
+    except Exception as error:
+        result = PlannerResult(
+            fd.ERROR,
+            exit_meaning="the planner wrapper failed before Fast Downward could report",
+            issues=[internal_error("the planner wrapper", error)],
+            search=search,
+        )
+    return replace(result, time_s=time.perf_counter() - started)
+
+
+def _validated(domain: Domain, problem: Problem | str | bytes, cross_check: bool) -> tuple[Problem | None, list[Issue]]:
+    if isinstance(problem, Problem):
+        # A problem built in code has no source text; positions in our rendering would mislead.
+        report = validate_problem(write_problem(problem), domain, cross_check=cross_check)
+        return report.problem, [replace(issue, line=None, column=None) for issue in report.issues]
+    report = validate_problem(problem, domain, cross_check=cross_check)
+    return report.problem, list(report.issues)
+
+
+def _plan(
+    domain: Domain,
+    problem: Problem | str | bytes,
+    time_limit_s: float,
+    memory_limit_mb: int,
+    search: str,
+    cross_check: bool,
+) -> PlannerResult:
+    checked, issues = _validated(domain, problem, cross_check)
+    if checked is None:
+        internal = any(issue.kind == kinds.INTERNAL_ERROR for issue in issues)
+        return PlannerResult(
+            fd.ERROR if internal else fd.INVALID_INPUT,
+            exit_meaning=(
+                f"Fast Downward was not started: the problem is invalid ({len(issues)} "
+                f"issue{'s' if len(issues) != 1 else ''})"
+            ),
+            issues=issues,
+            search=search,
+        )
+    driver = find_fast_downward()
+    if driver is None:
+        return PlannerResult(
+            fd.ERROR,
+            exit_meaning="Fast Downward was not started: it is not installed",
+            issues=[
+                Issue(
+                    kinds.PLANNER_NOT_FOUND,
+                    "cannot find Fast Downward: install the up-fast-downward package "
+                    "(pip install up-fast-downward)",
+                )
+            ],
+            search=search,
+        )
+    with tempfile.TemporaryDirectory(prefix="vilain-tamp-fd-") as work:
+        Path(work, "domain.pddl").write_text(domain.source, encoding="utf-8")
+        Path(work, "problem.pddl").write_text(write_problem(checked), encoding="utf-8")
+        command = fast_downward_command(
+            driver, "domain.pddl", "problem.pddl", "sas_plan", time_limit_s, memory_limit_mb, search
+        )
+        code, log = _run(command, work, _outer_timeout(time_limit_s))
+        plan_text = _read_plan_file(Path(work))
+    if code is None:
+        return PlannerResult(
+            fd.TIMEOUT,
+            exit_meaning=(
+                f"vilain-tamp stopped Fast Downward after {_outer_timeout(time_limit_s):.0f} s of wall-clock "
+                f"time (its own limit is {max(1, math.ceil(time_limit_s))} s of CPU time)"
+            ),
+            log_tail=_tail(log),
+            search=search,
+        )
+    entry = fd.describe(code)
+    meaning = fd.exit_meaning(code)
+    result_issues: list[Issue] = []
+    steps: list[PlanStep] = []
+    status = entry.status
+    if status == fd.SOLVED:
+        if plan_text is None:
+            status = fd.ERROR
+            meaning += "; but it wrote no plan file"
+        else:
+            parsed = parse_plan_text(plan_text, domain, checked)
+            steps = parsed.steps
+            result_issues.extend(parsed.issues)
+            check = validate_plan(domain, checked, steps)
+            if not check.valid:
+                result_issues.append(
+                    Issue(
+                        kinds.PLAN_CHECK_FAILED,
+                        f"Fast Downward's plan fails vilain-tamp's own plan check: {check.message}",
+                    )
+                )
+    elif code == 31:
+        result_issues.append(
+            Issue(kinds.PLANNER_INPUT_ERROR, f"Fast Downward's translator rejected the problem: {_error_lines(log)}")
+        )
+    elif status == fd.ERROR:
+        result_issues.append(Issue(kinds.PLANNER_ERROR, f"Fast Downward failed: {_error_lines(log)}"))
+    return PlannerResult(
+        status,
+        steps=steps,
+        exit_code=code,
+        exit_meaning=meaning,
+        issues=result_issues,
+        log_tail=_tail(log),
+        search=search,
+    )
+
+
+def _run(command: list[str], work: str, timeout_s: float) -> tuple[int | None, str]:
+    """Run the planner in its own process group; (exit code, log), or (None, log) on our timeout."""
+    process = subprocess.Popen(
+        command,
+        cwd=work,
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        errors="replace",
+        start_new_session=True,  # its own process group, so translate/search die with it
+    )
+    try:
+        log, _ = process.communicate(timeout=timeout_s)
+        return process.returncode, log or ""
+    except subprocess.TimeoutExpired:
+        _kill_group(process)
+        log, _ = process.communicate()
+        return None, log or ""
+    finally:
+        if process.poll() is None:  # interrupted (e.g. KeyboardInterrupt): leave nothing running
+            _kill_group(process)
+            process.wait()
+
+
+def _kill_group(process: subprocess.Popen) -> None:
+    try:
+        os.killpg(process.pid, signal.SIGKILL)  # the group we created for this planner call only
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _read_plan_file(work: Path) -> str | None:
+    """The plan Fast Downward wrote; anytime portfolios write sas_plan.1, .2, ... (last is best)."""
+    single = work / "sas_plan"
+    if single.is_file():
+        return single.read_text(encoding="utf-8", errors="replace")
+    numbered = sorted(
+        (path for path in work.glob("sas_plan.*") if path.suffix[1:].isdigit()),
+        key=lambda path: int(path.suffix[1:]),
+    )
+    return numbered[-1].read_text(encoding="utf-8", errors="replace") if numbered else None

@@ -1,0 +1,78 @@
+"""Validation of problem text against a domain: the gate every model-written problem passes.
+
+`validate_problem` never raises. It runs the cheap guard (size, binary junk), our strict reader
+(positions, suggestions) and, optionally, unified-planning's reader as a cross-check, and returns
+a `ValidationReport`. A bug of ours becomes an `internal_error` issue, so that it is never
+mistaken for (or fed back to a model as) a mistake in the problem.
+"""
+
+from __future__ import annotations
+
+import traceback
+from dataclasses import dataclass, field
+from typing import Any
+
+from vilain_tamp.symbolic import issues as kinds
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, check_text
+from vilain_tamp.symbolic.issues import Issue, render_issues
+from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem_reader import read_problem
+from vilain_tamp.symbolic.up_check import cross_check as up_cross_check
+
+__all__ = ["Issue", "ValidationReport", "validate_problem", "internal_error"]
+
+
+@dataclass(frozen=True)
+class ValidationReport:
+    """Whether a problem text is usable, why not, and the problem when it is."""
+
+    valid: bool
+    issues: list[Issue] = field(default_factory=list)
+    problem: Problem | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The CLI's JSON: `{"valid": bool, "issues": [...]}`."""
+        return {"valid": self.valid, "issues": [issue.to_dict() for issue in self.issues]}
+
+    def render(self, source: str | None = None) -> str:
+        return render_issues(self.issues, source)
+
+
+def internal_error(where: str, error: BaseException) -> Issue:
+    """An issue that blames vilain-tamp, not the input, with the innermost frame for the bug report."""
+    frames = traceback.extract_tb(error.__traceback__)
+    at = f" at {frames[-1].filename.rsplit('/', 1)[-1]}:{frames[-1].lineno}" if frames else ""
+    return Issue(
+        kinds.INTERNAL_ERROR,
+        f"internal error in {where} ({type(error).__name__}: {error}{at}); this is a bug in "
+        "vilain-tamp, not a mistake in the input",
+    )
+
+
+def validate_problem(
+    text: str | bytes,
+    domain: Domain,
+    *,
+    cross_check: bool = True,
+    max_bytes: int = MAX_PROBLEM_BYTES,
+) -> ValidationReport:
+    """Check problem text against a domain; never raises.
+
+    `cross_check` also runs unified-planning's reader when ours accepts the text (about 0.1 s,
+    the first call in a process about 1 s).
+    """
+    try:
+        guarded = check_text(text, max_bytes)
+        if guarded.text is None:
+            return ValidationReport(False, guarded.issues)
+        problem, issues = read_problem(guarded.text, domain)
+        if problem is None or issues:
+            return ValidationReport(False, issues)
+        if cross_check:
+            disagreement = up_cross_check(guarded.text, domain)
+            if disagreement:
+                return ValidationReport(False, disagreement)
+        return ValidationReport(True, [], problem)
+    except Exception as error:  # a bug of ours; the text may be fine
+        return ValidationReport(False, [internal_error("the problem validator", error)])
