@@ -11,7 +11,7 @@ from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings, render_observation_png, run_with
 from vilain_tamp.tamp.solve import TampBudget
 
-DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 1
+DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 6
 
 
 def add_model_arguments(parser: argparse.ArgumentParser) -> None:

@@ -13,7 +13,7 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from vilain_tamp.motion.containers import ActionContainer, Fallbacks, Serial, StepRef
+from vilain_tamp.motion.containers import ActionContainer, Fallbacks, Serial, StepRef, Task
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
 from vilain_tamp.motion.grasps import place_positions, top_grasps
 from vilain_tamp.motion.stages import (
@@ -35,6 +35,8 @@ APPROACH = 0.08  # m, pre-grasp distance along the approach axis
 LIFT = 0.10  # m, straight up after a grasp
 RETREAT = 0.10  # m, straight up after releasing
 SLICE_CLEARANCE = 0.02  # m, blade above the food at the skill's start
+TURNS = (0.0, math.pi / 6, -math.pi / 6, math.pi / 2, math.pi / 3, -math.pi / 3)  # place: yaw changes tried
+ROUND_TURNS = TURNS + (2 * math.pi / 3, -2 * math.pi / 3, 5 * math.pi / 6, -5 * math.pi / 6, math.pi)
 
 
 class UnknownAction(ValueError):
@@ -105,8 +107,11 @@ def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
         height_above = T_obj[2, 3] - zmin
         z = loc.surface_z + height_above + 0.002
         positions = [loc.centre] if loc.round else list(place_positions(loc, item))
+        round_item = item.shape in ("sphere", "ellipsoid") and abs(item.size[0] - item.size[1]) < 1e-6
+        # a round item may be turned freely about z, which swings a tilted grasp towards the arm
+        turns = ROUND_TURNS if round_item else TURNS
         for k, (x, y) in enumerate(positions):
-            for j, dyaw in enumerate((0.0, math.pi / 6, -math.pi / 6, math.pi / 2, math.pi / 3, -math.pi / 3)):
+            for j, dyaw in enumerate(turns):
                 T = np.eye(4)
                 T[:3, :3] = rot_z(dyaw)[:3, :3] @ T_obj[:3, :3]
                 T[:3, 3] = (x, y, z)
@@ -255,6 +260,26 @@ def unreachable_where_it_stood(start: WorldState, obj: str):
     return hopeless
 
 
+def grasp_culprit(steps: list[StepRef], position: int):
+    """`culprit` test: an IK-only failure on a held object depends only on how it was grasped.
+
+    Returns the index of the action that grasped the object, so the search jumps straight back
+    to it instead of trying every choice of the actions in between.
+    """
+    obj = steps[position].args[1] if len(steps[position].args) > 1 else None
+    grabbers = [i for i in range(position) if steps[i].action in ("pick", "equip_tool") and steps[i].args[1:2] == (obj,)]
+
+    def culprit(state: InterfaceState, failures) -> int | None:
+        if obj is None or not grabbers or any(f.kind != "no_ik" for f in failures):
+            return None
+        if state.world.attached_to(obj) is None:
+            return None
+        target = grabbers[-1]
+        return target if target < position - 1 else None  # the previous action backtracks anyway
+
+    return culprit
+
+
 # ------------------------------------------------------------------ the actions
 def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = None) -> ActionContainer:
     """The container realising one plan step (`start`: the plan's first state, for `hopeless`)."""
@@ -263,9 +288,33 @@ def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = N
         raise UnknownAction(f"no motion container for action {step.action!r}")
     action = builder(step, world)
     action.signature = state_signature
-    if start is not None and len(step.args) > 1:
+    if step.action == "serve_food":
+        action.hopeless = destination_unreachable(action.name)
+    elif start is not None and len(step.args) > 1:
         action.hopeless = unreachable_where_it_stood(start, step.args[1])
     return action
+
+
+def destination_unreachable(name: str):
+    """`hopeless` test for actions that grasp and place in one go (serve_food).
+
+    If only the placing phase failed, and only for lack of IK, the destination is out of reach
+    for every grasp this action itself chose; nothing an earlier action does changes that.
+    """
+    phase = f"place_{name}"
+
+    def hopeless(state: InterfaceState, failures) -> bool:
+        placing = [f for f in failures if phase in f.stage_path]
+        after = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] not in (phase,)
+                 and not f.stage_path[2].startswith("grasp_") and f.stage_path.index(f.stage_path[2]) == 2
+                 and _after_place(f.stage_path[2])]
+        return bool(placing) and all(f.kind == "no_ik" for f in placing) and not after
+
+    return hopeless
+
+
+def _after_place(stage_name: str) -> bool:
+    return stage_name in ("move to pre-place", "lower object", "release object", "retreat", "return home")
 
 
 def _pick(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -386,6 +435,9 @@ _BUILDERS = {
 ACTION_NAMES = tuple(_BUILDERS)
 
 
-def build_plan(steps: list[StepRef], world: MotionWorld, start: WorldState | None = None) -> Serial:
-    """The whole plan as one serial container: each action starts where the previous ended."""
-    return Serial("plan", [build_action(step, world, start) for step in steps], type_name="Task")
+def build_plan(steps: list[StepRef], world: MotionWorld, start: WorldState | None = None) -> Task:
+    """The whole plan as one task: each action starts where the previous ended."""
+    actions = [build_action(step, world, start) for step in steps]
+    for position, action in enumerate(actions):
+        action.culprit = grasp_culprit(list(steps), position)
+    return Task("plan", actions)

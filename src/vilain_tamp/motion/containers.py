@@ -126,11 +126,12 @@ class ActionContainer(Serial):
     """
 
     def __init__(self, step: StepRef, children: Sequence[Stage], type_name: str, *,
-                 signature=None, hopeless=None, max_calls: int = 24) -> None:
+                 signature=None, hopeless=None, culprit=None, max_calls: int = 40) -> None:
         super().__init__(f"{step.action}_{step.index}", children, type_name=type_name)
         self.step = step
         self.signature = signature
         self.hopeless = hopeless
+        self.culprit = culprit  # (state, failures) -> index of the earlier action to jump back to
         self.max_calls = max_calls
         self._dead: set = set()
         self.skipped = 0
@@ -156,7 +157,7 @@ class ActionContainer(Serial):
 
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         key = self.signature(state) if self.signature else None
-        if (key is not None and key in self._dead) or self.calls > self.max_calls:
+        if (key is not None and key in self._dead) or self.calls - self.skipped > self.max_calls:
             self.skipped += 1
             return
         before = {id(stage): len(stage.failures) for stage in self.walk()}
@@ -172,7 +173,46 @@ class ActionContainer(Serial):
             fresh = [f for stage in self.walk() for f in stage.failures[before.get(id(stage), 0):]]
             if fresh and self.hopeless(state, fresh):
                 raise HopelessFailure(f"{self.name} cannot succeed whatever the earlier actions chose")
+        if self.culprit is not None:
+            fresh = [f for stage in self.walk() for f in stage.failures[before.get(id(stage), 0):]]
+            target = self.culprit(state, fresh) if fresh else None
+            if target is not None:
+                raise Backjump(target, f"{self.name} depends only on the choice of action {target + 1}")
 
 
 class HopelessFailure(BudgetExceeded):
     """The search stops: a failure that no earlier choice can change."""
+
+
+class Backjump(Exception):
+    """Jump back to the action whose choice caused a failure, skipping the ones in between.
+
+    Raised by an action whose failure depends on one earlier choice only (for example: the
+    held object cannot be placed anywhere with the grasp it was picked with); `target` is the
+    index of that earlier action in the task.
+    """
+
+    def __init__(self, target: int, reason: str) -> None:
+        super().__init__(reason)
+        self.target = target
+
+
+class Task(Serial):
+    """The top-level chain of action containers; it honours backjumps between its children."""
+
+    type_name = "Task"
+
+    def _chain(self, index: int, sofar: Outcome, ctx: SearchContext) -> Iterator[Outcome]:
+        if index == len(self._children):
+            yield sofar
+            return
+        stream = self._children[index].expand(sofar.state, ctx)
+        for step in stream:
+            joined = Outcome(step.state, sofar.segments + step.segments, sofar.cost + step.cost)
+            try:
+                yield from self._chain(index + 1, joined, ctx)
+            except Backjump as jump:
+                if jump.target < index:  # the culprit is further back: unwind this action too
+                    stream.close()
+                    raise
+                # the culprit is this action: go on with its next outcome

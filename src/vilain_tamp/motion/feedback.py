@@ -201,7 +201,9 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         return Feedback("motion", "motion_failure", "", "", "Motion planning has failed: the plan has no actions.")
     step = failed.step
     failures = [f for s in failed.walk() for f in s.failures]
-    reason = choose_reason(failures)
+    # the reason comes from the stages that failed completely (those the summary shows)
+    decisive = [f for s in failed.walk() if s.failures and complete_failures(s) for f in s.failures]
+    reason = choose_reason(decisive or failures)
     robot = step.args[0] if step.args else None
     lines = ["Motion planning has failed.", f"Motion failed during the '{step.action}' action.",
              "During motion planning, " + failed_action_sentence(step)]

@@ -1,0 +1,92 @@
+"""Write the benchmark files from `spec.py`: scene, ground-truth problem, instruction, boxes.
+
+Ground truth comes from the scenes through the grounding module (objects, facts and the true
+CanNotReach set); every problem is checked on the way: Fast Downward must solve it and the
+TAMP module must realise the plan. Run `python -m vilain_tamp.benchmark.build` after changing
+the specs (it needs a GL library for the boxes).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from vilain_tamp.benchmark.dataset import benchmark_dir
+from vilain_tamp.benchmark.spec import ProblemSpec, all_specs
+from vilain_tamp.benchmark.catalogue import scene_dict
+from vilain_tamp.symbolic.domain import load_domain
+from vilain_tamp.symbolic.logic import Atom, Literal
+from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.tamp.grounding import ground_truth_problem
+from vilain_tamp.tamp.solve import TampBudget, solve
+from vilain_tamp.world.scene import Scene, dumps, parse
+
+
+def goal_literals(goal: tuple[str, ...]) -> tuple[Literal, ...]:
+    """'(At apple plate)' -> Literal; the specs are ours, so a simple split is enough."""
+    out = []
+    for text in goal:
+        words = text.strip("()").split()
+        out.append(Literal(Atom(words[0], tuple(words[1:]))))
+    return tuple(out)
+
+
+def scene_for(spec: ProblemSpec) -> Scene:
+    task = "pick_obstacle" if spec.task.startswith("pick_obstacle") else spec.task
+    name = f"{task}_{spec.number:02d}"
+    foods = ", ".join(f"{f} on the {on}" for f, on, _, _ in spec.foods)
+    return parse(scene_dict(name, f"{spec.task} problem {spec.number}: {foods}.", spec.locations, list(spec.foods)), name)
+
+
+def ground_truth(spec: ProblemSpec, scene: Scene, robots: tuple[str, ...] | None) -> Problem:
+    name = f"{spec.task}_{spec.number:02d}"
+    return ground_truth_problem(scene, goal_literals(spec.goal), name=name, robots=robots)
+
+
+def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
+    domain = load_domain()
+    scene = scene_for(spec)
+    candidates = [("a_bot",), ("b_bot",)] if spec.robots == ("?",) else [spec.robots]
+    report: dict = {"id": f"{spec.task}/{spec.number:02d}"}
+    for robots in candidates:
+        problem = ground_truth(spec, scene, robots)
+        result = solve(domain, problem, scene, TampBudget(motion_time_s=60))
+        if result.success:
+            break
+    else:
+        report["error"] = result.feedback.message if result.feedback else "failed"
+        return report
+    directory = out / spec.task / f"{spec.number:02d}"
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / "scene.json").write_text(dumps(scene), encoding="utf-8")
+    (directory / "problem.pddl").write_text(write_problem(problem), encoding="utf-8")
+    meta = {"task": spec.task, "problem": spec.number, "instruction": spec.instructions[0],
+            "paraphrases": list(spec.instructions[1:]), "robots": list(robots) if robots else None,
+            "traps": list(spec.traps)}
+    (directory / "instruction.json").write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
+    if render:
+        from vilain_tamp.world.camera import render as render_scene, save_boxes
+        from vilain_tamp.world.model import build_model
+        from vilain_tamp.world.state import initial_state
+
+        model = build_model(scene)
+        observation = render_scene(model, initial_state(model, scene))
+        save_boxes(observation.boxes, directory / "boxes.json")
+    report.update(plan_length=len(result.plan), robots=robots, tamp_s=result.stats.get("total_s"))
+    return report
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    out = Path(argv[0]) if argv else benchmark_dir()
+    failures = 0
+    for spec in all_specs():
+        report = build_one(spec, out)
+        print(json.dumps(report))
+        failures += "error" in report
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

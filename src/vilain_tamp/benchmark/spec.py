@@ -1,0 +1,126 @@
+"""The 48 benchmark problems, as compact specifications from which `build.py` writes the files.
+
+Each spec names the foods (with the location and position they stand at), the plates and bowls
+(two layouts: NEAR, where both arms reach everything, and FAR, where plate is only a_bot's and
+plate2 only b_bot's), the goal, and the instruction with paraphrases. The traps of the paper
+are built in: the knife is always out of a_bot's reach; obstacles occupy target locations; a
+single arm only; foods only one arm can take; two foods to slice and serve.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+NEAR = {"plate": (0.42, -0.22), "plate2": (0.42, 0.22), "bowl": (0.44, 0.0)}
+FAR = {"plate": (0.42, -0.35), "plate2": (0.42, 0.35), "bowl": (0.44, 0.0)}
+HALF_PI = 1.570796
+
+
+@dataclass(frozen=True)
+class ProblemSpec:
+    task: str
+    number: int
+    foods: tuple[tuple[str, str, tuple[float, float], float], ...]  # name, on, (x, y), yaw
+    locations: dict[str, tuple[float, float]]
+    goal: tuple[str, ...]  # literals as PDDL text
+    instructions: tuple[str, ...]  # the instruction first, then paraphrases
+    robots: tuple[str, ...] | None = None
+    traps: tuple[str, ...] = field(default=())
+
+
+def _on(loc: str) -> str:
+    return "in" if loc.startswith("bowl") else "on"
+
+
+def _say(loc: str) -> str:
+    return {"plate2": "second plate", "bowl2": "second bowl", "cutting_board": "cutting board"}.get(loc, loc)
+
+
+def _pick_place(n, foods, locs, food, target, traps=()):
+    t, o = _say(target), _on(target)
+    return ProblemSpec("pick_and_place", n, foods, locs, (f"(At {food} {target})",), (
+        f"Put the {food} {o} the {t}.", f"Move the {food} to the {t}.", f"Please place the {food} {o}to the {t}."), traps=traps)
+
+
+def _obstacle(n, foods, locs, food, target, traps=()):
+    t, o = _say(target), _on(target)
+    return ProblemSpec("pick_obstacle_dual", n, foods, locs, (f"(At {food} {target})",), (
+        f"Put the {food} {o} the {t}.", f"Move the {food} to the {t}.", f"Could you place the {food} {o}to the {t}?"),
+        traps=("target location occupied",) + tuple(traps))
+
+
+def _slice(n, foods, locs, food, traps=()):
+    return ProblemSpec("slice_food", n, foods, locs, (f"(isSliced {food})",), (
+        f"Slice the {food}.", f"Cut the {food} into slices.", f"Please slice the {food}."),
+        traps=("knife out of a_bot's reach",) + tuple(traps))
+
+
+def _serve(n, foods, locs, pairs, traps=()):
+    goal = tuple(g for food, loc in pairs for g in (f"(isSliced {food})", f"(Served {food} {loc})"))
+    clauses = [f"slice the {f} and serve it {_on(l)} the {_say(l)}" for f, l in pairs]
+    cuts = [f"cut the {f} and put the slices {_on(l)} the {_say(l)}" for f, l in pairs]
+    first = ", and ".join(clauses)
+    return ProblemSpec("slice_and_serve", n, foods, locs, goal, (
+        first[0].upper() + first[1:] + ".", "Please " + ", and ".join(cuts) + ".", "Could you " + first + "?"),
+        traps=("knife out of a_bot's reach",) + (("two foods",) if len(pairs) > 1 else ()) + tuple(traps))
+
+
+PICK_AND_PLACE = [
+    _pick_place(1, (("apple", "tray", (0.16, 0.06), 0.0),), NEAR, "apple", "plate"),
+    _pick_place(2, (("tomato", "tray", (0.10, -0.08), 0.0),), NEAR, "tomato", "bowl"),
+    _pick_place(3, (("orange", "tray", (0.18, -0.05), 0.0),), NEAR, "orange", "plate2"),
+    _pick_place(4, (("lemon", "tray", (0.12, 0.08), HALF_PI),), NEAR, "lemon", "cutting_board"),
+    _pick_place(5, (("potato", "tray", (0.14, 0.0), 0.0),), FAR, "potato", "plate", ("target reachable by one arm",)),
+    _pick_place(6, (("apple", "plate2", (0.42, 0.35), 0.0),), FAR, "apple", "plate", ("food only b_bot can take", "target only a_bot reaches")),
+    _pick_place(7, (("banana", "tray", (0.12, -0.04), HALF_PI),), FAR, "banana", "bowl"),
+    _pick_place(8, (("carrot", "tray", (0.16, 0.04), HALF_PI),), FAR, "carrot", "plate2", ("target reachable by one arm",)),
+    _pick_place(9, (("cucumber", "plate", (0.42, -0.35), 0.0),), FAR, "cucumber", "tray", ("food only a_bot can take",)),
+    _pick_place(10, (("tomato", "plate2", (0.42, 0.35), 0.0), ("apple", "tray", (0.14, -0.08), 0.0)), FAR, "tomato", "bowl", ("food only b_bot can take",)),
+]
+
+PICK_OBSTACLE = [
+    _obstacle(1, (("apple", "tray", (0.16, 0.06), 0.0), ("tomato", "plate", (0.42, -0.22), 0.0)), NEAR, "apple", "plate"),
+    _obstacle(2, (("orange", "tray", (0.12, -0.06), 0.0), ("lemon", "bowl", (0.44, 0.0), 0.0)), NEAR, "orange", "bowl"),
+    _obstacle(3, (("tomato", "tray", (0.14, 0.05), 0.0), ("potato", "plate2", (0.42, 0.22), 0.0)), NEAR, "tomato", "plate2"),
+    _obstacle(4, (("apple", "tray", (0.18, -0.04), 0.0), ("carrot", "cutting_board", (-0.12, 0.035), HALF_PI)), NEAR, "apple", "cutting_board"),
+    _obstacle(5, (("lemon", "tray", (0.10, 0.0), 0.0), ("apple", "plate", (0.42, -0.35), 0.0)), FAR, "lemon", "plate", ("target only a_bot reaches",)),
+    _obstacle(6, (("potato", "tray", (0.16, -0.06), 0.0), ("orange", "plate2", (0.42, 0.35), 0.0)), FAR, "potato", "plate2", ("target only b_bot reaches",)),
+    _obstacle(7, (("apple", "tray", (0.14, 0.08), 0.0), ("tomato", "bowl", (0.44, 0.0), 0.0)), FAR, "apple", "bowl"),
+    _obstacle(8, (("orange", "tray", (0.12, 0.06), 0.0), ("banana", "plate", (0.42, -0.22), 0.0)), NEAR, "orange", "plate"),
+    _obstacle(9, (("tomato", "tray", (0.18, 0.0), 0.0), ("apple", "plate2", (0.42, 0.22), 0.0)), NEAR, "tomato", "plate2"),
+]
+
+SLICE_FOOD = [
+    _slice(1, (("cucumber", "tray", (0.14, -0.04), HALF_PI),), NEAR, "cucumber"),
+    _slice(2, (("carrot", "tray", (0.12, 0.05), HALF_PI),), NEAR, "carrot"),
+    _slice(3, (("eggplant", "tray", (0.16, 0.0), HALF_PI),), NEAR, "eggplant"),
+    _slice(4, (("banana", "tray", (0.14, 0.06), HALF_PI),), FAR, "banana"),
+    _slice(5, (("cucumber", "cutting_board", (-0.12, 0.035), HALF_PI),), NEAR, "cucumber", ("food already on the board",)),
+    _slice(6, (("carrot", "plate", (0.42, -0.22), 0.3),), NEAR, "carrot"),
+    _slice(7, (("cucumber", "tray", (0.10, 0.05), HALF_PI), ("apple", "tray", (0.20, -0.10), 0.0)), NEAR, "cucumber"),
+    _slice(8, (("eggplant", "plate2", (0.42, 0.35), 0.0),), FAR, "eggplant", ("food only b_bot can take",)),
+    _slice(9, (("banana", "tray", (0.14, 0.0), 0.0),), NEAR, "banana"),
+    _slice(10, (("carrot", "tray", (0.16, -0.02), 1.2),), FAR, "carrot"),
+]
+
+SLICE_AND_SERVE = [
+    _serve(1, (("cucumber", "tray", (0.14, -0.04), HALF_PI),), NEAR, [("cucumber", "bowl")]),
+    _serve(2, (("carrot", "tray", (0.12, 0.05), HALF_PI),), NEAR, [("carrot", "plate")]),
+    _serve(3, (("eggplant", "tray", (0.16, 0.0), HALF_PI),), NEAR, [("eggplant", "plate2")]),
+    _serve(4, (("banana", "tray", (0.14, 0.06), HALF_PI),), FAR, [("banana", "bowl")]),
+    _serve(5, (("cucumber", "tray", (0.14, 0.0), HALF_PI),), FAR, [("cucumber", "plate")], ("target only a_bot reaches",)),
+    _serve(6, (("carrot", "tray", (0.12, -0.05), HALF_PI),), FAR, [("carrot", "plate2")], ("target only b_bot reaches",)),
+    _serve(7, (("cucumber", "tray", (0.10, 0.06), HALF_PI), ("carrot", "tray", (0.20, -0.06), HALF_PI)), NEAR,
+           [("cucumber", "bowl"), ("carrot", "plate")]),
+    _serve(8, (("banana", "tray", (0.10, -0.06), HALF_PI), ("eggplant", "tray", (0.20, 0.06), HALF_PI)), NEAR,
+           [("banana", "plate"), ("eggplant", "plate2")]),
+    _serve(9, (("cucumber", "cutting_board", (-0.12, 0.035), HALF_PI),), NEAR, [("cucumber", "bowl")], ("food already on the board",)),
+    _serve(10, (("carrot", "tray", (0.14, 0.0), HALF_PI), ("apple", "plate", (0.42, -0.22), 0.0)), NEAR, [("carrot", "bowl")]),
+]
+
+
+def all_specs() -> list[ProblemSpec]:
+    """Every problem; pick_obstacle_single reuses the dual-arm scenes with one arm (chosen at build)."""
+    single = [ProblemSpec("pick_obstacle_single", s.number, s.foods, s.locations, s.goal, s.instructions,
+                          robots=("?",), traps=s.traps + ("one arm only",)) for s in PICK_OBSTACLE]
+    return PICK_AND_PLACE + PICK_OBSTACLE + single + SLICE_FOOD + SLICE_AND_SERVE

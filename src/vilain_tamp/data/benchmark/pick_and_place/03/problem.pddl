@@ -1,0 +1,23 @@
+(define (problem pick_and_place_03)
+  (:domain cooking)
+  (:objects
+    a_bot b_bot - robot
+    tray cutting_board knife_holder plate plate2 bowl - location
+    orange - food
+    knife - tool
+  )
+  (:init
+    (At knife knife_holder)
+    (At orange tray)
+    (CanNotReach a_bot knife knife_holder)
+    (HandEmpty a_bot)
+    (HandEmpty b_bot)
+    (isNotFree knife_holder)
+    (isNotFree tray)
+    (isWorkspace cutting_board)
+    (ToolHolder knife_holder)
+  )
+  (:goal (and
+    (At orange plate2)
+  ))
+)

@@ -1,0 +1,24 @@
+(define (problem pick_obstacle_single_01)
+  (:domain cooking)
+  (:objects
+    a_bot - robot
+    tray cutting_board knife_holder plate plate2 bowl - location
+    apple tomato - food
+    knife - tool
+  )
+  (:init
+    (At apple tray)
+    (At knife knife_holder)
+    (At tomato plate)
+    (CanNotReach a_bot knife knife_holder)
+    (HandEmpty a_bot)
+    (isNotFree knife_holder)
+    (isNotFree plate)
+    (isNotFree tray)
+    (isWorkspace cutting_board)
+    (ToolHolder knife_holder)
+  )
+  (:goal (and
+    (At apple plate)
+  ))
+)

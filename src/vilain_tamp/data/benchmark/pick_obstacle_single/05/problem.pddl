@@ -1,0 +1,25 @@
+(define (problem pick_obstacle_single_05)
+  (:domain cooking)
+  (:objects
+    a_bot - robot
+    tray cutting_board knife_holder plate plate2 bowl - location
+    lemon apple - food
+    knife - tool
+  )
+  (:init
+    (At apple plate)
+    (At knife knife_holder)
+    (At lemon tray)
+    (CanNotReach a_bot knife knife_holder)
+    (CanNotReach a_bot lemon plate2)
+    (HandEmpty a_bot)
+    (isNotFree knife_holder)
+    (isNotFree plate)
+    (isNotFree tray)
+    (isWorkspace cutting_board)
+    (ToolHolder knife_holder)
+  )
+  (:goal (and
+    (At lemon plate)
+  ))
+)

@@ -1,0 +1,23 @@
+(define (problem slice_food_09)
+  (:domain cooking)
+  (:objects
+    a_bot b_bot - robot
+    tray cutting_board knife_holder plate plate2 bowl - location
+    banana - food
+    knife - tool
+  )
+  (:init
+    (At banana tray)
+    (At knife knife_holder)
+    (CanNotReach a_bot knife knife_holder)
+    (HandEmpty a_bot)
+    (HandEmpty b_bot)
+    (isNotFree knife_holder)
+    (isNotFree tray)
+    (isWorkspace cutting_board)
+    (ToolHolder knife_holder)
+  )
+  (:goal (and
+    (isSliced banana)
+  ))
+)

@@ -1,0 +1,95 @@
+"""Episode records: everything one run of Algorithm 1 did, as plain data written to JSON.
+
+An episode record holds the inputs (instruction, scene, settings), every attempt's problem,
+plan, feedback and timings, and the verdict. It is enough to replay the episode: the same
+inputs and seed give the same record (up to wall times).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+RECORD_VERSION = 1
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """The inputs of one episode. `ground_truth` is only used to judge, never shown."""
+
+    instruction: str
+    scene: Any  # vilain_tamp.world.scene.Scene
+    ground_truth: Any | None = None  # vilain_tamp.symbolic.problem.Problem
+    robots: tuple[str, ...] | None = None
+    task: str | None = None
+    problem_id: int | None = None
+    scene_source: str | None = None  # where the scene came from (path or benchmark id)
+
+
+@dataclass
+class Attempt:
+    """One TAMP call: the problem it was given (or the plan, for the baseline) and what came back."""
+
+    index: int  # 0 = the initial interpretation, k = the k-th corrective revision
+    problem_text: str
+    plan: list[str]
+    success: bool
+    feedback: dict[str, Any] | None
+    notes: list[str] = field(default_factory=list)
+    interpreter_error: str | None = None
+    model_calls: list[dict[str, Any]] = field(default_factory=list)
+    time: dict[str, float] = field(default_factory=dict)
+    stats: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class EpisodeRecord:
+    """The whole episode."""
+
+    instruction: str
+    interpreter: str
+    method: str  # "vilain-tamp" (problem generation + TAMP) or "baseline" (VLM-as-a-planner)
+    max_cp: int
+    seed: int
+    success: bool  # a verified plan was found AND it reaches the ground-truth goal
+    plan_found: bool  # a symbolically complete, collision-free plan was found
+    goal_reached_on_ground_truth: bool | None  # None when there is no ground truth
+    plan: list[str]
+    attempts: list[Attempt]
+    tp_attempts: int
+    mp_attempts: int
+    time: dict[str, float]
+    task: str | None = None
+    problem_id: int | None = None
+    robots: list[str] | None = None
+    scene_source: str | None = None
+    scene: dict[str, Any] | None = None
+    ground_truth_check: dict[str, Any] | None = None
+    problem_quality: dict[str, Any] | None = None
+    failure_mode: str | None = None
+    error: str | None = None  # an input or model error that ended the episode early
+    model_usage: dict[str, Any] | None = None  # calls, tokens and latency totals of model calls
+    version: int = RECORD_VERSION
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> "EpisodeRecord":
+        fields = dict(data)
+        fields["attempts"] = [Attempt(**a) for a in data.get("attempts", [])]
+        return EpisodeRecord(**fields)
+
+    def write(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(self.to_dict(), indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+        tmp.replace(path)
+        return path
+
+    @staticmethod
+    def read(path: str | Path) -> "EpisodeRecord":
+        return EpisodeRecord.from_dict(json.loads(Path(path).read_text(encoding="utf-8")))

@@ -1,0 +1,158 @@
+"""Building the method an episode runs: the rules interpreter, model-driven ViLaIn, or the baseline.
+
+`run`, `demo` and `eval` share this, so an episode means the same thing from every command.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.run import run_baseline_episode, run_episode
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
+from vilain_tamp.tamp.solve import KitchenCache, TampBudget
+
+METHODS = ("vilain-tamp", "baseline")
+INTERPRETERS = ("rules", "vilain")
+
+
+@dataclass(frozen=True)
+class MethodSettings:
+    """Which method, which interpreter, and how to reach a model if one is needed."""
+
+    method: str = "vilain-tamp"
+    interpreter: str = "rules"
+    icl: int = 0
+    model_flags: dict[str, Any] = field(default_factory=dict)
+    detector_flags: dict[str, Any] = field(default_factory=dict)
+    config_file: str | None = None
+    cache_dir: str | None = None
+    record: str | None = None
+    replay: str | None = None
+
+    def needs_model(self) -> bool:
+        return self.method == "baseline" or self.interpreter == "vilain"
+
+    def check(self) -> None:
+        """Say in one line why this combination cannot run, before anything starts."""
+        if self.method not in METHODS:
+            raise InputError(f"unknown method '{self.method}' (methods: {', '.join(METHODS)})")
+        if self.interpreter not in INTERPRETERS:
+            raise InputError(f"unknown interpreter '{self.interpreter}' (interpreters: {', '.join(INTERPRETERS)})")
+        if self.method == "baseline" and self.interpreter == "rules":
+            raise InputError("the baseline has a model write the plan: it needs --interpreter vilain and a model endpoint")
+        if self.icl < 0:
+            raise InputError(f"--icl must be 0 or more, got {self.icl}")
+
+
+def render_observation_png(scene: Any) -> bytes:
+    """The camera image of a scene as PNG bytes (what a vision-language model is shown)."""
+    from PIL import Image
+
+    from vilain_tamp.world.camera import render
+    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.state import initial_state
+
+    model = build_model(scene)
+    observation = render(model, initial_state(model, scene))
+    buffer = io.BytesIO()
+    Image.fromarray(observation.rgb).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def _models(settings: MethodSettings, log: Any):
+    from vilain_tamp.models import build_chat_model
+    from vilain_tamp.models.config import resolve_model_settings
+
+    if settings.replay:
+        model = build_chat_model(None, replay_from=settings.replay, log=log)
+        names = (settings.model_flags.get("model") or "gpt-4o", settings.detector_flags.get("model") or settings.model_flags.get("model") or "gpt-4o")
+        return model, model, names
+    resolved = resolve_model_settings(settings.model_flags, detector_flags=settings.detector_flags,
+                                      config_file=settings.config_file)
+    kwargs = {"cache_dir": settings.cache_dir, "record_to": settings.record, "log": log}
+    model = build_chat_model(resolved.model, **kwargs)
+    detector = build_chat_model(resolved.detector, **kwargs)
+    return model, detector, (resolved.model.model, resolved.detector.model)
+
+
+def icl_pairs(task: str | None, problem_id: int | None, n: int, domain: Domain) -> list[tuple[str, str, list]]:
+    """N in-context examples from other problems of the same task: (instruction, problem, plan)."""
+    if n <= 0 or task is None:
+        return []
+    from vilain_tamp.benchmark.dataset import list_problems
+    from vilain_tamp.symbolic.planner import plan
+
+    others = [p for p in list_problems(task) if p.number != problem_id]
+    chosen = others[:n]
+    out = []
+    for other in chosen:
+        text = other.problem_path.read_text(encoding="utf-8")
+        steps = plan(domain, text).steps
+        out.append((other.instruction, text, steps))
+    return out
+
+
+def run_with(
+    settings: MethodSettings,
+    spec: EpisodeSpec,
+    *,
+    max_cp: int,
+    seed: int,
+    budget: TampBudget | None = None,
+    domain: Domain | None = None,
+    knowledge: DomainKnowledge | None = None,
+    image_png: bytes | None = None,
+    progress: Any = None,
+    cache: KitchenCache | None = None,
+) -> EpisodeRecord:
+    """One episode of the chosen method. Model failures end the episode as a recorded error."""
+    settings.check()
+    domain = domain or load_domain()
+    knowledge = knowledge or load_knowledge()
+    budget = budget or TampBudget(seed=seed)
+    common = dict(max_cp=max_cp, seed=seed, budget=budget, domain=domain, knowledge=knowledge,
+                  progress=progress, cache=cache)
+    if not settings.needs_model():
+        from vilain_tamp.interpreter.rules import RulesInterpreter
+
+        return run_episode(RulesInterpreter(domain, knowledge), spec, image_png=image_png, **common)
+
+    from vilain_tamp.models import CallLog, ModelError
+
+    log = CallLog()
+    model, detector, (model_name, detector_name) = _models(settings, log)
+    if image_png is None:
+        image_png = render_observation_png(spec.scene)
+    examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain)
+    try:
+        if settings.method == "baseline":
+            from vilain_tamp.interpreter.baseline import BaselinePlanner
+
+            planner = BaselinePlanner(model, detector, domain, knowledge, icl_examples=examples,
+                                      model_name=model_name, detector_model_name=detector_name, seed=seed)
+            record = run_baseline_episode(planner, spec, image_png=image_png, **common)
+        else:
+            from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+
+            vilain = ViLaInInterpreter(model, detector, domain, knowledge, icl_examples=[(i, p) for i, p, _ in examples],
+                                       model_name=model_name, detector_model_name=detector_name, seed=seed)
+            record = run_episode(vilain, spec, image_png=image_png, **common)
+    except ModelError as error:
+        record = _errored(settings, spec, max_cp, seed, str(error))
+    record.model_usage = asdict(log.totals())
+    return record
+
+
+def _errored(settings: MethodSettings, spec: EpisodeSpec, max_cp: int, seed: int, message: str) -> EpisodeRecord:
+    return EpisodeRecord(
+        instruction=spec.instruction, interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
+        seed=seed, success=False, plan_found=False, goal_reached_on_ground_truth=None, plan=[], attempts=[],
+        tp_attempts=0, mp_attempts=0, time={"total_s": 0.0, "model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
+        task=spec.task, problem_id=spec.problem_id, robots=list(spec.robots) if spec.robots else None,
+        scene_source=spec.scene_source, failure_mode="task_planning", error=message,
+    )

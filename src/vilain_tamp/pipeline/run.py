@@ -1,0 +1,225 @@
+"""Algorithm 1 (ViLaIn-TAMP planning): initial problem, TAMP, then up to N_CP,max revisions.
+
+The baseline (VLM-as-a-planner) runs the same loop on action sequences instead of problems.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Callable
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
+from vilain_tamp.motion.feedback import Feedback
+from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.failure_modes import classify_failure
+from vilain_tamp.symbolic.compare import compare_problems
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
+from vilain_tamp.symbolic.plans import PlanStep, validate_plan
+from vilain_tamp.symbolic.problem import parse_problem
+from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, realise_plan, solve
+from vilain_tamp.world.scene import to_dict as scene_to_dict
+
+Progress = Callable[[Attempt], None]
+
+
+def _interpreter_feedback(interpretation: Interpretation) -> Feedback:
+    """An interpreter that could not produce a problem reports it as task-planner feedback."""
+    return Feedback(
+        source="task_planner",
+        kind="invalid_problem",
+        summary=f"The interpreter produced no usable problem: {interpretation.error}",
+        trace="",
+        message=f"Task planning has failed: no valid PDDL problem was produced ({interpretation.error}).",
+        details={"issues": [], "interpreter_error": interpretation.error},
+    )
+
+
+def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
+          interpretation: Interpretation) -> TampResult:
+    if interpretation.error and not text.strip():
+        fb = _interpreter_feedback(interpretation)
+        return TampResult(False, [], [], fb, {"task_planning_s": 0.0, "motion_planning_s": 0.0, "tp_attempts": 1, "mp_attempts": 0})
+    return solve(domain, text, spec.scene, budget, cache=cache)
+
+
+def _attempt(index: int, text: str, interpretation: Interpretation, result: TampResult) -> Attempt:
+    return Attempt(
+        index=index,
+        problem_text=text,
+        plan=[str(s) for s in result.plan] if result.success else [str(s) for s in result.plan],
+        success=result.success,
+        feedback=result.feedback.to_dict() if result.feedback else None,
+        notes=list(interpretation.notes),
+        interpreter_error=interpretation.error,
+        model_calls=list(interpretation.model_calls),
+        time={
+            "model_s": round(interpretation.model_time_s, 6),
+            "task_planning_s": float(result.stats.get("task_planning_s", 0.0)),
+            "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0)),
+        },
+        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
+    )
+
+
+def run_episode(
+    interpreter: Interpreter,
+    spec: EpisodeSpec,
+    *,
+    max_cp: int = 3,
+    seed: int = 0,
+    budget: TampBudget | None = None,
+    domain: Domain | None = None,
+    knowledge: DomainKnowledge | None = None,
+    image_png: bytes | None = None,
+    progress: Progress | None = None,
+    cache: KitchenCache | None = None,
+) -> EpisodeRecord:
+    """Run Algorithm 1 for one instruction in one scene and return the episode record."""
+    domain = domain or load_domain()
+    knowledge = knowledge or load_knowledge()
+    budget = budget or TampBudget(seed=seed)
+    cache = cache or KitchenCache()
+    began = time.perf_counter()
+    observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
+    attempts: list[Attempt] = []
+
+    interpretation = interpreter.initial(spec.instruction, observation, knowledge)
+    initial_text = interpretation.problem_text
+    result = _tamp(domain, initial_text, spec, budget, cache, interpretation)
+    attempts.append(_attempt(0, initial_text, interpretation, result))
+    if progress:
+        progress(attempts[-1])
+    history = History()
+    last_text = initial_text
+    while not result.success and len(attempts) - 1 < max_cp:
+        feedback = result.feedback
+        assert feedback is not None
+        interpretation = interpreter.revise(initial_text, feedback, history)
+        last_text = interpretation.problem_text
+        history = history.appended(last_text, feedback)
+        result = _tamp(domain, last_text, spec, budget, cache, interpretation)
+        attempts.append(_attempt(len(attempts), last_text, interpretation, result))
+        if progress:
+            progress(attempts[-1])
+
+    return _finish(interpreter.name, "vilain-tamp", spec, attempts, result, max_cp, seed, began, domain,
+                   final_problem_text=last_text)
+
+
+def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: list[Attempt], result: TampResult,
+            max_cp: int, seed: int, began: float, domain: Domain, final_problem_text: str | None) -> EpisodeRecord:
+    plan_found = result.success
+    goal_reached: bool | None = None
+    check: dict[str, Any] | None = None
+    quality: dict[str, Any] | None = None
+    if spec.ground_truth is not None:
+        if plan_found:
+            validation = validate_plan(domain, spec.ground_truth, result.plan)
+            goal_reached = validation.valid and validation.goal_reached
+            check = validation.to_dict()
+        if final_problem_text is not None:
+            parsed = parse_problem(final_problem_text, domain)
+            if parsed.problem is not None:
+                steps = result.plan if plan_found else None
+                quality = compare_problems(parsed.problem, spec.ground_truth, steps, domain).to_dict()
+    success = plan_found and (goal_reached is not False)
+    times = {
+        "total_s": round(time.perf_counter() - began, 6),
+        "model_s": round(sum(a.time["model_s"] for a in attempts), 6),
+        "task_planning_s": round(sum(a.time["task_planning_s"] for a in attempts), 6),
+        "motion_planning_s": round(sum(a.time["motion_planning_s"] for a in attempts), 6),
+    }
+    last_feedback = attempts[-1].feedback
+    return EpisodeRecord(
+        instruction=spec.instruction,
+        interpreter=interpreter_name,
+        method=method,
+        max_cp=max_cp,
+        seed=seed,
+        success=success,
+        plan_found=plan_found,
+        goal_reached_on_ground_truth=goal_reached,
+        plan=[str(s) for s in result.plan] if plan_found else [],
+        attempts=attempts,
+        tp_attempts=sum(int(a.stats.get("tp_attempts", 0)) for a in attempts),
+        mp_attempts=sum(int(a.stats.get("mp_attempts", 0)) for a in attempts),
+        time=times,
+        task=spec.task,
+        problem_id=spec.problem_id,
+        robots=list(spec.robots) if spec.robots else None,
+        scene_source=spec.scene_source,
+        scene=scene_to_dict(spec.scene),
+        ground_truth_check=check,
+        problem_quality=quality,
+        failure_mode=classify_failure(success, plan_found, goal_reached, last_feedback),
+    )
+
+
+def run_baseline_episode(
+    planner: Any,
+    spec: EpisodeSpec,
+    *,
+    max_cp: int = 3,
+    seed: int = 0,
+    budget: TampBudget | None = None,
+    domain: Domain | None = None,
+    knowledge: DomainKnowledge | None = None,
+    image_png: bytes | None = None,
+    progress: Progress | None = None,
+    cache: KitchenCache | None = None,
+) -> EpisodeRecord:
+    """The VLM-as-a-planner baseline in the same corrective loop: plans in, motion feedback out."""
+    domain = domain or load_domain()
+    knowledge = knowledge or load_knowledge()
+    budget = budget or TampBudget(seed=seed)
+    cache = cache or KitchenCache()
+    began = time.perf_counter()
+    observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
+    attempts: list[Attempt] = []
+    proposal = planner.initial_plan(spec.instruction, observation, knowledge)
+    initial_steps = list(proposal.steps)
+    result = _realise(proposal, spec, budget, cache)
+    attempts.append(_plan_attempt(0, proposal, result))
+    if progress:
+        progress(attempts[-1])
+    history = History()
+    while not result.success and len(attempts) - 1 < max_cp:
+        feedback = result.feedback
+        proposal = planner.revise_plan(initial_steps, feedback, history)
+        history = history.appended(" ".join(str(s) for s in proposal.steps), feedback)
+        result = _realise(proposal, spec, budget, cache)
+        attempts.append(_plan_attempt(len(attempts), proposal, result))
+        if progress:
+            progress(attempts[-1])
+    return _finish(getattr(planner, "name", "baseline"), "baseline", spec, attempts, result, max_cp, seed, began,
+                   domain, final_problem_text=None)
+
+
+def _realise(proposal: Any, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache) -> TampResult:
+    if proposal.error and not proposal.steps:
+        fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
+                      f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
+        return TampResult(False, [], [], fb, {"tp_attempts": 0, "mp_attempts": 0})
+    steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.steps]
+    return realise_plan(steps, spec.scene, budget, cache=cache)
+
+
+def _plan_attempt(index: int, proposal: Any, result: TampResult) -> Attempt:
+    return Attempt(
+        index=index,
+        problem_text="",
+        plan=[str(s) for s in proposal.steps],
+        success=result.success,
+        feedback=result.feedback.to_dict() if result.feedback else None,
+        notes=list(getattr(proposal, "notes", [])),
+        interpreter_error=getattr(proposal, "error", None),
+        model_calls=list(getattr(proposal, "model_calls", [])),
+        time={"model_s": round(getattr(proposal, "model_time_s", 0.0), 6), "task_planning_s": 0.0,
+              "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0))},
+        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
+    )
+
+
+__all__ = ["run_episode", "run_baseline_episode", "InputError"]
