@@ -46,7 +46,7 @@ def test_a_good_json_plan_becomes_plan_steps(openai_server, make_model, observat
     prompt = texts(planner_request)
     assert "Instruction: Slice the carrot." in prompt
     assert "(equip_tool ?robot - robot ?tool - tool ?holder - location ?obj - food): ?robot, with an empty hand" in prompt
-    assert "- knife_holder - location: knife_holder is a dark block" in prompt
+    assert "- knife_holder - location: knife_holder is a small dark block" in prompt
     assert planner_request.response_format["json_schema"]["name"] == "plan"
 
 
