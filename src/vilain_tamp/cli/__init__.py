@@ -24,6 +24,7 @@ COMMAND_MODULES = [
     "tamp_command",
     "dataset_command",
     "episode_commands",
+    "eval_command",
 ]
 
 

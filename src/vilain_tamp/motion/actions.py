@@ -305,16 +305,14 @@ def destination_unreachable(name: str):
 
     def hopeless(state: InterfaceState, failures) -> bool:
         placing = [f for f in failures if phase in f.stage_path]
-        after = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] not in (phase,)
-                 and not f.stage_path[2].startswith("grasp_") and f.stage_path.index(f.stage_path[2]) == 2
-                 and _after_place(f.stage_path[2])]
-        return bool(placing) and all(f.kind == "no_ik" for f in placing) and not after
+        later = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] in _AFTER_PLACE]
+        return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later
 
     return hopeless
 
 
-def _after_place(stage_name: str) -> bool:
-    return stage_name in ("move to pre-place", "lower object", "release object", "retreat", "return home")
+# the stages that follow the choice of a place pose in `_place_phase`
+_AFTER_PLACE = ("move to pre-place", "lower object", "release object", "retreat", "forget contact", "return home")
 
 
 def _pick(step: StepRef, world: MotionWorld) -> ActionContainer:

@@ -63,6 +63,11 @@ def _attempt(index: int, text: str, interpretation: Interpretation, result: Tamp
     )
 
 
+def _defaults(domain, knowledge, budget, cache, seed):
+    return (domain or load_domain(), knowledge or load_knowledge(), budget or TampBudget(seed=seed),
+            cache or KitchenCache())
+
+
 def run_episode(
     interpreter: Interpreter,
     spec: EpisodeSpec,
@@ -77,10 +82,7 @@ def run_episode(
     cache: KitchenCache | None = None,
 ) -> EpisodeRecord:
     """Run Algorithm 1 for one instruction in one scene and return the episode record."""
-    domain = domain or load_domain()
-    knowledge = knowledge or load_knowledge()
-    budget = budget or TampBudget(seed=seed)
-    cache = cache or KitchenCache()
+    domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
     attempts: list[Attempt] = []
@@ -171,10 +173,7 @@ def run_baseline_episode(
     cache: KitchenCache | None = None,
 ) -> EpisodeRecord:
     """The VLM-as-a-planner baseline in the same corrective loop: plans in, motion feedback out."""
-    domain = domain or load_domain()
-    knowledge = knowledge or load_knowledge()
-    budget = budget or TampBudget(seed=seed)
-    cache = cache or KitchenCache()
+    domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
     attempts: list[Attempt] = []
