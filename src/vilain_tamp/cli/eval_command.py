@@ -1,0 +1,196 @@
+"""`vilain-tamp eval`: sweep the benchmark, log every episode, write summary.json and report.md."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, Callable
+
+from vilain_tamp.cli.episode_commands import add_model_arguments, method_settings
+from vilain_tamp.errors import InputError
+
+if TYPE_CHECKING:
+    from vilain_tamp.evaluation import SweepGrid
+
+MAX_LISTED = 10  # failures and skipped lines printed one per line, then a count
+
+
+def _counts(flag: str) -> Callable[[str], tuple[int, ...]]:
+    """A comma-separated list of non-negative integers, e.g. "0,1,3"."""
+
+    def parse(text: str) -> tuple[int, ...]:
+        items = [item.strip() for item in text.split(",") if item.strip()]
+        if not items:
+            raise argparse.ArgumentTypeError(f"expected comma-separated whole numbers such as 0,1,3, got {text!r}")
+        values = []
+        for item in items:
+            if not (item.isascii() and item.isdigit()):
+                raise argparse.ArgumentTypeError(f"expected comma-separated whole numbers such as 0,1,3, got {text!r}")
+            values.append(int(item))
+        return tuple(sorted(set(values)))
+
+    parse.__name__ = flag  # argparse names the type in its message
+    return parse
+
+
+def _positive(text: str) -> int:
+    if not (text.strip().isascii() and text.strip().isdigit()) or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text!r}")
+    return int(text)
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
+    return value
+
+
+def _names(text: str) -> list[str]:
+    return list(dict.fromkeys(item.strip() for item in text.split(",") if item.strip()))
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "eval", help="run a benchmark sweep and write results.jsonl, summary.json and report.md",
+        description="Run the cross product tasks × problems × methods × N_CP,max × ICL × samples, one fresh "
+        "process per episode. Each finished episode is appended to DIR/results.jsonl at once (its full record "
+        "goes to DIR/episodes/), so an interrupted sweep continues with --resume. At the end DIR/summary.json "
+        "and DIR/report.md (with PNG figures) are rebuilt from results.jsonl; --report-only rebuilds them alone.",
+        conflict_handler="resolve")
+    sweep = parser.add_argument_group("the sweep")
+    sweep.add_argument("--tasks", default="all", help="comma-separated benchmark tasks, or all (default)")
+    sweep.add_argument("--methods", default="vilain-tamp",
+                       help="comma-separated: vilain-tamp, baseline (default vilain-tamp)")
+    sweep.add_argument("--interpreter", default="rules",
+                       help="rules (offline, default) or vilain (a model); comma-separated for both")
+    sweep.add_argument("--max-cp", type=_counts("--max-cp"), default="0,1,3", metavar="N,..",
+                       help="values of N_CP,max (default 0,1,3)")
+    sweep.add_argument("--samples", type=_positive, default=1, metavar="K",
+                       help="samples per problem: sample k uses seed S+k (and, with the rules interpreter, "
+                       "the k-th wording of the instruction: the instruction, then its paraphrases)")
+    sweep.add_argument("--seed", type=int, default=0, metavar="S", help="seed of sample 0 (default 0)")
+    sweep.add_argument("--workers", type=_positive, metavar="W", help="episodes at once (default: the CPUs available)")
+    sweep.add_argument("--motion-time", type=_seconds, default=30.0, metavar="S",
+                       help="motion planning budget per attempt (s)")
+    sweep.add_argument("--limit", type=_positive, help=argparse.SUPPRESS)  # first N problems per task (tests)
+    sweep.add_argument("--problems", type=_counts("--problems"), help=argparse.SUPPRESS)  # these problems only (tests)
+    output = parser.add_argument_group("output")
+    output.add_argument("--out", required=True, metavar="DIR",
+                        help="where results.jsonl, episodes/, summary.json and report.md go")
+    output.add_argument("--resume", action="store_true", help="skip the episodes already in DIR/results.jsonl")
+    output.add_argument("--report-only", action="store_true",
+                        help="only rebuild summary.json and report.md from DIR/results.jsonl")
+    output.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_model_arguments(parser)
+    sweep.add_argument("--icl", type=_counts("--icl"), default="0", metavar="N,..",  # replaces run's single --icl
+                       help="numbers of in-context examples (default 0; used by model methods)")
+    parser.set_defaults(func=run_eval)
+
+
+def _grid(args: argparse.Namespace) -> "SweepGrid":
+    from vilain_tamp.benchmark.dataset import TASKS
+    from vilain_tamp.evaluation import SweepGrid, split_runnable
+    from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS
+
+    tasks = list(TASKS) if args.tasks.strip() == "all" else _names(args.tasks)
+    if not tasks:
+        raise InputError("--tasks: name at least one task, or all")
+    for task in tasks:
+        if task not in TASKS:
+            raise InputError(f"--tasks: no task '{task}' (tasks: {', '.join(TASKS)}, or all)")
+    methods, interpreters = _names(args.methods), _names(args.interpreter)
+    for flag, given, known in (("--methods", methods, METHODS), ("--interpreter", interpreters, INTERPRETERS)):
+        if not given:
+            raise InputError(f"{flag}: name at least one of {', '.join(known)}")
+        for name in given:
+            if name not in known:
+                raise InputError(f"{flag}: unknown value '{name}' (choose from {', '.join(known)})")
+    if args.seed < 0:
+        raise InputError(f"--seed must be 0 or more, got {args.seed}")
+    base = argparse.Namespace(**{**vars(args), "icl": 0})
+    candidates = [method_settings(base, interpreter=i, method=m) for m in methods for i in interpreters]
+    runnable, refused = split_runnable(candidates)
+    if not runnable:
+        if len(refused) == 1:
+            raise InputError(refused[0].line())
+        for refusal in refused:
+            print(f"vilain-tamp eval: {refusal.line()}", file=sys.stderr)
+        raise InputError("none of the requested methods can run")
+    for refusal in refused:
+        print(f"vilain-tamp eval: {refusal.line()}; running the others", file=sys.stderr)
+    return SweepGrid(tasks=tuple(tasks), settings=tuple(runnable), max_cps=args.max_cp, icls=args.icl,
+                     samples=args.samples, seed=args.seed, limit=args.limit, problems=args.problems,
+                     motion_time_s=args.motion_time)
+
+
+def _print_listed(messages: list[str], what: str) -> None:
+    for message in messages[:MAX_LISTED]:
+        print(f"vilain-tamp eval: {message}", file=sys.stderr)
+    if len(messages) > MAX_LISTED:
+        print(f"vilain-tamp eval: ... and {len(messages) - MAX_LISTED} more {what}", file=sys.stderr)
+
+
+def _rebuild(out: Path) -> None:
+    from vilain_tamp.evaluation import rebuild
+    from vilain_tamp.evaluation.labels import cp_label, task_label
+
+    outputs = rebuild(out)
+    _print_listed([s.message(out / "results.jsonl") for s in outputs.skipped], "unreadable lines skipped")
+    for row in outputs.summary.rows:
+        print(f"{task_label(row.task):22s} {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} "
+              f"ICL={row.icl}  n={row.n:<4d} success {100 * row.success_rate:5.1f}%  "
+              f"#TP {row.tp_mean:.2f}  #MP {row.mp_mean:.2f}  time {row.time_mean_s:.2f} ± {row.time_sd_s:.2f} s")
+    errors = sum(row.errors for row in outputs.summary.overall_rows())
+    if errors:
+        print(f"note: {errors} episodes ended early with an input or model error; they count as failures "
+              f"(their records in {out / 'episodes'} say why)")
+    print(f"wrote {outputs.summary_path} and {outputs.report_path} ({outputs.summary.episodes} episodes)")
+
+
+def run_eval(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out: {out} is a file, not a directory")
+    try:
+        return _eval(args, out)
+    except OSError as error:  # a full disk, a read-only or vanished directory
+        raise InputError(f"cannot use {error.filename or out}: {error.strerror or error}") from None
+
+
+def _eval(args: argparse.Namespace, out: Path) -> int:
+    if args.report_only:
+        if not (out / "results.jsonl").is_file():
+            raise InputError(f"no results.jsonl in {out}: run the sweep first")
+        _rebuild(out)
+        return 0
+    from vilain_tamp.evaluation import default_workers, expand, run_sweep
+
+    grid = _grid(args)
+    jobs = expand(grid)
+    if not jobs:
+        raise InputError("the sweep has no episodes")
+    workers = args.workers or default_workers()
+    try:
+        outcome = run_sweep(jobs, out, workers=workers, resume=args.resume, show_progress=not args.no_progress)
+    except KeyboardInterrupt:
+        import gc
+
+        gc.collect()  # release the pool's semaphores now: the CLI may leave through os._exit
+        print(f"vilain-tamp eval: interrupted; finished episodes are in {out / 'results.jsonl'}: "
+              "rerun with --resume to continue", file=sys.stderr)
+        return 130
+    _print_listed([f"{key.slug()}: not recorded: {message}" for key, message in outcome.failed], "episodes not recorded")
+    ran = outcome.planned - outcome.already_done
+    print(f"ran {ran} of {outcome.planned} episodes ({outcome.already_done} already recorded) with {workers} "
+          f"worker{'s' if workers != 1 else ''} in {outcome.wall_s:.1f} s")
+    _rebuild(out)
+    if outcome.failed:
+        print(f"vilain-tamp eval: {len(outcome.failed)} episodes could not run; rerun with --resume to retry them",
+              file=sys.stderr)
+        return 1
+    return 0

@@ -1,0 +1,79 @@
+"""The sweep as a list of episode jobs: tasks × problems × methods × N_CP,max × ICL × samples.
+
+Sample k of a problem runs with seed S+k; with the rules interpreter it also reads the k-th
+wording of the instruction (the instruction itself, then paraphrase 1, 2, ... cyclically), so
+repeated samples of a deterministic interpreter still measure something. A model interpreter
+keeps the instruction and varies only the seed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from vilain_tamp.benchmark.dataset import BenchmarkProblem, list_problems
+from vilain_tamp.errors import InputError
+from vilain_tamp.evaluation.keys import EpisodeKey
+from vilain_tamp.pipeline.methods import MethodSettings
+
+
+@dataclass(frozen=True)
+class SweepGrid:
+    """The axes of a sweep. `settings` holds one runnable MethodSettings per (method, interpreter)."""
+
+    tasks: tuple[str, ...]
+    settings: tuple[MethodSettings, ...]
+    max_cps: tuple[int, ...]
+    icls: tuple[int, ...]
+    samples: int = 1
+    seed: int = 0
+    limit: int | None = None  # only the first N problems of each task (tests, quick looks)
+    problems: tuple[int, ...] | None = None  # only these problem numbers of each task (tests)
+    motion_time_s: float = 30.0
+
+
+@dataclass(frozen=True)
+class EpisodeJob:
+    """Everything a worker process needs to run one episode (small and picklable)."""
+
+    key: EpisodeKey
+    seed: int
+    instruction: str
+    paraphrase: int  # 0 = the problem's instruction, k = its k-th paraphrase
+    settings: MethodSettings
+    motion_time_s: float
+
+
+def wording(problem: BenchmarkProblem, sample: int) -> tuple[str, int]:
+    """The instruction text of sample k and which wording it is (0 = the instruction)."""
+    texts = (problem.instruction, *problem.paraphrases)
+    index = sample % len(texts)
+    return texts[index], index
+
+
+def expand(grid: SweepGrid) -> list[EpisodeJob]:
+    """Every episode of the grid, in key order."""
+    jobs: list[EpisodeJob] = []
+    for task in grid.tasks:
+        problems = list_problems(task)
+        if grid.problems is not None:
+            numbers = {p.number for p in problems}
+            for number in grid.problems:
+                if number not in numbers:
+                    raise InputError(f"--problems: task '{task}' has no problem {number} (problems 1 to {len(problems)})")
+            problems = [p for p in problems if p.number in grid.problems]
+        if grid.limit is not None:
+            problems = problems[: grid.limit]
+        for problem in problems:
+            for settings in grid.settings:
+                for max_cp in grid.max_cps:
+                    for icl in grid.icls:
+                        for sample in range(grid.samples):
+                            if settings.interpreter == "rules":
+                                text, index = wording(problem, sample)
+                            else:
+                                text, index = problem.instruction, 0
+                            key = EpisodeKey(task, problem.number, settings.method, settings.interpreter,
+                                             max_cp, icl, sample)
+                            jobs.append(EpisodeJob(key, grid.seed + sample, text, index,
+                                                   replace(settings, icl=icl), grid.motion_time_s))
+    return sorted(jobs, key=lambda job: job.key.sort_key())

@@ -1,0 +1,66 @@
+"""The key of one episode of a sweep: what makes it distinct from every other episode.
+
+results.jsonl, the episode files and `--resume` all name episodes by this key, and the summary
+orders by it, so results never depend on the order in which workers finished.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+from vilain_tamp.benchmark.dataset import TASKS
+
+
+@dataclass(frozen=True)
+class EpisodeKey:
+    """Task, problem, method, interpreter, N_CP,max, ICL examples and sample index."""
+
+    task: str
+    problem: int
+    method: str
+    interpreter: str
+    max_cp: int
+    icl: int
+    sample: int
+
+    def slug(self) -> str:
+        """A file name for the episode record (unique per key, readable)."""
+        return (f"{self.task}-{self.problem:02d}-{self.method}-{self.interpreter}"
+                f"-cp{self.max_cp}-icl{self.icl}-s{self.sample}")
+
+    def sort_key(self) -> tuple:
+        """Benchmark task order first, then the numeric and named fields."""
+        return (task_rank(self.task), self.task, self.problem, self.method, self.interpreter, self.max_cp,
+                self.icl, self.sample)
+
+    def setting(self) -> tuple[str, str, int, int]:
+        """What a summary row groups by besides the task: method, interpreter, max_cp, icl."""
+        return (self.method, self.interpreter, self.max_cp, self.icl)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> "EpisodeKey":
+        """Read the key fields of a results line; ValueError names the first bad field."""
+        values: dict[str, Any] = {}
+        for f in fields(EpisodeKey):
+            if f.name not in data:
+                raise ValueError(f"missing key field '{f.name}'")
+            value = data[f.name]
+            wanted = int if f.type in ("int", int) else str
+            if wanted is int and (isinstance(value, bool) or not isinstance(value, int) or value < 0):
+                raise ValueError(f"key field '{f.name}' must be a non-negative integer, got {value!r}")
+            if wanted is str and (not isinstance(value, str) or not value):
+                raise ValueError(f"key field '{f.name}' must be a non-empty string, got {value!r}")
+            values[f.name] = value
+        return EpisodeKey(**values)
+
+
+KEY_FIELDS = tuple(f.name for f in fields(EpisodeKey))
+
+
+def task_rank(task: str) -> int:
+    """Position of a task in the benchmark (unknown tasks, e.g. from newer data, sort last)."""
+    return TASKS.index(task) if task in TASKS else len(TASKS)

@@ -1,0 +1,36 @@
+"""summary.json and report.md (with its figures), rebuilt from results.jsonl alone.
+
+The sweep calls this when it ends and `--report-only` calls it on its own, so the outputs of a
+resumed, interrupted or hand-repaired sweep are always those of the lines in results.jsonl.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from vilain_tamp.evaluation.report import write_report
+from vilain_tamp.evaluation.results_file import RESULTS_NAME, SkippedLine, read_results
+from vilain_tamp.evaluation.summary import Summary, summarize
+
+SUMMARY_NAME = "summary.json"
+
+
+@dataclass
+class Outputs:
+    """What was rebuilt, and which lines of results.jsonl were skipped."""
+
+    summary: Summary
+    summary_path: Path
+    report_path: Path
+    skipped: list[SkippedLine]
+
+
+def rebuild(out: Path) -> Outputs:
+    """Read out/results.jsonl and write out/summary.json, out/report.md and the PNGs."""
+    results = read_results(out / RESULTS_NAME)
+    summary = summarize(results.lines, [s.number for s in results.skipped])
+    out.mkdir(parents=True, exist_ok=True)
+    summary_path = summary.write(out / SUMMARY_NAME)
+    report_path = write_report(summary, out)
+    return Outputs(summary, summary_path, report_path, results.skipped)

@@ -1,0 +1,188 @@
+"""report.md: the sweep's figures and tables, each with a note on how to read it next to the paper.
+
+Everything here is computed from the summary, which is computed from results.jsonl alone, so
+`vilain-tamp eval --report-only` can rebuild the report at any time (after a resume, say).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, task_label
+from vilain_tamp.evaluation.plots import combos, draw_all
+from vilain_tamp.evaluation.summary import OVERALL, Summary
+from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+
+REPORT_NAME = "report.md"
+
+# The paper's Table 1 (ViLaIn-TAMP-CP with GPT-4o): %SR without ICL and with one ICL example.
+PAPER_TABLE1_SR = {
+    "pick_and_place": (92.0, 92.0),
+    "pick_obstacle_dual": (84.4, 89.0),
+    "pick_obstacle_single": (40.0, 49.0),
+    "slice_food": (90.0, 98.0),
+    "slice_and_serve": (80.0, 86.0),
+}
+
+
+def _pct(value: float) -> str:
+    return f"{100 * value:.1f}"
+
+
+def _label(summary: Summary, method: str, interpreter: str, icl: int) -> str:
+    return method_label(method, interpreter, icl, show_icl=len({r.icl for r in summary.rows}) > 1)
+
+
+def _success_paragraph(summary: Summary) -> str:
+    parts = []
+    for method, interpreter, icl in combos(summary):
+        rates = sorted((r.max_cp, r.success_rate) for r in summary.overall_rows()
+                       if (r.method, r.interpreter, r.icl) == (method, interpreter, icl))
+        text = ", ".join(f"{_pct(rate)}% with {cp_label(cp)}" for cp, rate in rates)
+        parts.append(f"{_label(summary, method, interpreter, icl)}: {text}")
+    return (
+        "Read it like the paper's main-results figure (Fig. \"Comparison of ViLaIn-TAMP and the baseline\"): "
+        "one group of bars per task, hatched bars without corrective planning (N_CP,max = 0), solid bars "
+        "with the largest N_CP,max of the sweep. In the paper (GPT-4o, N_CP,max = 3) ViLaIn-TAMP-CP is best on "
+        "every task, the baseline trails by 17.5 points on average, and CP lifts both by a large margin. "
+        "A trial succeeds when a complete, collision-free plan is found and it reaches the ground-truth goal "
+        "from the ground-truth initial state. Pooled over the tasks here: " + "; ".join(parts) + "."
+    )
+
+
+def _failure_paragraph(summary: Summary) -> str:
+    parts = []
+    for row in sorted(summary.overall_rows(), key=lambda r: (r.method, r.interpreter, r.icl, r.max_cp)):
+        worst = max(FAILURE_MODES, key=lambda mode: row.failure_modes[mode])
+        total = sum(row.failure_modes.values())
+        name = f"{_label(summary, row.method, row.interpreter, row.icl)}, {cp_label(row.max_cp)}"
+        if total == 0:
+            parts.append(f"{name}: no failures")
+        else:
+            parts.append(f"{name}: {_pct(total)}% of trials fail, most often {MODE_LABELS[worst]} "
+                         f"({_pct(row.failure_modes[worst])}%)")
+    return (
+        "As in the paper's failure-modes figure, each failed trial is counted once, under the mode of its last "
+        "attempt, and the bars are rates over all trials (a bar's height is 100% minus the success rate). "
+        "The paper finds mode (4), a valid plan for the wrong goal, mostly in the baseline and never in "
+        "ViLaIn-TAMP, whose symbolic planner plans for the stated goal; mode (1) comes from misdetected objects "
+        "and mode (3) from incomplete or contradictory predicates. Here: " + "; ".join(parts) + "."
+    )
+
+
+def _cp_paragraph(summary: Summary) -> str:
+    parts = []
+    for method, interpreter, icl in combos(summary):
+        rates = sorted((r.max_cp, r.success_rate) for r in summary.overall_rows()
+                       if (r.method, r.interpreter, r.icl) == (method, interpreter, icl))
+        parts.append(f"{_label(summary, method, interpreter, icl)}: "
+                     + " → ".join(f"{_pct(rate)}% (N={cp})" for cp, rate in rates))
+    return (
+        "The paper's corrective-planning figure plots success against N_CP,max ∈ {0, 1, 3}: ViLaIn-TAMP-No-CP "
+        "averages 45% and every extra round of feedback-driven revision helps. Each line here is a task, the "
+        "dashed line pools every trial. Pooled: " + "; ".join(parts) + "."
+    )
+
+
+def _metrics_table(summary: Summary, method: str, interpreter: str, max_cp: int) -> list[str]:
+    mine = [r for r in summary.rows if (r.method, r.interpreter, r.max_cp) == (method, interpreter, max_cp)]
+    icls = sorted({r.icl for r in mine})
+    rows = {(r.task, r.icl): r for r in mine}
+    tasks = [t for t in dict.fromkeys(r.task for r in summary.rows) if any((t, i) in rows for i in icls)]
+    names = ("%SR", "#TP", "#MP", "Mean s", "SD s", "n")
+    head = ["Task"] + [f"{name} (ICL={icl})" if len(icls) > 1 else name for icl in icls for name in names]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for task in tasks:
+        cells = [task_label(task)]
+        for icl in icls:
+            row = rows.get((task, icl))
+            cells += ([_pct(row.success_rate), f"{row.tp_mean:.2f}", f"{row.mp_mean:.2f}", f"{row.time_mean_s:.2f}",
+                       f"{row.time_sd_s:.2f}", str(row.n)] if row else ["–"] * 6)
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def _table_section(summary: Summary) -> list[str]:
+    out = [
+        "## Planning metrics (the paper's Table 1)", "",
+        "%SR success rate, #TP mean task-planning attempts (Fast Downward calls), #MP mean motion-planning "
+        "attempts (skeletons sent to the motion level), Mean/SD the planning time of a trial in seconds (the "
+        "whole episode: interpretation, model calls, task and motion planning; SD over trials, n − 1). The "
+        "paper's Table 1 is ViLaIn-TAMP-CP with GPT-4o; compare its columns with the largest N_CP,max below. "
+        "Times are not comparable across machines, and ours include no model latency for the rules interpreter.",
+        "",
+    ]
+    settings = sorted({(r.method, r.interpreter, r.max_cp) for r in summary.rows})
+    for method, interpreter, max_cp in settings:
+        out += [f"### {method_label(method, interpreter, 0, False)}, {cp_label(max_cp)}", ""]
+        out += _metrics_table(summary, method, interpreter, max_cp) + [""]
+    out += ["Paper, Table 1 (GPT-4o, ViLaIn-TAMP-CP), %SR:", "",
+            "| Task | without ICL | ICL = 1 |", "|---|---|---|"]
+    for task, (without, with_icl) in PAPER_TABLE1_SR.items():
+        out.append(f"| {task_label(task)} | {without:.1f} | {with_icl:.1f} |")
+    return out + [""]
+
+
+def _quality_section(summary: Summary) -> list[str]:
+    rows = [r for r in summary.rows if r.problem_quality]
+    if not rows:
+        return []
+    out = ["## Problem quality against the ground truth", "",
+           "Mean F1 of the final problem's objects, initial facts and goal against the ground-truth problem "
+           "(episodes whose final problem parsed), and how often the plan found also solves the ground truth.", "",
+           "| Task | Setting | n | objects F1 | init F1 | goal F1 | exact | plan solves GT |",
+           "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        q = r.problem_quality or {}
+        f1 = [f"{q[k]:.3f}" if isinstance(q.get(k), float) else "–" for k in ("objects_f1", "init_f1", "goal_f1")]
+        setting = f"{_label(summary, r.method, r.interpreter, r.icl)}, {cp_label(r.max_cp)}"
+        out.append(f"| {task_label(r.task)} | {setting} | {q.get('n')} | " + " | ".join(f1)
+                   + f" | {_pct(q.get('exact_rate', 0.0))}% | "
+                   f"{_pct(q.get('plan_solves_ground_truth_rate', 0.0))}% |")
+    return out + [""]
+
+
+def _usage_section(summary: Summary) -> list[str]:
+    rows = [r for r in summary.overall_rows() if r.model_usage]
+    if not rows:
+        return []
+    out = ["## Model usage", "", "| Setting | calls | cached | failed | prompt tokens | completion tokens | latency s |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        u = r.model_usage or {}
+        out.append(f"| {_label(summary, r.method, r.interpreter, r.icl)}, {cp_label(r.max_cp)} | {u['calls']} | "
+                   f"{u['cached_calls']} | {u['failed_calls']} | {u['prompt_tokens']} | {u['completion_tokens']} | "
+                   f"{u['latency_s']:.1f} |")
+    return out + [""]
+
+
+def render_report(summary: Summary, figures: dict[str, Path]) -> str:
+    """The markdown text; figures are linked by file name (they sit beside report.md)."""
+    tasks = [task_label(r.task) for r in summary.rows if r.task != OVERALL]
+    out = ["# ViLaIn-TAMP evaluation", "",
+           f"{summary.episodes} episodes over {len(dict.fromkeys(tasks))} tasks, "
+           f"{len({r.setting() for r in summary.rows})} settings (method, interpreter, N_CP,max, ICL). "
+           "Rebuild with `vilain-tamp eval --out DIR --report-only`; numbers are in summary.json.", ""]
+    if summary.skipped_lines:
+        out += [f"Skipped unreadable lines of results.jsonl: {', '.join(map(str, summary.skipped_lines))}.", ""]
+    if not summary.rows:
+        return "\n".join(out + ["No episodes yet.", ""])
+    out += ["## Success rate per task", "", f"![success rate per task]({figures['success'].name})", "",
+            _success_paragraph(summary), "",
+            "## Failure modes", "", f"![failure modes]({figures['failure_modes'].name})", "",
+            _failure_paragraph(summary), "",
+            "## Effect of corrective planning", "", f"![success against N_CP,max]({figures['cp'].name})", "",
+            _cp_paragraph(summary), ""]
+    out += _table_section(summary) + _quality_section(summary) + _usage_section(summary)
+    return "\n".join(out)
+
+
+def write_report(summary: Summary, directory: Path) -> Path:
+    """Draw the figures and write report.md into `directory`."""
+    figures = draw_all(summary, directory)
+    path = directory / REPORT_NAME
+    path.write_text(render_report(summary, figures), encoding="utf-8")
+    return path
+
+
+__all__ = ["REPORT_NAME", "render_report", "write_report"]

@@ -1,0 +1,127 @@
+"""One line of results.jsonl: an episode's key and the summary fields the metrics are made of.
+
+The line leaves out the bulky parts of the record (scene, problems, trajectories, model calls);
+those are in episodes/<key>.json. Summary and report are computed from these lines alone, so
+they can be rebuilt after a resume without rerunning anything.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from vilain_tamp.evaluation.failures import failure_mode_of
+from vilain_tamp.evaluation.keys import EpisodeKey
+from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+
+QUALITY_PARTS = ("objects", "init", "goal")
+QUALITY_SCORES = ("precision", "recall", "f1")
+TIME_FIELDS = ("total_s", "model_s", "task_planning_s", "motion_planning_s")
+
+
+@dataclass(frozen=True)
+class ResultLine:
+    """The summary of one finished episode."""
+
+    key: EpisodeKey
+    seed: int
+    instruction: str
+    paraphrase: int
+    success: bool
+    plan_found: bool
+    goal_reached_on_ground_truth: bool | None
+    tp_attempts: int
+    mp_attempts: int
+    attempts: int
+    plan_length: int
+    time: dict[str, float]
+    failure_mode: str | None
+    problem_quality: dict[str, Any] | None
+    model_usage: dict[str, Any] | None
+    error: str | None
+    episode: str  # the full record, relative to the sweep directory
+
+    def to_dict(self) -> dict[str, Any]:
+        data = self.key.to_dict()
+        for name in ("seed", "instruction", "paraphrase", "success", "plan_found", "goal_reached_on_ground_truth",
+                     "tp_attempts", "mp_attempts", "attempts", "plan_length", "time", "failure_mode",
+                     "problem_quality", "model_usage", "error", "episode"):
+            data[name] = getattr(self, name)
+        return data
+
+    @staticmethod
+    def from_record(key: EpisodeKey, record: dict[str, Any], paraphrase: int, episode: str) -> "ResultLine":
+        """The line of a finished episode record (an `EpisodeRecord.to_dict()`)."""
+        return ResultLine(
+            key=key,
+            seed=int(record["seed"]),
+            instruction=record["instruction"],
+            paraphrase=paraphrase,
+            success=bool(record["success"]),
+            plan_found=bool(record["plan_found"]),
+            goal_reached_on_ground_truth=record.get("goal_reached_on_ground_truth"),
+            tp_attempts=int(record["tp_attempts"]),
+            mp_attempts=int(record["mp_attempts"]),
+            attempts=len(record.get("attempts") or []),
+            plan_length=len(record.get("plan") or []),
+            time={name: float(record["time"].get(name, 0.0)) for name in TIME_FIELDS},
+            failure_mode=failure_mode_of(record),
+            problem_quality=compact_quality(record.get("problem_quality")),
+            model_usage=record.get("model_usage"),
+            error=record.get("error"),
+            episode=episode,
+        )
+
+    @staticmethod
+    def from_dict(data: Any) -> "ResultLine":
+        """Read a parsed line strictly; ValueError says what is wrong with it."""
+        if not isinstance(data, dict):
+            raise ValueError("not a JSON object")
+        key = EpisodeKey.from_dict(data)
+        _need(data, "success", bool)
+        _need(data, "plan_found", bool)
+        for name in ("seed", "tp_attempts", "mp_attempts"):
+            _need(data, name, int)
+        time = data.get("time")
+        if not isinstance(time, dict) or not _is_number(time.get("total_s")):
+            raise ValueError("'time' must be an object with a number 'total_s'")
+        mode = data.get("failure_mode")
+        if mode is not None and mode not in FAILURE_MODES:
+            raise ValueError(f"unknown failure_mode {mode!r}")
+        for name in ("problem_quality", "model_usage"):
+            if data.get(name) is not None and not isinstance(data[name], dict):
+                raise ValueError(f"'{name}' must be an object or null")
+        return ResultLine(
+            key=key, seed=data["seed"], instruction=str(data.get("instruction", "")),
+            paraphrase=int(data.get("paraphrase") or 0), success=data["success"], plan_found=data["plan_found"],
+            goal_reached_on_ground_truth=data.get("goal_reached_on_ground_truth"),
+            tp_attempts=data["tp_attempts"], mp_attempts=data["mp_attempts"],
+            attempts=int(data.get("attempts") or 0), plan_length=int(data.get("plan_length") or 0),
+            time={k: float(v) for k, v in time.items() if _is_number(v)}, failure_mode=mode,
+            problem_quality=data.get("problem_quality"), model_usage=data.get("model_usage"),
+            error=data.get("error"), episode=str(data.get("episode", "")),
+        )
+
+
+def compact_quality(quality: dict[str, Any] | None) -> dict[str, Any] | None:
+    """Precision/recall/F1 of objects, init and goal, without the matched/missing name lists."""
+    if not quality:
+        return None
+    out: dict[str, Any] = {}
+    for part in QUALITY_PARTS:
+        scores = quality.get(part) or {}
+        out[part] = {name: scores.get(name) for name in QUALITY_SCORES}
+    out["exact"] = quality.get("exact")
+    out["plan_solves_ground_truth"] = quality.get("plan_solves_ground_truth")
+    return out
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _need(data: dict[str, Any], name: str, kind: type) -> None:
+    value = data.get(name)
+    ok = isinstance(value, kind) and (kind is bool or not isinstance(value, bool))
+    if not ok:
+        raise ValueError(f"'{name}' must be {'true or false' if kind is bool else 'an integer'}, got {value!r}")

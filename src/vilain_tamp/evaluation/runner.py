@@ -1,0 +1,140 @@
+"""Running a sweep: skip what is already recorded, run the rest in fresh processes, log each one.
+
+Each episode runs in its own child process (`max_tasks_per_child=1`, started by a fork server
+that has only imported the code, or by spawn), so no OMPL or MuJoCo state leaks between episodes
+and the results do not depend on the number of workers. The parent is the only writer: when an
+episode finishes it writes episodes/<key>.json, then appends the episode's line to results.jsonl
+(flushed and fsynced). Killing the sweep loses only the episodes in flight; `resume` skips every
+key already in results.jsonl.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import time
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from vilain_tamp.errors import InputError
+from vilain_tamp.evaluation.grid import EpisodeJob
+from vilain_tamp.evaluation.keys import EpisodeKey
+from vilain_tamp.evaluation.progress import SweepProgress
+from vilain_tamp.evaluation.result_line import ResultLine
+from vilain_tamp.evaluation.results_file import RESULTS_NAME, ReadResults, ResultsAppender, read_results
+
+EPISODES_DIR = "episodes"
+WORKER_MODULE = "vilain_tamp.evaluation.worker"
+
+
+@dataclass
+class SweepOutcome:
+    """What a run of the sweep did."""
+
+    planned: int  # episodes in the grid
+    already_done: int  # found in results.jsonl (resume)
+    recorded: int = 0  # finished and appended by this run
+    failed: list[tuple[EpisodeKey, str]] = field(default_factory=list)  # could not run; not recorded
+    wall_s: float = 0.0
+
+
+def default_workers() -> int:
+    """The CPUs this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def pending_jobs(jobs: list[EpisodeJob], existing: ReadResults, resume: bool, results_path: Path) -> list[EpisodeJob]:
+    """The jobs still to run; refuses to mix a new sweep into old results without --resume."""
+    if not resume and (existing.lines or existing.skipped):
+        raise InputError(f"{results_path} already holds {len(existing.lines)} episodes: add --resume to continue "
+                         "that sweep, or choose another --out")
+    done = existing.by_key()
+    for job in jobs:
+        line = done.get(job.key)
+        if line is not None and line.seed != job.seed:
+            raise InputError(f"{results_path}: episode {job.key.slug()} was run with seed {line.seed}, this sweep "
+                             f"would use {job.seed}: resume with the same --seed, or choose another --out")
+    return [job for job in jobs if job.key not in done]
+
+
+def _context() -> multiprocessing.context.BaseContext:
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload([WORKER_MODULE])
+        return context
+    return multiprocessing.get_context("spawn")
+
+
+def _write_json(path: Path, data: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    tmp.replace(path)
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """On interrupt: drop queued episodes and end the children this pool started (by their pids)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+    pool.shutdown(wait=True)
+
+
+def _finished(future: Future, job: EpisodeJob, out: Path, appender: ResultsAppender, outcome: SweepOutcome,
+              bar: SweepProgress) -> None:
+    """Record one finished episode: its record file first, then its line (the line marks it done)."""
+    try:
+        result = future.result()
+    except Exception as error:  # noqa: BLE001 - the worker process died (a crash, a kill)
+        outcome.failed.append((job.key, f"worker process failed: {type(error).__name__}: {error}"))
+        bar.advance(False, recorded=False)
+        return
+    if result.record is None:
+        outcome.failed.append((job.key, result.error or "no record"))
+        bar.advance(False, recorded=False)
+        return
+    relative = f"{EPISODES_DIR}/{job.key.slug()}.json"
+    _write_json(out / relative, result.record)
+    line = ResultLine.from_record(job.key, result.record, job.paraphrase, relative)
+    appender.append(line)
+    outcome.recorded += 1
+    bar.advance(line.success)
+
+
+def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int, resume: bool,
+              show_progress: bool = True) -> SweepOutcome:
+    """Run every job not yet in out/results.jsonl and append each as it finishes."""
+    from vilain_tamp.evaluation.worker import run_job
+
+    started = time.perf_counter()
+    results_path = out / RESULTS_NAME
+    existing = read_results(results_path)
+    todo = pending_jobs(jobs, existing, resume, results_path)
+    keys = {job.key for job in jobs}
+    earlier = [line for line in existing.lines if line.key in keys]
+    outcome = SweepOutcome(planned=len(jobs), already_done=len(jobs) - len(todo))
+    out.mkdir(parents=True, exist_ok=True)
+    with ResultsAppender(results_path) as appender, \
+            SweepProgress(len(jobs), len(earlier), sum(line.success for line in earlier), show_progress) as bar:
+        if todo:
+            pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=_context(),
+                                       max_tasks_per_child=1)
+            try:
+                futures: dict[Future, EpisodeJob] = {pool.submit(run_job, job): job for job in todo}
+                for future in as_completed(futures):
+                    _finished(future, futures[future], out, appender, outcome, bar)
+            except BaseException:
+                _stop(pool)
+                raise
+            pool.shutdown(wait=True)
+    outcome.wall_s = time.perf_counter() - started
+    return outcome

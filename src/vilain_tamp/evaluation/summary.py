@@ -1,0 +1,165 @@
+"""Metrics of a sweep (the paper's Section V), one row per task and setting, from result lines.
+
+A row groups the trials of one task under one (method, interpreter, N_CP,max, ICL) setting:
+success rate, mean task- and motion-planning attempts (#TP, #MP), planning time mean and SD,
+failure modes as rates over all trials of the row (so successes and the four modes add up to
+one), mean problem-generation quality against the ground truth, and model usage totals. An
+"overall" row per setting pools the trials of every task. Lines are sorted by key first, so
+the numbers do not depend on the order episodes finished in.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+from vilain_tamp.evaluation.keys import task_rank
+from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
+from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+
+OVERALL = "overall"
+SUMMARY_VERSION = 1
+USAGE_FIELDS = ("calls", "cached_calls", "failed_calls", "prompt_tokens", "completion_tokens", "latency_s")
+DIGITS = 6
+
+
+@dataclass
+class SummaryRow:
+    """The metrics of one task (or "overall") under one setting."""
+
+    task: str
+    method: str
+    interpreter: str
+    max_cp: int
+    icl: int
+    n: int
+    success_rate: float
+    plan_found_rate: float
+    tp_mean: float
+    mp_mean: float
+    time_mean_s: float
+    time_sd_s: float  # sample SD (n - 1); 0 for a single trial
+    failure_modes: dict[str, float]
+    problem_quality: dict[str, Any] | None
+    errors: int  # episodes ended early by an input or model error
+    model_usage: dict[str, Any] | None = None
+    tasks: int | None = None  # overall rows: how many tasks were pooled
+    task_mean_success_rate: float | None = None  # overall rows: mean of the per-task rates
+
+    def setting(self) -> tuple[str, str, int, int]:
+        return (self.method, self.interpreter, self.max_cp, self.icl)
+
+    def to_dict(self) -> dict[str, Any]:
+        data = asdict(self)
+        for name in ("model_usage", "tasks", "task_mean_success_rate"):
+            if data[name] is None:
+                del data[name]
+        return data
+
+
+@dataclass
+class Summary:
+    """All rows, task rows in benchmark order then the overall rows."""
+
+    rows: list[SummaryRow]
+    episodes: int
+    skipped_lines: list[int]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"version": SUMMARY_VERSION, "episodes": self.episodes, "skipped_lines": self.skipped_lines,
+                "rows": [row.to_dict() for row in self.rows]}
+
+    def write(self, path: Path) -> Path:
+        tmp = path.with_suffix(path.suffix + ".tmp")
+        tmp.write_text(json.dumps(self.to_dict(), indent=2) + "\n", encoding="utf-8")
+        tmp.replace(path)
+        return path
+
+    def task_rows(self) -> list[SummaryRow]:
+        return [row for row in self.rows if row.task != OVERALL]
+
+    def overall_rows(self) -> list[SummaryRow]:
+        return [row for row in self.rows if row.task == OVERALL]
+
+
+def summarize(lines: Iterable[ResultLine], skipped_lines: Iterable[int] = ()) -> Summary:
+    """Group, aggregate, and order the rows."""
+    ordered = sorted(lines, key=lambda line: line.key.sort_key())
+    by_task: dict[tuple, list[ResultLine]] = {}
+    by_setting: dict[tuple, list[ResultLine]] = {}
+    for line in ordered:
+        by_task.setdefault((line.key.task, *line.key.setting()), []).append(line)
+        by_setting.setdefault(line.key.setting(), []).append(line)
+    task_rows = [_row(group[0], *group[1:], members) for group, members in by_task.items()]
+    task_rows.sort(key=lambda r: (task_rank(r.task), r.task, r.setting()))
+    overall = []
+    for setting, members in sorted(by_setting.items()):
+        row = _row(OVERALL, *setting, members)
+        rates = [r.success_rate for r in task_rows if r.setting() == setting]
+        row.tasks = len(rates)
+        row.task_mean_success_rate = _round(statistics.fmean(rates))
+        overall.append(row)
+    return Summary(task_rows + overall, len(ordered), sorted(skipped_lines))
+
+
+def _row(task: str, method: str, interpreter: str, max_cp: int, icl: int, lines: list[ResultLine]) -> SummaryRow:
+    n = len(lines)
+    times = [line.time.get("total_s", 0.0) for line in lines]
+    return SummaryRow(
+        task=task, method=method, interpreter=interpreter, max_cp=max_cp, icl=icl, n=n,
+        success_rate=_rate(line.success for line in lines),
+        plan_found_rate=_rate(line.plan_found for line in lines),
+        tp_mean=_mean(line.tp_attempts for line in lines),
+        mp_mean=_mean(line.mp_attempts for line in lines),
+        time_mean_s=_mean(times),
+        time_sd_s=_round(statistics.stdev(times)) if n > 1 else 0.0,
+        failure_modes={mode: _rate(line.failure_mode == mode for line in lines) for mode in FAILURE_MODES},
+        problem_quality=_quality(lines),
+        errors=sum(1 for line in lines if line.error),
+        model_usage=_usage(lines),
+    )
+
+
+def _quality(lines: list[ResultLine]) -> dict[str, Any] | None:
+    """Mean precision/recall/F1 over the episodes whose final problem parsed (None if none did)."""
+    scored = [line.problem_quality for line in lines if line.problem_quality]
+    if not scored:
+        return None
+    out: dict[str, Any] = {"n": len(scored)}
+    for part in QUALITY_PARTS:
+        for score in QUALITY_SCORES:
+            values = [q[part][score] for q in scored if isinstance(q.get(part), dict)
+                      and isinstance(q[part].get(score), (int, float))]
+            out[f"{part}_{score}"] = _mean(values) if values else None
+    out["exact_rate"] = _rate(q.get("exact") is True for q in scored)
+    out["plan_solves_ground_truth_rate"] = _rate(q.get("plan_solves_ground_truth") is True for q in scored)
+    return out
+
+
+def _usage(lines: list[ResultLine]) -> dict[str, Any] | None:
+    """Totals of model calls, tokens and latency (None when no episode called a model)."""
+    used = [line.model_usage for line in lines if line.model_usage]
+    if not used:
+        return None
+    totals: dict[str, Any] = {}
+    for name in USAGE_FIELDS:
+        values = [u.get(name, 0) or 0 for u in used]
+        totals[name] = _round(sum(values)) if name == "latency_s" else int(sum(values))
+    return totals
+
+
+def _mean(values: Iterable[float]) -> float:
+    values = list(values)
+    return _round(statistics.fmean(values)) if values else 0.0
+
+
+def _rate(flags: Iterable[bool]) -> float:
+    flags = list(flags)
+    return _round(sum(1 for f in flags if f) / len(flags)) if flags else 0.0
+
+
+def _round(value: float) -> float:
+    return round(float(value), DIGITS)

@@ -1,0 +1,52 @@
+"""One episode in a worker process: load the problem, run the method, hand back the record.
+
+The harness runs every job in a fresh process (one task per child), so OMPL's global random
+state, MuJoCo models and caches never carry over from one episode to the next and the results do
+not depend on how many workers there are. Importing this module also imports what an episode
+needs, so a fork server that preloads it starts each child warm.
+"""
+
+from __future__ import annotations
+
+import traceback
+from dataclasses import dataclass
+from typing import Any
+
+from vilain_tamp.benchmark.dataset import load_problem
+from vilain_tamp.evaluation.grid import EpisodeJob
+from vilain_tamp.evaluation.keys import EpisodeKey
+from vilain_tamp.interpreter import rules as _rules  # noqa: F401  (warm import)
+from vilain_tamp.pipeline.episode import EpisodeSpec
+from vilain_tamp.pipeline.methods import run_with
+from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
+from vilain_tamp.tamp.solve import TampBudget
+
+try:  # warm import only: no OMPL state is created here
+    from ompl import base as _ob, geometric as _og, util as _ou  # noqa: F401
+except ImportError:  # pragma: no cover - ompl is a hard dependency
+    pass
+
+
+@dataclass(frozen=True)
+class JobOutcome:
+    """The record of a finished episode, or the one-line reason it could not be run at all."""
+
+    key: EpisodeKey
+    record: dict[str, Any] | None
+    error: str | None = None
+
+
+def run_job(job: EpisodeJob) -> JobOutcome:
+    """Run one episode; an internal error comes back as data, so one bad episode stops nothing."""
+    try:
+        problem = load_problem(job.key.task, job.key.problem)
+        spec = EpisodeSpec(job.instruction, problem.scene(), problem.ground_truth(), problem.robots,
+                           task=problem.task, problem_id=problem.number, scene_source=problem.id)
+        budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed)
+        record = run_with(job.settings, spec, max_cp=job.key.max_cp, seed=job.seed, budget=budget)
+        return JobOutcome(job.key, record.to_dict())
+    except Exception as error:  # noqa: BLE001 - reported per episode, the sweep goes on
+        where = traceback.extract_tb(error.__traceback__)[-1] if error.__traceback__ else None
+        at = f" (at {where.filename.rsplit('/', 1)[-1]}:{where.lineno})" if where else ""
+        message = " ".join(str(error).split()) or type(error).__name__
+        return JobOutcome(job.key, None, f"{type(error).__name__}: {message}{at}")
