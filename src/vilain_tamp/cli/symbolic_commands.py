@@ -88,7 +88,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     planner.set_defaults(func=run_plan)
 
 
-def _read_problem(argument: str) -> tuple[str, bytes]:
+def read_problem(argument: str) -> tuple[str, bytes]:
     """(name to show, bytes) of a problem file or a built-in example."""
     if argument == "-":
         return "<stdin>", sys.stdin.buffer.read(MAX_PROBLEM_BYTES + 1)
@@ -117,7 +117,7 @@ def _print_json(data: object) -> None:
 
 def run_validate(args: argparse.Namespace) -> int:
     domain = _domain(args.domain)
-    shown, data = _read_problem(args.problem)
+    shown, data = read_problem(args.problem)
     report = validate_problem(data, domain)
     if args.json:
         _print_json(report.to_dict())
@@ -136,7 +136,7 @@ def run_validate(args: argparse.Namespace) -> int:
 
 def run_plan(args: argparse.Namespace) -> int:
     domain = _domain(args.domain)
-    shown, data = _read_problem(args.problem)
+    shown, data = read_problem(args.problem)
     result = plan(domain, data, time_limit_s=args.time_limit, memory_limit_mb=args.memory_limit, search=args.search)
     if args.json:
         _print_json(result.to_dict())

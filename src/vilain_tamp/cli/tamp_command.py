@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from vilain_tamp.cli.symbolic_commands import _read_problem
+from vilain_tamp.cli.symbolic_commands import read_problem
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.tamp.solve import TampBudget, solve
 from vilain_tamp.world.scene import list_example_scenes, resolve_scene
@@ -36,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     domain = load_domain(args.domain)
     scene = resolve_scene(args.scene)
-    _, data = _read_problem(args.problem)
+    _, data = read_problem(args.problem)
     text = data.decode("utf-8", errors="replace")
     result = solve(domain, text, scene, TampBudget(motion_time_s=args.motion_time, seed=args.seed))
     if args.json:

@@ -13,7 +13,7 @@ from typing import Iterator
 
 import numpy as np
 
-from vilain_tamp.world.pose import from_rotation, rot_x, rot_z, translation
+from vilain_tamp.world.pose import from_rotation, rot_z, translation
 from vilain_tamp.world.robots import GRIPPER_OPEN
 from vilain_tamp.world.scene import Item, Location
 
@@ -117,10 +117,6 @@ def _tilt_about(R: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
     return rot @ R
 
 
-def item_centre(item: Item) -> np.ndarray:
-    return np.asarray(item.pose.xyz, dtype=float)
-
-
 def place_positions(location: Location, item: Item, rings: int = 2) -> Iterator[tuple[float, float]]:
     """Candidate (x, y) for the item's centre inside the location, centre first, then rings."""
     cx, cy = location.centre
@@ -139,22 +135,3 @@ def place_positions(location: Location, item: Item, rings: int = 2) -> Iterator[
 def approach_offset(tcp: np.ndarray, distance: float) -> np.ndarray:
     """The TCP pose `distance` back along its approach axis (the pre-grasp)."""
     return tcp @ translation((0.0, 0.0, -distance))
-
-
-def lifted(tcp: np.ndarray, height: float) -> np.ndarray:
-    """The TCP pose `height` straight up in the world."""
-    T = tcp.copy()
-    T[2, 3] += height
-    return T
-
-
-__all__ = [
-    "GraspCandidate",
-    "top_grasps",
-    "grasp_height",
-    "place_positions",
-    "approach_offset",
-    "lifted",
-    "item_centre",
-    "rot_x",
-]

@@ -17,6 +17,7 @@ import numpy as np
 from vilain_tamp.motion.containers import Fallbacks, Limit
 from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Segment, Stage
 from vilain_tamp.motion.failures import collision_comment
+from vilain_tamp.motion.grasps import approach_offset
 from vilain_tamp.motion.planners import first_invalid, interpolate, plan_rrt_connect, plan_straight
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.state import WorldState
@@ -109,11 +110,11 @@ class ComputeIK(Stage):
 
 
 def _back_off(tcp: np.ndarray, distance: float, world_z: bool) -> np.ndarray:
+    """The approach pose: straight up in the world (placing), or back along the TCP's z (grasping)."""
+    if not world_z:
+        return approach_offset(tcp, distance)
     out = tcp.copy()
-    if world_z:
-        out[2, 3] += distance
-    else:
-        out[:3, 3] -= tcp[:3, 2] * distance
+    out[2, 3] += distance
     return out
 
 

@@ -16,11 +16,6 @@ from vilain_tamp.tamp.reachability import cannot_reach_facts, reachability
 from vilain_tamp.world.scene import Scene
 
 
-def missing_objects(scene: Scene, names: Iterable[str]) -> list[str]:
-    """The PDDL object names that the scene has no body or location for (case-insensitive)."""
-    return [name for name in names if not scene.has(name.lower())]
-
-
 def ground_truth_problem(
     scene: Scene,
     goal: Iterable[Literal],

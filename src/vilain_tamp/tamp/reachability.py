@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vilain_tamp.motion.actions import APPROACH, allow_fingers
-from vilain_tamp.motion.grasps import top_grasps
+from vilain_tamp.motion.grasps import approach_offset, top_grasps
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.world.scene import Item, Location, Scene
@@ -64,9 +64,7 @@ def check_reach(world: MotionWorld, start: WorldState, robot: str, item: Item, l
             if pairs:
                 collided = collided or pairs[0]
                 continue
-            pre_pose = cand.tcp.copy()
-            pre_pose[:3, 3] -= cand.tcp[:3, 2] * APPROACH
-            pre = kin.ik(pre_pose, q_ref=q)
+            pre = kin.ik(approach_offset(cand.tcp, APPROACH), q_ref=q)
             if pre and world.is_free(state.with_joints(robot, pre[0])):
                 return ReachCheck(robot, item.name, location.name, True, "grasp found")
     if not any_ik:
