@@ -77,3 +77,26 @@ def test_a_corrective_round_adds_the_missing_reachability_fact_and_replays_offli
         return data
 
     assert strip(replayed) == strip(record)
+
+
+WRONG_PLAN = ["(pick a_bot cucumber tray)", "(place a_bot cucumber cutting_board)", "(fixture b_bot cucumber cutting_board)",
+              "(equip_tool a_bot knife knife_holder cucumber)", "(slice a_bot knife cucumber cutting_board)",
+              "(clean_up b_bot cucumber)", "(serve_food b_bot cucumber cutting_board bowl)"]
+RIGHT_PLAN = ["(pick a_bot cucumber tray)", "(place a_bot cucumber cutting_board)", "(fixture a_bot cucumber cutting_board)",
+              "(equip_tool b_bot knife knife_holder cucumber)", "(slice b_bot knife cucumber cutting_board)",
+              "(clean_up a_bot cucumber)", "(serve_food a_bot cucumber cutting_board bowl)"]
+
+
+def test_the_baseline_runs_the_same_corrective_loop_on_plans(spec, tmp_path):
+    with FakeOpenAIServer() as server:
+        server.push(BOXES, json.dumps({"plan": WRONG_PLAN}), json.dumps({"plan": RIGHT_PLAN}))
+        settings = MethodSettings(method="baseline", interpreter="vilain",
+                                  model_flags={"base_url": server.base_url, "model": "fake-vlm"}, cache_dir=None)
+        record = run_with(settings, spec, max_cp=3, seed=0)
+        reviser_prompt = "\n".join(server.chat_requests[-1].texts())
+    assert record.method == "baseline" and record.success and record.goal_reached_on_ground_truth
+    assert [a.plan for a in record.attempts] == [WRONG_PLAN, RIGHT_PLAN]
+    first = record.attempts[0].feedback
+    assert first["failed_action"] == "equip_tool" and first["robot"] == "a_bot" and first["reason"] == "no_ik"
+    assert "a_bot failed to equip the knife" in reviser_prompt
+    assert record.tp_attempts == 0 and record.mp_attempts == 2

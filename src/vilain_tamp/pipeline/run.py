@@ -44,11 +44,11 @@ def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cach
     return solve(domain, text, spec.scene, budget, cache=cache)
 
 
-def _attempt(index: int, text: str, interpretation: Interpretation, result: TampResult) -> Attempt:
+def _attempt(index: int, interpretation: Interpretation, result: TampResult) -> Attempt:
     return Attempt(
         index=index,
-        problem_text=text,
-        plan=[str(s) for s in result.plan] if result.success else [str(s) for s in result.plan],
+        problem_text=interpretation.problem_text,
+        plan=[str(s) for s in result.plan],
         success=result.success,
         feedback=result.feedback.to_dict() if result.feedback else None,
         notes=list(interpretation.notes),
@@ -85,29 +85,44 @@ def run_episode(
     domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
-    attempts: list[Attempt] = []
 
-    interpretation = interpreter.initial(spec.instruction, observation, knowledge)
-    initial_text = interpretation.problem_text
-    result = _tamp(domain, initial_text, spec, budget, cache, interpretation)
-    attempts.append(_attempt(0, initial_text, interpretation, result))
+    initial = interpreter.initial(spec.instruction, observation, knowledge)
+    history = History()
+
+    def revise(feedback: Feedback) -> Interpretation:
+        nonlocal history
+        revised = interpreter.revise(initial.problem_text, feedback, history)
+        history = history.appended(revised.problem_text, feedback)  # H_P and H_E of Algorithm 1
+        return revised
+
+    def tamp(interpretation: Interpretation) -> TampResult:
+        return _tamp(domain, interpretation.problem_text, spec, budget, cache, interpretation)
+
+    attempts, result, last = _corrective_loop(initial, revise, tamp, _attempt, max_cp, progress)
+    return _finish(interpreter.name, "vilain-tamp", spec, attempts, result, max_cp, seed, began, domain,
+                   final_problem_text=last.problem_text)
+
+
+def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Callable[[Any], TampResult],
+                     record: Callable[[int, Any, TampResult], Attempt], max_cp: int,
+                     progress: Progress | None) -> tuple[list[Attempt], TampResult, Any]:
+    """Algorithm 1's loop: realise a proposal; while it fails and rounds remain, revise and retry.
+
+    A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care.
+    """
+    proposal = first
+    result = realise(proposal)
+    attempts = [record(0, proposal, result)]
     if progress:
         progress(attempts[-1])
-    history = History()
-    last_text = initial_text
     while not result.success and len(attempts) - 1 < max_cp:
-        feedback = result.feedback
-        assert feedback is not None
-        interpretation = interpreter.revise(initial_text, feedback, history)
-        last_text = interpretation.problem_text
-        history = history.appended(last_text, feedback)
-        result = _tamp(domain, last_text, spec, budget, cache, interpretation)
-        attempts.append(_attempt(len(attempts), last_text, interpretation, result))
+        assert result.feedback is not None  # every failed TAMP call carries feedback
+        proposal = revise(result.feedback)
+        result = realise(proposal)
+        attempts.append(record(len(attempts), proposal, result))
         if progress:
             progress(attempts[-1])
-
-    return _finish(interpreter.name, "vilain-tamp", spec, attempts, result, max_cp, seed, began, domain,
-                   final_problem_text=last_text)
+    return attempts, result, proposal
 
 
 def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: list[Attempt], result: TampResult,
@@ -176,22 +191,19 @@ def run_baseline_episode(
     domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
-    attempts: list[Attempt] = []
-    proposal = planner.initial_plan(spec.instruction, observation, knowledge)
-    initial_steps = list(proposal.steps)
-    result = _realise(proposal, spec, budget, cache)
-    attempts.append(_plan_attempt(0, proposal, result))
-    if progress:
-        progress(attempts[-1])
-    history = History()
-    while not result.success and len(attempts) - 1 < max_cp:
-        feedback = result.feedback
-        proposal = planner.revise_plan(initial_steps, feedback, history)
-        history = history.appended(" ".join(str(s) for s in proposal.steps), feedback)
-        result = _realise(proposal, spec, budget, cache)
-        attempts.append(_plan_attempt(len(attempts), proposal, result))
-        if progress:
-            progress(attempts[-1])
+    from vilain_tamp.interpreter.baseline import PlanHistory
+
+    initial = planner.initial_plan(spec.instruction, observation, knowledge)
+    history = PlanHistory()
+
+    def revise(feedback: Feedback) -> Any:
+        nonlocal history
+        revised = planner.revise_plan(initial.steps, feedback, history)
+        history = history.appended(revised.steps, feedback)
+        return revised
+
+    attempts, result, _ = _corrective_loop(initial, revise, lambda p: _realise(p, spec, budget, cache),
+                                           _plan_attempt, max_cp, progress)
     return _finish(getattr(planner, "name", "baseline"), "baseline", spec, attempts, result, max_cp, seed, began,
                    domain, final_problem_text=None)
 
