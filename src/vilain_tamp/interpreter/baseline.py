@@ -20,7 +20,7 @@ from typing import Any, Sequence
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answers import PLAN_FORM, PLAN_SCHEMA, parse_plan
 from vilain_tamp.interpreter.base import Observation
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, converse, speaker_for
+from vilain_tamp.interpreter.estimators.conversation import CallLedger, converse, model_speakers
 from vilain_tamp.interpreter.estimators.examples import parse_examples
 from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS, ObjectEstimate, ObjectEstimator
 from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_objects, describe_types, render
@@ -100,18 +100,12 @@ class BaselinePlanner:
         fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
         include_image: bool = False,
     ) -> None:
-        if isinstance(max_answer_retries, bool) or not isinstance(max_answer_retries, int) or max_answer_retries < 0:
-            raise ValueError(f"max_answer_retries must be a non-negative integer, got {max_answer_retries!r}")
         self.domain = domain if domain is not None else load_domain()
         self.knowledge = knowledge
         self.retries = max_answer_retries
         self.include_image = include_image
-        settings = dict(temperature=temperature, seed=seed, max_tokens=max_tokens)
-        self.speaker = speaker_for(model, model_name, "model", **settings)
-        if detector is None:
-            detector_speaker = self.speaker if detector_model_name is None else speaker_for(model, detector_model_name, "detector_model", **settings)
-        else:
-            detector_speaker = speaker_for(detector, detector_model_name, "detector_model", **settings)
+        self.speaker, detector_speaker = model_speakers(model, detector, model_name, detector_model_name, max_answer_retries,
+                                             temperature=temperature, seed=seed, max_tokens=max_tokens)
         self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=max_answer_retries)
         self.examples = self._examples(icl_examples)
         self._tasks: dict[tuple[PlanStep, ...], _Task] = {}

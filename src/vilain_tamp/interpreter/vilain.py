@@ -24,7 +24,7 @@ from typing import Sequence
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answers import goal_text, init_text, problem_text
 from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, speaker_for
+from vilain_tamp.interpreter.estimators.conversation import CallLedger, model_speakers
 from vilain_tamp.interpreter.estimators.examples import parse_examples
 from vilain_tamp.interpreter.estimators.goal import GoalEstimator
 from vilain_tamp.interpreter.estimators.initial_state import InitialStateEstimator
@@ -75,19 +75,13 @@ class ViLaInInterpreter(Interpreter):
         fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
         problem_name: str = "vilain_problem",
     ) -> None:
-        if isinstance(max_answer_retries, bool) or not isinstance(max_answer_retries, int) or max_answer_retries < 0:
-            raise ValueError(f"max_answer_retries must be a non-negative integer, got {max_answer_retries!r}")
         if not is_name(problem_name):
             raise ValueError(f"problem_name must be a PDDL name, got {problem_name!r}")
         self.domain = domain if domain is not None else load_domain()
         self.knowledge = knowledge
         self.problem_name = problem_name
-        settings = dict(temperature=temperature, seed=seed, max_tokens=max_tokens)
-        speaker = speaker_for(model, model_name, "model", **settings)
-        if detector is None:
-            detector_speaker = speaker if detector_model_name is None else speaker_for(model, detector_model_name, "detector_model", **settings)
-        else:
-            detector_speaker = speaker_for(detector, detector_model_name, "detector_model", **settings)
+        speaker, detector_speaker = model_speakers(model, detector, model_name, detector_model_name, max_answer_retries,
+                                             temperature=temperature, seed=seed, max_tokens=max_tokens)
         self.examples = parse_examples(icl_examples, self.domain)
         retries = max_answer_retries
         self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=retries)

@@ -189,3 +189,19 @@ def converse(
                 ChatMessage.user(render("retry", problems=str(error), expected=expected)),
             ]
     return Exchange(None, answer, error, retries + 1, tuple(conversation))
+
+
+def model_speakers(model: Any, detector: Any, model_name: str | None, detector_model_name: str | None,
+                   max_answer_retries: int, **settings: Any) -> tuple[Speaker, Speaker]:
+    """The speakers of the main model and of the object detector (the main model when none is given).
+
+    Shared by ViLaIn and the baseline, so both reach their models the same way.
+    """
+    if isinstance(max_answer_retries, bool) or not isinstance(max_answer_retries, int) or max_answer_retries < 0:
+        raise ValueError(f"max_answer_retries must be a non-negative integer, got {max_answer_retries!r}")
+    speaker = speaker_for(model, model_name, "model", **settings)
+    if detector is None:
+        if detector_model_name is None:
+            return speaker, speaker
+        return speaker, speaker_for(model, detector_model_name, "detector_model", **settings)
+    return speaker, speaker_for(detector, detector_model_name, "detector_model", **settings)
