@@ -49,13 +49,16 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     scene = scene_for(spec)
     candidates = [("a_bot",), ("b_bot",)] if spec.robots == ("?",) else [spec.robots]
     report: dict = {"id": f"{spec.task}/{spec.number:02d}"}
+    errors = []
     for robots in candidates:
         problem = ground_truth(spec, scene, robots)
         result = solve(domain, problem, scene, TampBudget(motion_time_s=60))
         if result.success:
             break
+        arms = ", ".join(robots) if robots else "both arms"
+        errors.append(f"[{arms}] " + (result.feedback.message if result.feedback else "failed"))
     else:
-        report["error"] = result.feedback.message if result.feedback else "failed"
+        report["error"] = " / ".join(errors)
         return report
     directory = out / spec.task / f"{spec.number:02d}"
     directory.mkdir(parents=True, exist_ok=True)
