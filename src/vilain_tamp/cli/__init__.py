@@ -16,6 +16,7 @@ from typing import Sequence
 
 from vilain_tamp import __version__
 from vilain_tamp.errors import InputError
+from vilain_tamp.world.gl import RenderingUnavailable
 
 # Modules under vilain_tamp.cli that contribute subcommands, in help order.
 COMMAND_MODULES = [
@@ -69,6 +70,9 @@ def _run(argv: Sequence[str] | None) -> int:
     except InputError as error:
         print(f"vilain-tamp {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except RenderingUnavailable as error:  # a missing system library, said in one line
+        print(f"vilain-tamp {args.command}: error: {error}", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130

@@ -10,6 +10,7 @@ from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings, render_observation_png, run_with
 from vilain_tamp.tamp.solve import TampBudget
+from vilain_tamp.world.gl import RenderingUnavailable
 
 DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 6
 
@@ -153,7 +154,7 @@ def _episode(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettin
         try:
             image = render_observation_png(spec.scene)
             (Path(out) / "observation.png").write_bytes(image)
-        except Exception as error:  # rendering is optional for the rules interpreter
+        except RenderingUnavailable as error:  # the rules interpreter does without the image
             if settings.needs_model():
                 raise
             print(f"note: no observation image ({error})")
