@@ -40,6 +40,9 @@ class Interpretation:
     model_calls: list[dict[str, Any]] = field(default_factory=list)  # per-call tokens and latency
     model_time_s: float = 0.0
     error: str | None = None  # set when no usable problem could be produced (text is then the best effort)
+    #: set when the interpreter finds the task cannot be done as instructed (e.g. the object fits
+    #: the named location in no way): corrective planning stops instead of retrying
+    infeasible: str | None = None
 
 
 @dataclass(frozen=True)

@@ -41,6 +41,9 @@ class RulesInterpreter(Interpreter):
         # Scene object names per initial problem text: revise() is given only problems and
         # feedback, and needs them to tell an unknown object from a step's other arguments.
         self._scene_objects: dict[str, frozenset[str]] = {}
+        # The instruction per initial problem text: whether a goal location may move when an
+        # object does not fit depends on whether the instruction names that location.
+        self._instructions: dict[str, str] = {}
 
     def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Interpretation:
         """Objects and initial facts from the scene, goals from the instruction; no CanNotReach facts."""
@@ -79,15 +82,23 @@ class RulesInterpreter(Interpreter):
         self._scene_objects[text] = frozenset(
             [robot.name for robot in scene.robots] + list(scene.location_names) + list(scene.item_names)
         )
+        self._instructions[text] = instruction
         return Interpretation(problem_text=text, notes=notes, error=error)
 
     def revise(self, initial_problem: str, feedback: Feedback, history: History) -> Interpretation:
-        """Apply the rules reviser to the latest problem; the notes list every fact added or removed."""
+        """Apply the rules reviser to the latest problem; the notes list every fact added or removed.
+
+        A task that cannot be done as instructed is reported as `infeasible` (the problem text is
+        still the best effort), so the corrective loop stops and the record says why.
+        """
         revision = revise_problem(
             initial_problem,
             feedback,
             history,
             self.domain,
             scene_objects=self._scene_objects.get(initial_problem),
+            instruction=self._instructions.get(initial_problem),
         )
-        return Interpretation(problem_text=revision.problem_text, notes=list(revision.notes), error=revision.error)
+        infeasible = f"the task cannot be done as instructed: {revision.infeasible}" if revision.infeasible else None
+        return Interpretation(problem_text=revision.problem_text, notes=list(revision.notes), error=revision.error,
+                              infeasible=infeasible)

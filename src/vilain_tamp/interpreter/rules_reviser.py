@@ -7,6 +7,14 @@ its behaviour is known exactly:
 - motion failure (unreachable pose, collision, ...) -> add the `CanNotReach` fact of the failed
   phase, so the planner chooses another arm; a fact that is already there (the same failure
   again) or was withdrawn as making the problem unsolvable is skipped for the next candidate;
+  an arm–arm collision or one with a location's wall is named in the note (`revise_rules.reach`);
+- a step the world contradicts (`state_mismatch`) -> the wrong initial `At` fact replaced by the
+  world's location, or, when another arm holds the object, a `CanNotReach` fact for the acting
+  arm (`revise_rules.state`);
+- an object too large for its target (`does_not_fit`) -> the goal moved to another free location
+  when the instruction leaves the location open, else the task is declared infeasible
+  (`Revision.infeasible`) and the goal kept (`revise_rules.fit`);
+- a finished plan the dense re-check rejected (`validation`) -> nothing: a motion planner fault;
 - invalid problem -> apply the validator's suggestions, drop facts naming undeclared objects and
   `CanNotReach` facts of the wrong arity;
 - unsolvable -> withdraw the `CanNotReach` facts the previous revision added;
@@ -18,12 +26,23 @@ nothing is changed silently and a revision that changes nothing says so.
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Collection, Iterable, Sequence
 
 from vilain_tamp.interpreter.base import History
-from vilain_tamp.motion.failures import Failure
+from vilain_tamp.interpreter.revise_rules.draft import (
+    CAN_NOT_REACH,
+    Draft,
+    Revision,
+    drop_objects,
+    parse_latest,
+    parsed,
+    reach_facts,
+    replace_problem,
+)
+from vilain_tamp.interpreter.revise_rules.fit import revise_for_fit
+from vilain_tamp.interpreter.revise_rules.reach import REACH_REASONS, add_reach_fact
+from vilain_tamp.interpreter.revise_rules.state import correct_state
 from vilain_tamp.motion.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
@@ -33,54 +52,7 @@ from vilain_tamp.symbolic.sexpr import Node, SList, Symbol, read
 
 __all__ = ["Revision", "revise_problem", "REACH_REASONS"]
 
-CAN_NOT_REACH = "CanNotReach"
-#: Motion failure kinds that mean "this arm cannot act on that object there".
-REACH_REASONS = frozenset({"no_ik", "collision", "cartesian_incomplete", "no_path", "skill_pose_infeasible"})
-#: For each action, the (object, location) argument pairs a reach failure can be blamed on, as
-#: indices into the step's arguments after the robot, most plausible first.
-_REACH_PAIRS: dict[str, tuple[tuple[int, int], ...]] = {
-    "pick": ((0, 1),),
-    "place": ((0, 1),),
-    "equip_tool": ((0, 1),),
-    "unequip_tool": ((0, 1),),
-    "fixture": ((0, 1),),
-    "slice": ((1, 2),),
-    "clean_up": (),
-}
-_SERVE_GRASP_FIRST = ((0, 1), (0, 2))
-_SERVE_PLACE_FIRST = ((0, 2), (0, 1))
-_GRASP_WORDS = frozenset({"grasp", "pick", "pregrasp", "approach", "lift", "grip", "grab"})
-_PLACE_WORDS = frozenset({"place", "release", "lower", "put", "drop", "deposit"})
 _MAX_FIX_ROUNDS = 3
-
-
-@dataclass(frozen=True)
-class Revision:
-    """The revised problem text, what changed, and why (the notes go into the episode record)."""
-
-    problem_text: str
-    added: tuple[Atom, ...] = ()
-    removed: tuple[Atom, ...] = ()
-    notes: tuple[str, ...] = ()
-    changed: bool = False
-    error: str | None = None  # set when no usable problem could be produced
-
-
-@dataclass
-class _Draft:
-    """A revision being built."""
-
-    text: str
-    notes: list[str] = field(default_factory=list)
-    added: list[Atom] = field(default_factory=list)
-    removed: list[Atom] = field(default_factory=list)
-    changed: bool = False
-    error: str | None = None
-
-    def done(self) -> Revision:
-        if not self.changed:
-            self.notes.append("the revised problem is identical to the previous one")
-        return Revision(self.text, tuple(self.added), tuple(self.removed), tuple(self.notes), self.changed, self.error)
 
 
 def revise_problem(
@@ -90,20 +62,34 @@ def revise_problem(
     domain: Domain,
     *,
     scene_objects: Collection[str] | None = None,
+    instruction: str | None = None,
 ) -> Revision:
     """Revise the latest problem (the last of `history.problems`, else the initial one) from feedback.
 
     `scene_objects`, when known, names what the scene really has; it tells an unknown object
-    apart from the other arguments of a failed step.
+    apart from the other arguments of a failed step. `instruction`, when known, decides whether
+    a goal location may change (an object that does not fit where the instruction says stays a
+    failure); without it no goal is moved.
     """
     chain = [initial_problem, *history.problems]
-    draft = _Draft(chain[-1])
+    draft = Draft(chain[-1])
     round_name = "the initial problem" if len(chain) == 1 else f"revision {len(chain) - 1}"
     draft.notes.append(f"revising {round_name} after {feedback.source} feedback '{feedback.kind}'")
     if feedback.kind == "unknown_object" or feedback.reason == "unknown_object":
         _drop_unknown_objects(draft, feedback, domain, scene_objects)
+    elif feedback.source == "motion" and "validation" in (feedback.kind, feedback.reason):
+        draft.notes.append(
+            "the finished plan failed the independent dense re-check of its motions"
+            + (f" ({feedback.failures[0].comment})" if feedback.failures and feedback.failures[0].comment else "")
+            + ": a fault of the motion planner, not of the problem; the rules reviser cannot fix it, so nothing "
+            "is changed"
+        )
+    elif feedback.source == "motion" and feedback.reason == "state_mismatch":
+        correct_state(draft, feedback, chain, domain)
+    elif feedback.source == "motion" and feedback.reason == "does_not_fit":
+        revise_for_fit(draft, feedback, history.feedbacks, chain, domain, instruction)
     elif feedback.source == "motion":
-        _add_reach_fact(draft, feedback, chain, domain)
+        add_reach_fact(draft, feedback, chain, domain)
     elif feedback.source == "task_planner" and feedback.kind == "invalid_problem":
         _fix_invalid(draft, feedback, domain)
     elif feedback.source == "task_planner" and feedback.kind == "unsolvable":
@@ -119,170 +105,10 @@ def revise_problem(
     return draft.done()
 
 
-# --------------------------------------------------------------------------------- helpers
-def _parsed(text: str, domain: Domain) -> tuple[Problem | None, list[Issue]]:
-    parsed = parse_problem(text, domain)
-    return parsed.problem, parsed.issues
-
-
-def _reach_facts(problem: Problem, domain: Domain) -> set[Atom]:
-    name = domain.predicate_name(CAN_NOT_REACH) or CAN_NOT_REACH
-    return {atom for atom in problem.init if atom.predicate == name}
-
-
-def _replace_problem(draft: _Draft, problem: Problem) -> None:
-    text = write_problem(problem)
-    draft.changed = draft.changed or text != draft.text
-    draft.text = text
-
-
-# --------------------------------------------------------------------------------- motion
-def _add_reach_fact(draft: _Draft, feedback: Feedback, chain: Sequence[str], domain: Domain) -> None:
-    problem, issues = _parsed(draft.text, domain)
-    if problem is None:
-        draft.error = "the problem to revise does not parse: " + "; ".join(issue.render() for issue in issues[:3])
-        draft.notes.append(draft.error)
-        return
-    action = domain.action_name(feedback.failed_action or "") or feedback.failed_action
-    where = f"step {feedback.failed_step}" if feedback.failed_step is not None else "a step"
-    if feedback.reason not in REACH_REASONS:
-        draft.notes.append(
-            f"motion failed at {where} ({action}) for reason '{feedback.reason}', which is not a reachability "
-            "failure; no CanNotReach fact explains it, so nothing is added"
-        )
-        return
-    robot = _robot(feedback, problem, domain)
-    if robot is None:
-        draft.notes.append(
-            f"motion failed at {where} ({action}), but the feedback names no robot of the problem "
-            f"(robot={feedback.robot!r}); nothing is added"
-        )
-        return
-    pairs, why = _candidate_pairs(action, feedback)
-    if why:
-        draft.notes.append(why)
-    if not pairs:
-        if action == "clean_up":
-            draft.notes.append(
-                f"clean_up by {robot} failed ({feedback.reason}); clean_up acts at no location, so no CanNotReach "
-                "fact can express it; nothing is added"
-            )
-        elif action not in _REACH_PAIRS:
-            draft.notes.append(f"the rules reviser knows no reach fact for action '{action}'; nothing is added")
-        return
-    rejected = _withdrawn_reach_facts(chain, problem, domain)
-    predicate = domain.predicate_name(CAN_NOT_REACH) or CAN_NOT_REACH
-    args = tuple(feedback.objects)
-    for obj_index, loc_index in pairs:
-        if max(obj_index, loc_index) >= len(args):
-            draft.notes.append(
-                f"the feedback gives {len(args)} argument(s) after the robot for {action} ({', '.join(args) or 'none'}); "
-                "too few to name the object and location"
-            )
-            continue
-        obj = problem.object_name(args[obj_index]) or args[obj_index]
-        loc = problem.object_name(args[loc_index]) or args[loc_index]
-        fact = Atom(predicate, (robot, obj, loc))
-        if obj not in problem.objects or loc not in problem.objects:
-            draft.notes.append(f"{fact} names an object the problem does not declare; skipped")
-            continue
-        if fact in problem.init:
-            draft.notes.append(
-                f"{fact} is already in the problem: the same failure repeated; trying the next most plausible fact"
-            )
-            continue
-        if fact in rejected:
-            draft.notes.append(
-                f"{fact} was withdrawn earlier because the problem became unsolvable with it; not adding it again"
-            )
-            continue
-        _replace_problem(draft, problem.with_init_added([fact]))
-        draft.added.append(fact)
-        draft.notes.append(
-            f"added {fact}: {action} by {robot} failed at {where} ({feedback.reason}), so {robot} is taken not to "
-            f"reach {obj} at {loc} and the planner must use another arm or another way"
-        )
-        return
-    draft.notes.append(
-        f"every CanNotReach fact that could explain the failure of {action} by {robot} is already in the problem "
-        "or was withdrawn; nothing is added"
-    )
-
-
-def _robot(feedback: Feedback, problem: Problem, domain: Domain) -> str | None:
-    """The acting arm: the feedback's robot, else the robot of its failures, if the problem declares it."""
-    for candidate in [feedback.robot, *(failure.robot for failure in feedback.failures)]:
-        if candidate:
-            name = problem.object_name(candidate)
-            if name is not None and domain.is_subtype(problem.objects[name], "robot"):
-                return name
-    return None
-
-
-def _candidate_pairs(action: str | None, feedback: Feedback) -> tuple[tuple[tuple[int, int], ...], str | None]:
-    if action != "serve_food":
-        return _REACH_PAIRS.get(action or "", ()), None
-    phase, stage = _failed_phase(feedback.failures, action, feedback.failed_step)
-    if phase == "grasp":
-        return _SERVE_GRASP_FIRST, f"serve_food failed in its grasping phase (stage '{stage}'): blaming the source first"
-    if phase == "place":
-        return _SERVE_PLACE_FIRST, f"serve_food failed in its placing phase (stage '{stage}'): blaming the destination first"
-    return _SERVE_PLACE_FIRST, "the failures do not show which phase of serve_food failed; blaming the destination first"
-
-
-def _words(name: str) -> list[str]:
-    """Lower-case words of a stage name or type: 'grasp_serve_food_7' and 'SimpleGrasp' alike."""
-    spaced = re.sub(r"([a-z0-9])([A-Z])", r"\1 \2", name)
-    return [word for word in re.split(r"[^A-Za-z0-9]+", spaced.lower()) if word]
-
-
-def _stage_phase(name: str) -> str | None:
-    for word in _words(name):
-        if word in _GRASP_WORDS:
-            return "grasp"
-        if word in _PLACE_WORDS:
-            return "place"
-    return None
-
-
-def _failed_phase(failures: Iterable[Failure], action: str, step: int | None) -> tuple[str | None, str | None]:
-    """'place' if any failure lies in a placing sub-stage (the search got past grasping), else 'grasp' if one lies
-    in a grasping sub-stage, else None; with the stage name that showed it."""
-    container = f"{action}_{step}" if step is not None else None
-    seen: dict[str, str] = {}
-    for failure in failures:
-        phase = None
-        for name in failure.stage_path:
-            if name == container or name == action:
-                continue
-            phase = _stage_phase(name)
-            if phase:
-                seen.setdefault(phase, name)
-                break
-        if phase is None and failure.stage_type and _stage_phase(failure.stage_type):
-            seen.setdefault(_stage_phase(failure.stage_type), failure.stage_type)  # type: ignore[arg-type]
-    for phase in ("place", "grasp"):
-        if phase in seen:
-            return phase, seen[phase]
-    return None, None
-
-
-def _withdrawn_reach_facts(chain: Sequence[str], latest: Problem, domain: Domain) -> set[Atom]:
-    """CanNotReach facts that an earlier problem of the chain had and the latest no longer has."""
-    earlier: set[Atom] = set()
-    for text in chain[:-1]:
-        problem, _ = _parsed(text, domain)
-        if problem is not None:
-            earlier |= _reach_facts(problem, domain)
-    return earlier - latest.init
-
-
 # --------------------------------------------------------------------------------- unsolvable
-def _undo_reach_facts(draft: _Draft, chain: Sequence[str], domain: Domain) -> None:
-    latest, issues = _parsed(draft.text, domain)
+def _undo_reach_facts(draft: Draft, chain: Sequence[str], domain: Domain) -> None:
+    latest = parse_latest(draft, domain)
     if latest is None:
-        draft.error = "the problem to revise does not parse: " + "; ".join(issue.render() for issue in issues[:3])
-        draft.notes.append(draft.error)
         return
     if len(chain) < 2:
         draft.notes.append(
@@ -292,14 +118,14 @@ def _undo_reach_facts(draft: _Draft, chain: Sequence[str], domain: Domain) -> No
         return
     # The most recent revision that changed the CanNotReach facts (revisions that changed nothing
     # are skipped: the unsolvability still came after that change).
-    now = _reach_facts(latest, domain)
+    now = reach_facts(latest, domain)
     added: list[Atom] = []
     by = ""
     for index in range(len(chain) - 2, -1, -1):
-        previous, _ = _parsed(chain[index], domain)
+        previous = parsed(chain[index], domain)
         if previous is None:
             continue
-        before = _reach_facts(previous, domain)
+        before = reach_facts(previous, domain)
         if before != now:
             added, by = sorted(now - before), f"revision {index + 1}"
             break
@@ -309,7 +135,7 @@ def _undo_reach_facts(draft: _Draft, chain: Sequence[str], domain: Domain) -> No
             "nothing to undo"
         )
         return
-    _replace_problem(draft, latest.with_init_removed(added))
+    replace_problem(draft, latest.with_init_removed(added))
     for fact in added:
         draft.removed.append(fact)
         draft.notes.append(
@@ -347,12 +173,10 @@ def _unknown_names(feedback: Feedback, problem: Problem, scene_objects: Collecti
 
 
 def _drop_unknown_objects(
-    draft: _Draft, feedback: Feedback, domain: Domain, scene_objects: Collection[str] | None
+    draft: Draft, feedback: Feedback, domain: Domain, scene_objects: Collection[str] | None
 ) -> None:
-    problem, issues = _parsed(draft.text, domain)
+    problem = parse_latest(draft, domain)
     if problem is None:
-        draft.error = "the problem to revise does not parse: " + "; ".join(issue.render() for issue in issues[:3])
-        draft.notes.append(draft.error)
         return
     unknown = _unknown_names(feedback, problem, scene_objects)
     if not unknown:
@@ -362,24 +186,7 @@ def _drop_unknown_objects(
             "nothing is dropped"
         )
         return
-    gone = set(unknown)
-    init = {atom for atom in problem.init if not gone & set(atom.args)}
-    goal = tuple(literal for literal in problem.goal if not gone & set(literal.atom.args))
-    objects = {name: kind for name, kind in problem.objects.items() if name not in gone}
-    revised = Problem(problem.name, problem.domain_name, objects, init, goal, problem.requirements)
-    _replace_problem(draft, revised)
-    for name in unknown:
-        draft.notes.append(f"dropped object {name}: the scene has no such object")
-    for atom in sorted(problem.init - init):
-        draft.removed.append(atom)
-        draft.notes.append(f"removed {atom} from the initial state: it mentions a dropped object")
-    for literal in problem.goal:
-        if literal not in goal:
-            draft.removed.append(literal.atom)
-            draft.notes.append(f"removed {literal} from the goal: it mentions a dropped object")
-    if not goal:
-        draft.error = "no goal is left after dropping the unknown objects"
-        draft.notes.append(draft.error)
+    drop_objects(draft, problem, unknown, "the scene has no such object")
 
 
 # --------------------------------------------------------------------------------- invalid problems
@@ -413,7 +220,12 @@ def _issues_of(feedback: Feedback) -> list[Issue] | None:
     return issues
 
 
-def _fix_invalid(draft: _Draft, feedback: Feedback, domain: Domain) -> None:
+def _parsed(text: str, domain: Domain) -> tuple[Problem | None, list[Issue]]:
+    result = parse_problem(text, domain)
+    return result.problem, result.issues
+
+
+def _fix_invalid(draft: Draft, feedback: Feedback, domain: Domain) -> None:
     issues = _issues_of(feedback)
     if issues is None:
         _, issues = _parsed(draft.text, domain)

@@ -117,7 +117,12 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
         progress(attempts[-1])
     while not result.success and len(attempts) - 1 < max_cp:
         assert result.feedback is not None  # every failed TAMP call carries feedback
-        proposal = revise(result.feedback)
+        revised = revise(result.feedback)
+        infeasible = getattr(revised, "infeasible", None)
+        if infeasible:  # the interpreter says retrying cannot help: stop, and say why
+            attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {infeasible}"])
+            break
+        proposal = revised
         result = realise(proposal)
         attempts.append(record(len(attempts), proposal, result))
         if progress:

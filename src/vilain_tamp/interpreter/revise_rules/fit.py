@@ -1,0 +1,185 @@
+"""An object too large for its target (`does_not_fit`) -> the goal moved, or the task declared infeasible.
+
+No arm and no other motion can make a 17 cm carrot fit a 16 cm bowl, so a reach fact would only
+send the planner round the arms. What may change depends on who chose the location:
+
+- the goal does not ask for the object there (the planner chose it, e.g. to clear a way): no arm
+  may put it there (`CanNotReach` for every arm);
+- the goal asks for it and the instruction names that location: the task cannot be done as
+  instructed; the goal is kept and `Draft.infeasible` says so, so the pipeline can stop;
+- the goal asks for it but the instruction leaves the location open ("put the carrot away",
+  "somewhere else than the tray"): the goal moves to another free location, never to one the
+  instruction names, nor to one already reported too small for the object.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+from vilain_tamp.interpreter.revise_rules.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
+from vilain_tamp.interpreter.revise_rules.reach import add_first_reach_fact
+from vilain_tamp.interpreter.revise_rules.wording import family_of, location_words
+from vilain_tamp.motion.feedback import Feedback
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.logic import Atom, Literal
+from vilain_tamp.symbolic.problem import Problem
+
+__all__ = ["Fit", "read_fit", "revise_for_fit"]
+
+AT, SERVED, NOT_FREE, TOOL_HOLDER, WORKSPACE = "At", "Served", "isNotFree", "ToolHolder", "isWorkspace"
+
+
+@dataclass(frozen=True)
+class Fit:
+    """An object that fits a location in no orientation, with the sizes the motion level measured."""
+
+    obj: str
+    location: str
+    object_extent: tuple[float, ...] = ()
+    usable_extent: tuple[float, ...] = ()
+    comment: str = ""
+
+    def sizes(self) -> str:
+        """'the carrot (0.170 m) does not fit the bowl (0.144 m usable)'."""
+        if not self.object_extent or not self.usable_extent:
+            return self.comment or f"the {self.obj} does not fit the {self.location}"
+        usable = self.usable_extent
+        room = f"{usable[0]:.3f} m" if len(set(usable)) == 1 else " x ".join(f"{v:.3f}" for v in usable) + " m"
+        return f"the {self.obj} ({max(self.object_extent):.3f} m) does not fit the {self.location} ({room} usable)"
+
+
+def _floats(value: object) -> tuple[float, ...]:
+    if not isinstance(value, (list, tuple)):
+        return ()
+    try:
+        return tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        return ()
+
+
+def read_fit(feedback: Feedback) -> Fit | None:
+    """The first does_not_fit failure: its objects are (object, location); sizes from its details."""
+    for failure in feedback.failures:
+        if failure.kind != "does_not_fit":
+            continue
+        details = failure.details or {}
+        location = details.get("location") or (failure.objects[1] if len(failure.objects) > 1 else None)
+        if failure.objects and location:
+            return Fit(failure.objects[0], str(location), _floats(details.get("object_extent")),
+                       _floats(details.get("usable_extent")), failure.comment)
+    return None
+
+
+def revise_for_fit(draft: Draft, feedback: Feedback, earlier: Sequence[Feedback], chain: Sequence[str],
+                   domain: Domain, instruction: str | None) -> None:
+    """The does_not_fit rule (see the module docstring); `earlier` are the chain's earlier feedbacks."""
+    problem = parse_latest(draft, domain)
+    if problem is None:
+        return
+    fit = read_fit(feedback)
+    if fit is None:
+        draft.notes.append("the motion level reports an object that does not fit, but names no object and location; "
+                           "nothing is changed")
+        return
+    obj, loc = problem.object_name(fit.obj), problem.object_name(fit.location)
+    if obj is None or loc is None:
+        draft.notes.append(f"{fit.sizes()}, but the problem declares no {fit.obj if obj is None else fit.location}; "
+                           "nothing is changed")
+        return
+    fit = Fit(obj, loc, fit.object_extent, fit.usable_extent, fit.comment)
+    predicates = {domain.predicate_name(name) or name for name in (AT, SERVED)}
+    targets = [lit for lit in problem.goal if lit.positive and lit.atom.predicate in predicates
+               and lit.atom.args == (obj, loc)]
+    if not targets:
+        _forbid(draft, problem, chain, domain, fit)
+        return
+    if instruction is None:
+        _keep(draft, f"{fit.sizes()}; the rules reviser was not told the instruction, so it cannot know whether "
+                     f"another location would do: the goal is kept and the task cannot be done")
+        return
+    locations = problem.objects_of_type(domain, "location")
+    words = location_words(instruction, locations, list(problem.objects))
+    if loc in words.named:
+        _keep(draft, f"{fit.sizes()}; the instruction asks for the {loc}, so the goal is kept and the task cannot "
+                     "be done")
+        return
+    chosen, skipped = _other_location(problem, domain, fit, earlier, words.named,
+                                      family_of(loc) if family_of(loc) in words.families else None)
+    if chosen is None:
+        _keep(draft, f"{fit.sizes()}; the instruction '{instruction.strip()}' leaves the location open, but no other "
+                     f"location will do ({'; '.join(skipped)}): the goal is kept and the task cannot be done")
+        return
+    goal = tuple(Literal(Atom(lit.atom.predicate, (obj, chosen))) if lit in targets else lit for lit in problem.goal)
+    replace_problem(draft, problem.with_goal(goal))
+    for lit in targets:
+        moved = Atom(lit.atom.predicate, (obj, chosen))
+        draft.removed.append(lit.atom)
+        draft.added.append(moved)
+        draft.notes.append(
+            f"moved the goal {lit.atom} to {moved}: {fit.sizes()}, and the instruction '{instruction.strip()}' "
+            f"does not name the {loc}; {chosen} is the first free location not known to be too small"
+            + (f" (not chosen: {'; '.join(skipped)})" if skipped else "")
+        )
+
+
+def _keep(draft: Draft, why: str) -> None:
+    draft.infeasible = why
+    draft.notes.append(why)
+
+
+def _forbid(draft: Draft, problem: Problem, chain: Sequence[str], domain: Domain, fit: Fit) -> None:
+    """The goal does not ask for the object there: no arm may put it there."""
+    because = f"{fit.sizes()}, and the goal does not ask for it there, so no arm may put it there"
+    current, added = problem, []
+    for robot in problem.objects_of_type(domain, "robot"):
+        fact = add_first_reach_fact(draft, current, chain, domain, robot, [(fit.obj, fit.location)], because)
+        if fact is not None:
+            current = current.with_init_added([fact])
+            added.append(fact)
+    if not added:
+        draft.notes.append(
+            f"{fit.sizes()}; every ({CAN_NOT_REACH} <arm> {fit.obj} {fit.location}) fact is already in the problem "
+            "or was withdrawn, so nothing is added"
+        )
+
+
+def _other_location(problem: Problem, domain: Domain, fit: Fit, earlier: Sequence[Feedback], named: frozenset[str],
+                    family: str | None) -> tuple[str | None, list[str]]:
+    """The first free location the object may go to instead, and why each other location was not chosen."""
+    name = domain.predicate_name
+    at, served = name(AT) or AT, name(SERVED) or SERVED
+    not_free = {atom.args[0] for atom in problem.init if atom.predicate == (name(NOT_FREE) or NOT_FREE)}
+    holders = {atom.args[0] for atom in problem.init if atom.predicate == (name(TOOL_HOLDER) or TOOL_HOLDER)}
+    workspaces = {atom.args[0] for atom in problem.init if atom.predicate == (name(WORKSPACE) or WORKSPACE)}
+    here = {atom.args[1] for atom in problem.init if atom.predicate == at and atom.args[:1] == (fit.obj,)}
+    wanted = {lit.atom.args[1] for lit in problem.goal if lit.positive and lit.atom.predicate in (at, served)
+              and len(lit.atom.args) == 2 and lit.atom.args[0] != fit.obj}
+    too_small = {fit.location}
+    for feedback in earlier:
+        before = read_fit(feedback)
+        if before is not None and problem.object_name(before.obj) == fit.obj:
+            too_small.add(problem.object_name(before.location) or before.location)
+    skipped: list[str] = []
+    locations = problem.objects_of_type(domain, "location")
+    ordered = [loc for loc in locations if loc not in workspaces] + [loc for loc in locations if loc in workspaces]
+    for loc in ordered:
+        why = None
+        if loc in too_small:
+            why = f"the {fit.obj} does not fit it"
+        elif family is not None and family_of(loc) != family:
+            why = f"the instruction asks for a {family}"
+        elif loc in named:
+            why = "named by the instruction"
+        elif loc in holders:
+            why = "a tool holder"
+        elif loc in here:
+            why = f"the {fit.obj} is already there"
+        elif loc in not_free:
+            why = "not free"
+        elif loc in wanted:
+            why = "another goal needs it"
+        if why is None:
+            return loc, skipped
+        skipped.append(f"{loc}: {why}")
+    return None, skipped
