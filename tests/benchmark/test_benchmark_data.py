@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from vilain_tamp.benchmark.build import ground_truth, scene_for
+from vilain_tamp.benchmark.build import ground_truth, scene_for, verify
 from vilain_tamp.benchmark.dataset import TASKS, list_problems, load_problem
 from vilain_tamp.benchmark.spec import all_specs
 from vilain_tamp.errors import InputError
@@ -51,8 +51,12 @@ def test_ground_truth_is_regenerated_from_the_scene(spec):
 
 @pytest.mark.parametrize("problem", PROBLEMS, ids=lambda p: p.id.replace("/", "-"))
 def test_ground_truth_solves_and_its_plan_is_realised(problem):
-    result = solve(DOMAIN, problem.ground_truth(DOMAIN), problem.scene(), TampBudget(motion_time_s=60))
+    result, corrections = verify(DOMAIN, problem.ground_truth(DOMAIN), problem.scene(), problem.instruction)
+    if problem.infeasible:  # posed as instructed, refused by the geometry: no plan may be verified
+        assert not result.success and result.feedback is not None
+        return
     assert result.success, result.feedback and result.feedback.render()
+    assert tuple(corrections) == problem.needs_correction  # the traps the ground truth itself meets
     if problem.robots:
         assert all(step.args[0] in problem.robots for step in result.plan if step.args)
 

@@ -83,18 +83,17 @@ def test_a_bot_taking_the_knife_fails_with_reachability_feedback(scene):
     assert "cannot succeed whatever" in (fb.details.get("budget_exhausted") or "")
 
 
-def test_arms_driven_into_each_other_name_a_link_of_each_arm():
-    # a_bot holds the apple down on the tray, then b_bot is sent to hold the same apple
+def test_an_arm_cannot_take_what_the_other_arm_holds_down():
+    # a_bot holds the apple down on the tray, then b_bot is sent to hold the same apple: the
+    # step contradicts the world before any motion (it used to surface as an arm-arm collision)
     apple_scene = load(example_scene_path("pick_place_apple"))
     steps = [PlanStep("fixture", ("a_bot", "apple", "tray")), PlanStep("fixture", ("b_bot", "apple", "tray"))]
     result = realise_plan(steps, apple_scene, TampBudget(motion_time_s=20))
     assert not result.success
     fb = result.feedback
-    assert fb.failed_step == 2 and fb.robot == "b_bot" and fb.reason == "collision"
-    a, b = fb.collision
-    assert {a.split("_")[0], b.split("_")[0]} == {"a", "b"}, fb.collision
-    assert a.startswith(("a_bot_", "b_bot_")) and b.startswith(("a_bot_", "b_bot_"))
-    assert "collision between" in fb.message
+    assert fb.failed_step == 2 and fb.robot == "b_bot" and fb.reason == "state_mismatch"
+    assert "held down by a_bot" in fb.message
+    assert "cannot succeed whatever" in (fb.details.get("budget_exhausted") or "")
 
 
 def test_task_planner_failures_come_back_as_feedback(scene):

@@ -19,7 +19,9 @@ from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.grounding import ground_truth_problem
-from vilain_tamp.tamp.solve import TampBudget, solve
+from vilain_tamp.interpreter.base import History
+from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene, dumps, parse
 
 
@@ -44,6 +46,25 @@ def ground_truth(spec: ProblemSpec, scene: Scene, robots: tuple[str, ...] | None
     return ground_truth_problem(scene, goal_literals(spec.goal), name=name, robots=robots)
 
 
+def verify(domain, problem: Problem, scene: Scene, instruction: str, max_cp: int = 3) -> tuple[TampResult, list[str]]:
+    """Is there a verified plan for the problem as posed? TAMP on the ground truth, then, if the
+    motion level refuses it, up to `max_cp` corrections by the rules reviser (a problem whose
+    ground truth needs a correction is a trap, not an error). Returns the last result and the
+    failure kinds that needed correcting."""
+    text = write_problem(problem)
+    history = History()
+    result = solve(domain, text, scene, TampBudget(motion_time_s=60))
+    corrections: list[str] = []
+    while not result.success and len(corrections) < max_cp and result.feedback and result.feedback.source == "motion":
+        revision = revise_problem(text, result.feedback, history, domain, instruction=instruction)
+        if not revision.changed or revision.infeasible:
+            break
+        corrections.append(result.feedback.reason or result.feedback.kind)
+        history = history.appended(revision.problem_text, result.feedback)
+        result = solve(domain, revision.problem_text, scene, TampBudget(motion_time_s=60))
+    return result, corrections
+
+
 def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     domain = load_domain()
     scene = scene_for(spec)
@@ -52,13 +73,16 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     errors = []
     for robots in candidates:
         problem = ground_truth(spec, scene, robots)
-        result = solve(domain, problem, scene, TampBudget(motion_time_s=60))
-        if result.success:
+        result, corrections = verify(domain, problem, scene, spec.instructions[0])
+        if result.success or spec.infeasible:
             break
         arms = ", ".join(robots) if robots else "both arms"
         errors.append(f"[{arms}] " + (result.feedback.message if result.feedback else "failed"))
     else:
         report["error"] = " / ".join(errors)
+        return report
+    if spec.infeasible and result.success:
+        report["error"] = f"posed as infeasible ({spec.infeasible}) but TAMP verified a plan"
         return report
     directory = out / spec.task / f"{spec.number:02d}"
     directory.mkdir(parents=True, exist_ok=True)
@@ -66,7 +90,11 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     (directory / "problem.pddl").write_text(write_problem(problem), encoding="utf-8")
     meta = {"task": spec.task, "problem": spec.number, "instruction": spec.instructions[0],
             "paraphrases": list(spec.instructions[1:]), "robots": list(robots) if robots else None,
-            "traps": list(spec.traps)}
+            "traps": list(spec.traps), "feasible": not spec.infeasible}
+    if corrections:  # the ground truth itself fails first at the motion level, with these kinds
+        meta["ground_truth_needs_correction"] = corrections
+    if spec.infeasible:
+        meta["infeasible"] = spec.infeasible
     (directory / "instruction.json").write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
     if render:
         from vilain_tamp.world.camera import render as render_scene, save_boxes
@@ -76,7 +104,8 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
         model = build_model(scene)
         observation = render_scene(model, initial_state(model, scene))
         save_boxes(observation.boxes, directory / "boxes.json")
-    report.update(plan_length=len(result.plan), robots=robots, tamp_s=result.stats.get("total_s"))
+    report.update(plan_length=len(result.plan), robots=robots, tamp_s=result.stats.get("total_s"), corrections=corrections,
+                  **({"infeasible": spec.infeasible} if spec.infeasible else {}))
     return report
 
 

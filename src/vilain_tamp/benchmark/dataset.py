@@ -27,6 +27,11 @@ class BenchmarkProblem:
     paraphrases: tuple[str, ...]
     robots: tuple[str, ...] | None
     traps: tuple[str, ...]
+    #: why the problem has no verified plan as posed ("" for a feasible problem)
+    infeasible: str = ""
+    #: the failure kinds the ground truth itself meets first at the motion level, each needing
+    #: a correction before a plan verifies (a trap: a model's problem meets them too)
+    needs_correction: tuple[str, ...] = ()
 
     @property
     def scene_path(self) -> Path:
@@ -68,6 +73,9 @@ class BenchmarkProblem:
             "paraphrases": list(self.paraphrases),
             "robots": list(self.robots) if self.robots else None,
             "traps": list(self.traps),
+            "feasible": not self.infeasible,
+            **({"infeasible": self.infeasible} if self.infeasible else {}),
+            **({"needs_correction": list(self.needs_correction)} if self.needs_correction else {}),
             "scene": str(self.scene_path),
             "problem_file": str(self.problem_path),
             "boxes": str(self.boxes_path),
@@ -103,4 +111,5 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
     meta = json.loads((directory / "instruction.json").read_text(encoding="utf-8"))
     robots = tuple(meta["robots"]) if meta.get("robots") else None
     return BenchmarkProblem(task, int(directory.name), directory, meta["instruction"], tuple(meta.get("paraphrases", ())),
-                            robots, tuple(meta.get("traps", ())))
+                            robots, tuple(meta.get("traps", ())), str(meta.get("infeasible", "")),
+                            tuple(meta.get("ground_truth_needs_correction", ())))

@@ -26,6 +26,9 @@ class ProblemSpec:
     instructions: tuple[str, ...]  # the instruction first, then paraphrases
     robots: tuple[str, ...] | None = None
     traps: tuple[str, ...] = field(default=())
+    #: why no verified plan exists, for a problem posed as instructed that the geometry forbids
+    #: (it stays in the benchmark as a failing row; the builder checks that TAMP refuses it)
+    infeasible: str = ""
 
 
 def _on(loc: str) -> str:
@@ -36,10 +39,11 @@ def _say(loc: str) -> str:
     return {"plate2": "second plate", "bowl2": "second bowl", "cutting_board": "cutting board"}.get(loc, loc)
 
 
-def _pick_place(n, foods, locs, food, target, traps=()):
+def _pick_place(n, foods, locs, food, target, traps=(), infeasible=""):
     t, o = _say(target), _on(target)
     return ProblemSpec("pick_and_place", n, foods, locs, (f"(At {food} {target})",), (
-        f"Put the {food} {o} the {t}.", f"Move the {food} to the {t}.", f"Please place the {food} {o}to the {t}."), traps=traps)
+        f"Put the {food} {o} the {t}.", f"Move the {food} to the {t}.", f"Please place the {food} {o}to the {t}."), traps=traps,
+        infeasible=infeasible)
 
 
 def _obstacle(n, foods, locs, food, target, traps=()):
@@ -72,7 +76,9 @@ PICK_AND_PLACE = [
     _pick_place(4, (("lemon", "tray", (0.12, 0.08), HALF_PI),), NEAR, "lemon", "cutting_board"),
     _pick_place(5, (("potato", "tray", (0.14, 0.0), 0.0),), FAR, "potato", "plate", ("target reachable by one arm",)),
     _pick_place(6, (("apple", "plate2", (0.42, 0.35), 0.0),), FAR, "apple", "plate", ("food only b_bot can take", "target only a_bot reaches")),
-    _pick_place(7, (("banana", "tray", (0.12, -0.04), HALF_PI),), FAR, "banana", "bowl"),
+    # posed as before; since placing checks the fit, an 18 cm banana is known not to go into the 16 cm bowl
+    _pick_place(7, (("banana", "tray", (0.12, -0.04), HALF_PI),), FAR, "banana", "bowl", ("object too big for the target",),
+                infeasible="the banana (0.18 m long) does not fit in the bowl (0.144 m usable inside the rim)"),
     _pick_place(8, (("carrot", "tray", (0.16, 0.04), HALF_PI),), FAR, "carrot", "plate2", ("target reachable by one arm",)),
     _pick_place(9, (("cucumber", "plate", (0.42, -0.35), 0.0),), FAR, "cucumber", "tray", ("food only a_bot can take",)),
     _pick_place(10, (("tomato", "plate2", (0.42, 0.35), 0.0), ("apple", "tray", (0.14, -0.08), 0.0)), FAR, "tomato", "bowl", ("food only b_bot can take",)),

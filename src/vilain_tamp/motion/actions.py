@@ -9,10 +9,12 @@ argument. Sub-containers follow MTC's names (`grasp_<action>_<i>` is a SimpleGra
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Callable, Iterator
 
 import numpy as np
 
+from vilain_tamp.motion.arguments import CheckArguments
 from vilain_tamp.motion.containers import ActionContainer, Fallbacks, Serial, StepRef, Task
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
 from vilain_tamp.motion.grasps import place_positions, top_grasps
@@ -29,6 +31,7 @@ from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.model import slices_name
 from vilain_tamp.world.pose import inverse, rot_z
 from vilain_tamp.world.robots import GRIPPER_OPEN
+from vilain_tamp.world.scene import Item, Pose
 from vilain_tamp.world.state import WorldState
 
 APPROACH = 0.08  # m, pre-grasp distance along the approach axis
@@ -112,11 +115,43 @@ def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
         turns = ROUND_TURNS if round_item else TURNS
         for k, (x, y) in enumerate(positions):
             for j, dyaw in enumerate(turns):
+                if not loc.fits(footprint_at(item, (x, y, z), dyaw)):
+                    continue  # only poses whose footprint lies inside the usable region
                 T = np.eye(4)
                 T[:3, :3] = rot_z(dyaw)[:3, :3] @ T_obj[:3, :3]
                 T[:3, 3] = (x, y, z)
                 yield T @ obj_T_tcp, f"at ({x:+.2f}, {y:+.2f}), turned {math.degrees(dyaw):.0f} deg", k + 0.2 * j
     return source
+
+
+def footprint_at(item: Item, xyz: tuple[float, float, float], dyaw: float) -> np.ndarray:
+    """Corners (x, y rows) of the item's geometry moved to `xyz` and turned by `dyaw` about z."""
+    return replace(item, pose=Pose(tuple(float(v) for v in xyz), item.pose.yaw + dyaw)).corners()[:, :2]  # type: ignore[arg-type]
+
+
+def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
+    """`does_not_fit` when no turn of the held object puts its footprint inside the location's
+    usable region (with the sizes in the failure), before any pose or IK is tried."""
+    def check(stage: Stage, state: InterfaceState, ctx) -> Iterator[Outcome]:
+        ws = state.world
+        if ws.attachments.get(obj) is None:
+            return
+        loc = world.scene.location(location)
+        item = world.item_now(ws, obj)
+        for dyaw in ROUND_TURNS:
+            if loc.fits(footprint_at(item, (*loc.centre, item.pose.xyz[2]), dyaw)):
+                yield Outcome(state)
+                return
+        corners = footprint_at(item, (0.0, 0.0, 0.0), 0.0)
+        extent = (corners.max(axis=0) - corners.min(axis=0)).tolist()
+        ux, uy = loc.usable_extent
+        room = f"{ux:.3f} m across" if loc.round else f"{ux:.3f} x {uy:.3f} m"
+        stage.fail("does_not_fit",
+                   f"the {obj} ({max(extent):.3f} x {min(extent):.3f} m) does not fit in the {location} (usable {room})",
+                   robot=ws.attached_to(obj), objects=(obj, location),
+                   details={"object_extent": [round(v, 4) for v in sorted(extent, reverse=True)],
+                            "usable_extent": [round(ux, 4), round(uy, 4)], "location": location})
+    return FunctionStage("check fit", check, type_name="CheckFit")
 
 
 def slice_source(robot: str, tool: str, food: str):
@@ -199,7 +234,8 @@ def _place_phase(name: str, world: MotionWorld, robot: str, obj: str, location: 
     touch_support = lambda s: s.with_allowed(obj, location)  # noqa: E731
     release = _chain(lambda s: s.detach(obj, on=location), lambda s: s.with_gripper(robot, GRIPPER_OPEN),
                      allow_fingers(world, robot, obj))
-    return [
+    fits: list[Stage] = [] if exact_pose is not None else [fit_check(world, obj, location)]
+    return fits + [
         Serial(f"place_{name}", [
             GeneratePoses("generate place pose", world, robot, place_source(obj, location, exact_pose), objects,
                           empty_kind="no_place_pose", type_name="GeneratePlacePose"),
@@ -207,23 +243,23 @@ def _place_phase(name: str, world: MotionWorld, robot: str, obj: str, location: 
         ], type_name="SimplePlace"),
         transit("move to pre-place", world, robot, "pre_q"),
         MoveCartesian("lower object", world, robot, _to_target, objects, edit=touch_support),
-        ModifyScene("release object", release, robot, kind="gripper"),
+        ModifyScene("release object", release, world, robot, kind="gripper"),
         MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), objects),
-        ModifyScene("forget contact", _chain(forbid_fingers(world, robot, obj), lambda s: s.without_allowed(obj, location)), robot),
+        ModifyScene("forget contact", _chain(forbid_fingers(world, robot, obj), lambda s: s.without_allowed(obj, location)), world, robot),
     ]
 
 
 def _close_and_attach(world: MotionWorld, robot: str, obj: str) -> Stage:
     def edit(state: WorldState) -> WorldState:
         return forbid_fingers(world, robot, obj)(state.with_gripper(robot, _grip_width(world, state, obj)).attach(obj, robot))
-    return ModifyScene("close gripper and attach", edit, robot, kind="gripper")
+    return ModifyScene("close gripper and attach", edit, world, robot, kind="gripper")
 
 
 def _lift(world: MotionWorld, robot: str, obj: str, support: str, objects) -> list[Stage]:
     return [
-        ModifyScene("allow support contact", lambda s: s.with_allowed(obj, support), robot),
+        ModifyScene("allow support contact", lambda s: s.with_allowed(obj, support), world, robot),
         MoveCartesian("lift object", world, robot, _up_from_here(world, robot, LIFT), objects),
-        ModifyScene("forget support contact", lambda s: s.without_allowed(obj, support), robot),
+        ModifyScene("forget support contact", lambda s: s.without_allowed(obj, support), world, robot),
     ]
 
 
@@ -288,11 +324,33 @@ def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = N
         raise UnknownAction(f"no motion container for action {step.action!r}")
     action = builder(step, world)
     action.signature = state_signature
+    geometric = None
     if step.action == "serve_food":
-        action.hopeless = destination_unreachable(action.name)
+        geometric = destination_unreachable(action.name)
     elif start is not None and len(step.args) > 1:
-        action.hopeless = unreachable_where_it_stood(start, step.args[1])
+        geometric = unreachable_where_it_stood(start, step.args[1])
+    action.hopeless = unfixable_or(geometric)
     return action
+
+
+def _action(step: StepRef, stages: list[Stage], type_name: str) -> ActionContainer:
+    """The action's container: its arguments are checked against the world before any motion."""
+    return ActionContainer(step, [CheckArguments(step)] + stages, type_name=type_name)
+
+
+#: failure kinds no earlier motion choice can change: what stands where and who holds what
+#: follow from the symbolic steps alone, and an object's size from the scene
+UNFIXABLE_KINDS = ("state_mismatch", "does_not_fit")
+
+
+def unfixable_or(other):
+    """`hopeless` test: a step that contradicts the world, or an object that fits the target in
+    no orientation, cannot be fixed by backtracking; otherwise ask `other`."""
+    def hopeless(state: InterfaceState, failures) -> bool:
+        if any(f.kind in UNFIXABLE_KINDS for f in failures):
+            return True
+        return bool(other is not None and other(state, failures))
+    return hopeless
 
 
 def destination_unreachable(name: str):
@@ -321,14 +379,14 @@ def _pick(step: StepRef, world: MotionWorld) -> ActionContainer:
     objects = (obj, loc)
     stages = _grasp_phase(name, world, robot, obj, objects) + [_close_and_attach(world, robot, obj)]
     stages += _lift(world, robot, obj, loc, objects) + [_return_home(world, robot)]
-    return ActionContainer(step, stages, type_name="Pick")
+    return _action(step, stages, type_name="Pick")
 
 
 def _place(step: StepRef, world: MotionWorld) -> ActionContainer:
     robot, obj, loc = step.args
     name = f"{step.action}_{step.index}"
     stages = _place_phase(name, world, robot, obj, loc, (obj, loc)) + [_return_home(world, robot)]
-    return ActionContainer(step, stages, type_name="Place")
+    return _action(step, stages, type_name="Place")
 
 
 def _equip_tool(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -338,7 +396,7 @@ def _equip_tool(step: StepRef, world: MotionWorld) -> ActionContainer:
     stages = _grasp_phase(name, world, robot, tool, objects, offsets=(0.0, 0.2, -0.2))
     stages += [_close_and_attach(world, robot, tool)] + _lift(world, robot, tool, holder, objects)
     stages.append(_return_home(world, robot))
-    return ActionContainer(step, stages, type_name="Pick")
+    return _action(step, stages, type_name="Pick")
 
 
 def _unequip_tool(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -346,7 +404,7 @@ def _unequip_tool(step: StepRef, world: MotionWorld) -> ActionContainer:
     name = f"{step.action}_{step.index}"
     slot = world.scene.item(tool).pose.matrix() if world.scene.has(tool) and world.scene.item(tool).on == holder else None
     stages = _place_phase(name, world, robot, tool, holder, (tool, holder), exact_pose=slot) + [_return_home(world, robot)]
-    return ActionContainer(step, stages, type_name="Place")
+    return _action(step, stages, type_name="Place")
 
 
 def _fixture(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -354,9 +412,11 @@ def _fixture(step: StepRef, world: MotionWorld) -> ActionContainer:
     name = f"{step.action}_{step.index}"
     objects = (food, ws)
     stages = _grasp_phase(name, world, robot, food, objects, offsets=(0.3, -0.3, 0.2, -0.2))
-    hold = lambda s: allow_fingers(world, robot, food)(s.with_gripper(robot, _grip_width(world, s, food)))  # noqa: E731
-    stages.append(ModifyScene("close gripper (hold down)", hold, robot, kind="gripper"))
-    return ActionContainer(step, stages, type_name="Fixture")
+    def hold(state: WorldState) -> WorldState:
+        state = allow_fingers(world, robot, food)(state.with_gripper(robot, _grip_width(world, state, food)))
+        return state.hold_down(food, robot)
+    stages.append(ModifyScene("close gripper (hold down)", hold, world, robot, kind="gripper"))
+    return _action(step, stages, type_name="Fixture")
 
 
 def _slice(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -373,7 +433,10 @@ def _slice(step: StepRef, world: MotionWorld) -> ActionContainer:
         T[:3, :3] = rot_z(math.atan2(pose[1, 0], pose[0, 0]))[:3, :3]
         T[:3, 3] = (pose[0, 3], pose[1, 3], world.support_surface(state, food) + thickness / 2 + 0.001)
         support = state.support_of(food) or ws
+        holder = state.fixtured_by(food)
         state = state.remove_object(food).add_object(slices, T, on=support)
+        if holder is not None:  # the fixturing arm now holds the slices down until clean_up
+            state = state.hold_down(slices, holder)
         state = state.with_allowed(tool, slices)
         for other in world.model.robots:
             if other != robot:
@@ -383,13 +446,14 @@ def _slice(step: StepRef, world: MotionWorld) -> ActionContainer:
     stages: list[Stage] = [
         SkillPoses(f"slice poses {name}", world, robot, slice_source(robot, tool, food), objects, edit=cutting),
         transit("move to skill start", world, robot, "goal_q"),
-        ExecuteSkill("slice (learned skill)", robot, edit=cutting),
-        ModifyScene("food becomes slices", into_slices, robot),
+        ExecuteSkill("slice (learned skill)", world, robot, edit=cutting),
+        ModifyScene("food becomes slices", into_slices, world, robot),
         MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), objects),
-        ModifyScene("forget cutting contact", _chain(lambda s: s.without_allowed(tool, food), lambda s: s.without_allowed(tool, ws)), robot),
+        ModifyScene("forget cutting contact", _chain(lambda s: s.without_allowed(tool, food), lambda s: s.without_allowed(tool, ws),
+                                                      lambda s: s.without_allowed(tool, slices_name(food))), world, robot),
         _return_home(world, robot),
     ]
-    return ActionContainer(step, stages, type_name="Slice")
+    return _action(step, stages, type_name="Slice")
 
 
 def _clean_up(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -397,16 +461,15 @@ def _clean_up(step: StepRef, world: MotionWorld) -> ActionContainer:
     held = slices_name(food)
 
     def release(state: WorldState) -> WorldState:
-        state = state.with_gripper(robot, GRIPPER_OPEN)
-        return state
+        return state.release_hold(held).release_hold(food).with_gripper(robot, GRIPPER_OPEN)
 
     stages: list[Stage] = [
-        ModifyScene("open gripper", release, robot, kind="gripper"),
+        ModifyScene("open gripper", release, world, robot, kind="gripper"),
         MoveCartesian("retreat", world, robot, _up_from_here(world, robot, RETREAT), (food,)),
-        ModifyScene("forget contact", lambda s: forbid_fingers(world, robot, held)(s) if s.is_present(held) else forbid_fingers(world, robot, food)(s), robot),
+        ModifyScene("forget contact", lambda s: forbid_fingers(world, robot, held)(s) if s.is_present(held) else forbid_fingers(world, robot, food)(s), world, robot),
         _return_home(world, robot),
     ]
-    return ActionContainer(step, stages, type_name="CleanUp")
+    return _action(step, stages, type_name="CleanUp")
 
 
 def _serve_food(step: StepRef, world: MotionWorld) -> ActionContainer:
@@ -416,7 +479,7 @@ def _serve_food(step: StepRef, world: MotionWorld) -> ActionContainer:
     stages = _grasp_phase(name, world, robot, slices, (food, src), offsets=(0.0,))
     stages += [_close_and_attach(world, robot, slices)] + _lift(world, robot, slices, src, (food, src))
     stages += _place_phase(name, world, robot, slices, dst, (food, dst)) + [_return_home(world, robot)]
-    return ActionContainer(step, stages, type_name="ServeFood")
+    return _action(step, stages, type_name="ServeFood")
 
 
 _BUILDERS = {

@@ -82,7 +82,10 @@ class InterfaceState:
 class Segment:
     """One piece of motion: the waypoints of one arm, a learned skill, or a scene change.
 
-    `waypoints` are joint vectors of `robot`; the other arm stands still meanwhile.
+    `waypoints` are joint vectors of `robot`; the other arm stands still meanwhile. `allowed`
+    is the contact set the stage checked them with, beyond what supports and grasps imply
+    (scoped to the stage, as in MTC); `events` the physical changes of a scene-change stage
+    (world/events.py). Both are recorded so the solution can be replayed and re-checked.
     """
 
     stage_path: tuple[str, ...]
@@ -93,6 +96,8 @@ class Segment:
     #: the planning scene the waypoints were checked in (the moving arm's joints aside);
     #: kept in memory for re-checking and execution, not serialised.
     context: Any = field(default=None, compare=False, repr=False)
+    allowed: tuple[tuple[str, str], ...] = ()
+    events: tuple[Any, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -101,6 +106,8 @@ class Segment:
             "robot": self.robot,
             "waypoints": [[round(float(v), 6) for v in q] for q in self.waypoints],
             "comment": self.comment,
+            "allowed": [list(pair) for pair in self.allowed],
+            "events": [event.to_dict() for event in self.events],
         }
 
 

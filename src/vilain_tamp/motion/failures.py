@@ -20,6 +20,9 @@ FAILURE_KINDS = (
     "skill_pose_infeasible",  # a learned skill's start or end pose is unreachable or colliding
     "unknown_object",  # the action names something the scene does not have
     "precondition",  # the scene contradicts what the action needs (e.g. nothing grasped)
+    "state_mismatch",  # the step's arguments contradict the world (`details`: object, expected, actual)
+    "does_not_fit",  # the object's footprint fits the location in no orientation (`details`: sizes)
+    "validation",  # the dense replay of a finished solution found a violation (a planner bug)
     "budget",  # time or attempt budget ran out
 )
 

@@ -135,11 +135,17 @@ def _summarise(stage: Stage, depth: int, lines: list[str]) -> None:
 def choose_reason(failures: Sequence[Failure]) -> Failure | None:
     """The failure that best explains an action's failure.
 
-    A collision of a reachable pose says more than an unreachable one, so collisions come
-    first (the most frequent pair); then the most frequent other kind. Budget stops last.
+    A contradiction between the step and the world, or an object that fits nowhere, explains
+    everything after it, so those come first; then a collision of a reachable pose, which says
+    more than an unreachable one (the most frequent pair); then the most frequent other kind.
+    Budget stops last.
     """
     if not failures:
         return None
+    for kind in ("state_mismatch", "does_not_fit"):
+        decisive = next((f for f in failures if f.kind == kind), None)
+        if decisive is not None:
+            return decisive
     collisions = [f for f in failures if f.kind == "collision" and f.collisions]
     if collisions:
         pairs = Counter(f.collisions[0] for f in collisions)
@@ -157,7 +163,8 @@ def reason_sentence(reason: Failure, step: StepRef) -> str:
     robot = reason.robot or (step.args[0] if step.args else "the robot")
     if reason.kind == "collision" and reason.collisions:
         a, b = reason.collisions[0]
-        return f"there is a collision between {a} and {b}"
+        where = f" when {reason.stage_path[-1]}" if reason.stage_type == "ModifyPlanningScene" else ""
+        return f"there is a collision between {a} and {b}{where}"
     if reason.kind == "no_ik":
         if len(reason.objects) >= 2:
             what = f"the {reason.objects[0]} at the {reason.objects[1]}"
@@ -170,6 +177,12 @@ def reason_sentence(reason: Failure, step: StepRef) -> str:
         return f"no collision-free path was found for {robot} ({reason.comment})"
     if reason.kind == "skill_pose_infeasible":
         return f"the start or end pose of the learned skill is infeasible for {robot} ({reason.comment})"
+    if reason.kind == "state_mismatch":
+        actual = reason.details.get("actual")
+        fact = f" (the problem assumes '{reason.details.get('expected')}', the world has '{actual}')" if actual else ""
+        return f"the action's arguments contradict the world: {reason.comment.split(': ', 1)[-1]}{fact}"
+    if reason.kind == "does_not_fit":
+        return reason.comment + "; another location must be used"
     return reason.comment
 
 
@@ -226,4 +239,24 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         reason=reason.kind if reason else None,
         collision=reason.collisions[0] if reason and reason.collisions else None,
         details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {})},
+    )
+
+
+def validation_feedback(violations: Sequence[Failure], steps: Sequence[StepRef]) -> Feedback:
+    """Feedback for a solution the dense replay rejected (motion/validation.py): a planner bug
+    surfaced as a failure, naming the step and the first violation."""
+    first = violations[0]
+    action = first.stage_path[1] if len(first.stage_path) > 1 else ""
+    index = next((s.index for s in steps if f"{s.action}_{s.index}" == action), None)
+    step = next((s for s in steps if s.index == index), None)
+    lines = ["Motion planning has failed.",
+             "The re-validation of the finished solution found a violation"
+             + (f" in the '{step.action}' action (step {index})" if step else "") + ": " + first.comment + "."]
+    if len(violations) > 1:
+        lines.append(f"({len(violations) - 1} more violation{'s' if len(violations) > 2 else ''} found.)")
+    return Feedback(
+        source="motion", kind="validation", summary="", trace=render_trace(steps, index), message="\n".join(lines),
+        failures=list(violations), failed_step=index, failed_action=step.action if step else None,
+        robot=first.robot, objects=tuple(step.args[1:]) if step else (), reason="validation",
+        collision=first.collisions[0] if first.collisions else None,
     )

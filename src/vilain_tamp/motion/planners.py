@@ -1,8 +1,10 @@
 """Path planners as small functions over plain callables (after caelan's motion-planners).
 
-`is_valid(q) -> bool` is all a planner knows about the world. Paths are lists of numpy
-joint vectors. Joint interpolation is tried first; OMPL's RRT-Connect is the fallback, its
-path then shortened deterministically and re-checked densely.
+`is_valid(q) -> bool` is all a planner knows about the world; `resolution(qa, qb) -> n` says
+into how many equal sub-steps a straight joint step must be cut so that nothing moves too far
+between two checks (the motion level derives it from the arm's geometry, world/sweep.py).
+Paths are lists of numpy joint vectors. Joint interpolation is tried first; OMPL's RRT-Connect
+is the fallback, its path then shortened deterministically and re-checked densely.
 """
 
 from __future__ import annotations
@@ -13,37 +15,52 @@ import numpy as np
 
 Config = np.ndarray
 Validity = Callable[[Config], bool]
+Resolution = Callable[[Config, Config], int]
 
-#: Largest joint step (rad) between two collision checks along a path.
+#: Largest joint step (rad) between two checks when no geometric resolution is given, and the
+#: step OMPL uses while searching (its answer is then re-checked at the given resolution).
 CHECK_RESOLUTION = 0.03
 
 
-def interpolate(q0: Config, q1: Config, max_step: float = CHECK_RESOLUTION) -> list[Config]:
-    """Waypoints from q0 to q1 (both included) with no joint moving more than max_step."""
+def joint_resolution(max_step: float = CHECK_RESOLUTION) -> Resolution:
+    """Sub-steps such that no joint moves more than `max_step` radians between two checks."""
+    def steps(q0: Config, q1: Config) -> int:
+        return max(1, int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / max_step)))
+    return steps
+
+
+def _resolution(resolution: Resolution | float) -> Resolution:
+    return resolution if callable(resolution) else joint_resolution(float(resolution))
+
+
+def interpolate(q0: Config, q1: Config, resolution: Resolution | float = CHECK_RESOLUTION) -> list[Config]:
+    """Waypoints from q0 to q1 (both included), as many as `resolution` asks for."""
     q0 = np.asarray(q0, dtype=float)
     q1 = np.asarray(q1, dtype=float)
-    steps = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / max_step)))
+    steps = max(1, int(_resolution(resolution)(q0, q1)))
     return [q0 + (q1 - q0) * (i / steps) for i in range(steps + 1)]
 
 
-def first_invalid(path: Sequence[Config], is_valid: Validity, max_step: float = CHECK_RESOLUTION) -> Config | None:
+def first_invalid(path: Sequence[Config], is_valid: Validity, resolution: Resolution | float = CHECK_RESOLUTION) -> Config | None:
     """The first configuration along the densely interpolated path that is invalid, if any."""
-    for a, b in zip(path, path[1:]):
-        for q in interpolate(a, b, max_step)[1:]:
-            if not is_valid(q):
-                return q
     if path and not is_valid(path[0]):
         return path[0]
+    steps = _resolution(resolution)
+    for a, b in zip(path, path[1:]):
+        for q in interpolate(a, b, steps)[1:]:
+            if not is_valid(q):
+                return q
     return None
 
 
-def plan_straight(q0: Config, q1: Config, is_valid: Validity) -> list[Config] | None:
+def plan_straight(q0: Config, q1: Config, is_valid: Validity, resolution: Resolution | float = CHECK_RESOLUTION) -> list[Config] | None:
     """The joint-space straight line, if it is collision-free."""
     path = [np.asarray(q0, float), np.asarray(q1, float)]
-    return path if first_invalid(path, is_valid) is None else None
+    return path if first_invalid(path, is_valid, resolution) is None else None
 
 
-def shortcut(path: list[Config], is_valid: Validity, rng: np.random.Generator, rounds: int = 60) -> list[Config]:
+def shortcut(path: list[Config], is_valid: Validity, rng: np.random.Generator, rounds: int = 60,
+             resolution: Resolution | float = CHECK_RESOLUTION) -> list[Config]:
     """Deterministic random shortcutting: replace a sub-path by a straight segment when valid."""
     path = [np.asarray(q, float) for q in path]
     for _ in range(rounds):
@@ -52,7 +69,7 @@ def shortcut(path: list[Config], is_valid: Validity, rng: np.random.Generator, r
         i, j = sorted(rng.choice(len(path), size=2, replace=False))
         if j - i < 2:
             continue
-        if first_invalid([path[i], path[j]], is_valid) is None:
+        if first_invalid([path[i], path[j]], is_valid, resolution) is None:
             path = path[: i + 1] + path[j:]
     return path
 
@@ -65,8 +82,13 @@ def plan_rrt_connect(
     upper: Sequence[float],
     time_limit_s: float,
     rng: np.random.Generator,
+    resolution: Resolution | float = CHECK_RESOLUTION,
 ) -> list[Config] | None:
-    """OMPL RRT-Connect in joint space, then shortcutting; None when no path was found."""
+    """OMPL RRT-Connect in joint space, then shortcutting; None when no path was found.
+
+    OMPL searches at its own coarse resolution; shortcuts and the final check use `resolution`,
+    so a path it returns has been checked as densely as every other motion.
+    """
     ompl = _ompl()
     if ompl is None:
         return None
@@ -95,8 +117,8 @@ def plan_rrt_connect(
         return None
     found = setup.getSolutionPath()
     path = [np.array([found.getState(k)[i] for i in range(dim)]) for k in range(found.getStateCount())]
-    path = shortcut(path, is_valid, rng)
-    if first_invalid(path, is_valid) is not None:  # OMPL checks at its own resolution; be strict
+    path = shortcut(path, is_valid, rng, resolution=resolution)
+    if first_invalid(path, is_valid, resolution) is not None:  # OMPL checks at its own resolution; be strict
         return None
     return path
 

@@ -18,8 +18,9 @@ from vilain_tamp.motion.containers import Fallbacks, Limit
 from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Segment, Stage
 from vilain_tamp.motion.failures import collision_comment
 from vilain_tamp.motion.grasps import approach_offset
-from vilain_tamp.motion.planners import first_invalid, interpolate, plan_rrt_connect, plan_straight
+from vilain_tamp.motion.planners import plan_rrt_connect
 from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.world.events import diff_states
 from vilain_tamp.world.state import WorldState
 
 #: Largest joint jump (rad) allowed between two IK steps of a straight-line move.
@@ -33,6 +34,18 @@ PoseSource = Callable[[InterfaceState, MotionWorld], Iterable[tuple[np.ndarray, 
 
 def _cost(q0: np.ndarray, q1: np.ndarray) -> float:
     return float(np.sum(np.abs(np.asarray(q1) - np.asarray(q0))))
+
+
+def allowed_pairs(world: WorldState) -> tuple[tuple[str, str], ...]:
+    """The extra contacts allowed in a planning scene, sorted (what a segment records)."""
+    return tuple(sorted(tuple(sorted(pair)) if len(pair) == 2 else (next(iter(pair)),) * 2 for pair in world.allowed))
+
+
+def segment(stage_path: tuple[str, ...], kind: str, robot: str | None, path, world: WorldState, comment: str = "",
+            events: tuple = ()) -> Segment:
+    """A trajectory piece with the contacts it was checked with (and the scene events it causes)."""
+    return Segment(stage_path, kind, robot, tuple(np.array(q) for q in path), comment, context=world,
+                   allowed=allowed_pairs(world), events=events)
 
 
 class GeneratePoses(Stage):
@@ -140,13 +153,11 @@ class JointInterpolation(Stage):
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         q0 = state.world.joint_values(self.robot)
         q1 = _goal_config(state, self.goal, self.world, self.robot)
-        is_valid = self.world.validity(state.world, self.robot)
-        path = plan_straight(q0, q1, is_valid)
-        if path is None:
-            bad = first_invalid([q0, q1], is_valid)
-            pairs = self.world.colliding_pairs(state.world.with_joints(self.robot, bad)) if bad is not None else ()
-            self.fail("collision", collision_comment(pairs) + " (on the straight joint path)", robot=self.robot,
-                      collisions=pairs)
+        path = [np.array(q0), np.array(q1)]
+        hit = self.world.first_collision(state.world, self.robot, path)
+        if hit is not None:
+            self.fail("collision", collision_comment(hit[1]) + " (on the straight joint path)", robot=self.robot,
+                      collisions=hit[1])
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -167,13 +178,11 @@ class ViaHome(Stage):
         q0 = state.world.joint_values(self.robot)
         q1 = _goal_config(state, self.goal, self.world, self.robot)
         home = np.array(self.world.home(self.robot))
-        is_valid = self.world.validity(state.world, self.robot)
         path = [np.array(q0), home, np.array(q1)]
-        bad = first_invalid(path, is_valid)
-        if bad is not None:
-            pairs = self.world.colliding_pairs(state.world.with_joints(self.robot, bad))
-            self.fail("collision", collision_comment(pairs) + " (on the path through home)", robot=self.robot,
-                      collisions=pairs)
+        hit = self.world.first_collision(state.world, self.robot, path)
+        if hit is not None:
+            self.fail("collision", collision_comment(hit[1]) + " (on the path through home)", robot=self.robot,
+                      collisions=hit[1])
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -200,7 +209,8 @@ class RRTConnect(Stage):
         lower = np.maximum(limits[:, 0], np.minimum(q0, q1) - np.pi)
         upper = np.minimum(limits[:, 1], np.maximum(q0, q1) + np.pi)
         budget = min(self.time_limit_s, max(0.05, ctx.seconds_left()))
-        path = plan_rrt_connect(q0, q1, is_valid, lower, upper, budget, ctx.rng)
+        path = plan_rrt_connect(q0, q1, is_valid, lower, upper, budget, ctx.rng,
+                                resolution=self.world.resolution(state.world, self.robot))
         if path is None:
             self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} in {budget:.2f} s",
                       robot=self.robot)
@@ -216,7 +226,7 @@ def _goal_config(state: InterfaceState, goal: str, world: MotionWorld, robot: st
 
 def _moved(state: InterfaceState, robot: str, path: list[np.ndarray], stage_path: tuple[str, ...], kind: str,
            comment: str = "") -> Outcome:
-    seg = Segment(stage_path, kind, robot, tuple(np.array(q) for q in path), comment, context=state.world)
+    seg = segment(stage_path, kind, robot, path, state.world, comment)
     end = state.with_world(state.world.with_joints(robot, path[-1]))
     cost = sum(_cost(a, b) for a, b in zip(path, path[1:]))
     return Outcome(end, (seg,), cost)
@@ -265,9 +275,9 @@ class MoveCartesian(Stage):
             if nxt is None:
                 reason = "no IK solution close to the previous configuration"
             else:
-                bad = first_invalid([path[-1], nxt], self.world.validity(world, self.robot))
-                if bad is not None:
-                    pairs = self.world.colliding_pairs(world.with_joints(self.robot, bad))
+                hit = self.world.first_collision(world, self.robot, [path[-1], nxt])
+                if hit is not None:
+                    pairs = hit[1]
                     reason = collision_comment(pairs)
             if reason is not None:
                 done = distance * (i - 1) / steps
@@ -277,7 +287,7 @@ class MoveCartesian(Stage):
                           details={"fraction": (i - 1) / steps})
                 return
             path.append(nxt)
-        seg = Segment(self.path, self.kind, self.robot, tuple(path), context=world)
+        seg = segment(self.path, self.kind, self.robot, path, world)
         yield Outcome(state.with_world(world.with_joints(self.robot, path[-1])), (seg,),
                       sum(_cost(a, b) for a, b in zip(path, path[1:])))
 
@@ -299,14 +309,19 @@ def _interpolate_pose(a: np.ndarray, b: np.ndarray, t: float) -> np.ndarray:
 
 
 class ModifyScene(Stage):
-    """A scene change: attach, detach, open or close a gripper, allow a contact, slice a food."""
+    """A scene change: attach, detach, open or close a gripper, hold down, slice a food.
+
+    The resulting scene is checked like any configuration: a collision the change causes (a
+    closing finger meeting a wall, slices appearing inside the other gripper) is reported here,
+    with its pair, not at the next motion. The physical changes are recorded as events.
+    """
 
     type_name = "ModifyPlanningScene"
 
-    def __init__(self, name: str, edit: SceneEdit, robot: str | None = None, kind: str = "scene",
-                 check: MotionWorld | None = None) -> None:
+    def __init__(self, name: str, edit: SceneEdit, world: MotionWorld, robot: str | None = None,
+                 kind: str = "scene") -> None:
         super().__init__(name)
-        self.edit, self.robot, self.kind, self.check = edit, robot, kind, check
+        self.edit, self.world, self.robot, self.kind = edit, world, robot, kind
 
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         try:
@@ -314,13 +329,12 @@ class ModifyScene(Stage):
         except (KeyError, ValueError) as error:  # the scene contradicts the action
             self.fail("precondition", f"cannot {self.name}: {error}", robot=self.robot)
             return
-        if self.check is not None:
-            pairs = self.check.colliding_pairs(world)
-            if pairs:
-                self.fail("collision", collision_comment(pairs) + f" (after {self.name})", robot=self.robot,
-                          collisions=pairs)
-                return
-        seg = Segment(self.path, self.kind, self.robot, (), self.name, context=world)
+        pairs = self.world.colliding_pairs(world)
+        if pairs:
+            self.fail("collision", collision_comment(pairs) + f" (after {self.name})", robot=self.robot,
+                      collisions=pairs)
+            return
+        seg = segment(self.path, self.kind, self.robot, (), world, self.name, events=diff_states(state.world, world))
         yield Outcome(state.with_world(world), (seg,))
 
 
@@ -360,9 +374,9 @@ class SkillPoses(Stage):
                     self.fail("skill_pose_infeasible", f"end pose out of reach of {self.robot} ({label})",
                               robot=self.robot, objects=self.objects)
                     continue
-                bad = first_invalid([q_start, q_end], self.world.validity(skill_world, self.robot))
-                if bad is not None:
-                    pairs = self.world.colliding_pairs(skill_world.with_joints(self.robot, bad))
+                hit = self.world.first_collision(skill_world, self.robot, [q_start, q_end])
+                if hit is not None:
+                    pairs = hit[1]
                     self.fail("skill_pose_infeasible", "skill motion: " + collision_comment(pairs) + f" ({label})",
                               robot=self.robot, objects=self.objects, collisions=pairs)
                     continue
@@ -381,17 +395,22 @@ class SkillPoses(Stage):
 
 
 class ExecuteSkill(Stage):
-    """The placeholder trajectory of a learned skill: joint interpolation to skill_end_q."""
+    """The placeholder trajectory of a learned skill: joint interpolation to skill_end_q,
+    checked by the same validator as every other motion."""
 
     type_name = "LearnedSkill"
 
-    def __init__(self, name: str, robot: str, edit: SceneEdit | None = None) -> None:
+    def __init__(self, name: str, world: MotionWorld, robot: str, edit: SceneEdit | None = None) -> None:
         super().__init__(name)
-        self.robot, self.edit = robot, edit
+        self.world, self.robot, self.edit = world, robot, edit
 
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         world = self.edit(state.world) if self.edit else state.world
         q0 = world.joint_values(self.robot)
-        path = interpolate(q0, state.prop("skill_end_q"), 0.05)
-        seg = Segment(self.path, "skill", self.robot, tuple(path), "learned skill (placeholder trajectory)", context=world)
+        path = [np.array(q0), np.asarray(state.prop("skill_end_q"), float)]
+        hit = self.world.first_collision(world, self.robot, path)
+        if hit is not None:
+            self.fail("collision", collision_comment(hit[1]) + " (during the skill)", robot=self.robot, collisions=hit[1])
+            return
+        seg = segment(self.path, "skill", self.robot, path, world, "learned skill (placeholder trajectory)")
         yield Outcome(state.with_world(world.with_joints(self.robot, path[-1])), (seg,))

@@ -10,7 +10,9 @@ from typing import Callable
 
 import numpy as np
 
+from vilain_tamp.motion.planners import Resolution, first_invalid
 from vilain_tamp.world.collision import CollisionChecker
+from vilain_tamp.world.sweep import lever_arms
 from vilain_tamp.world.kinematics import UR5eKinematics
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.pose import yaw_of
@@ -18,13 +20,26 @@ from vilain_tamp.world.scene import Item, Pose
 from vilain_tamp.world.state import WorldState
 
 
-class MotionWorld:
-    """A kitchen model and a collision checker, shared by every stage of one plan."""
+#: Default bound (m) on how far any point of a moving arm, its fingers or what it holds may
+#: travel between two collision checks of a motion (world/sweep.py derives the step from it).
+MAX_TRAVEL = 0.005
 
-    def __init__(self, model: KitchenModel, checker: CollisionChecker | None = None) -> None:
+
+class MotionWorld:
+    """A kitchen model and a collision checker, shared by every stage of one plan.
+
+    `max_travel` is the one resolution every motion is checked at (see `resolution`).
+    """
+
+    def __init__(self, model: KitchenModel, checker: CollisionChecker | None = None,
+                 max_travel: float = MAX_TRAVEL) -> None:
+        if not max_travel > 0:
+            raise ValueError(f"max_travel: expected a positive distance in metres, got {max_travel}")
         self.model = model
         self.checker = checker if checker is not None else CollisionChecker(model)
         self.scene = model.scene
+        self.max_travel = float(max_travel)
+        self._arms: dict = {}
 
     def kinematics(self, robot: str) -> UR5eKinematics:
         return self.model.kinematics(robot)
@@ -46,6 +61,36 @@ class MotionWorld:
             return checker.is_collision_free(state.with_joints(robot, q))
 
         return is_valid
+
+    def lever_arms(self, state: WorldState, robot: str) -> np.ndarray:
+        """Per-joint lever arms of `robot` with what it holds in `state` (cached per grasp)."""
+        key = (robot, tuple((n, state.attachments[n].tcp_T_object.tobytes()) for n in state.held_by(robot)))
+        arms = self._arms.get(key)
+        if arms is None:
+            if len(self._arms) > 512:
+                self._arms.clear()
+            arms = lever_arms(self.model, state, robot, self.checker.load(state))
+            self._arms[key] = arms
+        return arms
+
+    def resolution(self, state: WorldState, robot: str, max_travel: float | None = None) -> Resolution:
+        """Sub-steps of a joint step so that no point of `robot` or its load moves more than `max_travel`."""
+        arms = self.lever_arms(state, robot)
+        travel = self.max_travel if max_travel is None else float(max_travel)
+
+        def steps(q0: np.ndarray, q1: np.ndarray) -> int:
+            moved = float(np.dot(arms, np.abs(np.asarray(q1, float) - np.asarray(q0, float))))
+            return max(1, int(np.ceil(moved / travel)))
+
+        return steps
+
+    def first_collision(self, state: WorldState, robot: str, path) -> tuple[np.ndarray, tuple[tuple[str, str], ...]] | None:
+        """The one path validator: the first colliding configuration of `robot` along `path`
+        (checked at `resolution`) with its colliding pairs, or None if the path is free."""
+        bad = first_invalid(list(path), self.validity(state, robot), self.resolution(state, robot))
+        if bad is None:
+            return None
+        return bad, self.colliding_pairs(state.with_joints(robot, bad))
 
     def item_now(self, state: WorldState, name: str) -> Item:
         """The scene record of an object with its pose in `state` (slices get a synthetic record)."""

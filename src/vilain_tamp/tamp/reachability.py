@@ -13,10 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vilain_tamp.motion.actions import APPROACH, allow_fingers
+from vilain_tamp.motion.actions import APPROACH, ROUND_TURNS, allow_fingers, footprint_at
 from vilain_tamp.motion.grasps import approach_offset, top_grasps
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.logic import Atom
+from vilain_tamp.world.model import slices_name
 from vilain_tamp.world.scene import Item, Location, Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
@@ -49,12 +50,35 @@ def _alone_at(world: MotionWorld, state: WorldState, item: Item, location: Locat
     return state.with_object_pose(item.name, T, on=location.name)
 
 
+def _fits(world: MotionWorld, state: WorldState, name: str, location: Location) -> bool:
+    placed = world.item_now(state, name)
+    return any(location.fits(footprint_at(placed, placed.pose.xyz, dyaw)) for dyaw in ROUND_TURNS)
+
+
+def _slices_at(world: MotionWorld, state: WorldState, food: str, location: Location) -> WorldState:
+    """`state` with the food replaced by its slices at the location's centre."""
+    slices = slices_name(food)
+    T = np.eye(4)
+    T[0, 3], T[1, 3] = location.centre
+    T[2, 3] = location.surface_z + world.model.objects[slices].size[2] / 2 + 0.002
+    return state.remove_object(food).add_object(slices, T, on=location.name)
+
+
 def check_reach(world: MotionWorld, start: WorldState, robot: str, item: Item, location: Location) -> ReachCheck:
-    """Can `robot` grasp `item` if it stood at `location`?"""
+    """Can `robot` grasp `item` if it stood at `location`?
+
+    A food too big for the location (a cucumber and a small bowl) can only be there as its
+    slices, so its reach is checked with the slices; that it does not fit whole is the motion
+    level's `does_not_fit`, not a matter of reach.
+    """
     state = _alone_at(world, start, item, location)
+    name = item.name
+    if item.kind == "food" and slices_name(name) in world.model.objects and not _fits(world, state, name, location):
+        state = _slices_at(world, state, name, location)
+        name = slices_name(name)
     kin = world.kinematics(robot)
-    touch = allow_fingers(world, robot, item.name)(state)
-    placed = world.item_now(state, item.name)
+    touch = allow_fingers(world, robot, name)(state)
+    placed = world.item_now(state, name)
     collided: tuple[str, str] | None = None
     any_ik = False
     for cand in top_grasps(placed, np.asarray(placed.pose.xyz), location.surface_z):

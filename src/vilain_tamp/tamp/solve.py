@@ -14,9 +14,10 @@ from typing import Any, Sequence
 from vilain_tamp.motion.actions import ACTION_NAMES, build_plan
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState, Segment
-from vilain_tamp.motion.feedback import Feedback, motion_feedback
+from vilain_tamp.motion.feedback import Feedback, motion_feedback, validation_feedback
 from vilain_tamp.motion.planning import plan_stages
-from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.motion.validation import replay_solution
+from vilain_tamp.motion.world_view import MAX_TRAVEL, MotionWorld
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolically
 from vilain_tamp.symbolic.plans import PlanStep
@@ -62,16 +63,20 @@ class TampResult:
 
 
 class KitchenCache:
-    """Compiled models per scene, so repeated TAMP calls on one scene compile it once."""
+    """Compiled models per scene, so repeated TAMP calls on one scene compile it once.
 
-    def __init__(self) -> None:
+    `max_travel` (m) is the validation resolution of the worlds it makes (motion/world_view.py).
+    """
+
+    def __init__(self, max_travel: float = MAX_TRAVEL) -> None:
         self._worlds: dict[int, tuple[Scene, MotionWorld]] = {}
+        self.max_travel = max_travel
 
     def world(self, scene: Scene) -> MotionWorld:
         key = id(scene)
         hit = self._worlds.get(key)
         if hit is None or hit[0] is not scene:
-            hit = (scene, MotionWorld(build_model(scene)))
+            hit = (scene, MotionWorld(build_model(scene), max_travel=self.max_travel))
             self._worlds[key] = hit
         return hit[1]
 
@@ -143,5 +148,13 @@ def realise_plan(
         for a in root.children
     ]
     if motion.success and motion.solution is not None:
-        return TampResult(True, list(steps), list(motion.solution.segments), None, stats)
+        segments = list(motion.solution.segments)
+        replayed = time.perf_counter()
+        report = replay_solution(world, state, segments)
+        stats["replay_s"] = round(time.perf_counter() - replayed, 6)
+        stats["replay_checks"] = report.checks
+        stats["motion_planning_s"] = round(time.perf_counter() - began, 6)
+        if not report.ok:
+            return TampResult(False, list(steps), [], validation_feedback(report.violations, refs), stats)
+        return TampResult(True, list(steps), segments, None, stats)
     return TampResult(False, list(steps), [], motion_feedback(root, refs, motion.budget_exhausted), stats)

@@ -23,7 +23,7 @@ import numpy as np
 from vilain_tamp.world import robots as rb
 from vilain_tamp.world.kinematics import UR5eKinematics
 from vilain_tamp.world.pose import from_xyz_yaw, inverse, look_at, quat_from_matrix, rot_x, rot_y
-from vilain_tamp.world.scene import BOWL_FLOOR, TRAY_FLOOR, Fixture, Item, Location, Scene
+from vilain_tamp.world.scene import BOWL_FLOOR, BOWL_FLOOR_FRACTION, BOWL_WALL, TRAY_FLOOR, TRAY_WALL, Fixture, Item, Location, Scene
 
 __all__ = [
     "KitchenModel",
@@ -37,6 +37,7 @@ __all__ = [
     "CAMERA_TARGET",
     "CAMERA_FOVY",
     "SLICE_COUNT",
+    "wall_name",
 ]
 
 CAMERA_NAME = "front"
@@ -49,9 +50,21 @@ SLICE_COUNT = 4
 HOLDER_SLOT = 0.006  # width of a knife holder's slot (along x, centred)
 HOLDER_FLOOR = 0.012  # the slot's bottom above the table
 SLICE_THICKNESS = 0.008
+#: centre distance of neighbouring slices / their diameter: slices lie shingled, each overlapping
+#: the previous by two thirds, so a food's slices make a compact serving that fits a bowl's floor
+SLICE_PITCH = 0.35
 _PARK_Z = -5.0  # absent objects wait here, below the (visual only) floor, out of every view
 _COLLIDE = 1  # contype/conaffinity bit of every collision geom
 _VISUAL_GROUP = 2  # geom group of decoration that never collides
+
+
+def wall_name(location: str) -> str:
+    """Name of the body holding a location's walls or rim (trays, bowls, knife holders).
+
+    A location is two bodies: the location's own body is its support surface (what an item
+    placed there may touch), this one the walls around it, which nothing may touch.
+    """
+    return f"{location}_wall"
 
 
 def slices_name(food: str) -> str:
@@ -101,6 +114,10 @@ class KitchenModel:
             if right != left + 1:
                 raise RuntimeError("finger joints are expected to be consecutive in qpos")
             self._finger_adr[robot.name] = slice(left, left + 2)
+        #: walls and rims: body name -> the location they belong to
+        self.part_of: dict[str, str] = {
+            wall_name(loc.name): loc.name for loc in scene.locations if wall_name(loc.name) in self._body_ids
+        }
         # segmentation labels: one per robot, fixture, location and movable object
         labels = list(self.robots) + [f.name for f in scene.fixtures] + [loc.name for loc in scene.locations]
         labels += list(objects)
@@ -172,7 +189,9 @@ class KitchenModel:
         return name in self._body_ids
 
     def owner(self, body: str) -> str:
-        """The robot a link belongs to, or the body itself (objects, locations, fixtures)."""
+        """The robot a link belongs to, the location a wall belongs to, or the body itself."""
+        if body in self.part_of:
+            return self.part_of[body]
         for robot in self.robots:
             if body.startswith(robot + "_") and body in self._body_ids and body not in self.objects:
                 return robot
@@ -383,26 +402,28 @@ def _add_fixture(spec: mujoco.MjSpec, fixture: Fixture) -> None:
 
 
 def _add_location(spec: mujoco.MjSpec, loc: Location) -> None:
+    """The support surface in the location's body, walls and rims in a child body (`wall_name`)."""
     cx, cy = loc.centre
     body = spec.worldbody.add_body(name=loc.name, pos=[cx, cy, loc.base_z])
+    walls = body.add_body(name=wall_name(loc.name)) if loc.kind in ("tray", "bowl", "holder") else body
     sx, sy, h = loc.size
     rgba = _rgba(loc.rgba)
     box = mujoco.mjtGeom.mjGEOM_BOX
     if loc.kind == "tray":
         floor = TRAY_FLOOR
         _add_geom(body, type=box, pos=[0, 0, floor / 2], size=[sx / 2, sy / 2, floor / 2], rgba=rgba)
-        wall = 0.012
+        wall = TRAY_WALL
         rim = _rgba(_darker(loc.rgba, 0.25))
         for sign in (-1, 1):
-            _add_geom(body, type=box, pos=[sign * (sx / 2 - wall / 2), 0, h / 2], size=[wall / 2, sy / 2, h / 2], rgba=rim)
-            _add_geom(body, type=box, pos=[0, sign * (sy / 2 - wall / 2), h / 2], size=[sx / 2 - wall, wall / 2, h / 2], rgba=rim)
+            _add_geom(walls, type=box, pos=[sign * (sx / 2 - wall / 2), 0, h / 2], size=[wall / 2, sy / 2, h / 2], rgba=rim)
+            _add_geom(walls, type=box, pos=[0, sign * (sy / 2 - wall / 2), h / 2], size=[sx / 2 - wall, wall / 2, h / 2], rgba=rim)
     elif loc.kind == "bowl":
         radius = sx / 2
-        floor_r = radius * 0.6
+        floor_r = radius * BOWL_FLOOR_FRACTION
         _add_geom(body, type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=[0, 0, BOWL_FLOOR / 2], size=[floor_r, BOWL_FLOOR / 2, 0], rgba=rgba)
         # the wall: a ring of slanted boxes, widening towards the rim
         n = 16
-        wall = 0.008
+        wall = BOWL_WALL
         slant = math.atan2(radius - floor_r, h)
         mid_r = (radius + floor_r) / 2
         seg_len = 2 * math.pi * radius / n * 1.08
@@ -412,7 +433,7 @@ def _add_location(spec: mujoco.MjSpec, loc: Location) -> None:
             ang = 2 * math.pi * k / n
             R = from_xyz_yaw((0, 0, 0), ang) @ rot_y(slant)
             _add_geom(
-                body,
+                walls,
                 type=box,
                 pos=[mid_r * math.cos(ang), mid_r * math.sin(ang), h / 2],
                 quat=list(quat_from_matrix(R[:3, :3])),
@@ -438,7 +459,7 @@ def _add_location(spec: mujoco.MjSpec, loc: Location) -> None:
         _add_geom(body, type=box, pos=[0, 0, floor / 2], size=[sx / 2, sy / 2, floor / 2], rgba=rgba)
         wall = (sx - HOLDER_SLOT) / 2
         for sign in (-1, 1):
-            _add_geom(body, type=box, pos=[sign * (HOLDER_SLOT / 2 + wall / 2), 0, h / 2], size=[wall / 2, sy / 2, h / 2], rgba=rgba)
+            _add_geom(walls, type=box, pos=[sign * (HOLDER_SLOT / 2 + wall / 2), 0, h / 2], size=[wall / 2, sy / 2, h / 2], rgba=rgba)
     else:  # board, region: a slab
         _add_geom(body, type=box, pos=[0, 0, h / 2], size=[sx / 2, sy / 2, h / 2], rgba=rgba)
         if loc.kind == "board":
@@ -468,7 +489,7 @@ def _add_item(spec: mujoco.MjSpec, item: Item) -> None:
 def slices_size(item: Item) -> tuple[float, float, float]:
     """Bounding box of a food's slices body: a row of SLICE_COUNT discs lying flat along local x."""
     diameter = _slice_diameter(item)
-    pitch = diameter * 0.8
+    pitch = diameter * SLICE_PITCH
     return (pitch * (SLICE_COUNT - 1) + diameter, diameter, SLICE_THICKNESS)
 
 
@@ -483,7 +504,7 @@ def _slice_diameter(item: Item) -> float:
 def _add_slices(spec: mujoco.MjSpec, item: Item, parked: np.ndarray) -> None:
     body = _add_item_body(spec, slices_name(item.name), parked)
     diameter = _slice_diameter(item)
-    pitch = diameter * 0.8
+    pitch = diameter * SLICE_PITCH
     flesh = _lighter(item.rgba, 0.45)
     skin = item.rgba
     first = -pitch * (SLICE_COUNT - 1) / 2

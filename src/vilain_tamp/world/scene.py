@@ -50,6 +50,9 @@ __all__ = [
     "FIXTURE_KINDS",
     "TRAY_FLOOR",
     "BOWL_FLOOR",
+    "BOWL_FLOOR_FRACTION",
+    "BOWL_WALL",
+    "TRAY_WALL",
     "parse",
     "load",
     "save",
@@ -70,12 +73,17 @@ FIXTURE_KINDS = ("table", "box")
 ROBOT_MODELS = ("ur5e",)
 TRAY_FLOOR = 0.01  # thickness of a tray's and a bowl's floor: items stand on it, inside the rim
 BOWL_FLOOR = 0.01
+TRAY_WALL = 0.012  # thickness of a tray's walls
+BOWL_WALL = 0.008  # thickness of a bowl's slanted wall
+#: floor radius / rim radius of a bowl: a wide serving bowl whose flat floor takes a food's slices
+BOWL_FLOOR_FRACTION = 0.75
 _REST_TOLERANCE = 0.015  # how far (m) a food's bottom may be from the surface it stands on
 _OVERLAP_TOLERANCE = 0.002
 _MAX_EXTENT = 5.0
 _MAX_FILE_BYTES = 1 << 20
 _NAME = re.compile(r"^[a-z][a-z0-9_]{0,47}$")
 _RESERVED = {"world", "floor", "wall"}
+_RESERVED_SUFFIXES = ("_wall", "_slices")  # bodies the model adds: a location's walls, a food's slices
 
 
 class SceneError(InputError):
@@ -172,6 +180,29 @@ class Location:
             return math.hypot(dx, dy) <= self.size[0] / 2 - margin + 1e-9
         return abs(dx) <= self.size[0] / 2 - margin + 1e-9 and abs(dy) <= self.size[1] / 2 - margin + 1e-9
 
+    @property
+    def usable_extent(self) -> tuple[float, float]:
+        """Full x and y extent of the region an item's footprint must stay inside.
+
+        Inside the walls for trays, inside the rim's inner edge for bowls (the slanted wall is
+        checked by collision), the whole top for plates, boards and regions. Round locations
+        give their usable diameter twice.
+        """
+        sx, sy, _ = self.size
+        if self.kind == "tray":
+            return (sx - 2 * TRAY_WALL, sy - 2 * TRAY_WALL)
+        if self.kind == "bowl":
+            return (sx - 2 * BOWL_WALL, sx - 2 * BOWL_WALL)
+        return (sx, sy)
+
+    def fits(self, corners_xy: np.ndarray, margin: float = 0.0) -> bool:
+        """True if every corner (rows of x, y) lies inside the usable region shrunk by `margin`."""
+        ux, uy = self.usable_extent
+        d = np.asarray(corners_xy, dtype=float)[:, :2] - np.asarray(self.centre)
+        if self.round:
+            return bool(np.all(np.hypot(d[:, 0], d[:, 1]) <= ux / 2 - margin + 1e-9))
+        return bool(np.all(np.abs(d[:, 0]) <= ux / 2 - margin + 1e-9) and np.all(np.abs(d[:, 1]) <= uy / 2 - margin + 1e-9))
+
 
 @dataclass(frozen=True)
 class Part:
@@ -205,6 +236,10 @@ class Item:
             float(corners[:, 0].max()),
             float(corners[:, 1].max()),
         )
+
+    def corners(self) -> np.ndarray:
+        """World coordinates of the bounding-box corners of the main shape and every part (rows)."""
+        return _item_corners(self)
 
     def z_range(self) -> tuple[float, float]:
         """Lowest and highest z of all geometry."""
@@ -506,8 +541,8 @@ def parse(data: Any, source: str = "") -> Scene:
     names: dict[str, str] = {}
 
     def claim(name: str, path: str) -> None:
-        if name in _RESERVED:
-            raise r.fail(path, f"the name {name!r} is reserved")
+        if name in _RESERVED or name.endswith(_RESERVED_SUFFIXES):
+            raise r.fail(path, f"the name {name!r} is reserved (names may not end in {' or '.join(_RESERVED_SUFFIXES)})")
         if name in names:
             raise r.fail(path, f"duplicate name {name!r} (already used at {names[name]})")
         names[name] = path

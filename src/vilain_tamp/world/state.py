@@ -6,8 +6,9 @@ shares everything it did not change. Arrays inside are read-only.
 
 What a state holds: joint values and gripper opening per robot; the world pose of every present,
 free (not held) object and what it stands on; for held objects the robot and the object's pose in
-that robot's TCP frame (so the object follows the arm); which optional objects are present (slices
-appear after slicing); and extra allowed-collision pairs.
+that robot's TCP frame (so the object follows the arm); which free objects an arm holds down
+(fixtures) on their workspace; which optional objects are present (slices appear after slicing);
+and extra allowed-collision pairs.
 """
 
 from __future__ import annotations
@@ -65,6 +66,8 @@ class WorldState:
     attachments: Mapping[str, Attachment]
     present: frozenset[str]
     allowed: frozenset[frozenset[str]] = frozenset()
+    #: free objects held down on their support by an arm (the fixture of a slicing task): name -> robot
+    fixtured: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
     # derived data shared between copies that did not change it (qpos of free objects, ACM mask)
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -93,6 +96,15 @@ class WorldState:
     def held_by(self, robot: str) -> tuple[str, ...]:
         """Objects `robot` holds, sorted by name."""
         return tuple(sorted(n for n, a in self.attachments.items() if a.robot == robot))
+
+    def fixtured_by(self, name: str) -> str | None:
+        """The robot holding the free object `name` down on its support, or None."""
+        return self.fixtured.get(name)
+
+    def hand_busy(self, robot: str) -> tuple[str, ...]:
+        """What occupies `robot`'s gripper: the objects it holds and those it fixtures, sorted."""
+        fixtures = tuple(n for n, r in self.fixtured.items() if r == robot)
+        return tuple(sorted(self.held_by(robot) + fixtures))
 
     def support_of(self, name: str) -> str | None:
         """What a free object stands on (None while held or if unknown)."""
@@ -163,6 +175,8 @@ class WorldState:
             raise KeyError(f"no robot {robot!r}")
         if name in self.attachments:
             raise ValueError(f"{name!r} is already held by {self.attachments[name].robot}")
+        if name in self.fixtured and self.fixtured[name] != robot:
+            raise ValueError(f"{name!r} is fixtured by {self.fixtured[name]}")
         relative = inverse(self.tcp_pose(robot)) @ self.poses[name]
         attachments = dict(self.attachments)
         attachments[name] = Attachment(robot, _frozen(relative, (4, 4), f"grasp of {name}"))
@@ -210,6 +224,7 @@ class WorldState:
         supports.pop(name, None)
         attachments = dict(self.attachments)
         attachments.pop(name, None)
+        fixtured = {k: v for k, v in self.fixtured.items() if k != name}
         return self._evolve(
             False,
             False,
@@ -217,7 +232,27 @@ class WorldState:
             supports=MappingProxyType(supports),
             attachments=MappingProxyType(attachments),
             present=self.present - {name},
+            fixtured=MappingProxyType(fixtured),
         )
+
+    def hold_down(self, name: str, robot: str) -> "WorldState":
+        """Copy where `robot` fixtures the free object `name` (it stays where it stands)."""
+        self._require_present(name)
+        if robot not in self.joints:
+            raise KeyError(f"no robot {robot!r}")
+        if name in self.attachments:
+            raise ValueError(f"{name!r} is held by {self.attachments[name].robot}; it cannot be fixtured")
+        if name in self.fixtured:
+            raise ValueError(f"{name!r} is already fixtured by {self.fixtured[name]}")
+        return self._evolve(True, True, fixtured=MappingProxyType({**self.fixtured, name: robot}))
+
+    def release_hold(self, name: str) -> "WorldState":
+        """Copy where the fixture hold on `name` is let go (no-op if there is none)."""
+        if name not in self.fixtured:
+            return self
+        fixtured = dict(self.fixtured)
+        del fixtured[name]
+        return self._evolve(True, True, fixtured=MappingProxyType(fixtured))
 
     def with_allowed(self, a: str, b: str) -> "WorldState":
         """Copy where bodies `a` and `b` may touch (robot names mean all their links)."""

@@ -9,7 +9,9 @@
   (:init
     (At eggplant tray)
     (At knife knife_holder)
+    (CanNotReach a_bot eggplant bowl)
     (CanNotReach a_bot knife knife_holder)
+    (CanNotReach b_bot eggplant bowl)
     (HandEmpty a_bot)
     (HandEmpty b_bot)
     (isNotFree knife_holder)

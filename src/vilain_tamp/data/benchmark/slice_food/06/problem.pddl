@@ -9,9 +9,7 @@
   (:init
     (At carrot plate)
     (At knife knife_holder)
-    (CanNotReach a_bot carrot bowl)
     (CanNotReach a_bot knife knife_holder)
-    (CanNotReach b_bot carrot bowl)
     (HandEmpty a_bot)
     (HandEmpty b_bot)
     (isNotFree knife_holder)

@@ -9,8 +9,10 @@
   (:init
     (At eggplant plate2)
     (At knife knife_holder)
+    (CanNotReach a_bot eggplant bowl)
     (CanNotReach a_bot eggplant plate2)
     (CanNotReach a_bot knife knife_holder)
+    (CanNotReach b_bot eggplant bowl)
     (CanNotReach b_bot eggplant plate)
     (HandEmpty a_bot)
     (HandEmpty b_bot)

@@ -1,0 +1,144 @@
+"""Re-validating a finished solution: replay every segment from the start state, densely.
+
+Stages check their motions while searching; this is the independent second look a solution gets
+before it is called verified. From the start state it replays the recorded scene events itself
+(grasps, releases, holds, slices appearing: world/events.py), takes each motion's recorded
+waypoints, and checks:
+- continuity: a motion starts where its arm is in the replayed state;
+- contacts: every contact a stage allowed is of an admissible kind (an object with the support
+  surface it stands on, with a gripper's links, a tool with the food it cuts), never a wall,
+  rim or arm link;
+- collisions: every configuration along every motion, stepped so that no point of the arm,
+  its fingers or its load moves more than `max_travel` between two checks, and every state a
+  scene change produces.
+A violation here means a stage let something through: the plan is reported as a failure with
+kind `validation`, never as a success.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from vilain_tamp.motion.core import Segment
+from vilain_tamp.motion.failures import Failure, collision_comment
+from vilain_tamp.motion.planners import interpolate
+from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.world.events import apply_events
+from vilain_tamp.world.state import WorldState
+
+#: how far (rad) a motion may start from where the replayed arm stands
+CONTINUITY_TOLERANCE = 1e-5
+
+
+@dataclass(frozen=True)
+class ReplayReport:
+    """What the replay found: the violations (empty when the solution holds) and the effort."""
+
+    violations: tuple[Failure, ...]
+    checks: int
+    end: WorldState | None
+
+    @property
+    def ok(self) -> bool:
+        return not self.violations
+
+
+def inadmissible_contact(world: MotionWorld, pair: Sequence[str]) -> str | None:
+    """Why an allowed pair is not a contact a stage may allow, or None if it is admissible."""
+    model = world.model
+    a, b = pair[0], pair[-1]
+    objects = model.objects
+    for x, y in ((a, b), (b, a)):
+        if x not in objects:
+            continue
+        if y in model.part_of:
+            return f"{x} may not touch {y}: walls and rims are never allowed contacts"
+        if y in model.support_names():
+            return None
+        if any(y in model.gripper_links(r) or y == f"{r}_gripper" for r in model.robots):
+            return None
+        if y in objects:
+            kinds = {objects[x].kind, objects[y].kind}
+            if "tool" in kinds and kinds & {"food", "slices"}:
+                return None
+            return f"{x} may not touch {y}: two objects touch only when a tool cuts a food"
+        return f"{x} may not touch {y}: an object touches only its support, a gripper or (a tool) the food it cuts"
+    return f"{a} may not touch {b}: neither is a movable object"
+
+
+def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Segment],
+                    max_travel: float | None = None, angle_step: float | None = None) -> ReplayReport:
+    """Replay `segments` from `start` and check them (see the module docstring).
+
+    `max_travel` (m) defaults to the world's; `angle_step` (rad), if given, also caps every
+    joint's change between two checks (the dense acceptance test uses 1 mm and 0.1 degree).
+    """
+    state = start
+    checks = 0
+    violations: list[Failure] = []
+
+    def violation(seg: Segment, comment: str, pairs: tuple = (), **details) -> None:
+        violations.append(Failure(stage_path=seg.stage_path, kind="validation", comment=comment, robot=seg.robot,
+                                  collisions=pairs, stage_type="Replay", details=details))
+
+    for index, seg in enumerate(segments):
+        for pair in seg.allowed:
+            why = inadmissible_contact(world, pair)
+            if why is not None:
+                violation(seg, f"inadmissible allowed contact: {why}", segment=index)
+        if seg.events:
+            try:
+                state = apply_events(state, seg.events)
+            except (KeyError, ValueError) as error:
+                violation(seg, f"scene event does not fit the replayed state: {error}", segment=index)
+                return ReplayReport(tuple(violations), checks, None)
+        scoped = _with_allowed(state, seg.allowed)
+        if not seg.waypoints:
+            checks += 1
+            pairs = world.colliding_pairs(scoped)
+            if pairs:
+                violation(seg, collision_comment(pairs) + " (after the scene change)", pairs, segment=index)
+            continue
+        robot = seg.robot
+        if robot is None:
+            violation(seg, "a motion without a robot", segment=index)
+            continue
+        first = np.asarray(seg.waypoints[0], float)
+        jump = float(np.max(np.abs(first - state.joint_values(robot))))
+        if jump > CONTINUITY_TOLERANCE:
+            violation(seg, f"the motion starts {jump:.4f} rad away from where {robot} stands", segment=index, jump=jump)
+        resolution = world.resolution(scoped, robot, max_travel)
+        if angle_step is not None:
+            coarse = resolution
+
+            def resolution(q0, q1, coarse=coarse):  # noqa: E306 - both bounds hold
+                return max(coarse(q0, q1), int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / angle_step)))
+        is_free = world.validity(scoped, robot)
+        path = [np.asarray(q, float) for q in seg.waypoints]
+        hit = False
+        for qa, qb in zip(path, path[1:] or path):
+            for q in interpolate(qa, qb, resolution)[(0 if qa is path[0] else 1):]:
+                checks += 1
+                if not is_free(q):
+                    pairs = world.colliding_pairs(scoped.with_joints(robot, q))
+                    violation(seg, collision_comment(pairs) + " (found by the dense replay)", pairs, segment=index,
+                              config=[round(float(v), 6) for v in q])
+                    hit = True
+                    break
+            if hit:
+                break
+        state = state.with_joints(robot, path[-1])
+    return ReplayReport(tuple(violations), checks, state)
+
+
+def _with_allowed(state: WorldState, pairs: Sequence[Sequence[str]]) -> WorldState:
+    """The replayed state with exactly the segment's recorded extra contacts allowed."""
+    for pair in list(state.allowed):
+        names = sorted(pair)
+        state = state.without_allowed(names[0], names[-1])
+    for pair in pairs:
+        state = state.with_allowed(pair[0], pair[-1])
+    return state

@@ -1,0 +1,70 @@
+"""How far any point of a moving arm can travel in a joint-space step: the bound behind dense checks.
+
+A path is checked at discrete configurations; between two checks a link, a finger or a held
+object must not move so far that it could pass through an obstacle unseen. For a straight
+joint-space step Δq of a serial arm, the velocity of a point x carried by the arm is
+Σ_i q̇_i ω_i × (x − p_i), where p_i lies on joint i's axis, so the distance x travels is at most
+Σ_i R_i |Δq_i|, with R_i an upper bound on |x − p_i| over every point x that joint i moves.
+
+R_i must hold in every configuration, so it is built from lengths the joints cannot change:
+- the distance between the anchors of joints k and k+1 is fixed (joint k+1's axis is fixed in
+  the body that joint k turns), so the anchor of joint j is within Σ_{k=i}^{j-1} L_k of joint i;
+- a geom on the body joint j turns stays within |c − p_j| + r of p_j (its centre c is rigid in
+  that body, r is MuJoCo's bounding-sphere radius `geom_rbound`);
+- a finger slides, so half the gripper's stroke is added for the finger geoms;
+- a held object is rigid in the TCP frame, so it counts as a geom on the last link.
+R_i is the largest such bound over the geoms joint i moves. Dividing Σ R_i |Δq_i| by the allowed
+travel (5 mm by default) gives the number of checks a step needs.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.robots import GRIPPER_OPEN
+from vilain_tamp.world.mjsync import StateWriter
+from vilain_tamp.world.state import WorldState
+
+__all__ = ["lever_arms", "travel_bound"]
+
+
+def lever_arms(model: KitchenModel, state: WorldState, robot: str, loaded: mujoco.MjData | None = None) -> np.ndarray:
+    """R_0..R_5 (metres) for `robot` carrying what it holds in `state` (see the module docstring).
+
+    `loaded`: an MjData into which `state` has already been written (saves a write).
+    """
+    m = model.mj
+    d = loaded if loaded is not None else StateWriter(model).write(state, mujoco.MjData(m))
+    links = model.arm_links(robot)  # base, then the body each of the six joints turns
+    joint_ids = [int(m.body_jntadr[model.body_id(link)]) for link in links[1:]]
+    anchors = np.array([d.xanchor[j] for j in joint_ids])
+    chain = np.linalg.norm(np.diff(anchors, axis=0), axis=1)  # L_0..L_4, fixed by construction
+    reach_to = np.zeros((6, 6))  # reach_to[i, j]: bound on |p_j - p_i| for j >= i
+    for i in range(6):
+        for j in range(i + 1, 6):
+            reach_to[i, j] = reach_to[i, j - 1] + chain[j - 1]
+    # (joint that turns the geom's body last, geom ids, extra travel)
+    groups: list[tuple[int, list[int], float]] = []
+    for b, link in enumerate(links[1:]):
+        groups.append((b, list(model.geoms_of(link)), 0.0))
+    gripper = model.gripper_links(robot)
+    groups.append((5, list(model.geoms_of(gripper[0])), 0.0))
+    for finger in gripper[1:]:
+        groups.append((5, list(model.geoms_of(finger)), GRIPPER_OPEN / 2))
+    for name in state.held_by(robot):
+        groups.append((5, list(model.geoms_of(name)), 0.0))
+    arms = np.zeros(6)
+    for j, geoms, extra in groups:
+        if not geoms:
+            continue
+        local = max(float(np.linalg.norm(d.geom_xpos[g] - anchors[j])) + float(m.geom_rbound[g]) for g in geoms) + extra
+        for i in range(j + 1):
+            arms[i] = max(arms[i], reach_to[i, j] + local)
+    return arms
+
+
+def travel_bound(arms: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> float:
+    """Upper bound (m) on how far any point moves along the straight joint step q0 -> q1."""
+    return float(np.dot(arms, np.abs(np.asarray(q1, float) - np.asarray(q0, float))))
