@@ -50,7 +50,8 @@ def summary_without_times(directory: Path) -> dict[str, Any]:
 def line(task: str = "pick_and_place", problem: int = 1, *, method: str = "vilain-tamp", interpreter: str = "rules",
          max_cp: int = 0, icl: int = 0, sample: int = 0, success: bool = True, plan_found: bool | None = None,
          failure_mode: str | None = None, tp: int = 1, mp: int = 1, total_s: float = 1.0,
-         quality: dict | None = None, usage: dict | None = None, error: str | None = None) -> dict[str, Any]:
+         quality: dict | None = None, usage: dict | None = None, error: str | None = None,
+         failure_kind: str | None = None) -> dict[str, Any]:
     """A results.jsonl line as the harness writes it."""
     return {
         "task": task, "problem": problem, "method": method, "interpreter": interpreter, "max_cp": max_cp,
@@ -60,7 +61,7 @@ def line(task: str = "pick_and_place", problem: int = 1, *, method: str = "vilai
         "attempts": 1, "plan_length": 2,
         "time": {"total_s": total_s, "model_s": 0.0, "task_planning_s": total_s / 2, "motion_planning_s": total_s / 2},
         "failure_mode": failure_mode, "problem_quality": quality, "model_usage": usage, "error": error,
-        "episode": f"episodes/{task}-{problem:02d}.json",
+        "episode": f"episodes/{task}-{problem:02d}.json", "failure_kind": failure_kind,
     }
 
 

@@ -42,8 +42,12 @@ def test_an_append_after_a_torn_line_starts_a_new_line(tmp_path: Path) -> None:
 
 
 def test_a_line_round_trips(tmp_path: Path) -> None:
-    data = line(problem=4, max_cp=3, sample=2, success=False, failure_mode="wrong_goal", plan_found=True)
+    data = line(problem=4, max_cp=3, sample=2, success=False, failure_mode="wrong_goal", plan_found=True,
+                failure_kind="does_not_fit")
     assert ResultLine.from_dict(data).to_dict() == data
+    # lines written before failure kinds were recorded still read, with no kind
+    del data["failure_kind"]
+    assert ResultLine.from_dict(data).failure_kind is None
 
 
 def test_a_missing_file_reads_as_empty(tmp_path: Path) -> None:

@@ -161,3 +161,23 @@ def test_an_arm_cannot_pick_the_carrot_the_other_arm_holds_down():
     fb = result.feedback
     assert fb.failed_step == 4 and fb.reason == "state_mismatch" and fb.robot == "b_bot"
     assert "held down by a_bot" in fb.message
+
+
+def test_a_round_item_fits_a_round_location_by_its_radius_not_its_box():
+    from vilain_tamp.motion.actions import footprint_at
+
+    scene = load_problem("pick_and_place", 2).scene()  # a tomato and the bowl
+    tomato, bowl = scene.item("tomato"), scene.location("bowl")
+    outline = footprint_at(tomato, (*bowl.centre, 0.8), 0.0)
+    radius = np.hypot(*(outline - np.asarray(bowl.centre)).T)
+    assert np.allclose(radius, tomato.size[0] / 2)  # a circle, not the box's corners
+    assert bowl.fits(outline)
+
+
+def test_a_location_named_as_the_object_is_not_called_missing():
+    scene = load_problem("pick_and_place", 1).scene()
+    result = realise_plan([PlanStep("pick", ("a_bot", "tray", "apple"))], scene, BUDGET)
+    fb = result.feedback
+    assert fb.reason == "state_mismatch" and "the tray is not a movable object" in fb.message
+    record = next(f for f in fb.failures if f.kind == "state_mismatch")
+    assert "present" not in record.details

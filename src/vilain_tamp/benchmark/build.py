@@ -81,8 +81,9 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     else:
         report["error"] = " / ".join(errors)
         return report
-    if spec.infeasible and result.success:
-        report["error"] = f"posed as infeasible ({spec.infeasible}) but TAMP verified a plan"
+    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason != "does_not_fit" and result.feedback.kind != "unsolvable")):
+        why = "TAMP verified a plan" if result.success else f"TAMP failed for another reason ({result.feedback and result.feedback.reason})"
+        report["error"] = f"posed as infeasible ({spec.infeasible}) but {why}"
         return report
     directory = out / spec.task / f"{spec.number:02d}"
     directory.mkdir(parents=True, exist_ok=True)

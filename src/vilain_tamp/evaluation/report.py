@@ -173,8 +173,33 @@ def render_report(summary: Summary, figures: dict[str, Path]) -> str:
             _failure_paragraph(summary), "",
             "## Effect of corrective planning", "", f"![success against N_CP,max]({figures['cp'].name})", "",
             _cp_paragraph(summary), ""]
-    out += _table_section(summary) + _quality_section(summary) + _usage_section(summary)
+    out += _table_section(summary) + _kinds_section(summary) + _quality_section(summary) + _usage_section(summary)
     return "\n".join(out)
+
+
+def _kinds_section(summary: Summary) -> list[str]:
+    """Failed trials per failure kind of their last attempt, and the problems posed as infeasible."""
+    rows = [r for r in summary.rows if r.task != OVERALL and r.failure_kinds]
+    out = ["## Failure kinds", "",
+           "Failed trials by the failure kind of their last attempt (the motion level's `state_mismatch`, "
+           "`does_not_fit`, `collision`, `no_ik`, ...; the task planner's `unsolvable`, ...).", ""]
+    if rows:
+        out += ["| Task | Setting | Failure kinds |", "|---|---|---|"]
+        for r in rows:
+            kinds = ", ".join(f"{kind} ×{n}" for kind, n in r.failure_kinds.items())
+            out.append(f"| {task_label(r.task)} | {method_label(r.method, r.interpreter, r.icl, False)}, "
+                       f"{cp_label(r.max_cp)} | {kinds} |")
+    else:
+        out.append("No trial failed.")
+    from vilain_tamp.benchmark.dataset import list_problems  # the labels of the built-in benchmark
+
+    tasks = {r.task for r in summary.rows}
+    infeasible = [p for p in list_problems() if p.task in tasks and p.infeasible]
+    if infeasible:
+        out += ["", "Problems posed as instructed that the geometry makes infeasible (they stay in the benchmark "
+                "as failing rows; no method can succeed on them):", ""]
+        out += [f"- {task_label(p.task)} {p.number}: {p.infeasible}." for p in infeasible]
+    return out + [""]
 
 
 def write_report(summary: Summary, directory: Path) -> Path:

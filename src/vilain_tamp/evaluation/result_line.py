@@ -40,12 +40,14 @@ class ResultLine:
     model_usage: dict[str, Any] | None
     error: str | None
     episode: str  # the full record, relative to the sweep directory
+    #: the failure kind of the last attempt's feedback (no_ik, collision, state_mismatch, does_not_fit, ...)
+    failure_kind: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         data = self.key.to_dict()
         for name in ("seed", "instruction", "paraphrase", "success", "plan_found", "goal_reached_on_ground_truth",
                      "tp_attempts", "mp_attempts", "attempts", "plan_length", "time", "failure_mode",
-                     "problem_quality", "model_usage", "error", "episode"):
+                     "problem_quality", "model_usage", "error", "episode", "failure_kind"):
             data[name] = getattr(self, name)
         return data
 
@@ -70,6 +72,7 @@ class ResultLine:
             model_usage=record.get("model_usage"),
             error=record.get("error"),
             episode=episode,
+            failure_kind=None if record["success"] else failure_kind_of(record),
         )
 
     @staticmethod
@@ -100,7 +103,18 @@ class ResultLine:
             time={k: float(v) for k, v in time.items() if _is_number(v)}, failure_mode=mode,
             problem_quality=data.get("problem_quality"), model_usage=data.get("model_usage"),
             error=data.get("error"), episode=str(data.get("episode", "")),
+            failure_kind=data["failure_kind"] if isinstance(data.get("failure_kind"), str) else None,
         )
+
+
+def failure_kind_of(record: dict[str, Any]) -> str | None:
+    """The reason (or kind) of the last attempt's feedback in an episode record."""
+    attempts = record.get("attempts") or []
+    feedback = attempts[-1].get("feedback") if attempts and isinstance(attempts[-1], dict) else None
+    if not isinstance(feedback, dict):
+        return None
+    kind = feedback.get("reason") or feedback.get("kind")
+    return kind if isinstance(kind, str) else None
 
 
 def compact_quality(quality: dict[str, Any] | None) -> dict[str, Any] | None:

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import json
 import statistics
-from dataclasses import asdict, dataclass
+from collections import Counter
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -46,6 +47,8 @@ class SummaryRow:
     problem_quality: dict[str, Any] | None
     errors: int  # episodes ended early by an input or model error
     model_usage: dict[str, Any] | None = None
+    #: failed trials per failure kind of their last attempt (state_mismatch, does_not_fit, no_ik, ...)
+    failure_kinds: dict[str, int] = field(default_factory=dict)
     tasks: int | None = None  # overall rows: how many tasks were pooled
     task_mean_success_rate: float | None = None  # overall rows: mean of the per-task rates
 
@@ -120,6 +123,7 @@ def _row(task: str, method: str, interpreter: str, max_cp: int, icl: int, lines:
         problem_quality=_quality(lines),
         errors=sum(1 for line in lines if line.error),
         model_usage=_usage(lines),
+        failure_kinds=dict(sorted(Counter(line.failure_kind for line in lines if not line.success and line.failure_kind).items())),
     )
 
 

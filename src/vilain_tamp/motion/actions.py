@@ -125,7 +125,13 @@ def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
 
 
 def footprint_at(item: Item, xyz: tuple[float, float, float], dyaw: float) -> np.ndarray:
-    """Corners (x, y rows) of the item's geometry moved to `xyz` and turned by `dyaw` about z."""
+    """Outline points (x, y rows) of the item's geometry moved to `xyz` and turned by `dyaw` about z:
+    a circle for an item round about z (a sphere, an upright cylinder), else its boxes' corners."""
+    sx, sy, sz = item.size
+    upright = item.shape in ("cylinder", "capsule", "ellipsoid") and math.isclose(sx, sy) and not item.parts
+    if (item.shape == "sphere" or upright) and not item.parts:
+        angles = np.linspace(0.0, 2 * math.pi, 24, endpoint=False)
+        return np.column_stack([xyz[0] + sx / 2 * np.cos(angles), xyz[1] + sx / 2 * np.sin(angles)])
     return replace(item, pose=Pose(tuple(float(v) for v in xyz), item.pose.yaw + dyaw)).corners()[:, :2]  # type: ignore[arg-type]
 
 
@@ -138,8 +144,12 @@ def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
             return
         loc = world.scene.location(location)
         item = world.item_now(ws, obj)
-        for dyaw in ROUND_TURNS:
-            if loc.fits(footprint_at(item, (*loc.centre, item.pose.xyz[2]), dyaw)):
+        # every turn the place poses try, and the turns that align the item with the location's axes;
+        # the outline is centred on the location (an item's origin need not be its middle)
+        for dyaw in ROUND_TURNS + (-item.pose.yaw, math.pi / 2 - item.pose.yaw):
+            outline = footprint_at(item, (0.0, 0.0, 0.0), dyaw)
+            middle = (outline.max(axis=0) + outline.min(axis=0)) / 2
+            if loc.fits(outline - middle + np.asarray(loc.centre)):
                 yield Outcome(state)
                 return
         corners = footprint_at(item, (0.0, 0.0, 0.0), 0.0)

@@ -60,6 +60,9 @@ def where(state: WorldState, name: str) -> str:
 
 def _free_on(state: WorldState, obj: str, loc: str, robot: str) -> Mismatch | None:
     """`obj` stands on `loc` and no other arm holds or fixtures it."""
+    if obj not in state.model.objects:  # a location, fixture or robot named where an object belongs
+        return Mismatch(obj, f"an object on {loc}", "not a movable object",
+                        f"the {obj} is not a movable object (foods and tools are)", expected_on=loc)
     if not state.is_present(obj):
         return Mismatch(obj, f"on {loc}", "not in the scene", f"the {obj} is not in the scene", expected_on=loc,
                         present=False)

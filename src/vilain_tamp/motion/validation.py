@@ -95,6 +95,10 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
             except (KeyError, ValueError) as error:
                 violation(seg, f"scene event does not fit the replayed state: {error}", segment=index)
                 return ReplayReport(tuple(violations), checks, None)
+        if seg.context is not None:
+            differs = _differs(state, seg.context)
+            if differs:
+                violation(seg, f"the replayed world differs from the planner's after this stage: {differs}", segment=index)
         scoped = _with_allowed(state, seg.allowed)
         if not seg.waypoints:
             checks += 1
@@ -132,6 +136,21 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
                 break
         state = state.with_joints(robot, path[-1])
     return ReplayReport(tuple(violations), checks, state)
+
+
+def _differs(replayed: WorldState, planned: WorldState) -> str:
+    """What the replayed state holds differently from the planner's (arm joints aside), or ''."""
+    if {n: a.robot for n, a in replayed.attachments.items()} != {n: a.robot for n, a in planned.attachments.items()}:
+        return "who holds what"
+    if dict(replayed.supports) != dict(planned.supports):
+        return "what stands where"
+    if dict(replayed.fixtured) != dict(planned.fixtured):
+        return "what is held down"
+    if replayed.present != planned.present:
+        return "which objects exist"
+    if any(abs(replayed.grippers[r] - planned.grippers[r]) > 1e-9 for r in replayed.grippers):
+        return "gripper openings"
+    return ""
 
 
 def _with_allowed(state: WorldState, pairs: Sequence[Sequence[str]]) -> WorldState:
