@@ -13,7 +13,6 @@ from vilain_tamp.motion.planners import (
     first_invalid,
     interpolate,
     joint_resolution,
-    plan_straight,
     shortcut,
 )
 from vilain_tamp.motion.world_view import MAX_TRAVEL, MotionWorld
@@ -57,10 +56,8 @@ def test_first_invalid_finds_a_thin_band_that_coarse_checks_miss():
     path = [np.zeros(6), np.array([0.9, 0, 0, 0, 0, 0])]
     is_valid = band()
     assert first_invalid(path, is_valid, 0.03) is None  # samples at 0.48 and 0.51 jump over it
-    assert plan_straight(path[0], path[1], is_valid, 0.03) is not None
     hit = first_invalid(path, is_valid, 0.0005)
     assert hit is not None and 0.4995 < hit[0] < 0.5005
-    assert plan_straight(path[0], path[1], is_valid, 0.0005) is None
     # the same through a callable resolution
     hit = first_invalid(path, is_valid, lambda a, b: int(np.ceil(np.max(np.abs(b - a)) / 0.0004)))
     assert hit is not None and 0.4995 < hit[0] < 0.5005

@@ -255,3 +255,55 @@ def test_names_ending_in_wall_or_slices_are_reserved():
         broken["locations"][-1]["name"] = bad
         with pytest.raises(SceneError, match="reserved"):
             parse(broken)
+
+
+def _steps(result):
+    from vilain_tamp.motion.containers import StepRef
+
+    return [StepRef(i + 1, s.action, s.args) for i, s in enumerate(result.plan)]
+
+
+@pytest.mark.parametrize("pair, why", [
+    (("apple", "cutting_board"), "neither stands there nor does"),  # a support the step never names
+    (("apple", "b_bot_left_inner_finger"), "b_bot neither acts"),  # the other arm's finger
+])
+def test_contacts_are_judged_against_their_step(solved, start, pair, why):
+    world, result = solved
+    segments = list(result.trajectories)
+    i = _index(segments, "cartesian", contains="lift")
+    assert replay_solution(world, start, segments, steps=_steps(result)).ok
+    segments[i] = replace(segments[i], allowed=segments[i].allowed + (pair,))
+    # judged by kind only, the pair passes; judged against 'pick a_bot apple tray', it does not
+    assert not any("inadmissible" in v.comment for v in replay_solution(world, start, segments).violations)
+    report = replay_solution(world, start, segments, steps=_steps(result))
+    bad = [v for v in report.violations if "inadmissible" in v.comment]
+    assert len(bad) == 1 and why in bad[0].comment and bad[0].details["segment"] == i
+
+
+def test_a_dropped_release_is_found_by_comparing_worlds(solved, start):
+    world, result = solved
+    segments = list(result.trajectories)
+    i = next(k for k, seg in enumerate(segments) if any(e.kind == "detach" for e in seg.events))
+    segments[i] = replace(segments[i], events=tuple(e for e in segments[i].events if e.kind != "detach"))
+    report = replay_solution(world, start, segments)
+    assert any("differs from the planner's" in v.comment and "who holds what" in v.comment for v in report.violations)
+
+
+def test_a_solution_read_back_from_its_record_replays_the_same(solved, start):
+    world, result = solved
+    text = json.dumps([seg.to_dict() for seg in result.trajectories])
+    again = [Segment.from_dict(item) for item in json.loads(text)]
+    assert [s.events for s in again] == [s.events for s in result.trajectories]
+    report = replay_solution(world, start, again, steps=_steps(result))  # no planner context needed
+    assert report.ok, [v.comment for v in report.violations]
+
+
+@pytest.mark.parametrize("bad", [
+    {"stage": "plan/pick_1", "kind": "transit", "robot": "a_bot", "waypoints": [[0, 0, 0]]},
+    {"stage": "plan/pick_1", "kind": "gripper", "events": [{"kind": "explode", "name": "apple"}]},
+    {"stage": "plan/pick_1", "kind": "gripper", "events": [{"kind": "appear", "name": "apple", "pose": [1, 2]}]},
+    {"kind": "transit"},
+])
+def test_malformed_segments_are_refused_with_a_reason(bad):
+    with pytest.raises(ValueError):
+        Segment.from_dict(bad)

@@ -12,6 +12,7 @@ import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.run import run_episode
@@ -39,7 +40,8 @@ def test_solution_replayed_at_1mm_and_a_tenth_of_a_degree_touches_nothing_else(p
     result = solve(DOMAIN, final.problem_text, scene, budget, cache=cache)
     assert result.success and [str(s) for s in result.plan] == record.plan
     world = cache.world(scene)
+    refs = [StepRef(i + 1, s.action, s.args) for i, s in enumerate(result.plan)]
     report = replay_solution(world, initial_state(world.model, scene), result.trajectories,
-                             max_travel=0.001, angle_step=math.radians(0.1))
+                             max_travel=0.001, angle_step=math.radians(0.1), steps=refs)
     assert report.ok, [v.comment for v in report.violations]
     assert report.checks > 1000

@@ -110,6 +110,31 @@ class Segment:
             "events": [event.to_dict() for event in self.events],
         }
 
+    @staticmethod
+    def from_dict(data: Any) -> "Segment":
+        """Read a segment written by `to_dict` (no planning context); ValueError names the problem."""
+        from vilain_tamp.world.events import SceneEvent
+
+        if not isinstance(data, dict) or not isinstance(data.get("stage"), str) or not isinstance(data.get("kind"), str):
+            raise ValueError("a segment needs a 'stage' path and a 'kind'")
+        robot = data.get("robot")
+        if robot is not None and not isinstance(robot, str):
+            raise ValueError("segment 'robot' must be a name or null")
+        waypoints = []
+        for q in data.get("waypoints") or []:
+            if not isinstance(q, list) or len(q) != 6 or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in q):
+                raise ValueError("each segment waypoint must be six numbers")
+            waypoints.append(np.array(q, dtype=float))
+        allowed = []
+        for pair in data.get("allowed") or []:
+            if not isinstance(pair, list) or len(pair) != 2 or not all(isinstance(v, str) for v in pair):
+                raise ValueError("each allowed contact must be two names")
+            allowed.append((pair[0], pair[1]))
+        events = tuple(SceneEvent.from_dict(e) for e in data.get("events") or [])
+        return Segment(tuple(data["stage"].split("/")), data["kind"], robot, tuple(waypoints),
+                       str(data.get("comment", "")), allowed=tuple(allowed), events=events)
+
 
 @dataclass(frozen=True)
 class Outcome:

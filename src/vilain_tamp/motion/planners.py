@@ -53,12 +53,6 @@ def first_invalid(path: Sequence[Config], is_valid: Validity, resolution: Resolu
     return None
 
 
-def plan_straight(q0: Config, q1: Config, is_valid: Validity, resolution: Resolution | float = CHECK_RESOLUTION) -> list[Config] | None:
-    """The joint-space straight line, if it is collision-free."""
-    path = [np.asarray(q0, float), np.asarray(q1, float)]
-    return path if first_invalid(path, is_valid, resolution) is None else None
-
-
 def shortcut(path: list[Config], is_valid: Validity, rng: np.random.Generator, rounds: int = 60,
              resolution: Resolution | float = CHECK_RESOLUTION) -> list[Config]:
     """Deterministic random shortcutting: replace a sub-path by a straight segment when valid."""

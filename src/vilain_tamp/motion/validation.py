@@ -22,6 +22,7 @@ from typing import Sequence
 
 import numpy as np
 
+from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
 from vilain_tamp.motion.failures import Failure, collision_comment
 from vilain_tamp.motion.planners import interpolate
@@ -46,8 +47,24 @@ class ReplayReport:
         return not self.violations
 
 
-def inadmissible_contact(world: MotionWorld, pair: Sequence[str]) -> str | None:
-    """Why an allowed pair is not a contact a stage may allow, or None if it is admissible."""
+@dataclass(frozen=True)
+class ContactScope:
+    """What a contact may be judged against: the step being executed and the world around it."""
+
+    step: StepRef
+    state: WorldState  # the replayed world now
+    before: WorldState  # the replayed world when the step began
+
+
+def inadmissible_contact(world: MotionWorld, pair: Sequence[str], scope: ContactScope | None = None) -> str | None:
+    """Why an allowed pair is not a contact a stage may allow, or None if it is admissible.
+
+    Without a scope only the kind of pair is judged (an object with a support, a gripper link,
+    or a tool with a food). With the step and the world: the support must be the one the
+    object stands (or stood, when the step began) on or one the step names; the gripper must
+    belong to the step's arm or to the arm holding the object; a tool may touch only the food
+    the step slices.
+    """
     model = world.model
     a, b = pair[0], pair[-1]
     objects = model.objects
@@ -57,25 +74,58 @@ def inadmissible_contact(world: MotionWorld, pair: Sequence[str]) -> str | None:
         if y in model.part_of:
             return f"{x} may not touch {y}: walls and rims are never allowed contacts"
         if y in model.support_names():
-            return None
-        if any(y in model.gripper_links(r) or y == f"{r}_gripper" for r in model.robots):
-            return None
+            return None if scope is None else _support_in_scope(x, y, scope)
+        owner = next((r for r in model.robots if y in model.gripper_links(r) or y == f"{r}_gripper"), None)
+        if owner is not None:
+            return None if scope is None else _gripper_in_scope(x, y, owner, scope)
         if y in objects:
             kinds = {objects[x].kind, objects[y].kind}
             if "tool" in kinds and kinds & {"food", "slices"}:
-                return None
+                return None if scope is None else _cut_in_scope(world, x, y, scope)
             return f"{x} may not touch {y}: two objects touch only when a tool cuts a food"
         return f"{x} may not touch {y}: an object touches only its support, a gripper or (a tool) the food it cuts"
     return f"{a} may not touch {b}: neither is a movable object"
 
 
+def _support_in_scope(obj: str, support: str, scope: ContactScope) -> str | None:
+    known = {scope.state.supports.get(obj), scope.before.supports.get(obj), *scope.step.args}
+    if support in known:
+        return None
+    return f"{obj} may not touch {support}: it neither stands there nor does '{scope.step.text()}' name it"
+
+
+def _gripper_in_scope(obj: str, link: str, robot: str, scope: ContactScope) -> str | None:
+    arms = {scope.step.args[0] if scope.step.args else None}
+    for state in (scope.state, scope.before):
+        arms |= {state.attached_to(obj), state.fixtured_by(obj)}
+    if robot in arms:
+        return None
+    return f"{obj} may not touch {link}: {robot} neither acts in '{scope.step.text()}' nor holds the {obj}"
+
+
+def _cut_in_scope(world: MotionWorld, x: str, y: str, scope: ContactScope) -> str | None:
+    step = scope.step
+    objects = world.model.objects
+    names = {x, y} | {objects[n].source for n in (x, y) if objects[n].source}
+    if step.action == "slice" and len(step.args) >= 3 and {step.args[1], step.args[2]} <= names:
+        return None
+    return f"{x} may not touch {y}: a tool touches a food only in the step that slices it with that tool"
+
+
 def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Segment],
-                    max_travel: float | None = None, angle_step: float | None = None) -> ReplayReport:
+                    max_travel: float | None = None, angle_step: float | None = None,
+                    steps: Sequence[StepRef] | None = None) -> ReplayReport:
     """Replay `segments` from `start` and check them (see the module docstring).
 
     `max_travel` (m) defaults to the world's; `angle_step` (rad), if given, also caps every
     joint's change between two checks (the dense acceptance test uses 1 mm and 0.1 degree).
+    `steps`, the plan the segments realise, lets each allowed contact be judged against its
+    step (segments name their action container `<action>_<index>`). The replay checks with a
+    collision checker of its own, so nothing the planner cached is reused.
     """
+    world = MotionWorld(world.model, max_travel=world.max_travel)
+    by_name = {f"{s.action}_{s.index}": s for s in steps or ()}
+    step_start: dict[str, WorldState] = {}
     state = start
     checks = 0
     violations: list[Failure] = []
@@ -85,16 +135,20 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
                                   collisions=pairs, stage_type="Replay", details=details))
 
     for index, seg in enumerate(segments):
-        for pair in seg.allowed:
-            why = inadmissible_contact(world, pair)
-            if why is not None:
-                violation(seg, f"inadmissible allowed contact: {why}", segment=index)
+        step = by_name.get(seg.stage_path[1]) if len(seg.stage_path) > 1 else None
+        if step is not None:
+            step_start.setdefault(seg.stage_path[1], state)
         if seg.events:
             try:
                 state = apply_events(state, seg.events)
             except (KeyError, ValueError) as error:
                 violation(seg, f"scene event does not fit the replayed state: {error}", segment=index)
                 return ReplayReport(tuple(violations), checks, None)
+        scope = ContactScope(step, state, step_start[seg.stage_path[1]]) if step is not None else None
+        for pair in seg.allowed:
+            why = inadmissible_contact(world, pair, scope)
+            if why is not None:
+                violation(seg, f"inadmissible allowed contact: {why}", segment=index)
         if seg.context is not None:
             differs = _differs(state, seg.context)
             if differs:

@@ -150,7 +150,7 @@ def realise_plan(
     if motion.success and motion.solution is not None:
         segments = list(motion.solution.segments)
         replayed = time.perf_counter()
-        report = replay_solution(world, state, segments)
+        report = replay_solution(world, state, segments, steps=refs)
         stats["replay_s"] = round(time.perf_counter() - replayed, 6)
         stats["replay_checks"] = report.checks
         stats["motion_planning_s"] = round(time.perf_counter() - began, 6)

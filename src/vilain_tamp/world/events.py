@@ -42,6 +42,29 @@ class SceneEvent:
             data["pose"] = [round(v, 6) for v in self.pose]
         return data
 
+    @staticmethod
+    def from_dict(data: Any) -> "SceneEvent":
+        """Read an event written by `to_dict`; ValueError says what is wrong (records are input too)."""
+        if not isinstance(data, dict) or data.get("kind") not in EVENT_KINDS or not isinstance(data.get("name"), str):
+            raise ValueError(f"a scene event needs a kind in {', '.join(EVENT_KINDS)} and a name, got {data!r:.80}")
+        unknown = set(data) - {"kind", "name", "robot", "on", "opening", "pose"}
+        if unknown:
+            raise ValueError(f"scene event {data['kind']!r}: unknown fields {', '.join(sorted(unknown))}")
+        for key in ("robot", "on"):
+            if data.get(key) is not None and not isinstance(data[key], str):
+                raise ValueError(f"scene event {data['kind']!r}: '{key}' must be a name")
+        opening = data.get("opening")
+        if opening is not None and (isinstance(opening, bool) or not isinstance(opening, (int, float))):
+            raise ValueError(f"scene event {data['kind']!r}: 'opening' must be a number")
+        pose = data.get("pose")
+        if pose is not None:
+            if not isinstance(pose, list) or len(pose) != 16 or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in pose):
+                raise ValueError(f"scene event {data['kind']!r}: 'pose' must be 16 numbers")
+            pose = tuple(float(v) for v in pose)
+        return SceneEvent(data["kind"], data["name"], data.get("robot"), data.get("on"),
+                          None if opening is None else float(opening), pose)
+
     def text(self) -> str:
         if self.kind == "gripper":
             return f"{self.name} gripper to {1000 * (self.opening or 0.0):.0f} mm"

@@ -216,7 +216,8 @@ class WorldState:
         )
 
     def remove_object(self, name: str) -> "WorldState":
-        """Copy without the object `name` (it is parked out of the world; also released if held)."""
+        """Copy without the object `name` (it is parked out of the world; also released if held,
+        let go if fixtured, and its extra allowed contacts dropped)."""
         self._require_present(name)
         poses = dict(self.poses)
         poses.pop(name, None)
@@ -233,6 +234,7 @@ class WorldState:
             attachments=MappingProxyType(attachments),
             present=self.present - {name},
             fixtured=MappingProxyType(fixtured),
+            allowed=frozenset(pair for pair in self.allowed if name not in pair),  # contacts go with it
         )
 
     def hold_down(self, name: str, robot: str) -> "WorldState":
