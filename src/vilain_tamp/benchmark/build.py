@@ -38,7 +38,8 @@ def scene_for(spec: ProblemSpec) -> Scene:
     task = "pick_obstacle" if spec.task.startswith("pick_obstacle") else spec.task
     name = f"{task}_{spec.number:02d}"
     foods = ", ".join(f"{f} on the {on}" for f, on, _, _ in spec.foods)
-    return parse(scene_dict(name, f"{spec.task} problem {spec.number}: {foods}.", spec.locations, list(spec.foods)), name)
+    return parse(scene_dict(name, f"{spec.task} problem {spec.number}: {foods}.", spec.locations, list(spec.foods),
+                            spec.obstacles, spec.homes), name)
 
 
 def ground_truth(spec: ProblemSpec, scene: Scene, robots: tuple[str, ...] | None) -> Problem:

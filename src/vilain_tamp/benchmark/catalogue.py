@@ -69,15 +69,25 @@ def location(name: str, centre: tuple[float, float]) -> dict[str, Any]:
     return {"name": name, "kind": kind, "centre": list(centre), "size": list(LOCATION_SIZES[kind])}
 
 
+def obstacle(name: str, size: tuple[float, float, float], xy: tuple[float, float]) -> dict[str, Any]:
+    """A box standing on the table (a jar, a stack of boxes): a fixture the arms must move around."""
+    return {"name": name, "kind": "box", "size": list(size), "pose": {"xyz": [xy[0], xy[1], round(0.77 + size[2] / 2, 4)]},
+            "rgba": [0.55, 0.45, 0.65, 1.0]}
+
+
 def scene_dict(name: str, description: str, locations: dict[str, tuple[float, float]],
-               foods: list[tuple[str, str, tuple[float, float], float]]) -> dict[str, Any]:
-    """A whole scene: the fixed kitchen, the given plates and bowls, the foods and the knife."""
+               foods: list[tuple[str, str, tuple[float, float], float]],
+               obstacles: tuple[tuple[str, tuple[float, float, float], tuple[float, float]], ...] = (),
+               homes: dict[str, tuple[float, ...]] | None = None) -> dict[str, Any]:
+    """A whole scene: the fixed kitchen, the given plates and bowls, the foods and the knife;
+    optionally boxes on the table and arms parked somewhere other than their usual home."""
+    robots = [dict(r, home=list(homes[r["name"]])) if homes and r["name"] in homes else r for r in ROBOTS]
     return {
         "format": 1,
         "name": name,
         "description": description,
-        "robots": ROBOTS,
-        "fixtures": [TABLE],
+        "robots": robots,
+        "fixtures": [TABLE] + [obstacle(n, size, xy) for n, size, xy in obstacles],
         "locations": FIXED_LOCATIONS + [location(n, c) for n, c in locations.items()],
         "items": [food_item(n, on, xy, yaw) for n, on, xy, yaw in foods] + [KNIFE],
     }

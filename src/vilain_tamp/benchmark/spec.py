@@ -1,19 +1,23 @@
-"""The 48 benchmark problems, as compact specifications from which `build.py` writes the files.
+"""The benchmark problems as compact specifications from which `build.py` writes the files.
 
-Each spec names the foods (with the location and position they stand at), the plates and bowls
+50 problems: the paper's five tasks with 10/9/9/10/10, plus two Pick and Place traps of the
+motion level (an arm parked over the target, a row of boxes in the transit path). Each spec names the foods (with the location and position they stand at), the plates and bowls
 (two layouts: NEAR, where both arms reach everything, and FAR, where plate is only a_bot's and
 plate2 only b_bot's), the goal, and the instruction with paraphrases. The traps of the paper
 are built in: the knife is always out of a_bot's reach; obstacles occupy target locations; a
-single arm only; foods only one arm can take; two foods to slice and serve.
+single arm only; foods only one arm can take; two foods to slice and serve. Problems the
+geometry refuses as posed are marked `infeasible` and stay as failing rows.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 NEAR = {"plate": (0.42, -0.22), "plate2": (0.42, 0.22), "bowl": (0.44, 0.0)}
 FAR = {"plate": (0.42, -0.35), "plate2": (0.42, 0.35), "bowl": (0.44, 0.0)}
 HALF_PI = 1.570796
+#: b_bot's joints with its TCP 18 cm above plate2 of NEAR, pointing down (closed-form IK, first branch)
+B_BOT_OVER_PLATE2 = (3.8246, -1.5058, 1.8087, -1.8737, -1.5708, -2.4586)
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,10 @@ class ProblemSpec:
     #: why no verified plan exists, for a problem posed as instructed that the geometry forbids
     #: (it stays in the benchmark as a failing row; the builder checks that TAMP refuses it)
     infeasible: str = ""
+    #: boxes on the table: (name, full extents, (x, y))
+    obstacles: tuple[tuple[str, tuple[float, float, float], tuple[float, float]], ...] = ()
+    #: arms parked somewhere other than their usual home: robot -> six joint angles
+    homes: dict[str, tuple[float, ...]] = field(default_factory=dict)
 
 
 def _on(loc: str) -> str:
@@ -82,6 +90,15 @@ PICK_AND_PLACE = [
     _pick_place(8, (("carrot", "tray", (0.16, 0.04), HALF_PI),), FAR, "carrot", "plate2", ("target reachable by one arm",)),
     _pick_place(9, (("cucumber", "plate", (0.42, -0.35), 0.0),), FAR, "cucumber", "tray", ("food only a_bot can take",)),
     _pick_place(10, (("tomato", "plate2", (0.42, 0.35), 0.0), ("apple", "tray", (0.14, -0.08), 0.0)), FAR, "tomato", "bowl", ("food only b_bot can take",)),
+    # b_bot waits with its gripper 18 cm above plate2 (its parked pose: TCP at (0.42, 0.22, 0.97),
+    # pointing down); an a_bot place there runs into it, so the work goes to b_bot
+    replace(_pick_place(11, (("apple", "tray", (0.10, -0.05), 0.0),), NEAR, "apple", "plate2", ("other arm parked over the target",)),
+            homes={"b_bot": B_BOT_OVER_PLATE2}),
+    # a row of tall boxes (5 x 50 x 55 cm) between the tray and the plates: a_bot's forearm cannot
+    # pass over it to reach plate2 (every place configuration collides with it), b_bot's can
+    replace(_pick_place(12, (("apple", "tray", (0.10, 0.05), 0.0),), NEAR, "apple", "plate2",
+                        ("obstacle between one arm and the target",)),
+            obstacles=(("box_row", (0.05, 0.5, 0.55), (0.30, 0.0)),)),
 ]
 
 PICK_OBSTACLE = [

@@ -142,7 +142,9 @@ def choose_reason(failures: Sequence[Failure]) -> Failure | None:
     """
     if not failures:
         return None
-    for kind in ("state_mismatch", "does_not_fit"):
+    # a transit that found no path at all is the reason even when its straight tries collided:
+    # the collisions say why the straight lines failed, not why the arm could not get there
+    for kind in ("state_mismatch", "does_not_fit", "no_path"):
         decisive = next((f for f in failures if f.kind == kind), None)
         if decisive is not None:
             return decisive
@@ -158,8 +160,14 @@ def choose_reason(failures: Sequence[Failure]) -> Failure | None:
     return failures[0]
 
 
-def reason_sentence(reason: Failure, step: StepRef) -> str:
-    """Why, in words, from the chosen failure record."""
+def top_collision(failures: Sequence[Failure]) -> tuple[str, str] | None:
+    """The most frequent first colliding pair among the failures, if any collided."""
+    pairs = Counter(f.collisions[0] for f in failures if f.collisions)
+    return pairs.most_common(1)[0][0] if pairs else None
+
+
+def reason_sentence(reason: Failure, step: StepRef, collision: tuple[str, str] | None = None) -> str:
+    """Why, in words, from the chosen failure record (`collision`: the pair behind a no_path)."""
     robot = reason.robot or (step.args[0] if step.args else "the robot")
     if reason.kind == "collision" and reason.collisions:
         a, b = reason.collisions[0]
@@ -174,7 +182,8 @@ def reason_sentence(reason: Failure, step: StepRef) -> str:
     if reason.kind == "cartesian_incomplete":
         return f"the straight-line motion of {robot} could not be completed ({reason.comment})"
     if reason.kind == "no_path":
-        return f"no collision-free path was found for {robot} ({reason.comment})"
+        blocked = f"; the straight paths collide between {collision[0]} and {collision[1]}" if collision else ""
+        return f"no collision-free path was found for {robot} ({reason.comment}){blocked}"
     if reason.kind == "skill_pose_infeasible":
         return f"the start or end pose of the learned skill is infeasible for {robot} ({reason.comment})"
     if reason.kind == "state_mismatch":
@@ -217,12 +226,14 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
     # the reason comes from the stages that failed completely (those the summary shows)
     decisive = [f for s in failed.walk() if s.failures and complete_failures(s) for f in s.failures]
     reason = choose_reason(decisive or failures)
+    collision = (reason.collisions[0] if reason and reason.collisions
+                 else top_collision(decisive or failures) if reason and reason.kind == "no_path" else None)
     robot = step.args[0] if step.args else None
     lines = ["Motion planning has failed.", f"Motion failed during the '{step.action}' action.",
              "During motion planning, " + failed_action_sentence(step)]
     if reason is not None:
         lines.append("From the motion planner feedback, the reason for the action failure is because "
-                     + reason_sentence(reason, step) + ".")
+                     + reason_sentence(reason, step, collision) + ".")
     if budget_note:
         lines.append(f"The search stopped early: {budget_note}.")
     return Feedback(
@@ -237,7 +248,7 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         robot=(reason.robot if reason and reason.robot else robot),
         objects=tuple(step.args[1:]),
         reason=reason.kind if reason else None,
-        collision=reason.collisions[0] if reason and reason.collisions else None,
+        collision=collision,
         details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {})},
     )
 
