@@ -63,6 +63,10 @@ class RulesInterpreter(Interpreter):
         init = scene_facts(scene, robots)
         locations_of_items = {item.name: item.on for item in scene.items if item.on in objects}
         goal = parse_goal(instruction, objects, knowledge, locations_of_items)
+        if goal.robots is not None:  # the instruction's arm phrases ("with the right arm") restrict them further
+            robots = goal.robots
+            objects = scene_objects(scene, robots)
+            init = scene_facts(scene, robots)
         problem = Problem(_problem_name(scene.name), self.domain.name, objects, init, goal.literals)
         text = write_problem(problem)
         notes = [
@@ -71,7 +75,8 @@ class RulesInterpreter(Interpreter):
             "motion feedback)",
         ]
         if robots is not None:
-            notes.append(f"arms restricted to {', '.join(robots)}")
+            source = "the instruction" if goal.robots is not None else "the task"
+            notes.append(f"arms restricted to {', '.join(robots)} (by {source})")
         notes.append("goal: " + " ".join(str(literal) for literal in goal.literals))
         notes.extend(goal.notes)
         error = None
