@@ -140,6 +140,7 @@ def summary(record: EpisodeRecord) -> dict:
         "goal_reached_on_ground_truth": record.goal_reached_on_ground_truth,
         "failure_mode": record.failure_mode,
         "error": record.error,
+        "stop": record.stop,
     }
 
 
@@ -182,6 +183,8 @@ def run_run(args: argparse.Namespace) -> int:
 def _print_verdict(record: EpisodeRecord) -> None:
     if record.error:
         print(f"episode ended early: {record.error}")
+    if record.stop:
+        print(f"corrective planning stopped early ({record.stop['kind']}): {record.stop['message']}")
     if record.plan_found:
         print("final plan:")
         for i, step in enumerate(record.plan, 1):

@@ -71,6 +71,8 @@ class EpisodeRecord:
     failure_mode: str | None = None
     error: str | None = None  # an input or model error that ended the episode early
     model_usage: dict[str, Any] | None = None  # calls, tokens and latency totals of model calls
+    #: why corrective planning stopped before its budget: {"kind": "no_progress" | "infeasible", "message", ...}
+    stop: dict[str, Any] | None = None
     version: int = RECORD_VERSION
 
     def to_dict(self) -> dict[str, Any]:

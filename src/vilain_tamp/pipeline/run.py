@@ -98,40 +98,85 @@ def run_episode(
     def tamp(interpretation: Interpretation) -> TampResult:
         return _tamp(domain, interpretation.problem_text, spec, budget, cache, interpretation)
 
-    attempts, result, last = _corrective_loop(initial, revise, tamp, _attempt, max_cp, progress)
+    attempts, result, last, stop = _corrective_loop(initial, revise, tamp, _attempt, max_cp, progress,
+                                                    key=_problem_key(domain))
     return _finish(interpreter.name, "vilain-tamp", spec, attempts, result, max_cp, seed, began, domain,
-                   final_problem_text=last.problem_text)
+                   final_problem_text=last.problem_text, stop=stop)
 
 
 def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Callable[[Any], TampResult],
                      record: Callable[[int, Any, TampResult], Attempt], max_cp: int,
-                     progress: Progress | None) -> tuple[list[Attempt], TampResult, Any]:
+                     progress: Progress | None, key: Callable[[Any], Any] | None = None,
+                     ) -> tuple[list[Attempt], TampResult, Any, dict[str, Any] | None]:
     """Algorithm 1's loop: realise a proposal; while it fails and rounds remain, revise and retry.
 
-    A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care.
+    A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care. It
+    stops early, with the reason as data, when retrying cannot help: the interpreter says the
+    task is infeasible as instructed, a revision reproduces a proposal already tried (`key`
+    makes proposals comparable), or a revised proposal fails at the same step for the same
+    cause as the one before it (`no_progress`).
     """
     proposal = first
     result = realise(proposal)
     attempts = [record(0, proposal, result)]
+    tried = {key(proposal): 0} if key else {}
+    stop: dict[str, Any] | None = None
     if progress:
         progress(attempts[-1])
     while not result.success and len(attempts) - 1 < max_cp:
         assert result.feedback is not None  # every failed TAMP call carries feedback
         revised = revise(result.feedback)
         infeasible = getattr(revised, "infeasible", None)
-        if infeasible:  # the interpreter says retrying cannot help: stop, and say why
-            attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {infeasible}"])
+        again = tried.get(key(revised)) if key else None
+        if infeasible:  # the interpreter says retrying cannot help
+            stop = {"kind": "infeasible", "message": infeasible, "after_attempt": len(attempts) - 1}
+        elif again is not None:
+            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
+                    "message": f"the revision reproduces the proposal of attempt {again} (same objects, facts and goal)"}
+        if stop is not None:
+            attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {stop['message']}"])
             break
+        previous = result.feedback
         proposal = revised
         result = realise(proposal)
+        if key:
+            tried[key(proposal)] = len(attempts)
         attempts.append(record(len(attempts), proposal, result))
         if progress:
             progress(attempts[-1])
-    return attempts, result, proposal
+        cause = _cause(result.feedback)
+        if not result.success and cause is not None and cause == _cause(previous):
+            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
+                    "message": f"attempt {len(attempts) - 1} failed at '{cause[0]}' for the same reason as the attempt "
+                               f"before it ({cause[1]}{', ' + ' - '.join(cause[2]) if cause[2] else ''})"}
+            attempts[-1].notes.append(f"corrective planning stopped: {stop['message']}")
+            break
+    return attempts, result, proposal, stop
+
+
+def _cause(feedback: Feedback | None) -> tuple[str, str, tuple[str, ...]] | None:
+    """What a motion failure is: the failed step, the reason and the pair (None for other feedback)."""
+    if feedback is None or feedback.source != "motion" or feedback.failed_action is None:
+        return None
+    robot = feedback.details.get("step_robot") or feedback.robot or ""
+    step = " ".join([feedback.failed_action, str(robot), *feedback.objects])
+    return step, str(feedback.reason), tuple(feedback.collision or ())
+
+
+def _problem_key(domain: Domain) -> Callable[[Any], Any]:
+    """Proposals (interpretations) compared by their problem's objects, facts and goal."""
+    def key(interpretation: Any) -> Any:
+        parsed = parse_problem(interpretation.problem_text, domain)
+        if parsed.problem is None:
+            return ("text", interpretation.problem_text)
+        p = parsed.problem
+        return (frozenset(p.objects.items()), frozenset(p.init), frozenset(map(str, p.goal)))
+    return key
 
 
 def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: list[Attempt], result: TampResult,
-            max_cp: int, seed: int, began: float, domain: Domain, final_problem_text: str | None) -> EpisodeRecord:
+            max_cp: int, seed: int, began: float, domain: Domain, final_problem_text: str | None,
+            stop: dict[str, Any] | None = None) -> EpisodeRecord:
     plan_found = result.success
     goal_reached: bool | None = None
     check: dict[str, Any] | None = None
@@ -176,6 +221,7 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
         ground_truth_check=check,
         problem_quality=quality,
         failure_mode=classify_failure(success, plan_found, goal_reached, last_feedback),
+        stop=stop,
     )
 
 
@@ -207,10 +253,11 @@ def run_baseline_episode(
         history = history.appended(revised.steps, feedback)
         return revised
 
-    attempts, result, _ = _corrective_loop(initial, revise, lambda p: _realise(p, spec, budget, cache),
-                                           _plan_attempt, max_cp, progress)
+    attempts, result, _, stop = _corrective_loop(initial, revise, lambda p: _realise(p, spec, budget, cache),
+                                                 _plan_attempt, max_cp, progress,
+                                                 key=lambda p: tuple((s.action, tuple(s.args)) for s in p.steps))
     return _finish(getattr(planner, "name", "baseline"), "baseline", spec, attempts, result, max_cp, seed, began,
-                   domain, final_problem_text=None)
+                   domain, final_problem_text=None, stop=stop)
 
 
 def _realise(proposal: Any, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache) -> TampResult:
