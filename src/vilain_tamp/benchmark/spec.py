@@ -1,7 +1,8 @@
 """The benchmark problems as compact specifications from which `build.py` writes the files.
 
-50 problems: the paper's five tasks with 10/9/9/10/10, plus two Pick and Place traps of the
-motion level (an arm parked over the target, a row of boxes in the transit path). Each spec names the foods (with the location and position they stand at), the plates and bowls
+54 problems: the paper's five tasks with 10/9/9/10/10, plus two Pick and Place traps of the
+motion level (an arm parked over the target, a row of boxes between one arm and the target) and
+two round foods each in Slice Food and Slice and Serve (12/9/9/12/12). Each spec names the foods (with the location and position they stand at), the plates and bowls
 (two layouts: NEAR, where both arms reach everything, and FAR, where plate is only a_bot's and
 plate2 only b_bot's), the goal, and the instruction with paraphrases. The traps of the paper
 are built in: the knife is always out of a_bot's reach; obstacles occupy target locations; a
@@ -124,6 +125,10 @@ SLICE_FOOD = [
     _slice(8, (("eggplant", "plate2", (0.42, 0.35), 0.0),), FAR, "eggplant", ("food only b_bot can take",)),
     _slice(9, (("banana", "tray", (0.14, 0.0), 0.0),), NEAR, "banana"),
     _slice(10, (("carrot", "tray", (0.16, -0.02), 1.2),), FAR, "carrot"),
+    # round foods: held off the middle, cut through the other half
+    _slice(11, (("apple", "tray", (0.14, 0.05), 0.0),), NEAR, "apple", ("round food",)),
+    _slice(12, (("tomato", "tray", (0.18, -0.08), 0.0), ("carrot", "tray", (0.08, 0.08), HALF_PI)), NEAR, "tomato",
+           ("round food",)),
 ]
 
 SLICE_AND_SERVE = [
@@ -139,6 +144,11 @@ SLICE_AND_SERVE = [
            [("banana", "plate"), ("eggplant", "plate2")]),
     _serve(9, (("cucumber", "cutting_board", (-0.12, 0.035), HALF_PI),), NEAR, [("cucumber", "bowl")], ("food already on the board",)),
     _serve(10, (("carrot", "tray", (0.14, 0.0), HALF_PI), ("apple", "plate", (0.42, -0.22), 0.0)), NEAR, [("carrot", "bowl")]),
+    # posed as a user would; an orange's four slices lie 12.2 x 6.0 cm and the bowl's slanted wall
+    # leaves 11.8 cm where they would lie, so the motion level refuses it (a failing row)
+    replace(_serve(11, (("orange", "tray", (0.12, -0.05), 0.0),), NEAR, [("orange", "bowl")], ("round food",)),
+            infeasible="the orange's slices (0.122 x 0.060 m) do not fit on the bowl's floor (0.118 m across where they lie)"),
+    _serve(12, (("tomato", "tray", (0.16, 0.06), 0.0),), FAR, [("tomato", "plate")], ("round food", "target only a_bot reaches")),
 ]
 
 

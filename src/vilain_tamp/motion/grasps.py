@@ -55,6 +55,12 @@ def _horizontal_axes(item: Item) -> list[tuple[np.ndarray, float, float]]:
     return pairs
 
 
+def is_elongated(item: Item) -> bool:
+    """Longer than 1.4 times its width across: grasped across its length, sliced along it."""
+    sx, sy = item.size[0], item.size[1]
+    return max(sx, sy) > 1.4 * min(sx, sy)
+
+
 def grasp_height(item: Item, surface_z: float) -> float:
     """TCP height for a top grasp: the item's centre, but never so low the tips touch down."""
     zmin, zmax = item.z_range()
@@ -78,7 +84,7 @@ def top_grasps(
     z = grasp_height(item, surface_z)
     pairs = _horizontal_axes(item)
     long_dir, length, width = pairs[0]
-    elongated = length > 1.4 * width
+    elongated = is_elongated(item)
     cands: list[GraspCandidate] = []
     if elongated and width <= GRIPPER_OPEN - _WIDTH_MARGIN:
         for i, off in enumerate(offsets):
@@ -91,19 +97,31 @@ def top_grasps(
                     cost = i * 1.0 + j * 0.5 + (0.1 if flip else 0.0)
                     cands.append(GraspCandidate(from_rotation(R, point), width, f"across at {off:+.2f} length, tilt {math.degrees(tilt):.0f} deg", cost))
     else:
+        # A round (or short) item: across its middle (offset 0) from `yaw_steps` directions, or --
+        # for the non-zero `offsets`, in their order -- off-centre: the fingers close on a chord at `offset` x diameter
+        # from the middle, the TCP's depth axis pointing to the middle. Holding a round food
+        # down that way keeps its other half clear for the knife (see `slice_source`).
         across = min(item.size[0], item.size[1])
-        if across > GRIPPER_OPEN - _WIDTH_MARGIN:
-            return
-        point = np.array([centre[0], centre[1], z])
-        for k in range(yaw_steps):
-            yaw = item.pose.yaw + k * math.pi / yaw_steps
-            closing = np.array([math.cos(yaw), math.sin(yaw), 0.0])
-            for flip in (0.0, math.pi):
-                for j, tilt in enumerate(TILTS):
-                    R = _down_frame(closing) @ rot_z(flip)[:3, :3]
-                    R = _tilt_about(R, np.array([-closing[1], closing[0], 0.0]), tilt)
-                    cost = k * 0.3 + j * 0.5 + (0.1 if flip else 0.0)
-                    cands.append(GraspCandidate(from_rotation(R, point), across, f"from {math.degrees(yaw) % 180:.0f} deg, tilt {math.degrees(tilt):.0f} deg", cost))
+        radius = across / 2
+        for i, off in enumerate(dict.fromkeys(abs(o) for o in offsets)):
+            shift = off * across
+            chord = 2 * math.sqrt(max(radius ** 2 - shift ** 2, 0.0))
+            if chord > GRIPPER_OPEN - _WIDTH_MARGIN or chord < 0.01:
+                continue
+            steps = yaw_steps if off == 0.0 else 2 * yaw_steps
+            for k in range(steps):
+                yaw = item.pose.yaw + k * (math.pi if off == 0.0 else 2 * math.pi) / steps
+                closing = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+                side = np.array([-closing[1], closing[0], 0.0])  # towards the grasp from the middle
+                point = np.array([centre[0], centre[1], z]) + side * shift
+                for flip in (0.0, math.pi):
+                    for j, tilt in enumerate(TILTS):
+                        R = _down_frame(closing) @ rot_z(flip)[:3, :3]
+                        R = _tilt_about(R, side, tilt)
+                        cost = i * 1.0 + k * 0.3 + j * 0.5 + (0.1 if flip else 0.0)
+                        where = "across the middle" if off == 0.0 else f"{100 * off:.0f}% of its width off the middle"
+                        cands.append(GraspCandidate(from_rotation(R, point), chord,
+                                                    f"{where}, from {math.degrees(yaw) % 360:.0f} deg, tilt {math.degrees(tilt):.0f} deg", cost))
     cands.sort(key=lambda c: c.cost)
     yield from cands
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from vilain_tamp.motion.planners import Resolution, first_invalid
 from vilain_tamp.world.collision import CollisionChecker
-from vilain_tamp.world.sweep import lever_arms
+from vilain_tamp.world.sweep import lever_arms, travel_bound
 from vilain_tamp.world.kinematics import UR5eKinematics
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.pose import yaw_of
@@ -79,8 +79,7 @@ class MotionWorld:
         travel = self.max_travel if max_travel is None else float(max_travel)
 
         def steps(q0: np.ndarray, q1: np.ndarray) -> int:
-            moved = float(np.dot(arms, np.abs(np.asarray(q1, float) - np.asarray(q0, float))))
-            return max(1, int(np.ceil(moved / travel)))
+            return max(1, int(np.ceil(travel_bound(arms, q0, q1) / travel)))
 
         return steps
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vilain_tamp.motion.actions import APPROACH, ROUND_TURNS, allow_fingers, footprint_at
+from vilain_tamp.motion.actions import APPROACH, ROUND_TURNS, allow_fingers, footprint_at, outline_height
 from vilain_tamp.motion.grasps import approach_offset, top_grasps
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.logic import Atom
@@ -52,7 +52,8 @@ def _alone_at(world: MotionWorld, state: WorldState, item: Item, location: Locat
 
 def _fits(world: MotionWorld, state: WorldState, name: str, location: Location) -> bool:
     placed = world.item_now(state, name)
-    return any(location.fits(footprint_at(placed, placed.pose.xyz, dyaw)) for dyaw in ROUND_TURNS)
+    z = outline_height(placed, location.surface_z)
+    return any(location.fits(footprint_at(placed, placed.pose.xyz, dyaw), z=z) for dyaw in ROUND_TURNS)
 
 
 def _slices_at(world: MotionWorld, state: WorldState, food: str, location: Location) -> WorldState:

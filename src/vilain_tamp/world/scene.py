@@ -195,12 +195,23 @@ class Location:
             return (sx - 2 * BOWL_WALL, sx - 2 * BOWL_WALL)
         return (sx, sy)
 
-    def fits(self, corners_xy: np.ndarray, margin: float = 0.0) -> bool:
-        """True if every corner (rows of x, y) lies inside the usable region shrunk by `margin`."""
+    def inner_radius_at(self, z: float) -> float:
+        """A bowl's inner radius at height `z` (world): its wall slants out from the floor's edge
+        (BOWL_FLOOR_FRACTION of the radius) to the rim, BOWL_WALL thick (as world/model.py builds it)."""
+        radius = self.size[0] / 2
+        floor_r, height = radius * BOWL_FLOOR_FRACTION, self.size[2]
+        slant = math.atan2(radius - floor_r, height)
+        dz = min(max(z - self.base_z, 0.0), height)
+        return floor_r + (radius - floor_r) * dz / height - BOWL_WALL / 2 / math.cos(slant)
+
+    def fits(self, corners_xy: np.ndarray, margin: float = 0.0, z: float | None = None) -> bool:
+        """True if every corner (rows of x, y) lies inside the usable region shrunk by `margin`;
+        in a bowl, `z` (the height the outline lies at) narrows the region to the slanted wall."""
         ux, uy = self.usable_extent
         d = np.asarray(corners_xy, dtype=float)[:, :2] - np.asarray(self.centre)
         if self.round:
-            return bool(np.all(np.hypot(d[:, 0], d[:, 1]) <= ux / 2 - margin + 1e-9))
+            room = ux / 2 if (self.kind != "bowl" or z is None) else min(ux / 2, self.inner_radius_at(z))
+            return bool(np.all(np.hypot(d[:, 0], d[:, 1]) <= room - margin + 1e-9))
         return bool(np.all(np.abs(d[:, 0]) <= ux / 2 - margin + 1e-9) and np.all(np.abs(d[:, 1]) <= uy / 2 - margin + 1e-9))
 
 
