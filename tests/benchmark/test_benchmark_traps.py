@@ -46,3 +46,11 @@ def test_the_banana_that_fits_no_bowl_is_reported_infeasible_not_retried():
     assert record.attempts[0].feedback["reason"] == "does_not_fit"
     assert any("corrective planning stopped: the task cannot be done as instructed" in note
                for note in record.attempts[-1].notes)
+
+
+def test_the_dataset_listing_marks_the_problems_infeasible_as_posed(capsys):
+    from vilain_tamp.cli import main
+
+    assert main(["dataset", "list"]) == 0
+    lines = [line for line in capsys.readouterr().out.splitlines() if "[infeasible as posed]" in line]
+    assert [line.split()[:2] for line in lines] == [["pick_and_place", "7"], ["slice_and_serve", "11"]]

@@ -158,3 +158,20 @@ def test_unreadable_declaratives_name_the_word(rules_knowledge):
         parse("pick_and_place", 9, "Leave the plate empty with the apple", rules_knowledge)
     with pytest.raises(InstructionError, match="mentions 'the banana' \\(banana\\), which is not in the scene"):
         parse("pick_and_place", 1, "I'd like the banana in the bowl", rules_knowledge)
+
+
+@pytest.mark.parametrize("sentence", [
+    "Leave the plates empty by putting the apple in the bowl.",
+    "Keep the two plates free by putting the apple in the bowl.",
+])
+def test_a_purpose_clause_over_several_places_is_refused_not_crashed(sentence, rules_knowledge):
+    with pytest.raises(InstructionError, match="say which one"):
+        parse("pick_and_place", 10, sentence, rules_knowledge)
+
+
+@pytest.mark.parametrize("sentence", ["Slice the cucumber with the right arm only.", "Using one arm, slice the cucumber."])
+def test_slicing_with_one_arm_is_refused_with_the_reason(sentence):
+    problem = load_problem("slice_food", 1)
+    interpreter = RulesInterpreter(load_domain(), load_knowledge())
+    with pytest.raises(InstructionError, match="slicing needs both arms"):
+        interpreter.initial(sentence, Observation(scene=problem.scene()), None)

@@ -17,16 +17,61 @@ def _run(task: str, number: int, instruction: str | None = None, robots=None, ma
     return run_episode(RulesInterpreter(DOMAIN, KNOWLEDGE), spec, max_cp=max_cp)
 
 
-def test_a_revision_that_brings_back_a_tried_problem_stops_with_no_progress():
+def test_a_revision_that_changes_nothing_stops_with_no_progress():
     # only a_bot may act, and plate2 (far layout) is out of its reach: the reviser adds
     # CanNotReach, the planner finds no plan, the fact is withdrawn, and the problem is back
     record = _run("pick_and_place", 8, robots=("a_bot",))
     assert not record.success
     assert record.stop is not None and record.stop["kind"] == "no_progress"
-    assert "reproduces the proposal of attempt 0" in record.stop["message"]
-    assert len(record.attempts) == 2  # the repeat was not planned again
+    # attempt 2 is the initial problem again: its result is reused, not planned again, and the
+    # reviser, having withdrawn its only candidate fact, then changes nothing
+    assert len(record.attempts) == 3
+    assert record.attempts[2].problem_text == record.attempts[0].problem_text
+    assert record.attempts[2].stats["reused_attempt"] == 0 and record.attempts[2].stats["tp_attempts"] == 0
+    assert record.tp_attempts == 2
+    assert record.stop["message"] == "the revision changes nothing"
     assert any(note.startswith("corrective planning stopped") for note in record.attempts[-1].notes)
     assert record.time["task_planning_s"] + record.time["motion_planning_s"] < 10.0
+
+
+def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
+    """The loop on plain callables, with the real rules reviser: serving fails; blaming the bowl
+    makes the problem unsolvable, so the reviser withdraws that fact (the initial problem again)
+    and then blames the cutting board, which works. The loop must let it get there."""
+    from vilain_tamp.interpreter.base import History, Observation
+    from vilain_tamp.motion.feedback import Feedback
+    from vilain_tamp.pipeline.run import _attempt, _corrective_loop, _problem_key
+    from vilain_tamp.symbolic.problem import parse_problem
+    from vilain_tamp.tamp.solve import TampResult
+
+    problem = load_problem("slice_and_serve", 1)
+    interpreter = RulesInterpreter(DOMAIN, KNOWLEDGE)
+    initial = interpreter.initial(problem.instruction, Observation(scene=problem.scene()), None)
+    history = History()
+
+    def revise(feedback):
+        nonlocal history
+        revised = interpreter.revise(initial.problem_text, feedback, history)
+        history = history.appended(revised.problem_text, feedback)
+        return revised
+
+    def facts(interpretation):
+        return {str(atom) for atom in parse_problem(interpretation.problem_text, DOMAIN).problem.init}
+
+    def realise(interpretation):
+        if "(CanNotReach a_bot cucumber bowl)" in facts(interpretation):
+            return TampResult(False, [], [], Feedback("task_planner", "unsolvable", "", "", "no plan"), {})
+        if "(CanNotReach a_bot cucumber cutting_board)" in facts(interpretation):
+            return TampResult(True, [], [], None, {})
+        serve = Feedback("motion", "motion_failure", "", "", "serving failed", failed_step=7, failed_action="serve_food",
+                         robot="a_bot", objects=("cucumber", "cutting_board", "bowl"), reason="no_ik",
+                         details={"step_robot": "a_bot"})
+        return TampResult(False, [], [], serve, {})
+
+    attempts, result, _, stop = _corrective_loop(initial, revise, realise, _attempt, 4, None, key=_problem_key(DOMAIN))
+    assert result.success and stop is None
+    assert attempts[2].problem_text == attempts[0].problem_text  # back at the start, not planned again
+    assert attempts[2].stats["reused_attempt"] == 0
 
 
 def test_an_infeasible_instruction_stops_after_the_first_failure():

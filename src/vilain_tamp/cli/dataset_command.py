@@ -31,7 +31,8 @@ def run_list(args: argparse.Namespace) -> int:
         return 0
     for p in problems:
         arms = f" [{', '.join(p.robots)} only]" if p.robots else ""
-        print(f"{p.task:22s} {p.number:2d}  {p.instruction}{arms}")
+        label = " [infeasible as posed]" if p.infeasible else ""
+        print(f"{p.task:22s} {p.number:2d}  {p.instruction}{arms}{label}")
     print(f"; {len(problems)} problems")
     return 0
 

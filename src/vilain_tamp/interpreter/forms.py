@@ -170,6 +170,8 @@ class _ClauseForms:
         before = len(self.literals)
         self.clause(gerund=True)
         self.commit(location)
+        if len(location.names) != 1:
+            self.fail(f"one place to leave empty ('{words}' names {len(location.names)} places: say which one)")
         (where,) = location.names
         on_it = [name for name, at in self.locations_of_items.items() if at == where]
         moved = {

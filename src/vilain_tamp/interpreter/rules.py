@@ -13,7 +13,7 @@ import re
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
-from vilain_tamp.interpreter.instructions import parse_goal
+from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules_reviser import revise_problem
 from vilain_tamp.motion.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain, load_domain
@@ -64,6 +64,11 @@ class RulesInterpreter(Interpreter):
         locations_of_items = {item.name: item.on for item in scene.items if item.on in objects}
         goal = parse_goal(instruction, objects, knowledge, locations_of_items)
         if goal.robots is not None:  # the instruction's arm phrases ("with the right arm") restrict them further
+            slicing = [lit for lit in goal.literals if lit.atom.predicate == "isSliced"]
+            if slicing and len(goal.robots) < 2:  # one arm holds the food down, the other cuts
+                raise InstructionError(
+                    f"slicing needs both arms (one holds the food down, the other cuts), but the instruction "
+                    f"allows only {', '.join(goal.robots)}")
             robots = goal.robots
             objects = scene_objects(scene, robots)
             init = scene_facts(scene, robots)

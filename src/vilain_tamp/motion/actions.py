@@ -30,7 +30,7 @@ from vilain_tamp.motion.stages import (
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.model import slices_name
 from vilain_tamp.world.pose import inverse, rot_z
-from vilain_tamp.world.robots import GRIPPER_OPEN
+from vilain_tamp.world.robots import FINGER_DEPTH, GRIPPER_OPEN
 from vilain_tamp.world.scene import Item, Pose
 from vilain_tamp.world.state import WorldState
 
@@ -67,9 +67,18 @@ def forbid_fingers(world: MotionWorld, robot: str, obj: str) -> Callable[[WorldS
     return edit
 
 
-def _grip_width(world: MotionWorld, state: WorldState, obj: str) -> float:
+def _grip_width(world: MotionWorld, state: WorldState, obj: str, robot: str) -> float:
+    """How far the fingers close on `obj` (2 mm of squeeze): its width across, or for a round item
+    held off its middle the chord where the pads' inner edge meets it (the TCP's offset from the
+    middle along its depth axis, less half the pads' depth; as `top_grasps` computes it)."""
     item = world.item_now(state, obj)
-    return float(min(GRIPPER_OPEN, max(0.0, min(item.size[0], item.size[1]) - 0.002)))
+    across = min(item.size[0], item.size[1])
+    if not is_elongated(item):
+        tcp = state.tcp_pose(robot)
+        offset = abs(float(np.dot(tcp[:3, 3] - np.asarray(item.pose.xyz), tcp[:3, 0])))
+        inner = max(0.0, offset - FINGER_DEPTH / 2)
+        across = 2 * math.sqrt(max((across / 2) ** 2 - inner ** 2, 0.0))
+    return float(min(GRIPPER_OPEN, max(0.0, across - 0.002)))
 
 
 def _chain(*edits: Callable[[WorldState], WorldState]) -> Callable[[WorldState], WorldState]:
@@ -81,7 +90,8 @@ def _chain(*edits: Callable[[WorldState], WorldState]) -> Callable[[WorldState],
 
 
 # ------------------------------------------------------------------ pose sources
-def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near: str | None = None):
+def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near: str | None = None,
+                 chords: tuple[float, ...] = (0.0,)):
     """Grasp poses of `obj`, best first; with `near` (a robot), grasp points on that robot's side
     of the object come first (a fixture hold leaves the far side to the other arm's knife)."""
     def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
@@ -89,7 +99,7 @@ def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near
             return
         item = world.item_now(state.world, obj)
         surface = world.support_surface(state.world, obj)
-        cands = list(top_grasps(item, np.asarray(item.pose.xyz), surface, offsets=offsets))
+        cands = list(top_grasps(item, np.asarray(item.pose.xyz), surface, offsets=offsets, chords=chords))
         if near is not None and not is_elongated(item):  # an elongated food is held at its ends anyway
             base = world.kinematics(near).base[:2, 3]
             cands.sort(key=lambda c: (round(float(np.linalg.norm(c.tcp[:2, 3] - base)), 2), c.cost))
@@ -206,7 +216,7 @@ def _cut_points(item: Item, holder_xy: list[np.ndarray]):
     for xy in holder_xy:
         away = centre[:2] - xy
         distance = float(np.linalg.norm(away))
-        if distance < 0.2 * width or distance > width:  # held at the middle, or not this food's holder
+        if distance < 0.1 * width or distance > width:  # held at the middle, or not this food's holder
             continue
         axis = np.array([away[0] / distance, away[1] / distance, 0.0])
         for frac in (1.0, 0.6):
@@ -281,7 +291,9 @@ def _grasp_phase(name: str, world: MotionWorld, robot: str, obj: str, objects: t
                  offsets=(0.0, 0.25, -0.25), near_side: bool = False) -> list[Stage]:
     """Choose a grasp, reach its pre-grasp and approach it (fingers may touch the object)."""
     touch = allow_fingers(world, robot, obj)
-    source = grasp_source(obj, offsets, near=robot if near_side else None)
+    # a fixture (near_side) holds a round food on a chord off its middle; a pick takes it across the middle
+    source = grasp_source(obj, offsets, near=robot if near_side else None,
+                          chords=tuple(abs(o) for o in offsets if o) if near_side else (0.0,))
     return [
         Serial(f"grasp_{name}", [
             GeneratePoses("generate grasp pose", world, robot, source, objects, type_name="GenerateGraspPose"),
@@ -315,7 +327,7 @@ def _place_phase(name: str, world: MotionWorld, robot: str, obj: str, location: 
 
 def _close_and_attach(world: MotionWorld, robot: str, obj: str) -> Stage:
     def edit(state: WorldState) -> WorldState:
-        return forbid_fingers(world, robot, obj)(state.with_gripper(robot, _grip_width(world, state, obj)).attach(obj, robot))
+        return forbid_fingers(world, robot, obj)(state.with_gripper(robot, _grip_width(world, state, obj, robot)).attach(obj, robot))
     return ModifyScene("close gripper and attach", edit, world, robot, kind="gripper")
 
 
@@ -477,7 +489,7 @@ def _fixture(step: StepRef, world: MotionWorld) -> ActionContainer:
     objects = (food, ws)
     stages = _grasp_phase(name, world, robot, food, objects, offsets=(0.3, -0.3, 0.2, -0.2), near_side=True)
     def hold(state: WorldState) -> WorldState:
-        state = allow_fingers(world, robot, food)(state.with_gripper(robot, _grip_width(world, state, food)))
+        state = allow_fingers(world, robot, food)(state.with_gripper(robot, _grip_width(world, state, food, robot)))
         return state.hold_down(food, robot)
     stages.append(ModifyScene("close gripper (hold down)", hold, world, robot, kind="gripper"))
     return _action(step, stages, type_name="Fixture")

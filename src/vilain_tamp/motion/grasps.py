@@ -14,7 +14,7 @@ from typing import Iterator
 import numpy as np
 
 from vilain_tamp.world.pose import from_rotation, rot_z, translation
-from vilain_tamp.world.robots import GRIPPER_OPEN
+from vilain_tamp.world.robots import FINGER_DEPTH, GRIPPER_OPEN
 from vilain_tamp.world.scene import Item, Location
 
 #: Clearance kept between the fingertips and the surface an item stands on (m).
@@ -74,12 +74,15 @@ def top_grasps(
     surface_z: float,
     *,
     offsets: tuple[float, ...] = (0.0, 0.25, -0.25),
+    chords: tuple[float, ...] = (0.0,),
     yaw_steps: int = 4,
 ) -> Iterator[GraspCandidate]:
     """Top-down (and slightly tilted) grasps of the item's main shape standing at `centre`.
 
     Elongated items are grasped across their width at a few positions along their length
-    (`offsets` as fractions of the length); round ones from `yaw_steps` directions.
+    (`offsets` as fractions of the length); round ones from `yaw_steps` directions, across the
+    middle or (`chords`, fractions of the width) on a chord off it, as a fixture hold does.
+    `GraspCandidate.width` is how far the fingers must close.
     """
     z = grasp_height(item, surface_z)
     pairs = _horizontal_axes(item)
@@ -103,9 +106,11 @@ def top_grasps(
         # down that way keeps its other half clear for the knife (see `slice_source`).
         across = min(item.size[0], item.size[1])
         radius = across / 2
-        for i, off in enumerate(dict.fromkeys(abs(o) for o in offsets)):
+        for i, off in enumerate(dict.fromkeys(abs(o) for o in chords)):
             shift = off * across
-            chord = 2 * math.sqrt(max(radius ** 2 - shift ** 2, 0.0))
+            # the pads (FINGER_DEPTH deep) first meet the item at their edge nearest the middle
+            inner = max(0.0, shift - FINGER_DEPTH / 2)
+            chord = 2 * math.sqrt(max(radius ** 2 - inner ** 2, 0.0))
             if chord > GRIPPER_OPEN - _WIDTH_MARGIN or chord < 0.01:
                 continue
             steps = yaw_steps if off == 0.0 else 2 * yaw_steps

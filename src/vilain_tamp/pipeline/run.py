@@ -110,16 +110,26 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
                      ) -> tuple[list[Attempt], TampResult, Any, dict[str, Any] | None]:
     """Algorithm 1's loop: realise a proposal; while it fails and rounds remain, revise and retry.
 
-    A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care. It
-    stops early, with the reason as data, when retrying cannot help: the interpreter says the
-    task is infeasible as instructed, a revision reproduces a proposal already tried (`key`
-    makes proposals comparable), or a revised proposal fails at the same step for the same
-    cause as the one before it (`no_progress`).
+    A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care. A
+    revision that brings back a proposal already tried is not planned again: its earlier result
+    is the round's answer (a reviser may withdraw a fact and try the next one from there). The
+    loop stops early, with the reason as data, when retrying cannot help: the interpreter says
+    the task is infeasible as instructed; a revision changes nothing, or brings the same proposal
+    back a second time; or three attempts in a row fail at the same step for the same cause
+    (`no_progress`). `key` makes proposals comparable (None: never compared).
     """
     proposal = first
     result = realise(proposal)
     attempts = [record(0, proposal, result)]
-    tried = {key(proposal): 0} if key else {}
+    tried: dict[Any, tuple[int, TampResult]] = {}
+    returns: dict[Any, int] = {}
+
+    def remember(index: int, candidate: Any, outcome: TampResult) -> None:
+        k = _key(key, candidate)
+        if k is not None:
+            tried.setdefault(k, (index, outcome))
+
+    remember(0, proposal, result)
     stop: dict[str, Any] | None = None
     if progress:
         progress(attempts[-1])
@@ -127,31 +137,50 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
         assert result.feedback is not None  # every failed TAMP call carries feedback
         revised = revise(result.feedback)
         infeasible = getattr(revised, "infeasible", None)
-        again = tried.get(key(revised)) if key else None
+        k = _key(key, revised)
         if infeasible:  # the interpreter says retrying cannot help
             stop = {"kind": "infeasible", "message": infeasible, "after_attempt": len(attempts) - 1}
-        elif again is not None:
+        elif k is not None and k == _key(key, proposal):
             stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": f"the revision reproduces the proposal of attempt {again} (same objects, facts and goal)"}
+                    "message": "the revision changes nothing"}
+        elif k is not None and k in tried and returns.get(k, 0) >= 1:
+            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
+                    "message": f"the revision brings back the proposal of attempt {tried[k][0]} a second time"}
         if stop is not None:
             attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {stop['message']}"])
             break
-        previous = result.feedback
         proposal = revised
-        result = realise(proposal)
-        if key:
-            tried[key(proposal)] = len(attempts)
-        attempts.append(record(len(attempts), proposal, result))
+        if k is not None and k in tried:  # seen before: its answer is known, no need to plan it again
+            returns[k] = returns.get(k, 0) + 1
+            earlier, result = tried[k]
+            attempt = record(len(attempts), proposal, result)
+            attempt.notes.append(f"the same proposal as attempt {earlier}: its result is reused, not planned again")
+            attempt.stats = {**attempt.stats, "tp_attempts": 0, "mp_attempts": 0, "reused_attempt": earlier}
+            attempt.time = {**attempt.time, "task_planning_s": 0.0, "motion_planning_s": 0.0}
+        else:
+            result = realise(proposal)
+            attempt = record(len(attempts), proposal, result)
+            remember(len(attempts), proposal, result)
+        attempts.append(attempt)
         if progress:
             progress(attempts[-1])
-        cause = _cause(result.feedback)
-        if not result.success and cause is not None and cause == _cause(previous):
+        causes = [_cause(Feedback.from_dict(a.feedback)) if a.feedback else None for a in attempts[-3:]]
+        if not result.success and len(causes) == 3 and causes[0] is not None and len(set(causes)) == 1:
+            cause = causes[0]
             stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": f"attempt {len(attempts) - 1} failed at '{cause[0]}' for the same reason as the attempt "
-                               f"before it ({cause[1]}{', ' + ' - '.join(cause[2]) if cause[2] else ''})"}
+                    "message": f"three attempts in a row failed at '{cause[0]}' for the same reason "
+                               f"({cause[1]}{', ' + ' - '.join(cause[2]) if cause[2] else ''})"}
             attempts[-1].notes.append(f"corrective planning stopped: {stop['message']}")
             break
     return attempts, result, proposal, stop
+
+
+def _key(key: Callable[[Any], Any] | None, proposal: Any) -> Any:
+    """The proposal's comparison key; None (never equal to another) for a proposal that carries
+    an error, since two failures to produce anything are not the same answer."""
+    if key is None or getattr(proposal, "error", None):
+        return None
+    return key(proposal)
 
 
 def _cause(feedback: Feedback | None) -> tuple[str, str, tuple[str, ...]] | None:
