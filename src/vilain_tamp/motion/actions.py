@@ -9,15 +9,22 @@ argument. Sub-containers follow MTC's names (`grasp_<action>_<i>` is a SimpleGra
 from __future__ import annotations
 
 import math
-from dataclasses import replace
-from typing import Callable, Iterator
+from typing import Callable
 
 import numpy as np
 
 from vilain_tamp.motion.arguments import CheckArguments
 from vilain_tamp.motion.containers import ActionContainer, Fallbacks, Serial, StepRef, Task
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
-from vilain_tamp.motion.grasps import is_elongated, place_positions, top_grasps
+from vilain_tamp.motion.grasps import is_elongated
+from vilain_tamp.motion.pose_sources import fit_check, grasp_source, place_source, slice_source
+from vilain_tamp.motion.search_rules import (
+    destination_unreachable,
+    grasp_culprit,
+    state_signature,
+    unfixable_or,
+    unreachable_where_it_stood,
+)
 from vilain_tamp.motion.stages import (
     ComputeIK,
     ExecuteSkill,
@@ -29,17 +36,13 @@ from vilain_tamp.motion.stages import (
 )
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.model import slices_name
-from vilain_tamp.world.pose import inverse, rot_z
+from vilain_tamp.world.pose import rot_z
 from vilain_tamp.world.robots import FINGER_DEPTH, GRIPPER_OPEN
-from vilain_tamp.world.scene import Item, Pose
 from vilain_tamp.world.state import WorldState
 
 APPROACH = 0.08  # m, pre-grasp distance along the approach axis
 LIFT = 0.10  # m, straight up after a grasp
 RETREAT = 0.10  # m, straight up after releasing
-SLICE_CLEARANCE = 0.02  # m, blade above the food at the skill's start
-TURNS = (0.0, math.pi / 6, -math.pi / 6, math.pi / 2, math.pi / 3, -math.pi / 3)  # place: yaw changes tried
-ROUND_TURNS = TURNS + (2 * math.pi / 3, -2 * math.pi / 3, 5 * math.pi / 6, -5 * math.pi / 6, math.pi)
 
 
 class UnknownAction(ValueError):
@@ -87,182 +90,6 @@ def _chain(*edits: Callable[[WorldState], WorldState]) -> Callable[[WorldState],
             state = e(state)
         return state
     return edit
-
-
-# ------------------------------------------------------------------ pose sources
-def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near: str | None = None,
-                 chords: tuple[float, ...] = (0.0,)):
-    """Grasp poses of `obj`, best first; with `near` (a robot), grasp points on that robot's side
-    of the object come first (a fixture hold leaves the far side to the other arm's knife)."""
-    def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
-        if not state.world.is_present(obj):
-            return
-        item = world.item_now(state.world, obj)
-        surface = world.support_surface(state.world, obj)
-        cands = list(top_grasps(item, np.asarray(item.pose.xyz), surface, offsets=offsets, chords=chords))
-        if near is not None and not is_elongated(item):  # an elongated food is held at its ends anyway
-            base = world.kinematics(near).base[:2, 3]
-            cands.sort(key=lambda c: (round(float(np.linalg.norm(c.tcp[:2, 3] - base)), 2), c.cost))
-        for cand in cands:
-            yield cand.tcp, cand.label, cand.cost
-    return source
-
-
-def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
-    """Poses of the TCP that put the held object inside `location` (or at `exact_pose`)."""
-    def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
-        ws = state.world
-        attachment = ws.attachments.get(obj)
-        if attachment is None:
-            return
-        obj_T_tcp = inverse(attachment.tcp_T_object)
-        if exact_pose is not None:
-            yield exact_pose @ obj_T_tcp, "back to its place", 0.0
-            return
-        loc = world.scene.location(location)
-        T_obj = ws.object_pose(obj)
-        item = world.item_now(ws, obj)
-        zmin, _ = item.z_range()
-        height_above = T_obj[2, 3] - zmin
-        z = loc.surface_z + height_above + 0.002
-        positions = [loc.centre] if loc.round else list(place_positions(loc, item))
-        round_item = item.shape in ("sphere", "ellipsoid") and abs(item.size[0] - item.size[1]) < 1e-6
-        # a round item may be turned freely about z, which swings a tilted grasp towards the arm
-        turns = ROUND_TURNS if round_item else TURNS
-        for k, (x, y) in enumerate(positions):
-            for j, dyaw in enumerate(turns):
-                if not loc.fits(footprint_at(item, (x, y, z), dyaw), z=outline_height(item, loc.surface_z)):
-                    continue  # only poses whose footprint lies inside the usable region
-                T = np.eye(4)
-                T[:3, :3] = rot_z(dyaw)[:3, :3] @ T_obj[:3, :3]
-                T[:3, 3] = (x, y, z)
-                yield T @ obj_T_tcp, f"at ({x:+.2f}, {y:+.2f}), turned {math.degrees(dyaw):.0f} deg", k + 0.2 * j
-    return source
-
-
-def outline_height(item: Item, surface_z: float) -> float:
-    """The height an item's outline is judged at when it stands on `surface_z`: its widest level
-    for a round item (a circle outline), its bottom for the box corners of anything else."""
-    zmin, zmax = item.z_range()
-    round_outline = item.shape == "sphere" or (item.shape in ("cylinder", "capsule", "ellipsoid")
-                                              and math.isclose(item.size[0], item.size[1]) and not item.parts)
-    return surface_z + ((zmax - zmin) / 2 if round_outline else 0.0)
-
-
-def footprint_at(item: Item, xyz: tuple[float, float, float], dyaw: float) -> np.ndarray:
-    """Outline points (x, y rows) of the item's geometry moved to `xyz` and turned by `dyaw` about z:
-    a circle for an item round about z (a sphere, an upright cylinder), else its boxes' corners."""
-    sx, sy, sz = item.size
-    upright = item.shape in ("cylinder", "capsule", "ellipsoid") and math.isclose(sx, sy) and not item.parts
-    if (item.shape == "sphere" or upright) and not item.parts:
-        angles = np.linspace(0.0, 2 * math.pi, 24, endpoint=False)
-        return np.column_stack([xyz[0] + sx / 2 * np.cos(angles), xyz[1] + sx / 2 * np.sin(angles)])
-    return replace(item, pose=Pose(tuple(float(v) for v in xyz), item.pose.yaw + dyaw)).corners()[:, :2]  # type: ignore[arg-type]
-
-
-def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
-    """`does_not_fit` when no turn of the held object puts its footprint inside the location's
-    usable region (with the sizes in the failure), before any pose or IK is tried."""
-    def check(stage: Stage, state: InterfaceState, ctx) -> Iterator[Outcome]:
-        ws = state.world
-        if ws.attachments.get(obj) is None:
-            return
-        loc = world.scene.location(location)
-        item = world.item_now(ws, obj)
-        # every turn the place poses try, and the turns that align the item with the location's axes;
-        # the outline is centred on the location (an item's origin need not be its middle)
-        for dyaw in ROUND_TURNS + (-item.pose.yaw, math.pi / 2 - item.pose.yaw):
-            outline = footprint_at(item, (0.0, 0.0, 0.0), dyaw)
-            middle = (outline.max(axis=0) + outline.min(axis=0)) / 2
-            if loc.fits(outline - middle + np.asarray(loc.centre), z=outline_height(item, loc.surface_z)):
-                yield Outcome(state)
-                return
-        corners = footprint_at(item, (0.0, 0.0, 0.0), 0.0)
-        extent = (corners.max(axis=0) - corners.min(axis=0)).tolist()
-        ux, uy = loc.usable_extent
-        if loc.kind == "bowl":  # the slanted wall leaves less room where the object lies
-            ux = uy = min(ux, 2 * loc.inner_radius_at(outline_height(item, loc.surface_z)))
-        room = f"{ux:.3f} m across" if loc.round else f"{ux:.3f} x {uy:.3f} m"
-        stage.fail("does_not_fit",
-                   f"the {obj} ({max(extent):.3f} x {min(extent):.3f} m) does not fit in the {location} (usable {room})",
-                   robot=ws.attached_to(obj), objects=(obj, location),
-                   details={"object_extent": [round(v, 4) for v in sorted(extent, reverse=True)],
-                            "usable_extent": [round(ux, 4), round(uy, 4)], "location": location})
-    return FunctionStage("check fit", check, type_name="CheckFit")
-
-
-def _cut_points(item: Item, holder_xy: list[np.ndarray]):
-    """Where the blade goes down, as (point, cut axis, label), best first.
-
-    Elongated foods (cucumber, carrot): across the long axis at 30% and 15% of the length either
-    side of the middle, skipping points within 6 cm of the holding arm's TCP (it holds the other
-    end). Round or short foods (apple, tomato, orange): the holding arm grasps them off the
-    middle (motion/grasps.py), so the cut goes through the other half, mirrored about the middle,
-    with the blade's plane facing the holder; a food held at the middle has no such cut.
-    """
-    centre = np.asarray(item.pose.xyz, dtype=float)
-    c, s = math.cos(item.pose.yaw), math.sin(item.pose.yaw)
-    sx, sy = item.size[0], item.size[1]
-    width = min(sx, sy)
-    if is_elongated(item):
-        length = max(sx, sy)
-        axis = np.array([c, s, 0.0]) if sx >= sy else np.array([-s, c, 0.0])
-        for frac in (0.3, -0.3, 0.15, -0.15):
-            point = centre + axis * (frac * length)
-            if any(np.linalg.norm(point[:2] - xy) < 0.06 for xy in holder_xy):
-                continue
-            yield point, axis, f"cut at {frac:+.2f} length"
-        return
-    for xy in holder_xy:
-        away = centre[:2] - xy
-        distance = float(np.linalg.norm(away))
-        if distance < 0.1 * width or distance > width:  # held at the middle, or not this food's holder
-            continue
-        axis = np.array([away[0] / distance, away[1] / distance, 0.0])
-        for frac in (1.0, 0.6):
-            offset = min(frac * distance, 0.35 * width)
-            yield centre + axis * offset, axis, f"cut {100 * offset:.1f} cm off the middle, away from the holder"
-
-
-def slice_source(robot: str, tool: str, food: str):
-    """Start and end TCP poses of the slicing skill: blade across the food, away from the fixture.
-
-    Per shape (the fixture hold comes from motion/grasps.py `top_grasps`, the cut from `_cut_points`):
-    - capsule, cylinder lying down, long ellipsoid or box (longer than 1.4 x its width): held
-      across one end (30% or 20% of the length off the middle), cut across the other half;
-    - sphere, round ellipsoid, upright cylinder or square box: held on a chord 30% or 20% of its
-      width off the middle, on the holding arm's side; cut through the other half, the blade's
-      plane facing the holder, so the knife's path stays clear of the fingers.
-    The blade starts SLICE_CLEARANCE above the food and ends 3 mm above its support; the slices
-    (discs the food's width, world/model.py) appear where the food stood.
-    """
-    def source(state: InterfaceState, world: MotionWorld):
-        ws = state.world
-        attachment = ws.attachments.get(tool)
-        if attachment is None or not ws.is_present(food):
-            return
-        knife = world.scene.item(tool)
-        blade = knife.parts[0] if knife.parts else None
-        blade_offset = np.asarray(blade.offset if blade else (0.0, 0.0, 0.0))
-        blade_half = (blade.size[2] if blade else knife.size[2]) / 2.0
-        item = world.item_now(ws, food)
-        _, top = item.z_range()
-        surface = world.support_surface(ws, food)
-        holders = [r for r in world.model.robots if r != robot]
-        holder_xy = [ws.tcp_pose(r)[:2, 3] for r in holders]
-        tcp_from_knife = inverse(attachment.tcp_T_object)
-        for point, axis, where in _cut_points(item, holder_xy):
-            across = math.atan2(axis[1], axis[0]) + math.pi / 2
-            for j, heading in enumerate((across, across + math.pi)):
-                R = rot_z(heading)[:3, :3]
-                start = np.eye(4)
-                start[:3, :3] = R
-                start[:3, 3] = point - R @ blade_offset
-                start[2, 3] = top + SLICE_CLEARANCE + blade_half - blade_offset[2]
-                end = start.copy()
-                end[2, 3] = surface + 0.003 + blade_half - blade_offset[2]
-                yield start @ tcp_from_knife, end @ tcp_from_knife, f"{where}, heading {math.degrees(heading) % 360:.0f} deg"
-    return source
 
 
 # ------------------------------------------------------------------ building blocks
@@ -339,59 +166,6 @@ def _lift(world: MotionWorld, robot: str, obj: str, support: str, objects) -> li
     ]
 
 
-# ------------------------------------------------------------------ search helpers
-def state_signature(state: InterfaceState):
-    """A hashable summary of the planning scene (rounded), to recognise a situation seen before."""
-    ws = state.world
-    parts: list = []
-    for robot in sorted(ws.joints):
-        parts.append(np.round(ws.joints[robot], 5).tobytes())
-        parts.append(round(ws.grippers[robot], 4))
-    for name in sorted(ws.poses):
-        parts.append((name, np.round(ws.poses[name], 5).tobytes(), ws.supports.get(name)))
-    for name in sorted(ws.attachments):
-        a = ws.attachments[name]
-        parts.append((name, a.robot, np.round(a.tcp_T_object, 5).tobytes()))
-    parts.append(tuple(sorted(tuple(sorted(p)) for p in ws.allowed)))
-    return hash(tuple(parts))
-
-
-def unreachable_where_it_stood(start: WorldState, obj: str):
-    """`hopeless` test: only IK-reachability failures, and the object still stands where it began.
-
-    An empty IK answer depends on the target pose alone, and the target follows from the
-    object's pose; if no earlier action moved the object, no earlier choice can change it.
-    """
-    def hopeless(state: InterfaceState, failures) -> bool:
-        if any(f.kind != "no_ik" for f in failures):
-            return False
-        ws = state.world
-        if not ws.is_present(obj) or ws.attached_to(obj) or not start.is_present(obj) or start.attached_to(obj):
-            return False
-        return bool(np.allclose(ws.object_pose(obj), start.object_pose(obj), atol=1e-6))
-    return hopeless
-
-
-def grasp_culprit(steps: list[StepRef], position: int):
-    """`culprit` test: an IK-only failure on a held object depends only on how it was grasped.
-
-    Returns the index of the action that grasped the object, so the search jumps straight back
-    to it instead of trying every choice of the actions in between.
-    """
-    obj = steps[position].args[1] if len(steps[position].args) > 1 else None
-    grabbers = [i for i in range(position) if steps[i].action in ("pick", "equip_tool") and steps[i].args[1:2] == (obj,)]
-
-    def culprit(state: InterfaceState, failures) -> int | None:
-        if obj is None or not grabbers or any(f.kind != "no_ik" for f in failures):
-            return None
-        if state.world.attached_to(obj) is None:
-            return None
-        target = grabbers[-1]
-        return target if target < position - 1 else None  # the previous action backtracks anyway
-
-    return culprit
-
-
 # ------------------------------------------------------------------ the actions
 def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = None) -> ActionContainer:
     """The container realising one plan step (`start`: the plan's first state, for `hopeless`)."""
@@ -412,41 +186,6 @@ def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = N
 def _action(step: StepRef, stages: list[Stage], type_name: str) -> ActionContainer:
     """The action's container: its arguments are checked against the world before any motion."""
     return ActionContainer(step, [CheckArguments(step)] + stages, type_name=type_name)
-
-
-#: failure kinds no earlier motion choice can change: what stands where and who holds what
-#: follow from the symbolic steps alone, and an object's size from the scene
-UNFIXABLE_KINDS = ("state_mismatch", "does_not_fit")
-
-
-def unfixable_or(other):
-    """`hopeless` test: a step that contradicts the world, or an object that fits the target in
-    no orientation, cannot be fixed by backtracking; otherwise ask `other`."""
-    def hopeless(state: InterfaceState, failures) -> bool:
-        if any(f.kind in UNFIXABLE_KINDS for f in failures):
-            return True
-        return bool(other is not None and other(state, failures))
-    return hopeless
-
-
-def destination_unreachable(name: str):
-    """`hopeless` test for actions that grasp and place in one go (serve_food).
-
-    If only the placing phase failed, and only for lack of IK, the destination is out of reach
-    for every grasp this action itself chose; nothing an earlier action does changes that.
-    """
-    phase = f"place_{name}"
-
-    def hopeless(state: InterfaceState, failures) -> bool:
-        placing = [f for f in failures if phase in f.stage_path]
-        later = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] in _AFTER_PLACE]
-        return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later
-
-    return hopeless
-
-
-# the stages that follow the choice of a place pose in `_place_phase`
-_AFTER_PLACE = ("move to pre-place", "lower object", "release object", "retreat", "forget contact", "return home")
 
 
 def _pick(step: StepRef, world: MotionWorld) -> ActionContainer:

@@ -1,0 +1,99 @@
+"""Shortcuts of the backtracking search over a plan's actions: what makes a situation recognisable,
+which failures no earlier choice can change (`hopeless`), and which earlier action a failure
+depends on (`culprit`, for backjumps). Each is a plain function the action containers consult.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vilain_tamp.motion.containers import StepRef
+from vilain_tamp.motion.core import InterfaceState
+from vilain_tamp.world.state import WorldState
+
+
+def state_signature(state: InterfaceState):
+    """A hashable summary of the planning scene (rounded), to recognise a situation seen before."""
+    ws = state.world
+    parts: list = []
+    for robot in sorted(ws.joints):
+        parts.append(np.round(ws.joints[robot], 5).tobytes())
+        parts.append(round(ws.grippers[robot], 4))
+    for name in sorted(ws.poses):
+        parts.append((name, np.round(ws.poses[name], 5).tobytes(), ws.supports.get(name)))
+    for name in sorted(ws.attachments):
+        a = ws.attachments[name]
+        parts.append((name, a.robot, np.round(a.tcp_T_object, 5).tobytes()))
+    parts.append(tuple(sorted(tuple(sorted(p)) for p in ws.allowed)))
+    return hash(tuple(parts))
+
+
+def unreachable_where_it_stood(start: WorldState, obj: str):
+    """`hopeless` test: only IK-reachability failures, and the object still stands where it began.
+
+    An empty IK answer depends on the target pose alone, and the target follows from the
+    object's pose; if no earlier action moved the object, no earlier choice can change it.
+    """
+    def hopeless(state: InterfaceState, failures) -> bool:
+        if any(f.kind != "no_ik" for f in failures):
+            return False
+        ws = state.world
+        if not ws.is_present(obj) or ws.attached_to(obj) or not start.is_present(obj) or start.attached_to(obj):
+            return False
+        return bool(np.allclose(ws.object_pose(obj), start.object_pose(obj), atol=1e-6))
+    return hopeless
+
+
+def grasp_culprit(steps: list[StepRef], position: int):
+    """`culprit` test: an IK-only failure on a held object depends only on how it was grasped.
+
+    Returns the index of the action that grasped the object, so the search jumps straight back
+    to it instead of trying every choice of the actions in between.
+    """
+    obj = steps[position].args[1] if len(steps[position].args) > 1 else None
+    grabbers = [i for i in range(position) if steps[i].action in ("pick", "equip_tool") and steps[i].args[1:2] == (obj,)]
+
+    def culprit(state: InterfaceState, failures) -> int | None:
+        if obj is None or not grabbers or any(f.kind != "no_ik" for f in failures):
+            return None
+        if state.world.attached_to(obj) is None:
+            return None
+        target = grabbers[-1]
+        return target if target < position - 1 else None  # the previous action backtracks anyway
+
+    return culprit
+
+
+#: failure kinds no earlier motion choice can change: what stands where and who holds what
+#: follow from the symbolic steps alone, and an object's size from the scene
+UNFIXABLE_KINDS = ("state_mismatch", "does_not_fit")
+
+
+def unfixable_or(other):
+    """`hopeless` test: a step that contradicts the world, or an object that fits the target in
+    no orientation, cannot be fixed by backtracking; otherwise ask `other`."""
+    def hopeless(state: InterfaceState, failures) -> bool:
+        if any(f.kind in UNFIXABLE_KINDS for f in failures):
+            return True
+        return bool(other is not None and other(state, failures))
+    return hopeless
+
+
+def destination_unreachable(name: str):
+    """`hopeless` test for actions that grasp and place in one go (serve_food).
+
+    If only the placing phase failed, and only for lack of IK, the destination is out of reach
+    for every grasp this action itself chose; nothing an earlier action does changes that.
+    """
+    phase = f"place_{name}"
+
+    def hopeless(state: InterfaceState, failures) -> bool:
+        placing = [f for f in failures if phase in f.stage_path]
+        later = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] in _AFTER_PLACE]
+        return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later
+
+    return hopeless
+
+
+# the stages that follow the choice of a place pose in `_place_phase`
+_AFTER_PLACE = ("move to pre-place", "lower object", "release object", "retreat", "forget contact", "return home")
