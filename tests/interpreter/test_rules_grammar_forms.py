@@ -175,3 +175,16 @@ def test_slicing_with_one_arm_is_refused_with_the_reason(sentence):
     interpreter = RulesInterpreter(load_domain(), load_knowledge())
     with pytest.raises(InstructionError, match="slicing needs both arms"):
         interpreter.initial(sentence, Observation(scene=problem.scene()), None)
+
+
+@pytest.mark.parametrize("sentence, robot", [("Cut the apple with b_bot.", "a_bot"), ("Put the apple on the plate with b_bot.", "a_bot"),
+                                              ("Put the apple on the plate using the left arm.", "b_bot")])
+def test_with_an_arm_after_the_object_is_an_arm_phrase_not_a_tool(sentence, robot):
+    problem = load_problem("pick_and_place", 1)
+    interpreter = RulesInterpreter(load_domain(), load_knowledge())
+    if sentence.startswith("Cut"):  # slicing needs both arms: naming one is refused, not misread as a tool
+        with pytest.raises(InstructionError, match="slicing needs both arms"):
+            interpreter.initial(sentence, Observation(scene=load_problem("slice_food", 11).scene()), None)
+        return
+    text = interpreter.initial(sentence, Observation(scene=problem.scene()), None).problem_text
+    assert robot not in text

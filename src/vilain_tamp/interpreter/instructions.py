@@ -44,7 +44,7 @@ from typing import Callable, Iterable, Mapping
 
 from vilain_tamp.interpreter.lexicon import *  # noqa: F401,F403  (the public vocabulary stays importable here)
 from vilain_tamp.interpreter.lexicon import (
-    ALL_VERBS, AT, FILLERS, GERUNDS, PARTICLES, PICK_VERBS, PUNCTUATION, PUT_VERBS, ROLE_FOOD, ROLE_ITEM, SERVE_VERBS,
+    ALL_VERBS, ARM_QUANTIFIERS, ARM_WORDS, AT, FILLERS, GERUNDS, PARTICLES, PICK_VERBS, PUNCTUATION, PUT_VERBS, ROLE_FOOD, ROLE_ITEM, SERVE_VERBS,
     SERVED, SLICE_RESULTS, SLICE_SIZES, SLICE_VERBS, SLICED, InstructionError, _Lexicon, _build_lexicon, tokenize,
 )
 from vilain_tamp.interpreter.constraints import ArmConstraint, _ArmPhrases, apply_arm_constraints
@@ -251,12 +251,23 @@ class _Parser(_ClauseForms, _ArmPhrases, _NounPhrases):
                 return
         self.pos = save
 
+    def _names_an_arm(self) -> bool:
+        """The words ahead name an arm ("b_bot", "the left arm", "one arm"), not a tool."""
+        ahead = self.pos
+        while ahead < len(self.tokens) and self.tokens[ahead] in ARM_QUANTIFIERS:
+            ahead += 1
+        word = self.tokens[ahead] if ahead < len(self.tokens) else None
+        return word is not None and (word in self.lexicon.robots or word in ARM_WORDS)
+
     def slice_adjuncts(self) -> None:
         """"on the cutting board", "with the knife": where and with what, which the domain fixes anyway."""
         while True:
             save = self.pos
             prep = self.accept_any((("on",), ("at",), ("with",), ("using",)))
             if prep is None:
+                return
+            if prep[0] in ("with", "using") and self._names_an_arm():  # "with b_bot": an arm phrase, not a tool
+                self.pos = save
                 return
             try:
                 role = ROLE_LOCATION if prep[0] in ("on", "at") else ROLE_ITEM
