@@ -25,13 +25,12 @@ from vilain_tamp.motion.search_rules import (
     unfixable_or,
     unreachable_where_it_stood,
 )
+from vilain_tamp.motion.skill_stages import ExecuteSkill, SkillPoses
 from vilain_tamp.motion.stages import (
     ComputeIK,
-    ExecuteSkill,
     GeneratePoses,
     ModifyScene,
     MoveCartesian,
-    SkillPoses,
     transit,
 )
 from vilain_tamp.motion.world_view import MotionWorld
