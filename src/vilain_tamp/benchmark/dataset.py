@@ -16,6 +16,9 @@ from pathlib import Path
 from vilain_tamp.errors import InputError
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
+#: what planning a problem's ground truth says of it (a generated problem stores its label in
+#: instruction.json; another problem's is read from its infeasible and needs-correction fields)
+LABELS = ("feasible", "needs_correction", "infeasible")
 
 
 def benchmark_dir() -> Path:
@@ -68,6 +71,15 @@ class BenchmarkProblem:
     #: for an imported problem, the authors' set it came from (problems, success_problems,
     #: failure_problems); "" for the packaged benchmark
     source: str = ""
+    #: the label stored with the problem ("" when it has none: then `label` derives it)
+    stored_label: str = ""
+
+    @property
+    def label(self) -> str:
+        """feasible, needs_correction or infeasible (one of LABELS)."""
+        if self.stored_label:
+            return self.stored_label
+        return "infeasible" if self.infeasible else "needs_correction" if self.needs_correction else "feasible"
 
     @property
     def scene_path(self) -> Path:
@@ -110,6 +122,7 @@ class BenchmarkProblem:
             "robots": list(self.robots) if self.robots else None,
             "traps": list(self.traps),
             "feasible": not self.infeasible,
+            "label": self.label,
             **({"infeasible": self.infeasible} if self.infeasible else {}),
             **({"needs_correction": list(self.needs_correction)} if self.needs_correction else {}),
             **({"source": self.source} if self.source else {}),
@@ -170,8 +183,11 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
     if not isinstance(meta, dict) or not isinstance(meta.get("instruction"), str) or not meta["instruction"].strip():
         raise InputError("expected a JSON object with a non-empty \"instruction\" string", where=str(path))
     robots = _strings(meta["robots"], path, "robots") if meta.get("robots") else None
+    label = meta.get("label", "")
+    if label != "" and label not in LABELS:
+        raise InputError(f"'label' must be one of {', '.join(LABELS)}, got {label!r}", where=str(path))
     return BenchmarkProblem(task, int(directory.name), directory, meta["instruction"],
                             _strings(meta.get("paraphrases", []), path, "paraphrases"), robots,
                             _strings(meta.get("traps", []), path, "traps"), str(meta.get("infeasible", "")),
                             _strings(meta.get("ground_truth_needs_correction", []), path, "ground_truth_needs_correction"),
-                            str(meta.get("source", "")))
+                            str(meta.get("source", "")), label)

@@ -50,6 +50,7 @@ class EpisodeJob:
     motion_time_s: float
     benchmark: str | None = None  # where the problem's files are (None: the packaged benchmark)
     execution: ExecutionSweep | None = None  # executions after a verified plan (None: planning only)
+    label: str = ""  # the problem's label (feasible, needs_correction, infeasible), kept in its result line
 
 
 def wording(problem: BenchmarkProblem, sample: int) -> tuple[str, int]:
@@ -87,5 +88,5 @@ def expand(grid: SweepGrid) -> list[EpisodeJob]:
                                              max_cp, icl, sample, model)
                             jobs.append(EpisodeJob(key, grid.seed + sample, text, index,
                                                    replace(settings, icl=icl, sample=sample), grid.motion_time_s,
-                                                   grid.benchmark, grid.execution))
+                                                   grid.benchmark, grid.execution, problem.label))
     return sorted(jobs, key=lambda job: job.key.sort_key())

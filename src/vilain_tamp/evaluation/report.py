@@ -11,6 +11,7 @@ import json
 from pathlib import Path
 
 from vilain_tamp.evaluation.execution_report import execution_section
+from vilain_tamp.evaluation.label_report import label_section
 from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, task_label
 from vilain_tamp.evaluation.plots import combo_label, combo_of, combos, draw_all
@@ -205,7 +206,8 @@ def render_report(summary: Summary, figures: dict[str, Path], benchmark: str | P
     out += _unavailable_paragraph(summary)
     out += ["## Effect of corrective planning", "", f"![success against N_CP,max]({figures['cp'].name})", "",
             _cp_paragraph(summary), ""]
-    out += (model_study_section(summary) + _table_section(summary) + _kinds_section(summary, benchmark)
+    out += (model_study_section(summary) + _table_section(summary)
+            + label_section(summary.labels, len(summary.models()) > 1) + _kinds_section(summary, benchmark)
             + _quality_section(summary) + usage_section(summary) + execution_section(summary.execution, figures.get("execution")))
     return "\n".join(out)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from vilain_tamp.benchmark.dataset import LABELS
 from vilain_tamp.evaluation.failures import failure_mode_of
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
@@ -46,6 +47,8 @@ class ResultLine:
     failure_kind: str | None = None
     #: --execute: {"modes", "disturb" (asked for), "runs" (one per execution done), "records" (their file)}
     execution: dict[str, Any] | None = None
+    #: the problem's label when the sweep ran (feasible, needs_correction, infeasible; None in older lines)
+    label: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         data = self.key.to_dict()
@@ -55,12 +58,15 @@ class ResultLine:
             data[name] = getattr(self, name)
         if self.execution is not None:
             data["execution"] = self.execution
+        if self.label is not None:
+            data["label"] = self.label
         return data
 
     @staticmethod
     def from_record(key: EpisodeKey, record: dict[str, Any], paraphrase: int, episode: str,
-                    execution: dict[str, Any] | None = None) -> "ResultLine":
-        """The line of a finished episode record (an `EpisodeRecord.to_dict()`), with its executions."""
+                    execution: dict[str, Any] | None = None, label: str | None = None) -> "ResultLine":
+        """The line of a finished episode record (an `EpisodeRecord.to_dict()`), with its executions
+        and the problem's label."""
         return ResultLine(
             key=key,
             seed=int(record["seed"]),
@@ -81,6 +87,7 @@ class ResultLine:
             episode=episode,
             failure_kind=None if record["success"] else failure_kind_of(record),
             execution=execution,
+            label=label or None,
         )
 
     @staticmethod
@@ -102,6 +109,9 @@ class ResultLine:
         for name in ("problem_quality", "model_usage"):
             if data.get(name) is not None and not isinstance(data[name], dict):
                 raise ValueError(f"'{name}' must be an object or null")
+        label = data.get("label")
+        if label is not None and label not in LABELS:
+            raise ValueError(f"'label' must be one of {', '.join(LABELS)}, got {label!r}")
         return ResultLine(
             key=key, seed=data["seed"], instruction=str(data.get("instruction", "")),
             paraphrase=int(data.get("paraphrase") or 0), success=data["success"], plan_found=data["plan_found"],
@@ -113,6 +123,7 @@ class ResultLine:
             error=data.get("error"), episode=str(data.get("episode", "")),
             failure_kind=data["failure_kind"] if isinstance(data.get("failure_kind"), str) else None,
             execution=_execution(data.get("execution")),
+            label=label,
         )
 
 

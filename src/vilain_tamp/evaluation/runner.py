@@ -145,7 +145,7 @@ def _finished(future: Future, job: EpisodeJob, out: Path, appender: ResultsAppen
             execution["records"] = f"{EPISODES_DIR}/{job.key.slug()}{EXECUTIONS_SUFFIX}"
             _write_json(out / execution["records"], {"executions": result.execution_records}, indent=None)
     _write_json(out / relative, record)
-    line = ResultLine.from_record(job.key, record, job.paraphrase, relative, execution)
+    line = ResultLine.from_record(job.key, record, job.paraphrase, relative, execution, job.label)
     appender.append(line)
     outcome.recorded += 1
     bar.advance(line.success)

@@ -17,7 +17,9 @@ is a task-planning failure with `error` set.) A sweep with `--execute` also has 
 A model study (several models in one sweep) groups by the model too: every row of a model-driven
 setting names its `model`, and the models never pool. `model_usage` of a row holds its calls and
 tokens (spent ones too); with a price table (evaluation/prices.py) also their `cost`. summary.json
-ends with the whole sweep's usage (and cost) under "model_usage".
+ends with the whole sweep's usage (and cost) under "model_usage". Under "labels" it has the rows of
+success per feasibility label (evaluation/label_summary.py), where an infeasible problem counts as
+answered correctly when the system reports it infeasible.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from typing import Any, Iterable
 
 from vilain_tamp.evaluation.execution_summary import ExecutionRow, execution_rows
 from vilain_tamp.evaluation.keys import task_rank
+from vilain_tamp.evaluation.label_summary import LabelRow, label_rows
 from vilain_tamp.evaluation.prices import Prices, cost_of
 from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES, MODEL_UNAVAILABLE
@@ -97,12 +100,15 @@ class Summary:
     execution: list[ExecutionRow] = field(default_factory=list)  # --execute sweeps only
     model_usage: dict[str, Any] | None = None  # the whole sweep's calls, tokens (and cost with a price table)
     prices: Prices | None = None  # the price table the costs were computed with
+    labels: list[LabelRow] = field(default_factory=list)  # success per feasibility label
 
     def to_dict(self) -> dict[str, Any]:
         data = {"version": SUMMARY_VERSION, "episodes": self.episodes, "skipped_lines": self.skipped_lines,
                 "rows": [row.to_dict() for row in self.rows]}
         if self.execution:
             data["execution"] = [row.to_dict() for row in self.execution]
+        if self.labels:
+            data["labels"] = [row.to_dict() for row in self.labels]
         if self.model_usage is not None:
             data["model_usage"] = self.model_usage
         if self.prices is not None:
@@ -145,7 +151,7 @@ def summarize(lines: Iterable[ResultLine], skipped_lines: Iterable[int] = (), pr
         row.task_mean_success_rate = _round(statistics.fmean(rates)) if rates else None
         overall.append(row)
     return Summary(task_rows + overall, len(ordered), sorted(skipped_lines), execution_rows(ordered),
-                   model_usage=_usage(ordered, prices), prices=prices)
+                   model_usage=_usage(ordered, prices), prices=prices, labels=label_rows(ordered, DIGITS))
 
 
 def model_unavailable(line: ResultLine) -> bool:
