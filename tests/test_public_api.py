@@ -167,7 +167,9 @@ def test_inputs_are_resolved_or_refused_in_one_line() -> None:
                  lambda: vt.load_benchmark_problem("pick_and_place"), lambda: vt.run_episode(),
                  lambda: vt.run_episode("pick_and_place/01", scene="pick_place_apple", instruction="x"),
                  lambda: vt.run_episode("pick_and_place/01", max_cp=-1),
-                 lambda: vt.evaluate("unused", tasks="cooking")):
+                 lambda: vt.evaluate("unused", tasks="cooking"),
+                 lambda: vt.evaluate("unused", tasks="pick_and_place", limit=1, backend="slurm"),
+                 lambda: vt.evaluate("unused", tasks="pick_and_place", limit=1, address="auto")):
         with pytest.raises(vt.InputError) as caught:
             call()
         assert "\n" not in str(caught.value)

@@ -198,6 +198,8 @@ def evaluate(
     limit: int | None = None,
     benchmark: str | Path | None = None,
     workers: int | None = None,
+    backend: str = "local",
+    address: str | None = None,
     motion_time_s: float = 30.0,
     resume: bool = False,
     report_only: bool = False,
@@ -217,7 +219,9 @@ def evaluate(
     Each episode runs in a fresh process and is appended to out/results.jsonl at once (its record
     to out/episodes/); out/summary.json and out/report.md (with figures) are then rebuilt from
     results.jsonl, with out/index.html and a page per episode. `resume` continues an interrupted
-    sweep; `report_only` only rebuilds. Methods that cannot run (no model endpoint, say) are left
+    sweep; `report_only` only rebuilds. `backend` "ray" runs the episodes as Ray tasks (the `ray`
+    extra; on the cluster at `address`, else on a local one started for the sweep; docs/ray.md),
+    with the same results as "local". Methods that cannot run (no model endpoint, say) are left
     out and listed in `refused`; when none can run, `InputError`.
     """
     from vilain_tamp.benchmark.dataset import TASKS, resolve_root, tasks_in
@@ -266,8 +270,9 @@ def evaluate(
     jobs = expand(grid)
     if not jobs:
         raise InputError("the sweep has no episodes")
-    outcome = run_sweep(jobs, folder, workers=workers or default_workers(), resume=resume,
-                        show_progress=show_progress)
+    local = backend == "local"
+    outcome = run_sweep(jobs, folder, workers=workers or default_workers() if local else workers, resume=resume,
+                        show_progress=show_progress, backend=backend, address=address)
     outputs = _rebuilt(folder, root)
     return Evaluation(folder, outputs.summary, outputs.summary_path, outputs.report_path, outcome, tuple(refused))
 

@@ -52,7 +52,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        "the k-th wording of the instruction: the instruction, then its paraphrases)")
     sweep.add_argument("--seed", type=seed, default=0, metavar="S", help="seed of sample 0 (default 0)")
     sweep.add_argument("--workers", type=count(1, MAX_WORKERS), metavar="W",
-                       help="episodes at once (default: the CPUs available)")
+                       help="episodes at once (default: the CPUs available; on a joined Ray cluster, all of its)")
+    sweep.add_argument("--backend", choices=("local", "ray"), default="local",
+                       help="where the episodes run: local processes (default), or Ray tasks (needs the ray extra, "
+                       "pip install 'vilain-tamp[ray]'; docs/ray.md); the results are the same")
+    sweep.add_argument("--address", metavar="ADDR",
+                       help="with --backend ray: the Ray cluster to run on (auto, HOST:PORT or ray://HOST:PORT); "
+                       "without it a local cluster on 127.0.0.1 is started for the sweep")
     sweep.add_argument("--motion-time", type=seconds, default=30.0, metavar="S",
                        help="motion planning budget per attempt (s)")
     add_pose_arguments(sweep)  # one poses setting per sweep (DIR/poses.json): compare two sweeps
@@ -193,6 +199,8 @@ def run_eval(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError(f"--out: {out} is a file, not a directory")
+    if args.address is not None and args.backend != "ray":
+        raise InputError("--address is the Ray cluster to run on: it needs --backend ray")
     from vilain_tamp.evaluation.results_file import SweepLock
 
     try:
@@ -215,11 +223,17 @@ def _eval(args: argparse.Namespace, out: Path) -> int:
     from vilain_tamp.evaluation import default_workers, expand
     from vilain_tamp.evaluation.results_file import SweepLock
 
+    if args.backend == "ray":  # before anything is written
+        from vilain_tamp.evaluation.ray_backend import check_address, require_ray
+
+        require_ray()
+        if args.address is not None:
+            check_address(args.address)
     grid = _grid(args)
     jobs = expand(grid)
     if not jobs:
         raise InputError("the sweep has no episodes")
-    workers = args.workers or default_workers()
+    workers = args.workers if args.backend == "ray" else args.workers or default_workers()  # Ray: the cluster's
     with SweepLock(out):  # held through the rebuild; run_sweep takes it too (re-entrant)
         _pin_poses(args, out)
         return _sweep(args, out, jobs, workers, grid.benchmark)
@@ -245,12 +259,13 @@ def _pin_poses(args: argparse.Namespace, out: Path) -> None:
     path.write_text(json.dumps(asked) + "\n", encoding="utf-8")
 
 
-def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int, benchmark: str | None) -> int:
+def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:
     from vilain_tamp.evaluation import run_sweep
     from vilain_tamp.evaluation.results_file import TORN_SUFFIX
 
     try:
-        outcome = run_sweep(jobs, out, workers=workers, resume=args.resume, show_progress=not args.no_progress)
+        outcome = run_sweep(jobs, out, workers=workers, resume=args.resume, show_progress=not args.no_progress,
+                            backend=args.backend, address=args.address)
     except KeyboardInterrupt:
         import gc
 
@@ -263,8 +278,8 @@ def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int, benchm
                   "unreadable lines moved aside")
     _print_listed([f"{key.slug()}: not recorded: {message}" for key, message in outcome.failed], "episodes not recorded")
     ran = outcome.planned - outcome.already_done
-    print(f"ran {ran} of {outcome.planned} episodes ({outcome.already_done} already recorded) with {workers} "
-          f"worker{'s' if workers != 1 else ''} in {outcome.wall_s:.1f} s")
+    print(f"ran {ran} of {outcome.planned} episodes ({outcome.already_done} already recorded) {outcome.ran_on} "
+          f"in {outcome.wall_s:.1f} s")
     _rebuild(out, benchmark)
     if outcome.failed:
         print(f"vilain-tamp eval: {len(outcome.failed)} episodes could not run; rerun with --resume to retry them",

@@ -10,19 +10,25 @@ both written before the line. Killing the sweep loses only the episodes in fligh
 skips every key already in results.jsonl and first moves its unreadable lines aside
 (results.jsonl.torn).
 The whole run holds the directory's `SweepLock`, so two sweeps never write one results file.
+
+Where the episodes run is the backend's business: `local` (this module: a process pool on this
+machine) or `ray` (evaluation/ray_backend.py: Ray tasks on a cluster). Either hands each finished
+episode to the same `EpisodeRecorder`, so the files written, the resume and the results are the
+same whichever ran them.
 """
 
 from __future__ import annotations
 
 import json
 import multiprocessing
-import os
 import time
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from vilain_tamp.errors import InputError
+from vilain_tamp.evaluation.cpus import default_workers
 from vilain_tamp.evaluation.execution_sweep import EXECUTIONS_SUFFIX
 from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
@@ -38,8 +44,13 @@ from vilain_tamp.evaluation.results_file import (
     repair_results,
 )
 
+if TYPE_CHECKING:
+    from vilain_tamp.evaluation.worker import JobOutcome
+
 EPISODES_DIR = "episodes"
 WORKER_MODULE = "vilain_tamp.evaluation.worker"
+BACKENDS = ("local", "ray")
+MAX_ERROR_CHARS = 300  # a worker's failure is kept to one line of this length at most
 
 
 @dataclass
@@ -52,14 +63,7 @@ class SweepOutcome:
     failed: list[tuple[EpisodeKey, str]] = field(default_factory=list)  # could not run; not recorded
     wall_s: float = 0.0
     moved_aside: list[SkippedLine] = field(default_factory=list)  # unreadable lines moved to results.jsonl.torn
-
-
-def default_workers() -> int:
-    """The CPUs this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not Linux
-        return max(1, os.cpu_count() or 1)
+    ran_on: str = ""  # where the episodes ran, for the closing line ("with 2 workers", "on Ray ...")
 
 
 def pending_jobs(jobs: list[EpisodeJob], existing: ReadResults, resume: bool, results_path: Path) -> list[EpisodeJob]:
@@ -118,52 +122,106 @@ def _stop(pool: ProcessPoolExecutor) -> None:
     pool.shutdown(wait=True)
 
 
-def _finished(future: Future, job: EpisodeJob, out: Path, appender: ResultsAppender, outcome: SweepOutcome,
-              bar: SweepProgress) -> None:
-    """Record one finished episode: its record file first, then its line (the line marks it done)."""
-    try:
-        result = future.result()
-    except Exception as error:  # noqa: BLE001 - the worker process died (a crash, a kill)
-        outcome.failed.append((job.key, f"worker process failed: {type(error).__name__}: {error}"))
-        bar.advance(False, recorded=False)
-        return
-    if result.record is None:
-        outcome.failed.append((job.key, result.error or "no record"))
-        bar.advance(False, recorded=False)
-        return
-    relative = f"{EPISODES_DIR}/{job.key.slug()}.json"
-    record = dict(result.record)
-    if result.solution is not None:
-        from vilain_tamp.pipeline.solution import sidecar_name
-
-        record["trajectories_file"] = sidecar_name(relative)
-        _write_json(out / EPISODES_DIR / record["trajectories_file"], result.solution, indent=None)
-    execution = None
-    if job.execution is not None:
-        execution = {**job.execution.requested(), "runs": result.executions or [], "records": None}
-        if result.execution_records:
-            execution["records"] = f"{EPISODES_DIR}/{job.key.slug()}{EXECUTIONS_SUFFIX}"
-            _write_json(out / execution["records"], {"executions": result.execution_records}, indent=None)
-    _write_json(out / relative, record)
-    line = ResultLine.from_record(job.key, record, job.paraphrase, relative, execution, job.label)
-    appender.append(line)
-    outcome.recorded += 1
-    bar.advance(line.success)
+def _result(future: Future) -> "JobOutcome | BaseException":
+    """The worker's answer, or why its process failed (a crash, a kill)."""
+    error = future.exception()
+    return future.result() if error is None else error
 
 
-def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int, resume: bool,
-              show_progress: bool = True) -> SweepOutcome:
-    """Run every job not yet in out/results.jsonl and append each as it finishes.
-
-    Holds out/.lock throughout: raises `InputError` naming the PID of another sweep holding it.
-    """
-    with SweepLock(out):
-        return _run_sweep(jobs, out, workers=workers, resume=resume, show_progress=show_progress)
+def worker_failure(error: BaseException) -> str:
+    """One line saying why a worker process gave no answer."""
+    text = " ".join(str(error).split()) or "no detail"
+    if len(text) > MAX_ERROR_CHARS:
+        text = text[: MAX_ERROR_CHARS - 3] + "..."
+    return f"worker process failed: {type(error).__name__}: {text}"
 
 
-def _run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int, resume: bool, show_progress: bool) -> SweepOutcome:
+@dataclass
+class EpisodeRecorder:
+    """The driver's side of every backend: records each finished episode once, as it comes in."""
+
+    out: Path
+    appender: ResultsAppender
+    outcome: SweepOutcome
+    bar: SweepProgress
+
+    def finished(self, job: EpisodeJob, result: "JobOutcome | BaseException") -> None:
+        """Record one finished episode: its record file first, then its line (the line marks it done).
+        An exception (the worker process died) or an outcome without a record is a failure, not recorded."""
+        out, outcome, bar = self.out, self.outcome, self.bar
+        if isinstance(result, BaseException):
+            outcome.failed.append((job.key, worker_failure(result)))
+            bar.advance(False, recorded=False)
+            return
+        if result.record is None:
+            outcome.failed.append((job.key, result.error or "no record"))
+            bar.advance(False, recorded=False)
+            return
+        relative = f"{EPISODES_DIR}/{job.key.slug()}.json"
+        record = dict(result.record)
+        if result.solution is not None:
+            from vilain_tamp.pipeline.solution import sidecar_name
+
+            record["trajectories_file"] = sidecar_name(relative)
+            _write_json(out / EPISODES_DIR / record["trajectories_file"], result.solution, indent=None)
+        execution = None
+        if job.execution is not None:
+            execution = {**job.execution.requested(), "runs": result.executions or [], "records": None}
+            if result.execution_records:
+                execution["records"] = f"{EPISODES_DIR}/{job.key.slug()}{EXECUTIONS_SUFFIX}"
+                _write_json(out / execution["records"], {"executions": result.execution_records}, indent=None)
+        _write_json(out / relative, record)
+        line = ResultLine.from_record(job.key, record, job.paraphrase, relative, execution, job.label)
+        self.appender.append(line)
+        outcome.recorded += 1
+        bar.advance(line.success)
+
+
+def run_local(todo: list[EpisodeJob], workers: int, recorder: EpisodeRecorder) -> str:
+    """The local backend: a pool of fresh processes on this machine, one per episode."""
     from vilain_tamp.evaluation.worker import run_job
 
+    pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=_context(),
+                               max_tasks_per_child=1)
+    try:
+        futures: dict[Future, EpisodeJob] = {pool.submit(run_job, job): job for job in todo}
+        for future in as_completed(futures):
+            recorder.finished(futures[future], _result(future))
+    except BaseException:
+        _stop(pool)
+        raise
+    pool.shutdown(wait=True)
+    return _with_workers(workers)
+
+
+def _with_workers(workers: int) -> str:
+    return f"with {workers} worker{'s' if workers != 1 else ''}"
+
+
+def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool,
+              show_progress: bool = True, backend: str = "local", address: str | None = None) -> SweepOutcome:
+    """Run every job not yet in out/results.jsonl and append each as it finishes.
+
+    `backend` is where the episodes run: "local" (`workers` processes, default the CPUs here) or
+    "ray" (Ray tasks: on the cluster at `address`, else on a local cluster of `workers` CPUs
+    started for the sweep; docs/ray.md). The results do not depend on it.
+    Holds out/.lock throughout: raises `InputError` naming the PID of another sweep holding it.
+    """
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend {backend!r} (backends: {', '.join(BACKENDS)})")
+    if address is not None and backend != "ray":
+        raise InputError("--address is the Ray cluster to run on: it needs --backend ray")
+    if backend == "ray":
+        from vilain_tamp.evaluation.ray_backend import require_ray
+
+        require_ray()
+    with SweepLock(out):
+        return _run_sweep(jobs, out, workers=workers, resume=resume, show_progress=show_progress, backend=backend,
+                          address=address)
+
+
+def _run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool, show_progress: bool,
+               backend: str, address: str | None) -> SweepOutcome:
     started = time.perf_counter()
     results_path = out / RESULTS_NAME
     existing = read_results(results_path)
@@ -171,21 +229,18 @@ def _run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int, resume: bool,
     keys = {job.key for job in jobs}
     earlier = [line for line in existing.lines if line.key in keys]
     outcome = SweepOutcome(planned=len(jobs), already_done=len(jobs) - len(todo))
+    outcome.ran_on = "on Ray" if backend == "ray" else _with_workers(workers or default_workers())
     if existing.skipped:  # resuming (pending_jobs refuses otherwise): leave a clean file behind
         outcome.moved_aside = repair_results(results_path)
     out.mkdir(parents=True, exist_ok=True)
     with ResultsAppender(results_path) as appender, \
             SweepProgress(len(jobs), len(earlier), sum(line.success for line in earlier), show_progress) as bar:
-        if todo:
-            pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=_context(),
-                                       max_tasks_per_child=1)
-            try:
-                futures: dict[Future, EpisodeJob] = {pool.submit(run_job, job): job for job in todo}
-                for future in as_completed(futures):
-                    _finished(future, futures[future], out, appender, outcome, bar)
-            except BaseException:
-                _stop(pool)
-                raise
-            pool.shutdown(wait=True)
+        recorder = EpisodeRecorder(out, appender, outcome, bar)
+        if todo and backend == "ray":
+            from vilain_tamp.evaluation.ray_backend import run_on_ray
+
+            outcome.ran_on = run_on_ray(todo, out, workers=workers, address=address, recorder=recorder)
+        elif todo:
+            outcome.ran_on = run_local(todo, workers or default_workers(), recorder)
     outcome.wall_s = time.perf_counter() - started
     return outcome

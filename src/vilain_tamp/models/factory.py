@@ -21,7 +21,8 @@ from vilain_tamp.models.calllog import CallLog, LoggingModel
 from vilain_tamp.models.config import ModelConfig
 from vilain_tamp.models.deadline import ModelTimeBudget
 from vilain_tamp.models.replay import RecordingModel, ReplayModel
-from vilain_tamp.models.throttle import EndpointLimiter, default_limits_dir
+from vilain_tamp.models.throttle import EndpointLimiter, Limiter, default_limits_dir
+from vilain_tamp.models.throttle_ray import ActorPlace, RayEndpointLimiter
 
 
 def build_chat_model(
@@ -40,7 +41,8 @@ def build_chat_model(
 
     With `max_concurrent`, `requests_per_minute` or `tokens_per_minute` set, every HTTP attempt waits
     for the endpoint's limits, kept in files under `limits_dir`; a sweep passes its own, so all its
-    workers share them and every 429's Retry-After.
+    workers share them and every 429's Retry-After. A sweep on Ray passes its limits actor instead
+    (`ray-actor://NAMESPACE/NAME`, see models/throttle_ray.py): files do not span machines.
     """
     model: ChatModel
     if replay_from is not None:
@@ -54,10 +56,7 @@ def build_chat_model(
         if budget is not None:
             extra["budget"] = budget
         if config.max_concurrent or config.requests_per_minute or config.tokens_per_minute or limits_dir is not None:
-            extra["limiter"] = EndpointLimiter(limits_dir or default_limits_dir(), config.base_url,
-                                               max_concurrent=config.max_concurrent,
-                                               requests_per_minute=config.requests_per_minute,
-                                               tokens_per_minute=config.tokens_per_minute)
+            extra["limiter"] = endpoint_limiter(config, limits_dir)
         model = OpenAICompatModel(config, environ=dict(environ) if environ is not None else None, **extra)
         if cache_dir is not None:
             model = CachingModel(model, cache_dir)
@@ -66,3 +65,13 @@ def build_chat_model(
     if log is not None:
         model = LoggingModel(model, log)
     return model
+
+
+def endpoint_limiter(config: ModelConfig, limits_dir: str | Path | None) -> Limiter:
+    """The limiter of `config`'s endpoint: the sweep's Ray actor when `limits_dir` names one, else files."""
+    limits = dict(max_concurrent=config.max_concurrent, requests_per_minute=config.requests_per_minute,
+                  tokens_per_minute=config.tokens_per_minute)
+    place = ActorPlace.parse(str(limits_dir)) if limits_dir is not None else None
+    if place is not None:
+        return RayEndpointLimiter(place, config.base_url, **limits)
+    return EndpointLimiter(limits_dir or default_limits_dir(), config.base_url, **limits)

@@ -33,7 +33,7 @@ from vilain_tamp.models.deadline import ModelTimeBudget
 from vilain_tamp.models.keys import request_key
 from vilain_tamp.models.openai_errors import CallFailure, classify, mentions_response_format, redact
 from vilain_tamp.models.redact import register_secret
-from vilain_tamp.models.throttle import EndpointLimiter, Slot, ThrottleTimeout, estimated_tokens
+from vilain_tamp.models.throttle import Limiter, Slot, ThrottleTimeout, estimated_tokens
 from vilain_tamp.models.transport import ResponseTooLarge, make_transport
 from vilain_tamp.models.openai_wire import (
     MalformedResponse,
@@ -57,7 +57,7 @@ class OpenAICompatModel(ChatModel):
         environ: dict[str, str] | None = None,
         sleep: Callable[[float], None] = time.sleep,
         budget: ModelTimeBudget | None = None,
-        limiter: EndpointLimiter | None = None,
+        limiter: Limiter | None = None,
     ) -> None:
         self.config = config
         self.limiter = limiter  # the endpoint's concurrency and rate limits, shared across processes
