@@ -185,6 +185,12 @@ def _rebuild(out: Path, benchmark: str | None) -> None:
             print(f"execution {row.mode:9s} {cp_label(row.max_cp):10s} {row.disturb:18s} executed {row.executed}/{row.n}"
                   f"  success {100 * row.success_rate:5.1f}%  replans {row.replans_mean:.2f}  "
                   f"{row.wall_time_mean_s:.1f} s wall ({row.sim_time_mean_s:.1f} s simulated){recovered}")
+    if len({row.label for row in outputs.summary.labels}) > 1:  # a set with more than feasible problems
+        for row in outputs.summary.labels:
+            false_plans = f", {row.false_plans} false plans" if row.label == "infeasible" else ""
+            print(f"label {row.label:16s} {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} "
+                  f"ICL={row.icl}  n={row.n:<4d} correct {100 * row.correct_rate:5.1f}%{false_plans}"
+                  + (f"  ({row.model})" if row.model else ""))
     errors = sum(row.errors for row in outputs.summary.overall_rows())
     if errors:
         print(f"note: {errors} episodes ended early with an input or model error; they count as failures "
