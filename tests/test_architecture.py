@@ -32,10 +32,13 @@ _FOUNDATIONS = {"symbolic", "world"}
 #: The shared records (failures, feedback, their kinds) sit below every layer that writes or reads
 #: them, and import nothing.
 _CONTRACT = {"contract"}
-_BELOW_INTERPRETATION = {"execution", "tamp", "motion"} | _FOUNDATIONS | _CONTRACT
+#: Fresh-process pools (sweeps, the problem generator): the standard library only.
+_WORKERS = {"workers"}
+_BELOW_INTERPRETATION = {"execution", "tamp", "motion"} | _FOUNDATIONS | _CONTRACT | _WORKERS
 _BELOW_PIPELINE = {"benchmark", "interpreter", "models"} | _BELOW_INTERPRETATION
 MAY_IMPORT: dict[str, set[str]] = {
     "contract": set(),
+    "workers": set(),
     "symbolic": set(),
     "world": set(),
     "motion": {"world"} | _CONTRACT,

@@ -1,35 +1,43 @@
 """`vilain-tamp dataset generate`: sampled problems in the benchmark layout, each labelled by planning.
 
 Problem i (from 1) draws from `numpy.random.default_rng([seed, i])`: a spec (generate_sample.py),
-turned into a scene and ground truth by the builder's own pieces (`build.scene_for`,
-`build.ground_truth`); when the scene reader refuses the draw (things interpenetrate) it draws
-again, up to `ATTEMPTS` times, then skips the problem with a note. Each written problem is
-labelled by planning (generate_label.py) and gets, besides the builder's files, `generated.json`
-(parameters, seed, attempt, label, reason). OUT/generate_report.json lists problems and skips.
-Nothing time-dependent is written, so the same seed gives the same files byte for byte.
+turned into a scene by the builder's own `build.scene_for`; when the scene reader refuses the draw
+(things interpenetrate) it draws again, up to `ATTEMPTS` times, then skips the problem with a note.
+Every problem is drawn first, in the parent; then they are labelled in worker processes
+(generate_pool.py: ground truth by `build.ground_truth`, label by planning it, generate_label.py)
+and written in order. Each problem gets, besides the builder's files, `generated.json`
+(parameters, seed, attempt, layout, traps, label, reason) and, on request, `observation.png`.
+OUT/generate_report.json lists problems and skips. Nothing time-dependent is written, and nothing
+depends on the number of workers, so the same seed gives the same files byte for byte.
 """
 
 from __future__ import annotations
 
 import json
+from collections import Counter
 from dataclasses import replace
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
-from vilain_tamp.benchmark.build import ground_truth, scene_for
-from vilain_tamp.benchmark.generate_label import Label, label_problem
-from vilain_tamp.benchmark.generate_sample import GENERATED_TASKS, Params, sample_spec
-from vilain_tamp.benchmark.spec import ProblemSpec
+from vilain_tamp.benchmark.build import scene_for
+from vilain_tamp.benchmark.generate_label import LABELS, MAX_CP
+from vilain_tamp.benchmark.generate_params import Params, check_params
+from vilain_tamp.benchmark.generate_pool import LabelJob, Labelled, label_all
+from vilain_tamp.benchmark.generate_sample import Drawn, sample_spec
 from vilain_tamp.errors import InputError
-from vilain_tamp.symbolic.domain import load_domain
-from vilain_tamp.symbolic.problem import write_problem
+from vilain_tamp.workers import default_workers
 from vilain_tamp.tamp.solve import TampBudget
 from vilain_tamp.world.scene import Scene, SceneError, dumps
+
+__all__ = ["ATTEMPTS", "budget_for", "check_params", "draw", "generate"]
 
 ATTEMPTS = 5
 REPORT_NAME = "generate_report.json"
 GENERATED_NAME = "generated.json"
+OBSERVATION_NAME = "observation.png"
+GENERATOR = "vilain-tamp dataset generate"
 
 
 def _json(data: object) -> str:
@@ -37,96 +45,97 @@ def _json(data: object) -> str:
 
 
 def budget_for(params: Params) -> TampBudget:
-    """The modest TAMP budget a generated problem is labelled with."""
+    """The modest TAMP budget a generated problem is labelled with (each TAMP call's)."""
     return TampBudget(task_time_limit_s=10.0, motion_time_s=params.motion_s, seed=params.seed % (2 ** 32))
 
 
-def draw(params: Params, number: int) -> tuple[ProblemSpec, Scene, int] | tuple[None, list[str], int]:
-    """The spec and scene of problem `number`, or None with the reader's refusals after ATTEMPTS draws."""
+def draw(params: Params, number: int) -> tuple[Drawn, Scene, int] | tuple[None, list[str], int]:
+    """The draw and scene of problem `number`, or None with the refusals after ATTEMPTS draws."""
     rng = np.random.default_rng([params.seed, number])
     notes: list[str] = []
     for attempt in range(1, ATTEMPTS + 1):
-        spec = sample_spec(params.task, number, rng, params)
-        if spec is None:
-            notes.append(f"attempt {attempt}: a food had no room on its support")
+        drawn = sample_spec(params.task, number, rng, params)
+        if drawn is None:
+            notes.append(f"attempt {attempt}: a food or a box had no room, or a trap could not be built")
             continue
         try:
-            return spec, scene_for(spec), attempt
+            return drawn, scene_for(drawn.spec), attempt
         except SceneError as error:
             notes.append(f"attempt {attempt}: {error}")
     return None, notes, ATTEMPTS
 
 
-def check_params(params: Params) -> None:
-    """InputError for a request the generator cannot serve."""
-    if params.task not in GENERATED_TASKS:
-        raise InputError(f"task '{params.task}' is not generated yet (only {', '.join(GENERATED_TASKS)})")
-    low, high = params.foods
-    if not 1 <= low <= high <= 4:
-        raise InputError(f"--foods must be MIN..MAX with 1 <= MIN <= MAX <= 4, got {low}..{high}")
-    if not 0 <= params.distractors <= 3:
-        raise InputError(f"--distractors must be 0 to 3, got {params.distractors}")
-    if params.n < 1:
-        raise InputError(f"--n must be at least 1, got {params.n}")
+def _instruction(drawn: Drawn, done: Labelled) -> dict:
+    spec, label = drawn.spec, done.label
+    data = {"task": spec.task, "problem": spec.number, "instruction": spec.instructions[0],
+            "paraphrases": list(spec.instructions[1:]), "robots": list(done.robots) if done.robots else None,
+            "traps": list(spec.traps), "feasible": label.label != "infeasible", "label": label.label}
+    if label.corrections:
+        data["ground_truth_needs_correction"] = list(label.corrections)
+    if label.label == "infeasible":
+        data["infeasible"] = label.reason
+    return data
 
 
-def write_problem_files(spec: ProblemSpec, scene: Scene, problem, label: Label, meta: dict, directory: Path,
-                        render: bool = True) -> None:
-    """The builder's four files (instruction.json in its format, plus the label) and generated.json."""
+def write_problem_files(drawn: Drawn, scene: Scene, done: Labelled, meta: dict, directory: Path) -> None:
+    """The builder's four files (instruction.json in its format, plus the label), generated.json and,
+    when rendered, observation.png."""
     directory.mkdir(parents=True, exist_ok=True)
     (directory / "scene.json").write_text(dumps(scene), encoding="utf-8")
-    (directory / "problem.pddl").write_text(write_problem(problem), encoding="utf-8")
-    instruction = {"task": spec.task, "problem": spec.number, "instruction": spec.instructions[0],
-                   "paraphrases": list(spec.instructions[1:]), "robots": None, "traps": list(spec.traps),
-                   "feasible": label.label != "infeasible", "label": label.label}
-    if label.corrections:
-        instruction["ground_truth_needs_correction"] = list(label.corrections)
-    if label.label == "infeasible":
-        instruction["infeasible"] = label.reason
-    (directory / "instruction.json").write_text(_json(instruction), encoding="utf-8")
+    (directory / "problem.pddl").write_text(done.problem_text, encoding="utf-8")
+    (directory / "instruction.json").write_text(_json(_instruction(drawn, done)), encoding="utf-8")
     (directory / GENERATED_NAME).write_text(_json(meta), encoding="utf-8")
-    if render:
-        from vilain_tamp.world.camera import render as render_scene, save_boxes
-        from vilain_tamp.world.model import build_model
-        from vilain_tamp.world.state import initial_state
+    if done.boxes is not None:
+        from vilain_tamp.world.camera import save_boxes
 
-        model = build_model(scene)
-        save_boxes(render_scene(model, initial_state(model, scene)).boxes, directory / "boxes.json")
+        save_boxes(done.boxes, directory / "boxes.json")
+    if done.observation_png is not None:
+        (directory / OBSERVATION_NAME).write_bytes(done.observation_png)
 
 
-def generate(params: Params, out: str | Path, render: bool = True, log=None) -> dict:
-    """Write `params.n` problems (fewer if some are skipped) under OUT/<task>/; returns the report."""
+def generate(params: Params, out: str | Path, render: bool = True, log: Callable[[dict], None] | None = None,
+             workers: int | None = None) -> dict:
+    """Write `params.n` problems (fewer if some are skipped) under OUT/<task>/; returns the report.
+    `workers`: processes labelling at once (default: the CPUs available); the files do not depend on it."""
     check_params(params)
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
     out = Path(out)
     folder = out / params.task
     if folder.exists() and any(folder.iterdir()):
         raise InputError(f"{folder} already has problems; choose an empty --out")
-    domain = load_domain()
     budget = budget_for(params)
-    report: dict = {"generator": "vilain-tamp dataset generate", "parameters": params.to_dict(),
+    report: dict = {"generator": GENERATOR, "parameters": params.to_dict(),
                     "budget": {"task_time_limit_s": budget.task_time_limit_s, "motion_time_s": budget.motion_time_s,
-                               "seed": budget.seed}, "problems": [], "skipped": []}
-    written = 0
+                               "seed": budget.seed, "max_cp": MAX_CP}, "labels": {}, "problems": [], "skipped": []}
+    drawn_problems: list[tuple[Drawn, Scene, int, int]] = []  # drawn, scene, draw index, attempt
     for index in range(1, params.n + 1):
-        spec, scene_or_notes, attempt = draw(params, index)
-        if spec is None:
+        drawn, scene_or_notes, attempt = draw(params, index)
+        if drawn is None:
             report["skipped"].append({"draw": index, "note": f"the scene reader refused {ATTEMPTS} draws",
                                       "refusals": scene_or_notes})
             continue
-        written += 1
         scene = scene_or_notes
-        if spec.number != written:  # an earlier draw was skipped: number the problems without gaps
-            spec = replace(spec, number=written)
-            scene = scene_for(spec)
-        problem = ground_truth(spec, scene, None)
-        label = label_problem(domain, problem, scene, budget, spec.instructions[0])
-        meta = {"generator": report["generator"], "parameters": params.to_dict(), "draw": index,
-                "rng_seed": [params.seed, index], "attempt": attempt, "budget": report["budget"], **label.to_dict()}
-        write_problem_files(spec, scene, problem, label, meta, folder / f"{written:02d}", render)
-        row = {"id": f"{params.task}/{written:02d}", "draw": index, "label": label.label, "reason": label.reason}
+        number = len(drawn_problems) + 1
+        if drawn.spec.number != number:  # an earlier draw was skipped: number the problems without gaps
+            drawn = replace(drawn, spec=replace(drawn.spec, number=number))
+            scene = scene_for(drawn.spec)
+        drawn_problems.append((drawn, scene, index, attempt))
+    jobs = [LabelJob(drawn.spec.number, drawn.spec, budget, render, params.observation) for drawn, _, _, _ in drawn_problems]
+    labels: Counter = Counter()
+    for done, (drawn, scene, index, attempt) in zip(label_all(jobs, workers or default_workers()), drawn_problems):
+        meta = {"generator": GENERATOR, "parameters": params.to_dict(), "draw": index, "rng_seed": [params.seed, index],
+                "attempt": attempt, "budget": report["budget"], **drawn.to_dict(),
+                "robots": list(done.robots) if done.robots else None, **done.label.to_dict()}
+        number = drawn.spec.number
+        write_problem_files(drawn, scene, done, meta, folder / f"{number:02d}")
+        labels[done.label.label] += 1
+        row = {"id": f"{params.task}/{number:02d}", "draw": index, "label": done.label.label,
+               "traps": [name for name, _ in drawn.traps], "reason": done.label.reason}
         report["problems"].append(row)
         if log:
-            log(row)
+            log({**row, "seconds": round(done.seconds, 1)})
+    report["labels"] = {name: labels[name] for name in LABELS}
     out.mkdir(parents=True, exist_ok=True)
     (out / REPORT_NAME).write_text(_json(report), encoding="utf-8")
     return report

@@ -6,18 +6,24 @@
   model writes that does not know the geometry) fails first at the motion level, or the ground
   truth itself needed the rules reviser's corrections before it verified;
 * infeasible: no verified plan within the budget (after up to `max_cp` corrections), with the reason.
+
+A single-arm problem (robots "?", pick_obstacle_single) is labelled with a_bot, then, if that has
+no verified plan, with b_bot, as the benchmark's builder chooses its arm (`label_spec`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from vilain_tamp.benchmark.build import verify
+from vilain_tamp.benchmark.build import ground_truth, verify
+from vilain_tamp.benchmark.dataset import LABELS  # noqa: F401  (the labels this module gives)
+from vilain_tamp.benchmark.spec import ProblemSpec
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene
 
-LABELS = ("feasible", "needs_correction", "infeasible")
+#: corrections by the rules reviser a ground truth may need before it counts as infeasible
+MAX_CP = 2
 
 
 @dataclass(frozen=True)
@@ -43,14 +49,30 @@ def without_cannot_reach(problem: Problem) -> Problem:
     return Problem(problem.name, problem.domain_name, problem.objects, init, problem.goal, problem.requirements)
 
 
+_MOTION_PREFIXES = ("During motion planning, ", "From the motion planner feedback, the reason for the action failure is because ")
+_MOTION_SKIP = ("Motion planning has failed.", "Motion failed during", "The search stopped early")
+
+
 def _why(result: TampResult) -> str:
+    """Why TAMP failed, in one line: the source, the failure kind and the feedback message's words for
+    it (not the stage summary, whose attempt counts depend on how far a timed search got)."""
     if result.feedback is None:
         return "TAMP failed without feedback"
-    kind = result.feedback.reason or result.feedback.kind
-    return f"{result.feedback.source}: {kind}: {result.feedback.summary}"
+    feedback = result.feedback
+    kind = feedback.reason or feedback.kind
+    lines = [line.strip() for line in feedback.message.splitlines() if line.strip()]
+    if feedback.source == "motion":
+        words = [line for line in lines if not line.startswith(_MOTION_SKIP)]
+        for prefix in _MOTION_PREFIXES:
+            words = [line[len(prefix):] if line.startswith(prefix) else line for line in words]
+        text = ": ".join(line.rstrip(".") for line in words)
+    else:
+        text = lines[0].split(". ")[0].rstrip(".") if lines else ""
+    return f"{feedback.source}: {kind}: {text or feedback.summary.splitlines()[0]}"
 
 
-def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, instruction: str, max_cp: int = 2) -> Label:
+def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, instruction: str,
+                  max_cp: int = MAX_CP) -> Label:
     """Plan the ground truth (correcting it with the rules reviser when the motion level refuses
     it), then its CanNotReach-free variant; see the module docstring for the labels."""
     result, corrections = verify(domain, problem, scene, instruction, max_cp, budget=budget)
@@ -72,3 +94,26 @@ def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, in
         return Label("needs_correction", "without its CanNotReach facts the ground truth fails first at the motion "
                      f"level ({stripped.feedback.reason or stripped.feedback.kind})", without_cannot_reach=first, plan=plan)
     return Label("feasible", "TAMP solves the ground truth, and also without its CanNotReach facts", plan=plan)
+
+
+#: the arms a single-arm problem is tried with, in this order (build.py's order)
+SINGLE_ARMS = (("a_bot",), ("b_bot",))
+
+
+def label_spec(domain, spec: ProblemSpec, scene: Scene, budget: TampBudget,
+               max_cp: int = MAX_CP) -> tuple[Problem, tuple[str, ...] | None, Label]:
+    """The ground truth of a spec, the arms it allows (None: both) and its label. A single-arm spec
+    takes the first arm with a verified plan; with none, a_bot's problem and every arm's reason."""
+    candidates = SINGLE_ARMS if spec.robots == ("?",) else (spec.robots,)
+    tried = []
+    for robots in candidates:
+        problem = ground_truth(spec, scene, robots)
+        label = label_problem(domain, problem, scene, budget, spec.instructions[0], max_cp)
+        if label.label != "infeasible":
+            return problem, robots, label
+        tried.append((problem, robots, label))
+    problem, robots, label = tried[0]
+    if len(tried) > 1:
+        reason = "; ".join(f"[{r[0]} only] {lab.reason}" for _, r, lab in tried)
+        label = Label("infeasible", reason, label.corrections)
+    return problem, robots, label

@@ -116,19 +116,31 @@ def _foods_range(text: str) -> tuple[int, int]:
 
 
 def _register_generate(sub: argparse._SubParsersAction) -> None:
+    from vilain_tamp.benchmark.generate_params import GENERATED_TASKS, SHAPES, TRAPS
+
     gen = sub.add_parser(
         "generate", help="sample new problems in the benchmark layout, each labelled by planning it",
-        description="Sample N problems of TASK (pick_and_place or slice_food) and write OUT/<task>/<NN>/{scene.json, "
-        "instruction.json, problem.pddl, boxes.json, generated.json} and OUT/generate_report.json. Each problem is "
-        "labelled feasible, needs_correction or infeasible by planning it; the same seed gives the same files.")
-    gen.add_argument("--task", required=True, metavar="TASK", help="pick_and_place or slice_food")
+        description=f"Sample N problems of TASK ({', '.join(GENERATED_TASKS)}) and write OUT/<task>/<NN>/{{scene.json, "
+        "instruction.json, problem.pddl, boxes.json, generated.json}, with --observation also observation.png, and "
+        "OUT/generate_report.json. With --traps, each problem draws none, one or two of the named traps that apply to "
+        "its task. Each problem is labelled feasible, needs_correction or infeasible by planning it, in --workers "
+        "processes at once; the same seed gives the same files, whatever the number of workers.")
+    gen.add_argument("--task", required=True, metavar="TASK", help=", ".join(GENERATED_TASKS))
     gen.add_argument("--n", required=True, type=count(1, MAX_GENERATED), metavar="N",
                      help=f"how many problems (at most {MAX_GENERATED})")
     gen.add_argument("--seed", type=count(0), default=0, metavar="S", help="the generator's seed (default 0)")
     gen.add_argument("--foods", type=_foods_range, default=(1, 2), metavar="MIN..MAX",
-                     help="foods in each scene, the first is the one the goal names (default 1..2)")
+                     help="foods in each scene, the goal's first (default 1..2); an occupied target or two servings "
+                     "add the foods they need")
+    gen.add_argument("--shapes", default=",".join(SHAPES), metavar="LIST",
+                     help=f"draw only foods of these shapes, a comma list of {', '.join(SHAPES)} (default all)")
+    gen.add_argument("--traps", default="", metavar="LIST",
+                     help=f"traps a problem may draw, a comma list of {', '.join(TRAPS)}, or all (default none)")
     gen.add_argument("--distractors", type=count(0), default=0, metavar="K", help="boxes on the table (default 0)")
     gen.add_argument("--motion-s", type=seconds, default=10.0, metavar="SEC", help="motion budget per TAMP call (default 10)")
+    gen.add_argument("--workers", type=count(1, 256), default=None, metavar="N",
+                     help="problems labelled at once, each in its own process (default: the CPUs available)")
+    gen.add_argument("--observation", action="store_true", help="also write observation.png, the camera's image")
     gen.add_argument("--out", required=True, metavar="OUT", type=output_dir, help="where to write the problems")
     gen.add_argument("--json", action="store_true", help="print the report as JSON")
     gen.set_defaults(func=run_generate)
@@ -136,15 +148,21 @@ def _register_generate(sub: argparse._SubParsersAction) -> None:
 
 def run_generate(args: argparse.Namespace) -> int:
     from vilain_tamp.benchmark.generate import generate
-    from vilain_tamp.benchmark.generate_sample import Params
+    from vilain_tamp.benchmark.generate_params import SHAPES, TRAPS, Params, names_list
 
-    params = Params(args.task, args.n, args.seed, tuple(args.foods), args.distractors, args.motion_s)
-    log = None if args.json else (lambda row: print(f"{row['id']:22s} {row['label']:17s} {row['reason']}", flush=True))
-    report = generate(params, args.out, log=log)
+    shapes = names_list(args.shapes, SHAPES, "--shapes")
+    traps = names_list(args.traps, TRAPS, "--traps") if args.traps.strip() else ()
+    params = Params(args.task, args.n, args.seed, tuple(args.foods), args.distractors, args.motion_s, shapes, traps,
+                    args.observation)
+    log = None if args.json else (lambda row: print(f"{row['id']:26s} {row['label']:17s} {row['seconds']:5.1f}s  "
+                                                    f"[{', '.join(row['traps']) or 'no trap'}] {row['reason']}", flush=True))
+    report = generate(params, args.out, log=log, workers=args.workers)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
         for skip in report["skipped"]:
             print(f"skipped draw {skip['draw']}: {skip['note']}")
-        print(f"; {len(report['problems'])} problems written to {args.out}; try: vilain-tamp dataset list --benchmark {args.out}")
+        counts = ", ".join(f"{n} {name}" for name, n in report["labels"].items())
+        print(f"; {len(report['problems'])} problems written to {args.out} ({counts}); try: vilain-tamp dataset list "
+              f"--benchmark {args.out}")
     return 0 if report["problems"] else 1

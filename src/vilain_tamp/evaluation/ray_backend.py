@@ -42,8 +42,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterator
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.evaluation.cpus import default_workers
 from vilain_tamp.evaluation.grid import EpisodeJob
+from vilain_tamp.workers import default_workers
 from vilain_tamp.models.throttle_ray import NAMESPACE, ActorPlace, start_limits_actor
 
 if TYPE_CHECKING:

@@ -20,20 +20,19 @@ same whichever ran them.
 from __future__ import annotations
 
 import json
-import multiprocessing
 import time
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.evaluation.cpus import default_workers
 from vilain_tamp.evaluation.execution_sweep import EXECUTIONS_SUFFIX
 from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.evaluation.progress import SweepProgress
 from vilain_tamp.evaluation.result_line import ResultLine
+from vilain_tamp.workers import default_workers, fresh_process_pool, stop_pool
 from vilain_tamp.evaluation.results_file import (
     RESULTS_NAME,
     ReadResults,
@@ -95,31 +94,11 @@ def _described(asked: dict | None) -> str:
     return f"modes {','.join(asked['modes'] or [])}, --disturb {' / '.join(asked['disturb'] or [])}"
 
 
-def _context() -> multiprocessing.context.BaseContext:
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload([WORKER_MODULE])
-        return context
-    return multiprocessing.get_context("spawn")
-
-
 def _write_json(path: Path, data: dict, indent: int | None = 2) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + ".tmp")
     tmp.write_text(json.dumps(data, indent=indent, ensure_ascii=False) + "\n", encoding="utf-8")
     tmp.replace(path)
-
-
-def _stop(pool: ProcessPoolExecutor) -> None:
-    """On interrupt: drop queued episodes and end the children this pool started (by their pids)."""
-    processes = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in processes:
-        if process.is_alive():
-            process.terminate()
-    for process in processes:
-        process.join(timeout=5)
-    pool.shutdown(wait=True)
 
 
 def _result(future: Future) -> "JobOutcome | BaseException":
@@ -181,14 +160,13 @@ def run_local(todo: list[EpisodeJob], workers: int, recorder: EpisodeRecorder) -
     """The local backend: a pool of fresh processes on this machine, one per episode."""
     from vilain_tamp.evaluation.worker import run_job
 
-    pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=_context(),
-                               max_tasks_per_child=1)
+    pool = fresh_process_pool(workers, len(todo), WORKER_MODULE)
     try:
         futures: dict[Future, EpisodeJob] = {pool.submit(run_job, job): job for job in todo}
         for future in as_completed(futures):
             recorder.finished(futures[future], _result(future))
     except BaseException:
-        _stop(pool)
+        stop_pool(pool)
         raise
     pool.shutdown(wait=True)
     return _with_workers(workers)

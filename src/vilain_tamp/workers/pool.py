@@ -1,0 +1,47 @@
+"""A pool that runs each task in a fresh process, and how to stop it on an interrupt.
+
+Why fresh processes: OMPL's global random state, MuJoCo models and planner caches must not carry
+over from one episode (or one labelled problem) to the next, so results do not depend on the
+number of workers or on what a worker ran before. A fork server that has imported `preload`
+starts each child warm (spawn where there is no fork server).
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+
+def default_workers() -> int:
+    """The CPUs this process may use (its affinity mask, not the machine's count)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _context(preload: str) -> multiprocessing.context.BaseContext:
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload([preload])
+        return context
+    return multiprocessing.get_context("spawn")
+
+
+def fresh_process_pool(workers: int, tasks: int, preload: str) -> ProcessPoolExecutor:
+    """At most `workers` processes (no more than `tasks`), one task each; children preload `preload`."""
+    return ProcessPoolExecutor(max_workers=max(1, min(workers, tasks)), mp_context=_context(preload),
+                               max_tasks_per_child=1)
+
+
+def stop_pool(pool: ProcessPoolExecutor) -> None:
+    """On interrupt: drop the queued tasks and end the children this pool started (by their pids)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+    pool.shutdown(wait=True)

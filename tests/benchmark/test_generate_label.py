@@ -1,0 +1,73 @@
+"""Every label of a generated problem holds when its written files are planned again: a feasible or
+needs_correction problem has a verified plan, an infeasible one a failed search."""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from vilain_tamp.benchmark.build import scene_for, verify  # noqa: E402
+from vilain_tamp.benchmark.generate import budget_for, generate  # noqa: E402
+from vilain_tamp.benchmark.generate_label import LABELS, MAX_CP, label_spec, without_cannot_reach  # noqa: E402
+from vilain_tamp.benchmark.generate_params import TRAPS, Params  # noqa: E402
+from vilain_tamp.benchmark.spec import PICK_OBSTACLE  # noqa: E402
+from vilain_tamp.symbolic.domain import load_domain  # noqa: E402
+from vilain_tamp.symbolic.problem import parse_problem, write_problem  # noqa: E402
+from vilain_tamp.tamp.solve import solve  # noqa: E402
+from vilain_tamp.world.scene import load  # noqa: E402
+
+DOMAIN = load_domain()
+#: four pick_and_place problems with traps whose labels are all three kinds
+PARAMS = Params("pick_and_place", 4, 0, traps=TRAPS)
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("generated")
+    generate(PARAMS, out, render=False, workers=2)
+    return out / PARAMS.task
+
+
+def test_every_label_is_backed_by_planning_the_written_files(generated: Path) -> None:
+    labels = []
+    for directory in sorted(p for p in generated.iterdir() if p.is_dir()):
+        meta = json.loads((directory / "generated.json").read_text(encoding="utf-8"))
+        instruction = json.loads((directory / "instruction.json").read_text(encoding="utf-8"))
+        assert meta["label"] == instruction["label"]
+        labels.append(meta["label"])
+        scene = load(directory / "scene.json")
+        text = (directory / "problem.pddl").read_text(encoding="utf-8")
+        problem = parse_problem(text, DOMAIN).problem
+        budget = budget_for(Params.from_dict(meta["parameters"]))
+        if meta["label"] == "infeasible":
+            result, _ = verify(DOMAIN, problem, scene, instruction["instruction"], MAX_CP, budget=budget)
+            assert not result.success and instruction["infeasible"] == meta["reason"]
+        elif meta["corrections"]:  # needs_correction: the ground truth fails at the motion level, then is corrected
+            first = solve(DOMAIN, text, scene, budget)
+            assert not first.success and first.feedback.source == "motion"
+            result, corrections = verify(DOMAIN, problem, scene, instruction["instruction"], MAX_CP, budget=budget)
+            assert result.success and corrections == meta["corrections"] == instruction["ground_truth_needs_correction"]
+        else:
+            result = solve(DOMAIN, text, scene, budget)
+            assert result.success and [str(step) for step in result.plan] == meta["plan"]
+            bare = solve(DOMAIN, write_problem(without_cannot_reach(problem)), scene, budget)
+            if meta["label"] == "needs_correction":
+                assert not bare.success and bare.feedback.source == "motion"
+            else:
+                assert bare.success or bare.feedback.source != "motion"
+    assert set(labels) == set(LABELS)
+
+
+def test_a_single_arm_problem_takes_the_first_arm_with_a_verified_plan() -> None:
+    # pick_obstacle 6 on FAR: the target plate2 is only b_bot's, so a_bot alone has no plan
+    spec = replace(PICK_OBSTACLE[5], task="pick_obstacle_single", robots=("?",))
+    scene = scene_for(spec)
+    problem, robots, label = label_spec(DOMAIN, spec, scene, budget_for(PARAMS))
+    assert robots == ("b_bot",) and label.label != "infeasible"
+    assert "a_bot" not in write_problem(problem).split("(:init")[0]
