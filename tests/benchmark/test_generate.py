@@ -49,7 +49,7 @@ def test_generate_is_deterministic_whatever_the_workers_listable_and_labelled(tm
     domain = load_domain()
     again = label_problem(domain, problem.ground_truth(domain), problem.scene(), budget_for(params), problem.instruction)
     assert again.label == metas[0]["label"]
-    report = json.loads(files["generate_report.json"])
+    report = json.loads(files["generate_report_pick_and_place.json"])
     assert sum(report["labels"].values()) == 2 and "workers" not in json.dumps(report)
 
 

@@ -95,3 +95,26 @@ def test_a_stored_label_is_read_and_a_bad_one_refused(tmp_path: Path) -> None:
     (folder / "instruction.json").write_text(json.dumps({**meta, "label": "sometimes"}))
     with pytest.raises(InputError, match="'label' must be one of"):
         list_problems("pick_and_place", tmp_path)
+
+
+def test_a_null_label_is_derived_and_one_contradicting_the_infeasible_reason_is_refused(tmp_path: Path) -> None:
+    import shutil
+
+    from vilain_tamp.benchmark.dataset import benchmark_dir
+    from vilain_tamp.errors import InputError
+
+    folder = tmp_path / "pick_and_place" / "07"
+    shutil.copytree(benchmark_dir() / "pick_and_place" / "07", folder)
+    meta = json.loads((folder / "instruction.json").read_text())
+    assert meta["infeasible"]
+    (folder / "instruction.json").write_text(json.dumps({**meta, "label": None}))
+    assert list_problems("pick_and_place", tmp_path)[0].label == "infeasible"
+    (folder / "instruction.json").write_text(json.dumps({**meta, "label": "feasible"}))
+    with pytest.raises(InputError, match="must agree"):
+        list_problems("pick_and_place", tmp_path)
+
+
+def test_an_empty_error_text_is_no_error_for_the_label_verdict(tmp_path: Path) -> None:
+    path = write_lines(tmp_path / "results.jsonl", [labelled("infeasible", success=False, error="")])
+    (row,) = summarize(read_results(path).lines).labels
+    assert (row.correct_rate, row.errors) == (1.0, 0)

@@ -193,6 +193,15 @@ def test_what_a_worker_is_sent_holds_no_api_key(tmp_path: Path, monkeypatch) -> 
     rules = MethodSettings()
     (plain,) = expand(SweepGrid(tasks=("pick_and_place",), settings=(rules,), max_cps=(0,), icls=(0,), problems=(1,)))
     assert task_job(plain, place) is plain  # an episode without a model has no limits to share
+    monkeypatch.delenv("OPENAI_BASE_URL")  # unset on the driver: unset on every worker too
+    assert forwarded_environ() == {"OPENAI_BASE_URL": None}
+
+
+def test_a_cluster_address_with_nothing_there_is_one_line(tmp_path: Path, capsys, monkeypatch) -> None:
+    monkeypatch.delenv("RAY_ADDRESS", raising=False)
+    code, _, err = run_eval(capsys, *SWEEP, "--backend", "ray", "--address", "127.0.0.1:9", "--out", str(tmp_path / "d"))
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--address 127.0.0.1:9: cannot join a Ray cluster there" in err
 
 
 def test_a_worker_refuses_a_job_its_machine_cannot_run_as_the_driver_would(ray, tmp_path: Path) -> None:

@@ -183,9 +183,13 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
     if not isinstance(meta, dict) or not isinstance(meta.get("instruction"), str) or not meta["instruction"].strip():
         raise InputError("expected a JSON object with a non-empty \"instruction\" string", where=str(path))
     robots = _strings(meta["robots"], path, "robots") if meta.get("robots") else None
-    label = meta.get("label", "")
+    label = meta.get("label") or ""  # absent or null: derived from the other fields
     if label != "" and label not in LABELS:
         raise InputError(f"'label' must be one of {', '.join(LABELS)}, got {label!r}", where=str(path))
+    if label and (label == "infeasible") != bool(meta.get("infeasible")):
+        said = "says why it is infeasible" if meta.get("infeasible") else "gives no reason it is infeasible"
+        raise InputError(f"'label' is {label!r} but the file {said} ('infeasible'): the two must agree",
+                         where=str(path))
     return BenchmarkProblem(task, int(directory.name), directory, meta["instruction"],
                             _strings(meta.get("paraphrases", []), path, "paraphrases"), robots,
                             _strings(meta.get("traps", []), path, "traps"), str(meta.get("infeasible", "")),

@@ -7,8 +7,11 @@ Every problem is drawn first, in the parent; then they are labelled in worker pr
 (generate_pool.py: ground truth by `build.ground_truth`, label by planning it, generate_label.py)
 and written in order. Each problem gets, besides the builder's files, `generated.json`
 (parameters, seed, attempt, layout, traps, label, reason) and, on request, `observation.png`.
-OUT/generate_report.json lists problems and skips. Nothing time-dependent is written, and nothing
-depends on the number of workers, so the same seed gives the same files byte for byte.
+OUT/generate_report_<task>.json lists problems and skips (one per task, so several tasks can share
+an OUT). Nothing time-dependent is written, and nothing depends on the number of workers, so the
+same seed gives the same files byte for byte, as long as no labelling search meets its wall-clock
+budget (10 s of motion planning; the labels' searches finish in a few seconds on a quiet machine,
+but one near the limit on an overloaded one could end otherwise).
 """
 
 from __future__ import annotations
@@ -34,7 +37,12 @@ from vilain_tamp.world.scene import Scene, SceneError, dumps
 __all__ = ["ATTEMPTS", "budget_for", "check_params", "draw", "generate"]
 
 ATTEMPTS = 5
-REPORT_NAME = "generate_report.json"
+REPORT_NAME = "generate_report_{task}.json"
+
+
+def report_name(task: str) -> str:
+    """The file under OUT that reports the generation of `task`."""
+    return REPORT_NAME.format(task=task)
 GENERATED_NAME = "generated.json"
 OBSERVATION_NAME = "observation.png"
 GENERATOR = "vilain-tamp dataset generate"
@@ -137,5 +145,5 @@ def generate(params: Params, out: str | Path, render: bool = True, log: Callable
             log({**row, "seconds": round(done.seconds, 1)})
     report["labels"] = {name: labels[name] for name in LABELS}
     out.mkdir(parents=True, exist_ok=True)
-    (out / REPORT_NAME).write_text(_json(report), encoding="utf-8")
+    (out / report_name(params.task)).write_text(_json(report), encoding="utf-8")
     return report

@@ -107,8 +107,10 @@ MAX_GENERATED = 10_000  # problems one call generates
 
 def _foods_range(text: str) -> tuple[int, int]:
     """MIN..MAX (or one number) of foods in a generated scene."""
-    low, _, high = text.partition("..")
+    low, dots, high = text.partition("..")
     try:
+        if dots and not high:
+            raise ValueError(text)
         pair = (int(low), int(high or low))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected MIN..MAX such as 1..3, got {text!r}") from None
@@ -122,7 +124,7 @@ def _register_generate(sub: argparse._SubParsersAction) -> None:
         "generate", help="sample new problems in the benchmark layout, each labelled by planning it",
         description=f"Sample N problems of TASK ({', '.join(GENERATED_TASKS)}) and write OUT/<task>/<NN>/{{scene.json, "
         "instruction.json, problem.pddl, boxes.json, generated.json}, with --observation also observation.png, and "
-        "OUT/generate_report.json. With --traps, each problem draws none, one or two of the named traps that apply to "
+        "OUT/generate_report_TASK.json. With --traps, each problem draws none, one or two of the named traps that apply to "
         "its task. Each problem is labelled feasible, needs_correction or infeasible by planning it, in --workers "
         "processes at once; the same seed gives the same files, whatever the number of workers.")
     gen.add_argument("--task", required=True, metavar="TASK", help=", ".join(GENERATED_TASKS))

@@ -185,7 +185,7 @@ def _rebuild(out: Path, benchmark: str | None) -> None:
             print(f"execution {row.mode:9s} {cp_label(row.max_cp):10s} {row.disturb:18s} executed {row.executed}/{row.n}"
                   f"  success {100 * row.success_rate:5.1f}%  replans {row.replans_mean:.2f}  "
                   f"{row.wall_time_mean_s:.1f} s wall ({row.sim_time_mean_s:.1f} s simulated){recovered}")
-    if len({row.label for row in outputs.summary.labels}) > 1:  # a set with more than feasible problems
+    if any(row.label != "feasible" for row in outputs.summary.labels):  # a set with more than feasible problems
         for row in outputs.summary.labels:
             false_plans = f", {row.false_plans} false plans" if row.label == "infeasible" else ""
             print(f"label {row.label:16s} {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} "

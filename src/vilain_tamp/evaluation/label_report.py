@@ -18,7 +18,9 @@ def label_section(rows: list[LabelRow], several_models: bool = False) -> list[st
            "a model's problem would) or infeasible (no verified plan exists). *Correct* is a success for the "
            "first two and, for an infeasible problem, an episode that ends reporting no verified plan; a plan "
            "handed back for an infeasible problem is a *false plan*. %SR is the paper's success rate, where an "
-           "infeasible problem always counts as a failure.", "",
+           "infeasible problem always counts as a failure. A generated set stores the label its generator found; "
+           "the packaged benchmark derives it from its infeasible and needs-correction fields, so there "
+           "*needs correction* means the ground truth itself failed first (its CanNotReach facts included).", "",
            "| Setting | Label | n | correct % | %SR | false plans | errors |", "|---|---|---|---|---|---|---|"]
     for r in rows:
         setting = f"{method_label(r.method, r.interpreter, r.icl, False, r.model if several_models else '')}, " \

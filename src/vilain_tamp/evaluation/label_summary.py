@@ -6,8 +6,11 @@ needs-correction fields. The paper's success rate counts an infeasible problem a
 whatever the system does; here it is judged on what a user needs from it: an infeasible problem
 is answered correctly when the episode ends reporting that no verified plan exists (no plan, no
 error), and wrongly when it hands back a plan (`false_plans`). Feasible and needs-correction
-problems are answered correctly when the episode succeeds. Episodes the model endpoint could not
-serve are left out, as in the main rows; lines without a label (older sweeps) are not counted.
+problems are answered correctly when the episode succeeds. Any episode without a plan and
+without an error counts as reporting infeasibility, whatever reason it gives (an interpreter that
+names an object the scene lacks too): the user gets no plan, which is what matters here. Episodes
+the model endpoint could not serve are left out, as in the main rows; lines without a label
+(older sweeps) are not counted.
 """
 
 from __future__ import annotations
@@ -17,7 +20,6 @@ from typing import Any, Iterable
 
 from vilain_tamp.benchmark.dataset import LABELS
 from vilain_tamp.evaluation.result_line import ResultLine
-from vilain_tamp.pipeline.failure_modes import MODEL_UNAVAILABLE
 
 
 @dataclass
@@ -46,15 +48,22 @@ class LabelRow:
 def answered_correctly(line: ResultLine) -> bool:
     """Whether the episode gave the right answer for its problem's label (see the module docstring)."""
     if line.label == "infeasible":
-        return not line.plan_found and line.error is None
+        return not line.plan_found and not line.error
     return line.success
+
+
+def model_unavailable(line: ResultLine) -> bool:
+    """Whether the model endpoint, not the method, ended this episode (left out, as in the main rows)."""
+    from vilain_tamp.pipeline.failure_modes import MODEL_UNAVAILABLE
+
+    return line.failure_kind == MODEL_UNAVAILABLE
 
 
 def label_rows(lines: Iterable[ResultLine], digits: int = 6) -> list[LabelRow]:
     """One row per setting, model and label present, settings in key order, labels in LABELS order."""
     groups: dict[tuple, list[ResultLine]] = {}
     for line in sorted(lines, key=lambda ln: ln.key.sort_key()):
-        if line.label is None or line.failure_kind == MODEL_UNAVAILABLE:
+        if line.label is None or model_unavailable(line):
             continue
         groups.setdefault((*line.key.setting(), line.key.model, line.label), []).append(line)
     rows = []

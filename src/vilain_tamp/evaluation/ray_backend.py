@@ -185,13 +185,16 @@ def connected(address: str | None, workers: int | None) -> Iterator[Cluster]:
         yield Cluster(False, address)
         return
     quiet = dict(namespace=NAMESPACE, logging_level=logging.ERROR, log_to_driver=False)
+    given = "--address" if address else "RAY_ADDRESS"
     address = address or os.environ.get("RAY_ADDRESS") or None  # as `ray job submit` sets it
     if address is not None:
+        _listening(check_address(address), given)
         try:
             with _single_machine() if _is_loopback(address) else nullcontext():
                 ray.init(address=check_address(address), **quiet)
-        except ConnectionError as error:
-            raise InputError(f"--address {address}: no Ray cluster there ({' '.join(str(error).split())})") from None
+        except (ConnectionError, RuntimeError, ValueError) as error:  # nothing there; ray:// without ray[client]
+            detail = " ".join(str(error).split())[:300]
+            raise InputError(f"{given} {address}: cannot join a Ray cluster there ({detail})") from None
     else:
         start_local_cluster(workers or default_workers(), **quiet)
     try:
@@ -211,6 +214,23 @@ def start_local_cluster(cpus: int, **options: Any) -> None:
     if host != "127.0.0.1":  # pragma: no cover - a Ray that ignores _single_machine
         ray.shutdown()
         raise RuntimeError(f"the local Ray cluster listens on {host}, not 127.0.0.1: refusing to run the sweep on it")
+
+
+#: how long the driver waits for a cluster's address to answer before it says nothing is there
+#: (ray.init itself retries for many minutes)
+CONNECT_TIMEOUT_S = 5.0
+
+
+def _listening(address: str, given: str) -> None:
+    """An InputError when nothing accepts a TCP connection at HOST:PORT ("auto" is Ray's to find)."""
+    if address == "auto":
+        return
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as error:
+        raise InputError(f"{given} {address}: cannot join a Ray cluster there (nothing answers: "
+                         f"{error.strerror or error})") from None
 
 
 def _is_loopback(address: str) -> bool:

@@ -34,15 +34,16 @@ FORWARDED_ENV = ("OPENAI_BASE_URL",)
 class TaskContext:
     """What a task gets besides its job (small, picklable, no secrets)."""
 
-    environ: dict[str, str] = field(default_factory=dict)  # FORWARDED_ENV as the driver has them
+    environ: dict[str, str | None] = field(default_factory=dict)  # FORWARDED_ENV as the driver has them
     driver_node: str | None = None  # the Ray node the driver runs on
     code: str | None = None  # the driver's code fingerprint, checked by workers on other nodes
 
 
-def forwarded_environ(environ: dict[str, str] | None = None) -> dict[str, str]:
-    """The driver's values of FORWARDED_ENV."""
+def forwarded_environ(environ: dict[str, str] | None = None) -> dict[str, str | None]:
+    """The driver's values of FORWARDED_ENV (None for one the driver has not set: the worker then
+    unsets it too, so no node calls an endpoint of its own)."""
     env = os.environ if environ is None else environ
-    return {name: env[name] for name in FORWARDED_ENV if env.get(name)}
+    return {name: env.get(name) or None for name in FORWARDED_ENV}
 
 
 def code_fingerprint() -> str:
@@ -81,5 +82,9 @@ def run_episode(job: EpisodeJob, context: TaskContext) -> JobOutcome:
     problem = unreadable(job)
     if problem is not None:
         return JobOutcome(job.key, None, problem)
-    os.environ.update(context.environ)  # a fresh worker per episode: nothing outlives the task
+    for name, value in context.environ.items():  # a fresh worker per episode: nothing outlives the task
+        if value is None:
+            os.environ.pop(name, None)
+        else:
+            os.environ[name] = value
     return run_job(job)

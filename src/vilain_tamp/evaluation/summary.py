@@ -33,10 +33,10 @@ from typing import Any, Iterable
 
 from vilain_tamp.evaluation.execution_summary import ExecutionRow, execution_rows
 from vilain_tamp.evaluation.keys import task_rank
-from vilain_tamp.evaluation.label_summary import LabelRow, label_rows
+from vilain_tamp.evaluation.label_summary import LabelRow, label_rows, model_unavailable
 from vilain_tamp.evaluation.prices import Prices, cost_of
 from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
-from vilain_tamp.pipeline.failure_modes import FAILURE_MODES, MODEL_UNAVAILABLE
+from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
 
 OVERALL = "overall"
 SUMMARY_VERSION = 1
@@ -154,9 +154,6 @@ def summarize(lines: Iterable[ResultLine], skipped_lines: Iterable[int] = (), pr
                    model_usage=_usage(ordered, prices), prices=prices, labels=label_rows(ordered, DIGITS))
 
 
-def model_unavailable(line: ResultLine) -> bool:
-    """Whether the model endpoint, not the method, ended this episode."""
-    return line.failure_kind == MODEL_UNAVAILABLE
 
 
 def _row(task: str, method: str, interpreter: str, max_cp: int, icl: int, model: str, every: list[ResultLine],
