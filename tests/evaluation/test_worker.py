@@ -24,3 +24,17 @@ def test_an_episode_comes_back_as_its_record() -> None:
     outcome = run_job(job(1))
     assert outcome.error is None
     assert outcome.record["success"] is True and outcome.record["problem_id"] == 1
+
+
+def test_an_instruction_the_interpreter_cannot_read_is_a_recorded_failure() -> None:
+    from dataclasses import replace
+
+    from vilain_tamp.evaluation.result_line import ResultLine
+
+    outcome = run_job(replace(job(1), instruction="Frobnicate the apple vigorously."))
+    assert outcome.error is None and outcome.record is not None
+    record = outcome.record
+    assert (record["success"], record["plan_found"], record["failure_mode"]) == (False, False, "task_planning")
+    assert "Frobnicate" in record["error"] and record["attempts"][0]["feedback"]["source"] == "interpreter"
+    line = ResultLine.from_record(job(1).key, record, 0, "episodes/x.json", label="feasible")
+    assert line.failure_kind == "unread_instruction" and line.error

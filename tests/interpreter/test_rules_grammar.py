@@ -88,6 +88,10 @@ CASES = [
         "Slice both vegetables and serve them in the bowl",
         ["(isSliced cucumber)", "(isSliced carrot)", "(Served cucumber bowl)", "(Served carrot bowl)"],
     ),
+    (
+        "Slice the cucumber and the carrot and put the slices together in the bowl",
+        ["(isSliced cucumber)", "(isSliced carrot)", "(Served cucumber bowl)", "(Served carrot bowl)"],
+    ),
     ("serve the sliced carrot on the plate2", ["(isSliced carrot)", "(Served carrot plate2)"]),
     ("chop the cucumber, then put the slices in the bowl", ["(isSliced cucumber)", "(Served cucumber bowl)"]),
     ("slice the cucumber and put it into the bowl", ["(isSliced cucumber)", "(Served cucumber bowl)"]),

@@ -22,7 +22,8 @@ from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.execution import executor as _executor  # noqa: F401  (warm import, for --execute)
 from vilain_tamp.interpreter import rules as _rules  # noqa: F401  (warm import)
 from vilain_tamp.pipeline.episode import EpisodeSpec
-from vilain_tamp.pipeline.methods import run_with
+from vilain_tamp.interpreter.lexicon import InstructionError
+from vilain_tamp.pipeline.methods import run_with, unread_instruction
 from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget
 
@@ -52,7 +53,10 @@ def run_job(job: EpisodeJob) -> JobOutcome:
                            task=problem.task, problem_id=problem.number, scene_source=problem.id)
         budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed)
         cache = KitchenCache()
-        record = run_with(job.settings, spec, max_cp=job.key.max_cp, seed=job.seed, budget=budget, cache=cache)
+        try:
+            record = run_with(job.settings, spec, max_cp=job.key.max_cp, seed=job.seed, budget=budget, cache=cache)
+        except InstructionError as error:  # the benchmark's words, not a user's: the interpreter failed them
+            record = unread_instruction(job.settings, spec, job.key.max_cp, job.seed, error)
         if job.execution is None:
             return JobOutcome(job.key, record.to_dict(), solution=record.solution)
         solution = record.solution if record.plan_found else None

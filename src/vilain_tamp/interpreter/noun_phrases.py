@@ -306,6 +306,7 @@ class _NounPhrases:
         """A preposition and one location; None (nothing consumed) when no preposition follows."""
         save = self.pos
         self.accept("over")
+        self.accept("together")  # "serve them together in the bowl": several items, one place
         if self.accept_any(DEST_PREPS) is None:
             self.want(_EXPECT_DEST)
             self.pos = save

@@ -10,7 +10,7 @@ from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import MODEL_UNAVAILABLE
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
@@ -187,6 +187,33 @@ def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int):
         return with_poses(spec, settings.poses, box_noise=settings.box_noise, seed=seed, boxes=boxes)
 
     return perceive
+
+
+def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int, seed: int,
+                       error: InputError) -> EpisodeRecord:
+    """The record of an episode whose interpreter could not read the instruction at all.
+
+    Why a record and not an error: in a sweep the instruction is the benchmark's, not the user's,
+    so an interpreter that cannot read it has failed that problem (a task-planning failure: no
+    problem was written), and the sweep must record it like any other failure instead of leaving
+    it unrun for every resume to retry. `vilain-tamp run` still answers a user's unreadable
+    instruction with exit 2."""
+    from vilain_tamp.contract.feedback import Feedback
+
+    message = " ".join(str(error).split())
+    feedback = Feedback(source="interpreter", kind="error", summary="", trace="",
+                        message=f"The interpreter could not read the instruction, so no problem was written: {message}",
+                        reason="unread_instruction").to_dict()
+    attempt = Attempt(index=0, problem_text="", plan=[], success=False, feedback=feedback, interpreter_error=message,
+                      time={"model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
+                      stats={"tp_attempts": 0, "mp_attempts": 0})
+    return EpisodeRecord(
+        instruction=spec.instruction, interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
+        seed=seed, success=False, plan_found=False, goal_reached_on_ground_truth=None, plan=[], attempts=[attempt],
+        tp_attempts=0, mp_attempts=0, time={"total_s": 0.0, "model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
+        task=spec.task, problem_id=spec.problem_id, robots=list(spec.robots) if spec.robots else None,
+        scene_source=spec.scene_source, failure_mode="task_planning", error=message,
+    )
 
 
 def _errored(settings: MethodSettings, spec: EpisodeSpec, max_cp: int, seed: int, message: str) -> EpisodeRecord:
