@@ -197,11 +197,13 @@ def test_what_a_worker_is_sent_holds_no_api_key(tmp_path: Path, monkeypatch) -> 
     assert forwarded_environ() == {"OPENAI_BASE_URL": None}
 
 
-def test_a_cluster_address_with_nothing_there_is_one_line(tmp_path: Path, capsys, monkeypatch) -> None:
-    monkeypatch.delenv("RAY_ADDRESS", raising=False)
-    code, _, err = run_eval(capsys, *SWEEP, "--backend", "ray", "--address", "127.0.0.1:9", "--out", str(tmp_path / "d"))
-    assert code == 2 and len(err.strip().splitlines()) == 1
-    assert "--address 127.0.0.1:9: cannot join a Ray cluster there" in err
+def test_a_cluster_address_with_nothing_there_is_one_line(tmp_path: Path) -> None:
+    # its own process: a test process another test connected to Ray keeps that connection
+    env = {k: v for k, v in _environment().items() if k != "RAY_ADDRESS"}
+    run = subprocess.run(_command(tmp_path / "d", "--backend", "ray", "--address", "127.0.0.1:9"), capture_output=True,
+                         text=True, env=env, timeout=120)
+    assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1, run.stderr
+    assert "--address 127.0.0.1:9: cannot join a Ray cluster there" in run.stderr
 
 
 def test_a_worker_refuses_a_job_its_machine_cannot_run_as_the_driver_would(ray, tmp_path: Path) -> None:
