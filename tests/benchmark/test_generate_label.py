@@ -71,3 +71,22 @@ def test_a_single_arm_problem_takes_the_first_arm_with_a_verified_plan() -> None
     problem, robots, label = label_spec(DOMAIN, spec, scene, budget_for(PARAMS))
     assert robots == ("b_bot",) and label.label != "infeasible"
     assert "a_bot" not in write_problem(problem).split("(:init")[0]
+
+
+def test_a_cannot_reach_fact_a_verified_plan_uses_is_found_and_dropped() -> None:
+    from vilain_tamp.benchmark.dataset import load_problem
+    from vilain_tamp.benchmark.generate_label import contradicted_facts, without_facts
+    from vilain_tamp.symbolic.logic import Atom
+    from vilain_tamp.symbolic.planner import plan
+    from vilain_tamp.symbolic.plans import validate_plan
+    from vilain_tamp.symbolic.problem import Problem
+
+    truth = load_problem("slice_and_serve", 1).ground_truth(DOMAIN)
+    steps = plan(DOMAIN, truth).steps
+    serve = next(s for s in steps if s.action == "serve_food")
+    guessed = Atom("CanNotReach", (serve.args[0], serve.args[1], serve.args[3]))  # the move the plan makes
+    posed = Problem(truth.name, truth.domain_name, truth.objects, truth.init | {guessed}, truth.goal, truth.requirements)
+    assert not validate_plan(DOMAIN, posed, steps).valid
+    assert contradicted_facts(DOMAIN, posed, steps) == (str(guessed),)
+    assert contradicted_facts(DOMAIN, truth, steps) == ()  # the true facts stand
+    assert validate_plan(DOMAIN, without_facts(posed, (str(guessed),)), steps).valid

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from vilain_tamp.benchmark.build import ground_truth, verify
 from vilain_tamp.benchmark.dataset import LABELS  # noqa: F401  (the labels this module gives)
 from vilain_tamp.benchmark.spec import ProblemSpec
+from vilain_tamp.symbolic.plans import validate_plan
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene
@@ -37,10 +38,15 @@ class Label:
     #: the first motion failure of the ground truth without CanNotReach facts ("" if none)
     without_cannot_reach: str = ""
     plan: tuple[str, ...] = field(default=())
+    #: CanNotReach facts a plan verified without them contradicts (dropped from the ground truth written)
+    contradicted: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
-        return {"label": self.label, "reason": self.reason, "corrections": list(self.corrections),
+        data = {"label": self.label, "reason": self.reason, "corrections": list(self.corrections),
                 "without_cannot_reach": self.without_cannot_reach, "plan": list(self.plan)}
+        if self.contradicted:
+            data["dropped_cannot_reach"] = list(self.contradicted)
+        return data
 
 
 def without_cannot_reach(problem: Problem) -> Problem:
@@ -93,7 +99,36 @@ def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, in
         first = _why(stripped)
         return Label("needs_correction", "without its CanNotReach facts the ground truth fails first at the motion "
                      f"level ({stripped.feedback.reason or stripped.feedback.kind})", without_cannot_reach=first, plan=plan)
-    return Label("feasible", "TAMP solves the ground truth, and also without its CanNotReach facts", plan=plan)
+    contradicted = contradicted_facts(domain, problem, stripped.plan) if stripped.success else ()
+    return Label("feasible", "TAMP solves the ground truth, and also without its CanNotReach facts", plan=plan,
+                 contradicted=contradicted)
+
+
+def contradicted_facts(domain, problem: Problem, steps) -> tuple[str, ...]:
+    """The CanNotReach facts of `problem` that `steps`, a plan verified without them, uses anyway.
+
+    Why: a trap's CanNotReach fact is the generator's guess of what the geometry forbids (the arm
+    under a parked one cannot reach the plate, say); a verified plan that makes exactly that move
+    shows the guess wrong, and a ground truth keeping it would judge every plan that makes the
+    move a wrong answer. Each is dropped from the ground truth written (`label_spec`)."""
+    facts = set(problem.init)
+    found: list[str] = []
+    while True:
+        check = validate_plan(domain, Problem(problem.name, problem.domain_name, problem.objects, frozenset(facts),
+                                              problem.goal, problem.requirements), steps)
+        blocking = [lit.atom for lit in check.unmet if not lit.positive and lit.atom.predicate == "CanNotReach"
+                    and lit.atom in facts]
+        if check.valid or not blocking:
+            return tuple(found)
+        for atom in blocking:
+            facts.discard(atom)
+            found.append(str(atom))
+
+
+def without_facts(problem: Problem, facts: tuple[str, ...]) -> Problem:
+    """`problem` with the named init facts dropped."""
+    init = frozenset(a for a in problem.init if str(a) not in set(facts))
+    return Problem(problem.name, problem.domain_name, problem.objects, init, problem.goal, problem.requirements)
 
 
 #: the arms a single-arm problem is tried with, in this order (build.py's order)
@@ -110,7 +145,7 @@ def label_spec(domain, spec: ProblemSpec, scene: Scene, budget: TampBudget,
         problem = ground_truth(spec, scene, robots)
         label = label_problem(domain, problem, scene, budget, spec.instructions[0], max_cp)
         if label.label != "infeasible":
-            return problem, robots, label
+            return without_facts(problem, label.contradicted), robots, label
         tried.append((problem, robots, label))
     problem, robots, label = tried[0]
     if len(tried) > 1:
