@@ -70,13 +70,20 @@ def test_a_concurrency_slot_held_by_another_worker_is_waited_for(tmp_path) -> No
     slot.release()
 
 
-def test_the_rate_limit_is_a_sliding_minute_shared_through_the_directory(tmp_path) -> None:
+def fake_clock():
+    """A clock at 1000 s that only a call of `sleep` moves on; `slept` lists the sleeps."""
     now = [1000.0]
     slept: list[float] = []
 
     def sleep(seconds: float) -> None:
         slept.append(seconds)
         now[0] += seconds
+
+    return now, slept, sleep
+
+
+def test_the_rate_limit_is_a_sliding_minute_shared_through_the_directory(tmp_path) -> None:
+    now, slept, sleep = fake_clock()
 
     def limiter() -> EndpointLimiter:
         return EndpointLimiter(tmp_path, "http://127.0.0.1:9/v1", requests_per_minute=2, clock=lambda: now[0],
@@ -123,12 +130,7 @@ def test_the_call_log_totals_tokens_per_requested_model(make_request) -> None:
 
 
 def test_the_token_limit_reserves_an_estimate_and_keeps_what_the_answer_used(tmp_path) -> None:
-    now = [1000.0]
-    slept: list[float] = []
-
-    def sleep(seconds: float) -> None:
-        slept.append(seconds)
-        now[0] += seconds
+    now, slept, sleep = fake_clock()
 
     def limiter() -> EndpointLimiter:
         return EndpointLimiter(tmp_path, "http://127.0.0.1:9/v1", tokens_per_minute=1000, clock=lambda: now[0],
