@@ -3,7 +3,9 @@ Slice and Serve. Prints measured medians beside the targets.
 
 Why a separate benchmark: benchmarks/world.py times the collision checker on its own, which hides
 what a query costs inside a search (building states, writing the world into MuJoCo). Here every
-call of a validity checker the planner and the dense replay make is timed while the benchmark's
+query the planner and the dense replay make is timed (validity: "is q free?", as OMPL asks;
+clearance: "is q free, and how far may the arm move from it?", with which every other path check
+skips configurations it knows are free, world/clearance.py) while the benchmark's
 ground-truth plans are realised (motion level only: Fast Downward runs once per problem, outside
 the timings, since its ~0.3 s start-up is not motion planning).
 
@@ -32,25 +34,26 @@ TARGET_QUERY_US = 25.0
 TARGET_PROBLEM_S = 0.1
 TARGET_SLICE_SERVE_S = 0.25
 
-_QUERY_TIMES: list[float] = []
+#: wall time of every query, by kind: "validity" (q -> free?) and "clearance" (q -> how far free)
+_QUERY_TIMES: dict[str, list[float]] = {"validity": [], "clearance": []}
 
 
-def _timed_validity(original: Callable) -> Callable:
-    """Wrap MotionWorld.validity so each query's wall time is recorded."""
-    def validity(self: MotionWorld, state, robot: str) -> Callable[[np.ndarray], bool]:
+def _timed(original: Callable, kind: str) -> Callable:
+    """Wrap a MotionWorld query factory (validity or clearance) so each query's wall time is recorded."""
+    def factory(self: MotionWorld, state, robot: str) -> Callable[[np.ndarray], object]:
         inner = original(self, state, robot)
         clock = time.perf_counter
-        record = _QUERY_TIMES.append
+        record = _QUERY_TIMES[kind].append
 
-        def is_valid(q: np.ndarray) -> bool:
+        def query(q: np.ndarray) -> object:
             began = clock()
-            free = inner(q)
+            answer = inner(q)
             record(clock() - began)
-            return free
+            return answer
 
-        return is_valid
+        return query
 
-    return validity
+    return factory
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -59,7 +62,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="every third problem plus slice_and_serve/01..03")
     parser.add_argument("--task", default=None, help="only this task")
     args = parser.parse_args(argv)
-    MotionWorld.validity = _timed_validity(MotionWorld.validity)  # type: ignore[method-assign]
+    MotionWorld.validity = _timed(MotionWorld.validity, "validity")  # type: ignore[method-assign]
+    MotionWorld.clearance = _timed(MotionWorld.clearance, "clearance")  # type: ignore[method-assign]
     domain = load_domain()
     problems = [p for p in list_problems(args.task) if not p.infeasible]
     if args.quick:
@@ -80,12 +84,17 @@ def main(argv: list[str] | None = None) -> int:
         per_problem[problem.id] = statistics.median(times)
         per_task[problem.task].append(per_problem[problem.id])
         print(f"  {problem.id:24s} {per_problem[problem.id]:7.3f} s  success={result.success}", flush=True)
-    query_us = 1e6 * statistics.median(_QUERY_TIMES) if _QUERY_TIMES else float("nan")
+    every = _QUERY_TIMES["validity"] + _QUERY_TIMES["clearance"]
+    query_us = 1e6 * statistics.median(every) if every else float("nan")
     problem_s = statistics.median(per_problem.values())
     serve = per_task.get("slice_and_serve", [])
     serve_s = statistics.median(serve) if serve else float("nan")
     print(f"\n{'measure':44s} {'median':>10s} {'target':>10s}")
-    print(f"{'collision query inside planning':44s} {query_us:8.1f}us {TARGET_QUERY_US:8.1f}us  (n={len(_QUERY_TIMES)})")
+    print(f"{'collision query inside planning':44s} {query_us:8.1f}us {TARGET_QUERY_US:8.1f}us  (n={len(every)})")
+    for kind, times in _QUERY_TIMES.items():
+        if times:
+            print(f"  {kind + ' queries':42s} {1e6 * statistics.median(times):8.1f}us  "
+                  f"(n={len(times)}, {len(times) / max(1, len(problems) * (args.repeat + 1)):.0f} per solve)")
     print(f"{'TAMP motion level per problem':44s} {problem_s:9.3f}s {TARGET_PROBLEM_S:9.3f}s  (n={len(per_problem)})")
     print(f"{'Slice and Serve per problem':44s} {serve_s:9.3f}s {TARGET_SLICE_SERVE_S:9.3f}s  (n={len(serve)})")
     for task, times in per_task.items():

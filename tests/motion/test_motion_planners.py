@@ -10,6 +10,7 @@ import pytest
 
 from vilain_tamp.motion.planners import (
     CHECK_RESOLUTION,
+    first_blocked_step,
     first_invalid,
     interpolate,
     joint_resolution,
@@ -151,7 +152,7 @@ def test_first_collision_finds_the_table_between_free_ends(world, start):
     assert world.first_collision(start, "a_bot", [home]) is None
     hit = world.first_collision(start, "a_bot", [home, down])
     assert hit is not None
-    q, pairs = hit
+    q, pairs = hit.q, hit.pairs
     assert pairs and any("table" in pair or "cutting_board" in pair or "tray" in pair for pair in pairs)
     assert not world.is_free(start.with_joints("a_bot", q))
     # the reported configuration is the first bad one: the one before it (one resolution step back) is free
@@ -162,3 +163,51 @@ def test_first_collision_finds_the_table_between_free_ends(world, start):
     # a free path
     up = kin.ik(from_xyz_yaw((0.1, -0.2, 1.1), 0.0) @ DOWN, home)[0]
     assert world.first_collision(start, "a_bot", [home, up]) is None
+
+
+# ------------------------------------------------------------------ walking a path by clearance
+_DISCS = np.array([[0.5, 0.5, 0.2], [0.2, 0.8, 0.1], [0.8, 0.2, 0.15]])  # x, y, radius
+
+
+def _disc_clearance(q: np.ndarray) -> np.ndarray:
+    """A point in the plane among discs: its distance to the nearest (negative inside), per entry
+    two readings (the same distance, and half of it: a part that may move only half as far)."""
+    gap = float(np.min(np.hypot(_DISCS[:, 0] - q[0], _DISCS[:, 1] - q[1]) - _DISCS[:, 2]))
+    return np.array([gap, gap / 2]) if gap >= 0 else np.array([-1.0, -1.0])
+
+
+def _disc_travel(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    step = float(np.hypot(*(np.asarray(b) - np.asarray(a))))
+    return np.array([step, step / 2])
+
+
+def test_first_blocked_returns_what_checking_every_configuration_returns() -> None:
+    """On random polylines among discs, the clearance walk finds the same first invalid
+    configuration (or none) as `first_invalid`, with fewer queries."""
+    rng = np.random.default_rng(4)
+    queries = {"all": 0, "walk": 0}
+
+    def counted(kind, fn):
+        def inner(q):
+            queries[kind] += 1
+            return fn(q)
+        return inner
+
+    blocked = 0
+    for _ in range(300):
+        path = [rng.uniform(0.0, 1.0, 2) for _ in range(rng.integers(1, 5))]
+        valid = counted("all", lambda q: _disc_clearance(q)[0] >= 0)
+        expected = first_invalid(path, valid, 0.004)
+        found = first_blocked_step(path, counted("walk", _disc_clearance), 0.004, _disc_travel)
+        if expected is None:
+            assert found is None
+            continue
+        blocked += 1
+        step, q = found
+        assert np.array_equal(q, expected)
+        # the step it lies on: the first waypoint, or the segment whose interpolation holds it
+        if step == 0:
+            assert np.array_equal(q, path[0])
+        else:
+            assert any(np.array_equal(q, p) for p in interpolate(path[step - 1], path[step], 0.004))
+    assert 30 < blocked < 300 and queries["walk"] < queries["all"] / 3

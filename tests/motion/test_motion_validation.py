@@ -66,7 +66,7 @@ def test_realised_solution_replays_clean(solved, start):
     report = replay_solution(world, start, segments)
     assert report.ok, [v.comment for v in report.violations]
     moving = [s for s in segments if s.waypoints]
-    assert report.checks > sum(len(s.waypoints) for s in moving)  # denser than the waypoints
+    assert report.covered > sum(len(s.waypoints) for s in moving)  # denser than the waypoints
     end = report.end
     assert end.support_of("apple") == "plate" and end.attached_to("apple") is None
     last = [s for s in segments if s.robot == "a_bot" and s.waypoints][-1]
@@ -79,9 +79,11 @@ def test_replay_density_follows_max_travel_and_angle_step(solved, start):
     world, result = solved
     base = replay_solution(world, start, result.trajectories)
     fine = replay_solution(world, start, result.trajectories, max_travel=world.max_travel / 2)
-    assert fine.ok and 1.6 * base.checks < fine.checks < 2.4 * base.checks
+    assert fine.ok and 1.6 * base.covered < fine.covered < 2.4 * base.covered
     angular = replay_solution(world, start, result.trajectories, angle_step=math.radians(0.1))
-    assert angular.ok and angular.checks > base.checks
+    assert angular.ok and angular.covered > base.covered
+    # a clearance lets most configurations go unqueried; every one is still covered
+    assert base.checks < base.covered and fine.checks < fine.covered
 
 
 def test_waypoint_through_the_table_is_a_violation(solved, start):

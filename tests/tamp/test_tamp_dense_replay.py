@@ -44,4 +44,4 @@ def test_solution_replayed_at_1mm_and_a_tenth_of_a_degree_touches_nothing_else(p
     report = replay_solution(world, initial_state(world.model, scene), result.trajectories,
                              max_travel=0.001, angle_step=math.radians(0.1), steps=refs)
     assert report.ok, [v.comment for v in report.violations]
-    assert report.checks > 1000
+    assert report.covered > 1000 and report.checks < report.covered

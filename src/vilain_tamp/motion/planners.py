@@ -16,6 +16,13 @@ import numpy as np
 Config = np.ndarray
 Validity = Callable[[Config], bool]
 Resolution = Callable[[Config, Config], int]
+#: `clearance(q)`: negative when q is invalid, else how far (m) every moving point may travel from q
+#: with every configuration on the way still valid; a number, or a vector of such distances, one
+#: per part of the moving body (each with its own `travel` entry)
+Clearance = Callable[[Config], "float | np.ndarray"]
+#: `travel(qa, qb)`: an upper bound (m) on how far any moving point goes on the straight step qa -> qb
+#: (a vector: per part, matching `clearance`)
+Travel = Callable[[Config, Config], "float | np.ndarray"]
 
 #: Largest joint step (rad) between two checks when no geometric resolution is given, and the
 #: step OMPL uses while searching (its answer is then re-checked at the given resolution).
@@ -55,6 +62,55 @@ def first_invalid(path: Sequence[Config], is_valid: Validity, resolution: Resolu
     return None
 
 
+def first_blocked(path: Sequence[Config], clearance: Clearance, resolution: Resolution | float, travel: Travel) -> Config | None:
+    """`first_invalid` by clearance: the same configurations are candidates and the same first
+    invalid one is returned, but a configuration within the clearance of a checked one (counted
+    along the path, so it holds across waypoints) is known free and skipped.
+
+    `clearance` and `travel` may answer one number or a vector (one entry per part of the arm,
+    each part with its own bound); a configuration is within the clearance when every entry of
+    the travel to it is. Why it is the same verdict: every moving point's path from a checked q
+    to a skipped q' is at most the summed travel bounds of the steps between them.
+    """
+    found = first_blocked_step(path, clearance, resolution, travel)
+    return None if found is None else found[1]
+
+
+#: how many configurations past a checked one `first_blocked_step` considers skipping at once
+LOOKAHEAD = 64
+
+
+def first_blocked_step(path: Sequence[Config], clearance: Clearance, resolution: Resolution | float,
+                       travel: Travel) -> tuple[int, Config] | None:
+    """`first_blocked` with where: (k, q) where q is the first invalid configuration and k the
+    step path[k-1] -> path[k] it lies on (0 when path[0] itself is invalid), or None."""
+    if not path:
+        return None
+    steps = _resolution(resolution)
+    points = [np.asarray(path[0], float)]
+    owner = [0]  # the step each point lies on
+    rises = [np.zeros_like(np.atleast_1d(np.asarray(travel(path[0], path[0]), float)))]
+    counts = [1]
+    for k, (a, b) in enumerate(zip(path, path[1:]), start=1):
+        sub = interpolate(a, b, steps)[1:]
+        points += sub
+        owner += [k] * len(sub)
+        rises.append(np.atleast_1d(np.asarray(travel(a, b), float)) / len(sub))
+        counts.append(len(sub))
+    n = len(points)
+    # reach[i]: travel bound from path[0] to points[i] along the path, per entry
+    reach = np.repeat(np.array(rises), counts, axis=0).cumsum(axis=0)
+    k = 0
+    while k < n:
+        free_for = clearance(points[k])
+        if np.min(free_for) < 0:
+            return owner[k], points[k]
+        ahead = reach[k + 1:k + 1 + LOOKAHEAD]
+        within = (ahead - reach[k] <= free_for).all(axis=1)
+        k += 1 + (int(within.argmin()) if not within.all() else len(within))
+    return None
+
+
 class SegmentCheck:
     """Is the straight joint step a -> b free at `resolution`? Memoised by its end points.
 
@@ -66,18 +122,25 @@ class SegmentCheck:
     `first_invalid([a, b], ...)`, so the verdict is the same.
     """
 
-    def __init__(self, is_valid: Validity, resolution: Resolution | float = CHECK_RESOLUTION) -> None:
+    def __init__(self, is_valid: Validity, resolution: Resolution | float = CHECK_RESOLUTION,
+                 clearance: Clearance | None = None, travel: Travel | None = None) -> None:
         self.is_valid = is_valid
         self.steps = _resolution(resolution)
+        self.by_clearance = (clearance, travel) if clearance is not None and travel is not None else None
         self._known: dict[bytes, bool] = {}
 
     def free(self, a: Config, b: Config) -> bool:
-        """True if `a` and every sub-step towards `b` (included) is valid."""
+        """True if `a` and every sub-step towards `b` (included) is valid. With a clearance the
+        sub-steps are walked by `first_blocked` instead (the same verdict, fewer checks)."""
         key = a.tobytes() + b.tobytes()
         known = self._known.get(key)
         if known is None:
-            points = interpolate(a, b, self.steps)
-            known = all(self.is_valid(points[k]) for k in _coarse_to_fine(len(points)))
+            if self.by_clearance is not None:
+                clearance, travel = self.by_clearance
+                known = first_blocked([a, b], clearance, self.steps, travel) is None
+            else:
+                points = interpolate(a, b, self.steps)
+                known = all(self.is_valid(points[k]) for k in _coarse_to_fine(len(points)))
             self._known[key] = known
         return known
 
@@ -131,11 +194,14 @@ def plan_rrt_connect(
     time_limit_s: float,
     rng: np.random.Generator,
     resolution: Resolution | float = CHECK_RESOLUTION,
+    clearance: Clearance | None = None,
+    travel: Travel | None = None,
 ) -> list[Config] | None:
     """OMPL RRT-Connect in joint space, then shortcutting; None when no path was found.
 
     OMPL searches at its own coarse resolution; shortcuts and the final check use `resolution`,
-    so a path it returns has been checked as densely as every other motion.
+    so a path it returns has been checked as densely as every other motion (walked by
+    clearance when `clearance` and `travel` are given: the same verdicts).
     """
     ompl = _ompl()
     if ompl is None:
@@ -165,7 +231,7 @@ def plan_rrt_connect(
         return None
     found = setup.getSolutionPath()
     path = [np.array([found.getState(k)[i] for i in range(dim)]) for k in range(found.getStateCount())]
-    check = SegmentCheck(is_valid, resolution)
+    check = SegmentCheck(is_valid, resolution, clearance, travel)
     path = shortcut(path, is_valid, rng, resolution=resolution, check=check)
     if not check.path_free(path):  # OMPL checks at its own resolution; be strict
         return None

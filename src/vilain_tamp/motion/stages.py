@@ -213,7 +213,9 @@ class RRTConnect(Stage):
         upper = np.minimum(limits[:, 1], np.maximum(q0, q1) + np.pi)
         budget = min(self.time_limit_s, max(0.05, ctx.seconds_left()))
         path = plan_rrt_connect(q0, q1, is_valid, lower, upper, budget, ctx.rng,
-                                resolution=self.world.resolution(state.world, self.robot))
+                                resolution=self.world.resolution(state.world, self.robot),
+                                clearance=self.world.clearance(state.world, self.robot),
+                                travel=self.world.travel(state.world, self.robot))
         if path is None:
             self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} in {budget:.2f} s",
                       robot=self.robot, details={"q": np.round(q0, 4).tolist(), "goal_q": np.round(q1, 4).tolist()})
@@ -269,28 +271,27 @@ class MoveCartesian(Stage):
         goal = self.target(state)
         distance = float(np.linalg.norm(goal[:3, 3] - start[:3, 3]))
         steps = max(1, int(np.ceil(distance / CARTESIAN_STEP)))
+        # the IK chain first, then one collision walk over all of it: the first failing step is
+        # the same as checking step by step (a collision before the IK gap is met first either way)
         path = [q]
         for i in range(1, steps + 1):
-            T = _interpolate_pose(start, goal, i / steps)
-            nxt = _nearest_ik(kin, T, path[-1], MAX_CARTESIAN_JUMP)
-            reason = None
-            pairs: tuple[tuple[str, str], ...] = ()
+            nxt = _nearest_ik(kin, _interpolate_pose(start, goal, i / steps), path[-1], MAX_CARTESIAN_JUMP)
             if nxt is None:
-                reason = "no IK solution close to the previous configuration"
-            else:
-                hit = self.world.first_collision(world, self.robot, [path[-1], nxt])
-                if hit is not None:
-                    pairs = hit[1]
-                    reason = collision_comment(pairs)
-            if reason is not None:
-                done = distance * (i - 1) / steps
-                self.fail("cartesian_incomplete",
-                          f"straight-line motion stopped at {100 * (i - 1) / steps:.0f}% ({100 * done:.1f} of {100 * distance:.1f} cm): {reason}",
-                          robot=self.robot, objects=self.objects, collisions=pairs,
-                          details={"fraction": (i - 1) / steps, "q": np.round(path[-1], 4).tolist(),
-                                   "target_tcp": np.round(goal, 4).tolist()})
-                return
+                break
             path.append(nxt)
+        hit = self.world.first_collision(world, self.robot, path)
+        if hit is not None or len(path) <= steps:
+            if hit is not None:
+                i, pairs, reason = max(1, hit.step), hit.pairs, collision_comment(hit.pairs)
+            else:
+                i, pairs, reason = len(path), (), "no IK solution close to the previous configuration"
+            done = distance * (i - 1) / steps
+            self.fail("cartesian_incomplete",
+                      f"straight-line motion stopped at {100 * (i - 1) / steps:.0f}% ({100 * done:.1f} of {100 * distance:.1f} cm): {reason}",
+                      robot=self.robot, objects=self.objects, collisions=pairs,
+                      details={"fraction": (i - 1) / steps, "q": np.round(path[i - 1], 4).tolist(),
+                               "target_tcp": np.round(goal, 4).tolist()})
+            return
         seg = segment(self.path, self.kind, self.robot, path, world)
         yield Outcome(state.with_world(world.with_joints(self.robot, path[-1])), (seg,),
                       sum(_cost(a, b) for a, b in zip(path, path[1:])))

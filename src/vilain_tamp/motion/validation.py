@@ -26,7 +26,7 @@ from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
 from vilain_tamp.contract.failures import Failure, collision_comment
 from vilain_tamp.motion.skills import known_skill
-from vilain_tamp.motion.planners import interpolate
+from vilain_tamp.motion.planners import first_blocked
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.events import apply_events
 from vilain_tamp.world.state import WorldState
@@ -37,11 +37,14 @@ CONTINUITY_TOLERANCE = 1e-5
 
 @dataclass(frozen=True)
 class ReplayReport:
-    """What the replay found: the violations (empty when the solution holds) and the effort."""
+    """What the replay found: the violations (empty when the solution holds) and the effort:
+    `checks` collision queries answered for `covered` configurations along the motions (the
+    rest known free from a clearance, world/clearance.py) plus the scene-change states."""
 
     violations: tuple[Failure, ...]
     checks: int
     end: WorldState | None
+    covered: int = 0
 
     @property
     def ok(self) -> bool:
@@ -130,7 +133,7 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
     by_name = {f"{s.action}_{s.index}": s for s in steps or ()}
     step_start: dict[str, WorldState] = {}
     state = start
-    checks = 0
+    checks = covered = 0
     violations: list[Failure] = []
 
     def violation(seg: Segment, comment: str, pairs: tuple = (), **details) -> None:
@@ -146,7 +149,7 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
                 state = apply_events(state, seg.events)
             except (KeyError, ValueError) as error:
                 violation(seg, f"scene event does not fit the replayed state: {error}", segment=index)
-                return ReplayReport(tuple(violations), checks, None)
+                return ReplayReport(tuple(violations), checks, None, covered)
         scope = ContactScope(step, state, step_start[seg.stage_path[1]]) if step is not None else None
         for pair in seg.allowed:
             why = inadmissible_contact(world, pair, scope)
@@ -159,6 +162,7 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
         scoped = _with_allowed(state, seg.allowed)
         if not seg.waypoints:
             checks += 1
+            covered += 1
             pairs = world.colliding_pairs(scoped)
             if pairs:
                 violation(seg, collision_comment(pairs) + " (after the scene change)", pairs, segment=index)
@@ -177,22 +181,22 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
 
             def resolution(q0, q1, coarse=coarse):  # noqa: E306 - both bounds hold
                 return max(coarse(q0, q1), int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / angle_step)))
-        is_free = world.validity(scoped, robot)
+        clearance = world.clearance(scoped, robot)
+
+        def counted(q: np.ndarray) -> float:
+            nonlocal checks
+            checks += 1
+            return clearance(q)
+
         path = [np.asarray(q, float) for q in seg.waypoints]
-        hit = False
-        for qa, qb in zip(path, path[1:] or path):
-            for q in interpolate(qa, qb, resolution)[(0 if qa is path[0] else 1):]:
-                checks += 1
-                if not is_free(q):
-                    pairs = world.colliding_pairs(scoped.with_joints(robot, q))
-                    violation(seg, collision_comment(pairs) + " (found by the dense replay)", pairs, segment=index,
-                              config=[round(float(v), 6) for v in q])
-                    hit = True
-                    break
-            if hit:
-                break
+        covered += 1 + sum(max(1, int(resolution(qa, qb))) for qa, qb in zip(path, path[1:]))
+        bad = first_blocked(path, counted, resolution, world.travel(scoped, robot))
+        if bad is not None:
+            pairs = world.colliding_pairs(scoped.with_joints(robot, bad))
+            violation(seg, collision_comment(pairs) + " (found by the dense replay)", pairs, segment=index,
+                      config=[round(float(v), 6) for v in bad])
         state = state.with_joints(robot, path[-1])
-    return ReplayReport(tuple(violations), checks, state)
+    return ReplayReport(tuple(violations), checks, state, covered)
 
 
 def _differs(replayed: WorldState, planned: WorldState) -> str:

@@ -6,18 +6,27 @@ logic: "IK of this pose", "is this configuration free", "which pairs collide".
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 
-from vilain_tamp.motion.planners import Resolution, first_invalid
+from vilain_tamp.motion.planners import Clearance, Resolution, Travel, first_blocked_step
 from vilain_tamp.world.collision import CollisionChecker
-from vilain_tamp.world.sweep import lever_arms, travel_bound
+from vilain_tamp.world.sweep import lever_arms_by_link, travel_bound
 from vilain_tamp.world.kinematics import UR5eKinematics
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.pose import yaw_of
 from vilain_tamp.world.scene import Item, Pose
 from vilain_tamp.world.state import WorldState
+
+
+class PathCollision(NamedTuple):
+    """Where a path first collides: the configuration, the pairs in contact there, and the step
+    path[step-1] -> path[step] it lies on (0: the path's start)."""
+
+    q: np.ndarray
+    pairs: tuple[tuple[str, str], ...]
+    step: int
 
 
 #: Default bound (m) on how far any point of a moving arm, its fingers or what it holds may
@@ -60,16 +69,31 @@ class MotionWorld:
         only the arm (the same verdict as checking `state.with_joints(robot, q)`)."""
         return self.checker.arm_validity(state, robot)
 
+    def clearance(self, state: WorldState, robot: str) -> Clearance:
+        """`q -> clearance` for `robot` moving in `state`: negative in collision (the verdict of
+        `validity`), else how far its points may travel from q and stay free (world/clearance.py)."""
+        return self.checker.arm_clearance(state, robot)
+
+    def travel(self, state: WorldState, robot: str) -> Travel:
+        """`(qa, qb) -> ` six bounds (m), one per link as `clearance` gives them: how far the points
+        joint j turns last (world/sweep.py `lever_arms_by_link`) move on that straight step."""
+        rows = self.lever_arms_by_link(state, robot)
+        return lambda qa, qb: rows @ np.abs(np.asarray(qb, float) - np.asarray(qa, float))
+
     def lever_arms(self, state: WorldState, robot: str) -> np.ndarray:
         """Per-joint lever arms of `robot` with what it holds in `state` (cached per grasp)."""
+        return self.lever_arms_by_link(state, robot).max(axis=0)
+
+    def lever_arms_by_link(self, state: WorldState, robot: str) -> np.ndarray:
+        """world/sweep.py `lever_arms_by_link` of `robot` with what it holds (cached per grasp)."""
         key = (robot, tuple((n, state.attachments[n].tcp_T_object.tobytes()) for n in state.held_by(robot)))
-        arms = self._arms.get(key)
-        if arms is None:
+        rows = self._arms.get(key)
+        if rows is None:
             if len(self._arms) > 512:
                 self._arms.clear()
-            arms = lever_arms(self.model, state, robot, self.checker.load(state))
-            self._arms[key] = arms
-        return arms
+            rows = lever_arms_by_link(self.model, state, robot, self.checker.load(state))
+            self._arms[key] = rows
+        return rows
 
     def resolution(self, state: WorldState, robot: str, max_travel: float | None = None) -> Resolution:
         """Sub-steps of a joint step so that no point of `robot` or its load moves more than `max_travel`."""
@@ -81,13 +105,16 @@ class MotionWorld:
 
         return steps
 
-    def first_collision(self, state: WorldState, robot: str, path) -> tuple[np.ndarray, tuple[tuple[str, str], ...]] | None:
+    def first_collision(self, state: WorldState, robot: str, path) -> PathCollision | None:
         """The one path validator: the first colliding configuration of `robot` along `path`
-        (checked at `resolution`) with its colliding pairs, or None if the path is free."""
-        bad = first_invalid(list(path), self.validity(state, robot), self.resolution(state, robot))
-        if bad is None:
+        (checked at `resolution`, walked by clearance) with its colliding pairs and the step of
+        the path it lies on, or None if the path is free."""
+        found = first_blocked_step(list(path), self.clearance(state, robot), self.resolution(state, robot),
+                                   self.travel(state, robot))
+        if found is None:
             return None
-        return bad, self.colliding_pairs(state.with_joints(robot, bad))
+        step, bad = found
+        return PathCollision(bad, self.colliding_pairs(state.with_joints(robot, bad)), step)
 
     def item_now(self, state: WorldState, name: str) -> Item:
         """The scene record of an object with its pose in `state` (slices get a synthetic record)."""

@@ -172,6 +172,7 @@ def realise_plan(
         report = replay_solution(world, state, segments, steps=refs)
         stats["replay_s"] = round(time.perf_counter() - replayed, 6)
         stats["replay_checks"] = report.checks
+        stats["replay_covered"] = report.covered
         stats["motion_planning_s"] = round(time.perf_counter() - began, 6)
         violations = list(report.violations)
         if not violations and report.end is not None:

@@ -23,6 +23,7 @@ from typing import Callable, Iterable
 import mujoco
 import numpy as np
 
+from vilain_tamp.world.clearance import EXACT_BELOW, SLACK, InflatedModel, body_links, pair_rows, still_pairs_touch
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.model_robots import default_allowed_link_pairs
 from vilain_tamp.world.mjsync import StateWriter
@@ -143,6 +144,10 @@ def state_allowed_pairs(state: WorldState) -> list[tuple[str, str]]:
     return pairs
 
 
+#: the six rows of a clearance, as a column for comparing with each contact's row
+ROW_IDS = np.arange(6)[:, None]
+
+
 class CollisionChecker:
     """Collision and distance queries for states of one KitchenModel (owns a private MjData).
 
@@ -163,6 +168,7 @@ class CollisionChecker:
         # what the MjData holds: a state, and the arm write_arm may have moved away from it (or None)
         self._held: WorldState | None = None
         self._moved: str | None = None
+        self._inflated: InflatedModel | None = None  # made by the first arm_clearance
 
     # ------------------------------------------------------------------ setting a state
     def load(self, state: WorldState) -> mujoco.MjData:
@@ -209,6 +215,64 @@ class CollisionChecker:
             return self._free_as_loaded(state)
 
         return is_valid
+
+    def arm_clearance(self, state: WorldState, robot: str) -> Callable[[np.ndarray], np.ndarray]:
+        """`q -> clearance`, six distances (m), one per link: all negative when
+        `state.with_joints(robot, q)` is in collision (the verdict of `arm_validity`), else entry
+        j is how far the points joint j turns last (world/sweep.py `lever_arms_by_link`) may
+        travel from `q` with the state collision free (world/clearance.py), at most its margin.
+
+        The inflated model collides only the geoms `robot` moves with the rest: pairs of bodies
+        that stay put are judged once for the state (they penetrate for every q or for none).
+        """
+        if self._inflated is None:
+            self._inflated = InflatedModel(self._m)
+        inflated = self._inflated
+        rows, movers, blocked = self._clearance_plan(state, robot)
+        motion = self._writer.arm_motion(state, robot)
+        writer, data = self._writer, self._d
+        far = inflated.margins.copy() if inflated.supported else np.zeros(6)
+        far_column = far[:, None]
+        collision = np.full(6, -1.0)
+
+        def clearance(q: np.ndarray) -> np.ndarray:
+            q = _joint_values(q, robot)
+            if blocked:
+                return collision
+            if self._held is not state or (self._moved is not None and self._moved != robot):
+                self.load(state)
+            self._moved = robot
+            writer.write_arm(motion, q, data)
+            if not inflated.supported:  # shapes the stand-ins do not cover: the plain verdict, no skipping
+                return far if self._free_as_loaded(state) else collision
+            inflated.collide(movers, data)
+            if data.ncon == 0:
+                return far
+            geoms = data.contact.geom
+            # per row, the nearest contact of that row: a (6 x contacts) table, min along contacts
+            by_row = np.where(rows[geoms[:, 0], geoms[:, 1]] == ROW_IDS, data.contact.dist, far_column).min(axis=1)
+            # judged by the unmodified model: any forbidden pair this close to a moving body
+            if by_row.min() < EXACT_BELOW and not self._free_as_loaded(state):
+                return collision
+            return np.maximum(by_row - SLACK, 0.0)
+
+        return clearance
+
+    def _clearance_plan(self, state: WorldState, robot: str) -> tuple[np.ndarray, np.ndarray, bool]:
+        """What `arm_clearance` needs for `robot` moving in `state`, kept with the state: the row
+        of each geom pair (world/clearance.py `pair_rows`), which geoms move, and whether two
+        bodies that stay put already touch where they may not (then every q is in collision)."""
+        key = ("clearance_plan", robot)
+        cached = state._cache.get(key)
+        if cached is None or cached[1] is not self:
+            links = body_links(self.model, state, robot)
+            allowed = self._allowed_mask(state)
+            data = self.load(state)
+            mujoco.mj_collision(self._m, data)
+            blocked = still_pairs_touch(allowed, links, self._geom_body[data.contact.geom], data.contact.dist, self.tolerance)
+            cached = ((pair_rows(allowed, links, self._geom_body), links[self._geom_body], blocked), self)
+            state._cache[key] = cached
+        return cached[0]
 
     def _free_as_loaded(self, state: WorldState) -> bool:
         """The verdict for what the MjData holds now (kinematics done), judged with `state`'s mask."""

@@ -27,13 +27,26 @@ from vilain_tamp.world.robots import GRIPPER_OPEN
 from vilain_tamp.world.mjsync import StateWriter
 from vilain_tamp.world.state import WorldState
 
-__all__ = ["lever_arms", "travel_bound"]
+__all__ = ["lever_arms", "lever_arms_by_link", "link_of_bodies", "travel_bound"]
 
 
 def lever_arms(model: KitchenModel, state: WorldState, robot: str, loaded: mujoco.MjData | None = None) -> np.ndarray:
     """R_0..R_5 (metres) for `robot` carrying what it holds in `state` (see the module docstring).
 
     `loaded`: an MjData into which `state` has already been written (saves a write).
+    """
+    return lever_arms_by_link(model, state, robot, loaded).max(axis=0)
+
+
+def lever_arms_by_link(model: KitchenModel, state: WorldState, robot: str,
+                       loaded: mujoco.MjData | None = None) -> np.ndarray:
+    """6 x 6: row j holds R_0..R_5 for the points joint j turns last (row 5: the last link, the
+    gripper, its fingers and the load), zero past j. `lever_arms` is the largest of each column.
+
+    Why rows: a point near the base moves far less than the tool for the same joint step, so a
+    clearance measured at one link allows a longer step than the whole arm's bound does
+    (world/clearance.py). Two points of the arm come closer by at most the row of the one
+    deeper in the chain (what moves both moves them rigidly).
     """
     m = model.mj
     d = loaded if loaded is not None else StateWriter(model).write(state, mujoco.MjData(m))
@@ -45,24 +58,33 @@ def lever_arms(model: KitchenModel, state: WorldState, robot: str, loaded: mujoc
     for i in range(6):
         for j in range(i + 1, 6):
             reach_to[i, j] = reach_to[i, j - 1] + chain[j - 1]
-    # (joint that turns the geom's body last, geom ids, extra travel)
-    groups: list[tuple[int, list[int], float]] = []
-    for b, link in enumerate(links[1:]):
-        groups.append((b, list(model.geoms_of(link)), 0.0))
-    gripper = model.gripper_links(robot)
-    groups.append((5, list(model.geoms_of(gripper[0])), 0.0))
-    for finger in gripper[1:]:
-        groups.append((5, list(model.geoms_of(finger)), GRIPPER_OPEN / 2))
-    for name in state.held_by(robot):
-        groups.append((5, list(model.geoms_of(name)), 0.0))
-    arms = np.zeros(6)
-    for j, geoms, extra in groups:
+    rows = np.zeros((6, 6))
+    for j, geoms, extra in _link_groups(model, state, robot):
         if not geoms:
             continue
         local = max(float(np.linalg.norm(d.geom_xpos[g] - anchors[j])) + float(m.geom_rbound[g]) for g in geoms) + extra
         for i in range(j + 1):
-            arms[i] = max(arms[i], reach_to[i, j] + local)
-    return arms
+            rows[j, i] = max(rows[j, i], reach_to[i, j] + local)
+    return rows
+
+
+def link_of_bodies(model: KitchenModel, state: WorldState, robot: str) -> dict[int, int]:
+    """Body id -> the joint (0..5) that turns it last, for every body `robot` moves in `state`."""
+    return {model.body_id(part): j for j, names, _ in _link_groups(model, state, robot, by_name=True)
+            for name in names for part in model.expand(name)}
+
+
+def _link_groups(model: KitchenModel, state: WorldState, robot: str, by_name: bool = False) -> list[tuple[int, list, float]]:
+    """(joint that turns them last, geom ids (or body names), extra travel) of what `robot` moves."""
+    links = model.arm_links(robot)
+    gripper = model.gripper_links(robot)
+    named: list[tuple[int, str, float]] = [(b, link, 0.0) for b, link in enumerate(links[1:])]
+    named.append((5, gripper[0], 0.0))
+    named += [(5, finger, GRIPPER_OPEN / 2) for finger in gripper[1:]]  # a finger slides half the stroke
+    named += [(5, name, 0.0) for name in state.held_by(robot)]  # a load is rigid in the TCP frame
+    if by_name:
+        return [(j, [name], extra) for j, name, extra in named]
+    return [(j, list(model.geoms_of(name)), extra) for j, name, extra in named]
 
 
 def travel_bound(arms: np.ndarray, q0: np.ndarray, q1: np.ndarray) -> float:
