@@ -12,10 +12,15 @@ $(STAMP): pyproject.toml scripts/setup.sh
 
 setup: $(STAMP)
 
+# compileall: byte-code for sources changed since setup (see scripts/setup.sh; a no-op when fresh)
+COMPILE := $(VENV)/bin/python -m compileall -q src
+
 demo: $(STAMP)
+	$(COMPILE)
 	$(VENV)/bin/vilain-tamp demo
 
 test: $(STAMP)
+	$(COMPILE)
 	$(VENV)/bin/python -m pytest -q -n 2  # two workers: the machines have two cores
 
 # FUZZ_SCALE multiplies every example count (0.1 for a quick trial); FUZZ_SEED makes a run repeatable.
@@ -29,6 +34,7 @@ fuzz: $(STAMP)
 # `make bench QUICK=1` passes --quick to the benchmarks that have it (planning_speed, scaling).
 QUICK ?=
 bench: $(STAMP)
+	$(COMPILE)
 	for b in benchmarks/*.py; do \
 		extra=""; if [ -n "$(QUICK)" ] && grep -q -- '"--quick"' $$b; then extra="--quick"; fi; \
 		echo "== $$b $$extra"; $(VENV)/bin/python $$b $$extra || exit 1; done

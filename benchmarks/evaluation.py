@@ -23,6 +23,10 @@ from vilain_tamp.evaluation import SweepGrid, default_workers, expand, read_resu
 from vilain_tamp.pipeline.methods import MethodSettings  # noqa: E402
 
 
+#: issue 16: the rules sweep (then 96 episodes, now 116: 58 problems x N_CP,max 0 and 3) in 8 s wall
+TARGET_SWEEP_S = 8.0
+
+
 def tamp_seconds(record: dict) -> float:
     return float(record["time"]["task_planning_s"]) + float(record["time"]["motion_planning_s"])
 
@@ -58,6 +62,11 @@ def main() -> None:
         medians = [statistics.median(v) for (t, _), v in per_problem.items() if t == task or task == "overall"]
         cells = "".join(f"{100 * rates.get((task, cp), float('nan')):>9.1f}%" for cp in max_cps)
         print(f"{task:<22}{cells}{statistics.median(medians) if medians else float('nan'):>15.3f}")
+    busy = sum(sum(v) for v in per_problem.values())
+    print(f"\n{'measure':44s} {'median':>10s} {'target':>10s}")
+    print(f"{'rules sweep, wall (one run)':44s} {outcome.wall_s:9.1f}s {TARGET_SWEEP_S:9.1f}s  ({len(jobs)} episodes)")
+    print(f"  TAMP time summed over the episodes {busy:.1f} s, i.e. {busy / max(1, args.workers):.1f} s on "
+          f"{args.workers} workers; the rest is process start-up, record writing and the slowest worker's tail")
     print("median TAMP time per problem (task + motion planning, median over its episodes):")
     for (task, number), values in sorted(per_problem.items(), key=lambda kv: (TASKS.index(kv[0][0]), kv[0][1])):
         print(f"  {task}/{number:02d}: {statistics.median(values):.3f} s")

@@ -23,3 +23,7 @@ fi
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e '.[test]'
+# Byte-compile our sources now: where PYTHONDONTWRITEBYTECODE is set (as on the CI machines) no
+# run would write them, and every process would compile the package again (measured: a whole
+# `vilain-tamp run` process 0.89 s without, 0.67 s with them).
+.venv/bin/python -m compileall -q src

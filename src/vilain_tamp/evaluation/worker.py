@@ -27,6 +27,15 @@ from vilain_tamp.pipeline.methods import run_with, unread_instruction
 from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget
 
+# what an episode imports on first use, imported here so a fork server's children have it already
+# (measured: a fresh child spent 0.16 s of a 0.27 s pick-and-place episode importing these)
+import numpy.random  # noqa: E402,F401
+from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: E402,F401
+from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: E402,F401
+from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: E402,F401
+
+_fd_fast.preload()
+
 try:  # warm import only: no OMPL state is created here
     from ompl import base as _ob, geometric as _og, util as _ou  # noqa: F401
 except ImportError:  # pragma: no cover - ompl is a hard dependency

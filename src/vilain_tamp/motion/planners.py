@@ -111,6 +111,10 @@ def first_blocked_step(path: Sequence[Config], clearance: Clearance, resolution:
     return None
 
 
+#: configurations `SegmentCheck` probes, coarse to fine, before walking a segment by clearance
+PROBES = 5
+
+
 class SegmentCheck:
     """Is the straight joint step a -> b free at `resolution`? Memoised by its end points.
 
@@ -135,12 +139,15 @@ class SegmentCheck:
         key = a.tobytes() + b.tobytes()
         known = self._known.get(key)
         if known is None:
+            points = interpolate(a, b, self.steps)
+            order = _coarse_to_fine(len(points))
             if self.by_clearance is not None:
+                # a few coarse probes first: most blocked shortcuts are found out by one of them
                 clearance, travel = self.by_clearance
-                known = first_blocked([a, b], clearance, self.steps, travel) is None
+                known = all(self.is_valid(points[k]) for k in order[:PROBES]) and \
+                    first_blocked([a, b], clearance, self.steps, travel) is None
             else:
-                points = interpolate(a, b, self.steps)
-                known = all(self.is_valid(points[k]) for k in _coarse_to_fine(len(points)))
+                known = all(self.is_valid(points[k]) for k in order)
             self._known[key] = known
         return known
 

@@ -90,6 +90,12 @@ def _load_translator() -> ModuleType | None:
     return _translator
 
 
+def preload() -> None:
+    """Import the translator now (a fork server's children then start with it loaded)."""
+    if _load_translator() is not None:
+        from fast_downward.translate import options, pddl_parser  # noqa: F401
+
+
 def translate(work: Path, domain_file: str, problem_file: str, sas_file: str) -> Translation | None:
     """Run the translator on files in `work`, writing `sas_file`; None means "use the driver".
 
