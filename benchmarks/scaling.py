@@ -3,7 +3,9 @@
 Why: the benchmark's problems have at most two foods, so they cannot show how planning time grows
 with plan length. Each scene is built in the scene format (the benchmark catalogue's parts): up to
 four small foods on the tray, the rest on extra plates on the left of the table; the goal slices
-every food and serves them round robin into the bowl, plate and plate2. The ground truth (with
+every food and serves each into a dish of its own (SERVE_TO). Problems of more than 8 goal
+literals (5 foods and up) are planned with the greedy search of `search="auto"`
+(symbolic/planner.py); A* with LM-cut ran out of 20 s from 6 foods. The ground truth (with
 the true CanNotReach facts) comes from `tamp.grounding`. Target (issue 16): 8 foods <= 3 s, and
 time growing no faster than linearly with plan length.
 
@@ -40,8 +42,12 @@ LAYOUT: list[tuple[str, str, tuple[float, float]]] = [
     ("lemon", "plate5", (-0.22, -0.3)),
     ("eggplant", "plate6", (-0.45, -0.33)),
 ]
-SERVING = ("bowl", "plate", "plate2")
-BASE_LOCATIONS = {"plate": (0.42, -0.22), "plate2": (0.42, 0.22), "bowl": (0.44, 0.0)}
+# Each food is served into a dish of its own: a dish takes one serving (a second one finds "no room
+# left"), and the bowl only slices up to about 0.118 m across (the orange's, 0.122 m, do not fit);
+# the tray's foods go to the bowl and three plates, the others back onto the plate they came from.
+SERVE_TO = {"carrot": "bowl", "banana": "plate", "tomato": "plate2", "orange": "plate7",
+            "apple": "plate3", "potato": "plate4", "lemon": "plate5", "eggplant": "plate6"}
+BASE_LOCATIONS = {"plate": (0.42, -0.22), "plate2": (0.42, 0.22), "bowl": (0.44, 0.0), "plate7": (0.16, -0.34)}
 
 
 def scene_with(foods: int) -> Scene:
@@ -56,11 +62,11 @@ def scene_with(foods: int) -> Scene:
 
 
 def goal_for(foods: int) -> list[Literal]:
-    """Slice every food and serve it, round robin over the serving places."""
+    """Slice every food and serve it into its dish (SERVE_TO)."""
     goal: list[Literal] = []
-    for index, (food, _, _) in enumerate(LAYOUT[:foods]):
+    for food, _, _ in LAYOUT[:foods]:
         goal.append(Literal(Atom("isSliced", (food,))))
-        goal.append(Literal(Atom("Served", (food, SERVING[index % len(SERVING)]))))
+        goal.append(Literal(Atom("Served", (food, SERVE_TO[food]))))
     return goal
 
 

@@ -204,3 +204,17 @@ def test_exit_codes_have_statuses_and_words(code: int, status: str) -> None:
     assert entry.status == status
     meaning = fd.exit_meaning(code)
     assert meaning.startswith(f"Fast Downward exit code {code} (") and len(meaning) > 40
+
+
+def test_auto_search_is_optimal_for_small_problems_and_greedy_for_large(module_domain: Domain, slice_result) -> None:
+    """`search="auto"` (the default) names the configuration it ran: A* with LM-cut on the
+    benchmark's problems (at most 4 goal literals), greedy FF beyond OPTIMAL_UP_TO_GOALS."""
+    assert planner_module.DEFAULT_SEARCH == planner_module.AUTO_SEARCH
+    assert slice_result.solved and slice_result.search == planner_module.OPTIMAL_SEARCH
+    small, large = big_rearrangement(planner_module.OPTIMAL_UP_TO_GOALS), big_rearrangement(12)
+    assert planner_module.resolve_search("auto", small) == planner_module.OPTIMAL_SEARCH
+    assert planner_module.resolve_search("auto", large) == planner_module.SATISFICING_SEARCH
+    assert planner_module.resolve_search("astar(blind())", large) == "astar(blind())"  # an explicit choice stands
+    result = plan(module_domain, large, time_limit_s=20)
+    assert result.solved and result.search == planner_module.SATISFICING_SEARCH
+    assert validate_plan(module_domain, large, result.steps).valid

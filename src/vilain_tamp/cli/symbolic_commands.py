@@ -18,7 +18,8 @@ from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.examples import example_problem_path, list_example_problems
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, read_limited
 from vilain_tamp.symbolic.issues import render_issues
-from vilain_tamp.symbolic.planner import DEFAULT_MEMORY_LIMIT_MB, DEFAULT_SEARCH, DEFAULT_TIME_LIMIT_S, plan
+from vilain_tamp.symbolic.planner import (DEFAULT_MEMORY_LIMIT_MB, DEFAULT_SEARCH, DEFAULT_TIME_LIMIT_S, OPTIMAL_SEARCH,
+                                         OPTIMAL_UP_TO_GOALS, SATISFICING_SEARCH, plan)
 from vilain_tamp.symbolic.validate import validate_problem
 
 PROBLEM_HELP = "a PDDL problem file, '-' for standard input, or the name of a built-in example problem ({})"
@@ -67,7 +68,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help=f"planner memory limit in MiB (default {DEFAULT_MEMORY_LIMIT_MB})",
     )
     planner.add_argument(
-        "--search", metavar="CONFIG", default=DEFAULT_SEARCH, help=f"Fast Downward search (default {DEFAULT_SEARCH})"
+        "--search", metavar="CONFIG", default=DEFAULT_SEARCH,
+        help=f"Fast Downward search (default {DEFAULT_SEARCH}: {OPTIMAL_SEARCH} up to {OPTIMAL_UP_TO_GOALS} goal "
+             f"literals, else {SATISFICING_SEARCH})",
     )
     planner.add_argument("--json", action="store_true", help="print the planner result as JSON")
     planner.set_defaults(func=run_plan)
