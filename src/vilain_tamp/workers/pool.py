@@ -3,11 +3,14 @@
 Why fresh processes: OMPL's global random state, MuJoCo models and planner caches must not carry
 over from one episode (or one labelled problem) to the next, so results do not depend on the
 number of workers or on what a worker ran before. A fork server that has imported `preload`
-starts each child warm (spawn where there is no fork server).
+starts each child warm (spawn where there is no fork server), and each child first freezes what
+it inherited out of the garbage collector's sight (`gc.freeze`): a collection would otherwise walk
+every inherited object and so copy the pages they share with the fork server.
 """
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
@@ -32,7 +35,7 @@ def _context(preload: str) -> multiprocessing.context.BaseContext:
 def fresh_process_pool(workers: int, tasks: int, preload: str) -> ProcessPoolExecutor:
     """At most `workers` processes (no more than `tasks`), one task each; children preload `preload`."""
     return ProcessPoolExecutor(max_workers=max(1, min(workers, tasks)), mp_context=_context(preload),
-                               max_tasks_per_child=1)
+                               max_tasks_per_child=1, initializer=gc.freeze)
 
 
 def stop_pool(pool: ProcessPoolExecutor) -> None:
