@@ -9,7 +9,7 @@ an episode beyond the episode's own time (`time.total_s` in results.jsonl), i.e.
 (wall × workers − Σ episode time) / episodes — process start-up, imports, the driver's writing,
 the backend's scheduling.
 
-Run: MUJOCO_GL=egl .venv/bin/python benchmarks/throughput.py [--n 1000] [--task pick_and_place]
+Run: MUJOCO_GL=egl .venv/bin/python benchmarks/throughput.py [--n 200] [--task pick_and_place]
      [--workers 2] [--quick] [--work DIR] [--backends local,ray]
 """
 
@@ -62,7 +62,7 @@ def sweep(benchmark: Path, out: Path, backend: str, workers: int) -> dict:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--n", type=int, default=1000, help="problems to generate and sweep (default 1000)")
+    parser.add_argument("--n", type=int, default=200, help="problems to generate and sweep (default 200; docs/ray.md quotes --n 1000)")
     parser.add_argument("--task", default="pick_and_place")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--workers", type=int, default=2)
