@@ -117,3 +117,24 @@ def test_missing_gl_names_the_packages(monkeypatch):
     message = str(info.value)
     assert "libegl1 libgl1-mesa-dri" in message and "libosmesa6" in message
     assert "egl: ImportError" in message and "osmesa: ImportError" in message
+
+
+def test_cached_renderers_go_with_their_model(gl_context):
+    """The per-model caches of renderers (world/camera.py, pages/render.py) hold their model
+    weakly: once a model is dropped its renderers, GL buffers and scenes go too (a long run of
+    perceived episodes builds a model per episode)."""
+    import gc
+    import weakref
+
+    from vilain_tamp.pages.render import _RENDERERS, renderer_for
+    from vilain_tamp.world import camera as camera_module
+
+    model = build_model(resolve_scene("pick_place_apple"))
+    state = initial_state(model)
+    render(model, state, size=SIZE)
+    renderer_for(model, SIZE).pose_data(state)
+    cameras = list(camera_module._CAMERAS[model].values())
+    gone = weakref.ref(model), weakref.ref(cameras[0]), weakref.ref(_RENDERERS[model][(SIZE[0], SIZE[1], False)])
+    del model, state, cameras
+    gc.collect()
+    assert all(ref() is None for ref in gone)

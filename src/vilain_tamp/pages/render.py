@@ -21,6 +21,7 @@ from PIL import Image, ImageDraw, ImageFont
 from vilain_tamp.world.gl import create_context
 from vilain_tamp.world.mjsync import StateWriter
 from vilain_tamp.world.model import CAMERA_NAME, KitchenModel
+from vilain_tamp.world.model_ref import HoldsModelWeakly
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["Ghost", "Picture", "SceneRenderer", "crop_box", "draw_labels", "renderer_for"]
@@ -47,14 +48,14 @@ class Picture:
     points: list[tuple[float, float]] = field(default_factory=list)
 
 
-class SceneRenderer:
+class SceneRenderer(HoldsModelWeakly):
     """Renders states of one model from the front camera at one size (reuse: set-up is costly).
 
     `shadows` costs several times a plain frame on a CPU renderer; animations go without.
     """
 
     def __init__(self, model: KitchenModel, size: Sequence[int], shadows: bool = False) -> None:
-        self.model = model
+        self._hold_model(model)  # weakly: see world/model_ref.py
         self.width, self.height = int(size[0]), int(size[1])
         self.shadows = shadows
         m = model.mj
@@ -76,13 +77,12 @@ class SceneRenderer:
         self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
         self._cam.fixedcamid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, CAMERA_NAME)
         self._data = mujoco.MjData(m)
-        self._writer = StateWriter(model)
         self._rect = mujoco.MjrRect(0, 0, self.width, self.height)
 
     # ------------------------------------------------------------------ geometry
     def pose_data(self, state: WorldState) -> mujoco.MjData:
         """MuJoCo data holding `state` (body poses, camera pose), for positions and contacts."""
-        d = self._writer.write(state, self._data)
+        d = StateWriter(self.model).write(state, self._data)  # made per call: a writer would hold the model
         mujoco.mj_comPos(self.model.mj, d)
         mujoco.mj_camlight(self.model.mj, d)
         return d

@@ -24,6 +24,7 @@ from PIL import Image
 from vilain_tamp.world.annotate import draw_boxes
 from vilain_tamp.world.gl import RenderingUnavailable, create_context
 from vilain_tamp.world.mjsync import StateWriter
+from vilain_tamp.world.model_ref import HoldsModelWeakly
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.model_scenery import CAMERA_NAME
 from vilain_tamp.world.state import WorldState
@@ -100,11 +101,11 @@ def _check_size(size: Sequence[int]) -> tuple[int, int]:
     return width, height
 
 
-class Camera:
+class Camera(HoldsModelWeakly):
     """An offscreen renderer of one KitchenModel at one image size (reuse it: set-up costs ~0.1 s)."""
 
     def __init__(self, model: KitchenModel, size: Sequence[int] = DEFAULT_SIZE, camera: str = CAMERA_NAME) -> None:
-        self.model = model
+        self._hold_model(model)  # weakly: see world/model_ref.py
         self.width, self.height = _check_size(size)
         m = model.mj
         self._camera_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera)
@@ -122,7 +123,6 @@ class Camera:
         self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
         self._cam.fixedcamid = self._camera_id
         self._data = mujoco.MjData(m)
-        self._writer = StateWriter(model)
         self._rect = mujoco.MjrRect(0, 0, self.width, self.height)
         extent = float(m.stat.extent)
         self._near = float(m.vis.map.znear) * extent
@@ -133,7 +133,7 @@ class Camera:
         m, d = self.model.mj, self._data
         self._gl.make_current()
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
-        self._writer.write(state, d)
+        StateWriter(self.model).write(state, d)  # made per render: a writer would hold the model
         mujoco.mj_comPos(m, d)
         mujoco.mj_camlight(m, d)
         mujoco.mjv_updateScene(m, d, self._option, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
