@@ -103,7 +103,10 @@ class PhysicsCamera(Camera):
             super().__init__(physics.kitchen, size, CAMERA_NAME)
         finally:
             quality.shadowsize, quality.offsamples = saved
-        self._writer = _DataWriter(physics.mj)  # type: ignore[assignment]
+        self._data_writer = _DataWriter(physics.mj)
+
+    def _write(self, state, data: mujoco.MjData) -> None:  # type: ignore[override] - renders an MjData
+        self._data_writer.write(state, data)
 
 
 def yaw_period(physics: PhysicsModel, name: str) -> float | None:

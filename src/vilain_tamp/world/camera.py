@@ -133,7 +133,7 @@ class Camera(HoldsModelWeakly):
         m, d = self.model.mj, self._data
         self._gl.make_current()
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
-        StateWriter(self.model).write(state, d)  # made per render: a writer would hold the model
+        self._write(state, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_camlight(m, d)
         mujoco.mjv_updateScene(m, d, self._option, None, self._cam, mujoco.mjtCatBit.mjCAT_ALL, self._scene)
@@ -161,6 +161,10 @@ class Camera(HoldsModelWeakly):
         if annotate:
             rgb = draw_boxes(rgb, boxes)
         return Observation(rgb, depth, segmentation, self.model.labels, boxes, annotate)
+
+    def _write(self, state: WorldState, data: mujoco.MjData) -> None:
+        """Put what is to be rendered into `data` (the writer is made per call: one kept would hold the model)."""
+        StateWriter(self.model).write(state, data)
 
     def _linear_depth(self, raw: np.ndarray) -> np.ndarray:
         """OpenGL depth-buffer values (0 at the near plane, 1 at the far plane) to metres."""
