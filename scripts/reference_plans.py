@@ -59,7 +59,8 @@ def reference_of(result: TampResult) -> dict[str, Any]:
         "feedback": None if feedback is None else {"kind": str(feedback.kind), "reason": feedback.reason,
                                                    "failed_step": feedback.failed_step},
         "stage_attempts": result.stats.get("stage_attempts"),
-        "replay_checks": result.stats.get("replay_checks"),
+        # the configurations the dense replay covers (each one queried, before the clearance walk)
+        "replay_checks": result.stats.get("replay_covered", result.stats.get("replay_checks")),
         "segments": len(result.trajectories),
         "waypoints": sum(len(s.waypoints) for s in result.trajectories),
         "trajectory_sha256": trajectory_digest(result),

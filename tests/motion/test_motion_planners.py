@@ -211,3 +211,72 @@ def test_first_blocked_returns_what_checking_every_configuration_returns() -> No
         else:
             assert any(np.array_equal(q, p) for p in interpolate(path[step - 1], path[step], 0.004))
     assert 30 < blocked < 300 and queries["walk"] < queries["all"] / 3
+
+
+def test_each_link_row_bounds_how_far_that_links_points_move(world, start):
+    """world/sweep.py lever_arms_by_link: a point at the rim of any geom the arm moves (a link, a
+    finger, the held knife) travels at most its link's row . |dq| on a straight joint step, and
+    points of two links close in by at most the deeper one's row (the clearance walk relies on it)."""
+    from vilain_tamp.world.clearance import body_links
+    from vilain_tamp.world.sweep import lever_arms_by_link
+
+    model = world.model
+    held = start.attach("knife", "a_bot")
+    rows = lever_arms_by_link(model, held, "a_bot")
+    links = body_links(model, held, "a_bot")
+    geoms = [g for g in range(model.mj.ngeom) if links[model.geom_body[g]] >= 0 and
+             (model.mj.geom_contype[g] or model.mj.geom_conaffinity[g])]
+    d = mujoco.MjData(model.mj)
+    writer = StateWriter(model)
+    rng = np.random.default_rng(21)
+
+    def rim_points(q, directions):
+        writer.write(held.with_joints("a_bot", q), d)
+        return np.array([d.geom_xpos[g] + d.geom_xmat[g].reshape(3, 3) @ u * model.mj.geom_rbound[g]
+                         for g, u in zip(geoms, directions)])
+
+    for _ in range(20):
+        q0 = rng.uniform(-math.pi, math.pi, 6)
+        q1 = q0 + rng.uniform(-0.1, 0.1, 6)
+        directions = rng.normal(size=(len(geoms), 3))
+        directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+        moved = np.linalg.norm(rim_points(q1, directions) - rim_points(q0, directions), axis=1)
+        bound = np.array([rows[links[model.geom_body[g]]] @ np.abs(q1 - q0) for g in geoms])
+        assert (moved <= bound + 1e-9).all()
+
+
+def test_first_collision_by_clearance_matches_checking_every_configuration(world, start):
+    """On random multi-waypoint paths (repeated waypoints among them) of either arm, free or
+    holding the knife, MotionWorld.first_collision finds the configuration and step that
+    checking every configuration with the plain checker finds, in fewer queries."""
+    rng = np.random.default_rng(13)
+    queries = {"plain": 0, "walk": 0}
+    blocked = 0
+    for base in (start, start.attach("knife", "a_bot"), start.attach("knife", "b_bot")):
+        for robot in world.model.robots:
+            valid = world.validity(base, robot)
+
+            def plain(q, valid=valid):
+                queries["plain"] += 1
+                return valid(q)
+
+            for _ in range(25):
+                path = [base.joint_values(robot) + rng.normal(0.0, 0.3, 6)]
+                for _ in range(rng.integers(0, 4)):
+                    path.append(path[-1].copy() if rng.random() < 0.2 else path[-1] + rng.normal(0.0, 0.4, 6))
+                expected = first_invalid(path, plain, world.resolution(base, robot))
+                clearance = world.clearance(base, robot)
+
+                def walk(q, clearance=clearance):
+                    queries["walk"] += 1
+                    return clearance(q)
+
+                found = first_blocked_step(path, walk, world.resolution(base, robot), world.travel(base, robot))
+                hit = world.first_collision(base, robot, path)
+                if expected is None:
+                    assert found is None and hit is None
+                    continue
+                blocked += 1
+                assert found is not None and np.array_equal(found[1], expected) and np.array_equal(hit.q, expected)
+                assert hit.step == found[0] and hit.pairs
+    assert blocked > 20 and queries["walk"] < queries["plain"] / 2

@@ -58,13 +58,9 @@ def test_plan_unchanged(problem_id: str) -> None:
     task, number = problem_id.split("/")
     problem = next(p for p in list_problems(task) if p.id == problem_id)
     expected = REFERENCE[problem_id]
-    result = script.solve_problem(problem, load_domain())
-    got = script.reference_of(result)
+    got = script.reference_of(script.solve_problem(problem, load_domain()))
     if expected.get("load_sensitive"):
         assert (got["success"], got["plan"]) == (expected["success"], expected["plan"])
         return
-    # the replay now queries fewer configurations than it covers (a clearance vouches for the
-    # rest, world/clearance.py); what it covers is what it checked one by one before
     expected = {k: v for k, v in expected.items() if k != "load_sensitive"}
-    got["replay_checks"] = result.stats.get("replay_covered") if expected["replay_checks"] is not None else None
     assert got == expected

@@ -3,7 +3,9 @@
 Each episode's final problem is solved again (same seed: the same solution) and its segments are
 replayed from the start state at 1 mm of travel and 0.1 degree per joint between two checks: no
 contact may appear other than the ones each stage recorded as allowed, and those must be of an
-admissible kind (motion/validation.py).
+admissible kind (motion/validation.py). Every configuration is queried with the plain checker
+(`exhaustive`), so this check shares nothing with the clearance walk the planner and the default
+replay use (world/clearance.py).
 """
 
 import math
@@ -42,6 +44,6 @@ def test_solution_replayed_at_1mm_and_a_tenth_of_a_degree_touches_nothing_else(p
     world = cache.world(scene)
     refs = [StepRef(i + 1, s.action, s.args) for i, s in enumerate(result.plan)]
     report = replay_solution(world, initial_state(world.model, scene), result.trajectories,
-                             max_travel=0.001, angle_step=math.radians(0.1), steps=refs)
+                             max_travel=0.001, angle_step=math.radians(0.1), steps=refs, exhaustive=True)
     assert report.ok, [v.comment for v in report.violations]
-    assert report.covered > 1000 and report.checks < report.covered
+    assert report.checks == report.covered > 1000  # every configuration queried by the plain checker

@@ -103,7 +103,7 @@ def first_blocked_step(path: Sequence[Config], clearance: Clearance, resolution:
     k = 0
     while k < n:
         free_for = clearance(points[k])
-        if np.min(free_for) < 0:
+        if not (np.asarray(free_for) >= 0).all():  # negative: invalid (and a NaN is never taken as free)
             return owner[k], points[k]
         ahead = reach[k + 1:k + 1 + LOOKAHEAD]
         within = (ahead - reach[k] <= free_for).all(axis=1)

@@ -272,7 +272,9 @@ class MoveCartesian(Stage):
         distance = float(np.linalg.norm(goal[:3, 3] - start[:3, 3]))
         steps = max(1, int(np.ceil(distance / CARTESIAN_STEP)))
         # the IK chain first, then one collision walk over all of it: the first failing step is
-        # the same as checking step by step (a collision before the IK gap is met first either way)
+        # the one checking step by step met (a collision before the IK gap comes first either
+        # way), except that a start already in collision is reported as such even when the
+        # first step has no IK (step by step, the start was only checked with a first step)
         path = [q]
         for i in range(1, steps + 1):
             nxt = _nearest_ik(kin, _interpolate_pose(start, goal, i / steps), path[-1], MAX_CARTESIAN_JUMP)

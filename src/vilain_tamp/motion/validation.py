@@ -26,7 +26,7 @@ from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
 from vilain_tamp.contract.failures import Failure, collision_comment
 from vilain_tamp.motion.skills import known_skill
-from vilain_tamp.motion.planners import first_blocked
+from vilain_tamp.motion.planners import first_blocked, first_invalid
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.events import apply_events
 from vilain_tamp.world.state import WorldState
@@ -120,13 +120,15 @@ def _cut_in_scope(world: MotionWorld, x: str, y: str, scope: ContactScope) -> st
 
 def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Segment],
                     max_travel: float | None = None, angle_step: float | None = None,
-                    steps: Sequence[StepRef] | None = None) -> ReplayReport:
+                    steps: Sequence[StepRef] | None = None, exhaustive: bool = False) -> ReplayReport:
     """Replay `segments` from `start` and check them (see the module docstring).
 
     `max_travel` (m) defaults to the world's; `angle_step` (rad), if given, also caps every
     joint's change between two checks (the dense acceptance test uses 1 mm and 0.1 degree).
     `steps`, the plan the segments realise, lets each allowed contact be judged against its
-    step (segments name their action container `<action>_<index>`). The replay checks with a
+    step (segments name their action container `<action>_<index>`). `exhaustive` queries every
+    configuration with the plain checker instead of walking by clearance (world/clearance.py):
+    the same verdicts, a check that shares nothing with the clearance code. The replay checks with a
     collision checker of its own, so nothing the planner cached is reused.
     """
     world = MotionWorld(world.model, max_travel=world.max_travel)
@@ -181,16 +183,26 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
 
             def resolution(q0, q1, coarse=coarse):  # noqa: E306 - both bounds hold
                 return max(coarse(q0, q1), int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / angle_step)))
-        clearance = world.clearance(scoped, robot)
-
-        def counted(q: np.ndarray) -> float:
-            nonlocal checks
-            checks += 1
-            return clearance(q)
-
         path = [np.asarray(q, float) for q in seg.waypoints]
         covered += 1 + sum(max(1, int(resolution(qa, qb))) for qa, qb in zip(path, path[1:]))
-        bad = first_blocked(path, counted, resolution, world.travel(scoped, robot))
+        if exhaustive:
+            is_free = world.validity(scoped, robot)
+
+            def counted_free(q: np.ndarray) -> bool:
+                nonlocal checks
+                checks += 1
+                return is_free(q)
+
+            bad = first_invalid(path, counted_free, resolution)
+        else:
+            clearance = world.clearance(scoped, robot)
+
+            def counted(q: np.ndarray):
+                nonlocal checks
+                checks += 1
+                return clearance(q)
+
+            bad = first_blocked(path, counted, resolution, world.travel(scoped, robot))
         if bad is not None:
             pairs = world.colliding_pairs(scoped.with_joints(robot, bad))
             violation(seg, collision_comment(pairs) + " (found by the dense replay)", pairs, segment=index,

@@ -13,7 +13,7 @@ MAX_SUGGESTION_CANDIDATES = 2000  # beyond this, searching for "did you mean" co
 # Problem sections in the order PDDL requires them; the last two are valid PDDL we do not support.
 SECTION_ORDER = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric", ":constraints")
 UNSUPPORTED_SECTIONS = {
-    ":metric": "plan metrics are not supported: every action costs 1 and the planner finds a shortest plan",
+    ":metric": "plan metrics are not supported: every action costs 1 and the planner finds a shortest plan (a short one beyond 8 goal literals)",
     ":constraints": "trajectory constraints are not supported",
 }
 REQUIRED_SECTIONS = (":domain", ":objects", ":init", ":goal")

@@ -36,7 +36,7 @@ from vilain_tamp.world.state import WorldState
 from vilain_tamp.world.sweep import link_of_bodies
 
 __all__ = ["LINK_MARGINS", "EXACT_BELOW", "NO_ROW", "SLACK", "STILL", "InflatedModel", "body_links", "pair_rows",
-           "still_pairs_touch"]
+           "still_pairs_touch", "unbounded_movers"]
 
 #: the largest clearance reported (m) for the points each joint turns last: the margins the moving
 #: geoms carry in the inflated copy. Larger skips further in free space but makes every query pay
@@ -70,7 +70,8 @@ class InflatedModel:
         self.original = original
         self.margins = np.asarray(margins, float)
         self.model = copy.copy(original)
-        self.supported = bool(np.isin(original.geom_type, _SHAPES).all())  # a mesh or height field: no clearance
+        # a mesh or height field has no stand-in here; explicit <pair>s carry margins of their own
+        self.supported = bool(np.isin(original.geom_type, _SHAPES).all()) and original.npair == 0
         self.moving_shape, self._long_axis, moving_growth = _around(original, moving=True)
         self.still_shape, _, still_growth = _around(original, moving=False)
         # the midphase culls a body's geoms by the boxes of its bounding volume hierarchy, made
@@ -185,6 +186,27 @@ def body_links(model: KitchenModel, state: WorldState, robot: str) -> np.ndarray
     out = np.full(model.mj.nbody, STILL, dtype=np.int8)
     for body, joint in link_of_bodies(model, state, robot).items():
         out[body] = joint
+    return out
+
+
+def unbounded_movers(model: KitchenModel, links: np.ndarray) -> list[str]:
+    """Bodies with collision geometry that ride on a moving body in the kinematic tree but are
+    not among `links` (so no lever arm bounds how far they move): none in the kitchen models; a
+    clearance is given only when there are none (`CollisionChecker.arm_clearance`)."""
+    m = model.mj
+    solid = np.zeros(m.nbody, dtype=bool)
+    for g in range(m.ngeom):
+        if m.geom_contype[g] or m.geom_conaffinity[g]:
+            solid[model.geom_body[g]] = True
+    out = []
+    for body in range(1, m.nbody):
+        if links[body] != STILL or not solid[body]:
+            continue
+        parent = int(m.body_parentid[body])
+        while parent > 0 and links[parent] == STILL:
+            parent = int(m.body_parentid[parent])
+        if parent > 0:
+            out.append(model.body_names[body])
     return out
 
 

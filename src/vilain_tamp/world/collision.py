@@ -23,7 +23,8 @@ from typing import Callable, Iterable
 import mujoco
 import numpy as np
 
-from vilain_tamp.world.clearance import EXACT_BELOW, SLACK, InflatedModel, body_links, pair_rows, still_pairs_touch
+from vilain_tamp.world.clearance import (EXACT_BELOW, SLACK, InflatedModel, body_links, pair_rows, still_pairs_touch,
+                                         unbounded_movers)
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.model_robots import default_allowed_link_pairs
 from vilain_tamp.world.mjsync import StateWriter
@@ -148,6 +149,11 @@ def state_allowed_pairs(state: WorldState) -> list[tuple[str, str]]:
 ROW_IDS = np.arange(6)[:, None]
 
 
+def _frozen(values: np.ndarray) -> np.ndarray:
+    values.setflags(write=False)
+    return values
+
+
 class CollisionChecker:
     """Collision and distance queries for states of one KitchenModel (owns a private MjData).
 
@@ -228,12 +234,14 @@ class CollisionChecker:
         if self._inflated is None:
             self._inflated = InflatedModel(self._m)
         inflated = self._inflated
-        rows, movers, blocked = self._clearance_plan(state, robot)
+        rows, movers, blocked, walkable = self._clearance_plan(state, robot)
         motion = self._writer.arm_motion(state, robot)
         writer, data = self._writer, self._d
-        far = inflated.margins.copy() if inflated.supported else np.zeros(6)
-        far_column = far[:, None]
-        collision = np.full(6, -1.0)
+        # every answer is a lower bound less SLACK, the margins too (MuJoCo's tolerances also
+        # decide whether a pair counts as closer than its margin); read-only, as they are shared
+        far = _frozen(np.maximum(inflated.margins - SLACK, 0.0) if walkable else np.zeros(6))
+        far_column = far[:, None] + SLACK
+        collision = _frozen(np.full(6, -1.0))
 
         def clearance(q: np.ndarray) -> np.ndarray:
             q = _joint_values(q, robot)
@@ -243,7 +251,7 @@ class CollisionChecker:
                 self.load(state)
             self._moved = robot
             writer.write_arm(motion, q, data)
-            if not inflated.supported:  # shapes the stand-ins do not cover: the plain verdict, no skipping
+            if not walkable:  # what the stand-ins do not cover: the plain verdict, no skipping
                 return far if self._free_as_loaded(state) else collision
             inflated.collide(movers, data)
             if data.ncon == 0:
@@ -251,17 +259,20 @@ class CollisionChecker:
             geoms = data.contact.geom
             # per row, the nearest contact of that row: a (6 x contacts) table, min along contacts
             by_row = np.where(rows[geoms[:, 0], geoms[:, 1]] == ROW_IDS, data.contact.dist, far_column).min(axis=1)
-            # judged by the unmodified model: any forbidden pair this close to a moving body
-            if by_row.min() < EXACT_BELOW and not self._free_as_loaded(state):
+            # judged by the unmodified model: any forbidden pair this close to a moving body (a
+            # NaN distance, which no comparison passes, too)
+            if not (by_row >= EXACT_BELOW).all() and not self._free_as_loaded(state):
                 return collision
-            return np.maximum(by_row - SLACK, 0.0)
+            return np.maximum(np.nan_to_num(by_row, nan=0.0) - SLACK, 0.0)
 
         return clearance
 
-    def _clearance_plan(self, state: WorldState, robot: str) -> tuple[np.ndarray, np.ndarray, bool]:
+    def _clearance_plan(self, state: WorldState, robot: str) -> tuple[np.ndarray, np.ndarray, bool, bool]:
         """What `arm_clearance` needs for `robot` moving in `state`, kept with the state: the row
-        of each geom pair (world/clearance.py `pair_rows`), which geoms move, and whether two
-        bodies that stay put already touch where they may not (then every q is in collision)."""
+        of each geom pair (world/clearance.py `pair_rows`), which geoms move, whether two bodies
+        that stay put already touch where they may not (then every q is in collision), and
+        whether a clearance may be given at all (the stand-ins cover every shape, and every body
+        the arm carries in its tree is one the lever arms bound)."""
         key = ("clearance_plan", robot)
         cached = state._cache.get(key)
         if cached is None or cached[1] is not self:
@@ -270,7 +281,8 @@ class CollisionChecker:
             data = self.load(state)
             mujoco.mj_collision(self._m, data)
             blocked = still_pairs_touch(allowed, links, self._geom_body[data.contact.geom], data.contact.dist, self.tolerance)
-            cached = ((pair_rows(allowed, links, self._geom_body), links[self._geom_body], blocked), self)
+            walkable = self._inflated is not None and self._inflated.supported and not unbounded_movers(self.model, links)
+            cached = ((pair_rows(allowed, links, self._geom_body), links[self._geom_body], blocked, walkable), self)
             state._cache[key] = cached
         return cached[0]
 
