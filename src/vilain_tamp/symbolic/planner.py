@@ -35,19 +35,10 @@ from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text, validate_plan
 from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.symbolic.search_choice import (  # noqa: F401 - re-exported: the planner's search names
+    AUTO_SEARCH, OPTIMAL_SEARCH, OPTIMAL_UP_TO_GOALS, SATISFICING_SEARCH, resolve_search)
 from vilain_tamp.symbolic.validate import internal_error, validate_problem
 
-#: optimal: the benchmark's plans are short, and shortest plans are easiest to execute
-OPTIMAL_SEARCH = "astar(lmcut())"
-#: greedy best-first on the FF heuristic with preferred operators: plans in a fraction of a second
-#: where A* explodes (measured on benchmarks/scaling.py: 8 foods, 50 steps, 0.27 s; A* with
-#: LM-cut took 2.6 s at 5 foods and ran out of 20 s at 6), at most a step or two longer
-SATISFICING_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
-#: `search="auto"`: OPTIMAL_SEARCH for problems of at most OPTIMAL_UP_TO_GOALS goal literals,
-#: SATISFICING_SEARCH for larger ones (a rule on the problem, so the choice is deterministic; the
-#: benchmark's problems have at most 4, so their plans stay optimal)
-AUTO_SEARCH = "auto"
-OPTIMAL_UP_TO_GOALS = 8
 DEFAULT_SEARCH = AUTO_SEARCH
 DEFAULT_TIME_LIMIT_S = 30.0
 DEFAULT_MEMORY_LIMIT_MB = 2048
@@ -140,13 +131,6 @@ def _error_lines(log: str) -> str:
     noise = ("INFO", "Peak memory", "Remove intermediate", "[t=", "Driver aborting")
     wanted = [line.strip() for line in lines[:end] if line.strip() and not line.startswith(noise)]
     return " | ".join(wanted[-8:])[:800] or "the planner log says nothing more"
-
-
-def resolve_search(search: str, problem: Problem) -> str:
-    """The Fast Downward configuration `search` stands for on `problem` (see AUTO_SEARCH)."""
-    if search.strip() != AUTO_SEARCH:
-        return search
-    return OPTIMAL_SEARCH if len(problem.goal) <= OPTIMAL_UP_TO_GOALS else SATISFICING_SEARCH
 
 
 def _check_arguments(time_limit_s: float, memory_limit_mb: int, search: str) -> None:
