@@ -3,7 +3,8 @@
 Why: the benchmark's problems have at most two foods, so they cannot show how planning time grows
 with plan length. Each scene is built in the scene format (the benchmark catalogue's parts): up to
 four small foods on the tray, the rest on extra plates on the left of the table; the goal slices
-every food and serves each into a dish of its own (SERVE_TO). Problems of more than 8 goal
+every food and serves each into a dish of its own (SERVE_TO); a second table poses the family
+as first written, dishes shared round robin, and reports which sizes fail. Problems of more than 8 goal
 literals (5 foods and up) are planned with the greedy search of `search="auto"`
 (symbolic/planner.py); A* with LM-cut ran out of 20 s from 6 foods. The ground truth (with
 the true CanNotReach facts) comes from `tamp.grounding`. Target (issue 16): 8 foods <= 3 s, and
@@ -61,24 +62,31 @@ def scene_with(foods: int) -> Scene:
     return parse(data, name)
 
 
-def goal_for(foods: int) -> list[Literal]:
-    """Slice every food and serve it into its dish (SERVE_TO)."""
+#: the family as first posed: served round robin into three dishes, so from 4 foods on a dish is
+#: shared (the orange into the bowl it does not fit, a second serving onto a plate). Kept as a
+#: reported table of its own: what it shows is a limit of the system, not a time.
+SHARED_DISHES = ("bowl", "plate", "plate2")
+
+
+def goal_for(foods: int, shared: bool = False) -> list[Literal]:
+    """Slice every food and serve it into its dish (SERVE_TO), or round robin over SHARED_DISHES."""
     goal: list[Literal] = []
-    for food, _, _ in LAYOUT[:foods]:
+    for index, (food, _, _) in enumerate(LAYOUT[:foods]):
+        dish = SHARED_DISHES[index % len(SHARED_DISHES)] if shared else SERVE_TO[food]
         goal.append(Literal(Atom("isSliced", (food,))))
-        goal.append(Literal(Atom("Served", (food, SERVE_TO[food]))))
+        goal.append(Literal(Atom("Served", (food, dish))))
     return goal
 
 
-def problem_for(scene: Scene, foods: int) -> Problem:
-    return ground_truth_problem(scene, goal_for(foods), name=f"slice_and_serve_{foods}_foods")
+def problem_for(scene: Scene, foods: int, shared: bool = False) -> Problem:
+    return ground_truth_problem(scene, goal_for(foods, shared), name=f"slice_and_serve_{foods}_foods")
 
 
-def measure(foods: int, repeat: int) -> dict[str, float | int | bool | str]:
+def measure(foods: int, repeat: int, shared: bool = False) -> dict[str, float | int | bool | str]:
     """Median times of `repeat` solves, after one that compiles the model (not timed)."""
     domain = load_domain()
     scene = scene_with(foods)
-    problem = problem_for(scene, foods)
+    problem = problem_for(scene, foods, shared)
     cache = KitchenCache()
     solve(domain, problem, scene, TampBudget(seed=0), cache=cache)
     runs: list[TampResult] = []
@@ -154,6 +162,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{largest['total_s']:9.3f}s {TARGET_EIGHT_FOODS_S:9.3f}s")
     print(f"{'time per plan step, smallest -> largest':44s} {1e3 * first_rate:7.1f}->{1e3 * last_rate:.1f} ms "
           f"(linear or better if it does not grow)")
+    if not args.quick:
+        print("\nthe family as first posed, dishes shared round robin (one solve each; failing rows are the result):")
+        for foods in sizes:
+            row = measure(foods, 1, shared=True)
+            print(f"{foods:5d} {row['plan_length']:6d} {row['total_s']:8.3f}  {row['success']} {row['why']}", flush=True)
     print(f"figure: {args.figure}; wall time {time.perf_counter() - began:.1f} s")
     return 0
 

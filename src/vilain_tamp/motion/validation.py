@@ -185,23 +185,16 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
                 return max(coarse(q0, q1), int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / angle_step)))
         path = [np.asarray(q, float) for q in seg.waypoints]
         covered += 1 + sum(max(1, int(resolution(qa, qb))) for qa, qb in zip(path, path[1:]))
+        query = world.validity(scoped, robot) if exhaustive else world.clearance(scoped, robot)
+
+        def counted(q: np.ndarray, query=query):
+            nonlocal checks
+            checks += 1
+            return query(q)
+
         if exhaustive:
-            is_free = world.validity(scoped, robot)
-
-            def counted_free(q: np.ndarray) -> bool:
-                nonlocal checks
-                checks += 1
-                return is_free(q)
-
-            bad = first_invalid(path, counted_free, resolution)
+            bad = first_invalid(path, counted, resolution)
         else:
-            clearance = world.clearance(scoped, robot)
-
-            def counted(q: np.ndarray):
-                nonlocal checks
-                checks += 1
-                return clearance(q)
-
             bad = first_blocked(path, counted, resolution, world.travel(scoped, robot))
         if bad is not None:
             pairs = world.colliding_pairs(scoped.with_joints(robot, bad))

@@ -67,7 +67,6 @@ class InflatedModel:
     """
 
     def __init__(self, original: mujoco.MjModel, margins: tuple[float, ...] = LINK_MARGINS) -> None:
-        self.original = original
         self.margins = np.asarray(margins, float)
         self.model = copy.copy(original)
         # a mesh or height field has no stand-in here; explicit <pair>s carry margins of their own
@@ -84,7 +83,7 @@ class InflatedModel:
             geoms = original.geom_bodyid == body
             if first >= 0 and count and geoms.any():
                 self.model.bvh_aabb[first:first + count, 3:] += float(grow[geoms].max())
-        self._solid = (original.geom_contype != 0) | (original.geom_conaffinity != 0)
+        self._solid = solid_geoms(original)
         self._for: np.ndarray | None = None
         self._turned: tuple | None = None  # moving boxes whose capsule lies along x or y, and how to turn them
 
@@ -189,15 +188,18 @@ def body_links(model: KitchenModel, state: WorldState, robot: str) -> np.ndarray
     return out
 
 
+def solid_geoms(m: mujoco.MjModel) -> np.ndarray:
+    """Boolean over geoms: those that take part in collisions (visual geoms have no type bits)."""
+    return (m.geom_contype != 0) | (m.geom_conaffinity != 0)
+
+
 def unbounded_movers(model: KitchenModel, links: np.ndarray) -> list[str]:
     """Bodies with collision geometry that ride on a moving body in the kinematic tree but are
     not among `links` (so no lever arm bounds how far they move): none in the kitchen models; a
     clearance is given only when there are none (`CollisionChecker.arm_clearance`)."""
     m = model.mj
     solid = np.zeros(m.nbody, dtype=bool)
-    for g in range(m.ngeom):
-        if m.geom_contype[g] or m.geom_conaffinity[g]:
-            solid[model.geom_body[g]] = True
+    solid[model.geom_body[solid_geoms(m)]] = True
     out = []
     for body in range(1, m.nbody):
         if links[body] != STILL or not solid[body]:

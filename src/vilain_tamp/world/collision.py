@@ -27,7 +27,7 @@ from vilain_tamp.world.clearance import (EXACT_BELOW, SLACK, InflatedModel, body
                                          unbounded_movers)
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.model_robots import default_allowed_link_pairs
-from vilain_tamp.world.mjsync import StateWriter
+from vilain_tamp.world.mjsync import ArmMotion, StateWriter
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["AllowedCollisionMatrix", "CollisionChecker", "CollisionPair"]
@@ -210,14 +210,9 @@ class CollisionChecker:
         mj_collision. The allowed-contact mask does not depend on joints: it is `state`'s.
         """
         motion = self._writer.arm_motion(state, robot)
-        writer, data = self._writer, self._d
 
         def is_valid(q: np.ndarray) -> bool:
-            q = _joint_values(q, robot)
-            if self._held is not state or (self._moved is not None and self._moved != robot):
-                self.load(state)
-            self._moved = robot
-            writer.write_arm(motion, q, data)
+            self._place_arm(state, motion, _joint_values(q, robot))
             return self._free_as_loaded(state)
 
         return is_valid
@@ -236,7 +231,7 @@ class CollisionChecker:
         inflated = self._inflated
         rows, movers, blocked, walkable = self._clearance_plan(state, robot)
         motion = self._writer.arm_motion(state, robot)
-        writer, data = self._writer, self._d
+        data = self._d
         # every answer is a lower bound less SLACK, the margins too (MuJoCo's tolerances also
         # decide whether a pair counts as closer than its margin); read-only, as they are shared
         far = _frozen(np.maximum(inflated.margins - SLACK, 0.0) if walkable else np.zeros(6))
@@ -247,10 +242,7 @@ class CollisionChecker:
             q = _joint_values(q, robot)
             if blocked:
                 return collision
-            if self._held is not state or (self._moved is not None and self._moved != robot):
-                self.load(state)
-            self._moved = robot
-            writer.write_arm(motion, q, data)
+            self._place_arm(state, motion, q)
             if not walkable:  # what the stand-ins do not cover: the plain verdict, no skipping
                 return far if self._free_as_loaded(state) else collision
             inflated.collide(movers, data)
@@ -285,6 +277,14 @@ class CollisionChecker:
             cached = ((pair_rows(allowed, links, self._geom_body), links[self._geom_body], blocked, walkable), self)
             state._cache[key] = cached
         return cached[0]
+
+    def _place_arm(self, state: WorldState, motion: ArmMotion, q: np.ndarray) -> None:
+        """Make the MjData hold `state` with `motion.robot` at `q`: the state is written again
+        only when another query wrote something else in between, then only the arm moves."""
+        if self._held is not state or (self._moved is not None and self._moved != motion.robot):
+            self.load(state)
+        self._moved = motion.robot
+        self._writer.write_arm(motion, q, self._d)
 
     def _free_as_loaded(self, state: WorldState) -> bool:
         """The verdict for what the MjData holds now (kinematics done), judged with `state`'s mask."""
