@@ -1,12 +1,15 @@
 # The two entry points of the README: `make demo` and `make test`. Both set up .venv first.
 # `make fuzz` runs the fuzz suite (tests/fuzz) with thousands of generated inputs and prints the counts.
+# `make lock` re-resolves requirements.lock after a change to pyproject.toml, keeping every pin it can;
+# `make lock UPGRADE=1` moves every pin to the newest release pyproject.toml allows.
+# `make test-latest` runs the suite in .venv-latest with the newest releases pyproject.toml allows.
 VENV := .venv
 STAMP := $(VENV)/.installed
 export MUJOCO_GL ?= egl
 
-.PHONY: setup demo test fuzz bench clean
+.PHONY: setup demo test test-latest lock fuzz bench clean
 
-$(STAMP): pyproject.toml scripts/setup.sh
+$(STAMP): pyproject.toml requirements.lock scripts/setup.sh
 	bash scripts/setup.sh
 	touch $(STAMP)
 
@@ -22,6 +25,31 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(COMPILE)
 	$(VENV)/bin/python -m pytest -q -n 2  # two workers: the machines have two cores
+
+# The newest releases pyproject.toml allows, in their own environment (never .venv): what a new
+# release of a dependency changes shows here, on purpose, before anyone raises a pin.
+LATEST := .venv-latest
+test-latest:
+	rm -rf $(LATEST)
+	$${PYTHON:-python3} -m venv $(LATEST)
+	$(LATEST)/bin/python -m pip install -q --upgrade pip
+	$(LATEST)/bin/python -m pip install -q --upgrade -e '.[test]'
+	@echo "== newer than requirements.lock:"; $(LATEST)/bin/python scripts/lock_check.py --installed
+	$(LATEST)/bin/python -m compileall -q src
+	VILAIN_ENVIRONMENT=latest $(LATEST)/bin/python -m pytest -q -n 2
+
+# uv resolves the lock (universal, with every distribution's hash); pip installs it (scripts/setup.sh).
+UV_VERSION := 0.13.15
+TOOLS := .venv-tools
+UV := $(TOOLS)/bin/uv
+UPGRADE ?=
+$(UV):
+	$${PYTHON:-python3} -m venv $(TOOLS)
+	$(TOOLS)/bin/python -m pip install -q uv==$(UV_VERSION) packaging
+lock: $(UV)
+	$(UV) pip compile pyproject.toml requirements/build.in --extra test --generate-hashes --universal \
+		--python-version 3.11 --custom-compile-command "make lock" --quiet -o requirements.lock $(if $(UPGRADE),--upgrade)
+	$(TOOLS)/bin/python scripts/lock_check.py --pyproject
 
 # FUZZ_SCALE multiplies every example count (0.1 for a quick trial); FUZZ_SEED makes a run repeatable.
 FUZZ_SCALE ?= 1
@@ -40,4 +68,4 @@ bench: $(STAMP)
 		echo "== $$b $$extra"; $(VENV)/bin/python $$b $$extra || exit 1; done
 
 clean:
-	rm -rf $(VENV) build src/*.egg-info .pytest_cache
+	rm -rf $(VENV) $(LATEST) $(TOOLS) build src/*.egg-info .pytest_cache

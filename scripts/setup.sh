@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Sets up .venv with everything vilain-tamp needs, system libraries included.
-# Idempotent: safe to run again; the Makefile calls it when pyproject.toml changes.
+# Sets up .venv with exactly what requirements.lock pins (hashes checked), system libraries included.
+# Idempotent: safe to run again; the Makefile calls it when pyproject.toml or the lock changes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,8 +21,17 @@ if ! ldconfig -p 2>/dev/null | grep -qE 'libEGL\.so\.1|libOSMesa\.so'; then
 fi
 
 [ -x .venv/bin/python ] || "$PYTHON" -m venv .venv
-.venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test]'
+# Every distribution at the locked version, nothing resolved on the day (--no-deps: the lock is whole),
+# then the package itself, built with the locked setuptools instead of the newest one.
+.venv/bin/python -m pip install -q --require-hashes --no-deps -r requirements.lock
+.venv/bin/python -m pip install -q --no-deps --no-build-isolation -e .
+# What an earlier lock installed and this one no longer lists goes, so .venv is the lock and no more.
+extraneous=$(.venv/bin/python scripts/lock_check.py --extraneous)
+if [ -n "$extraneous" ]; then
+  echo "removing what requirements.lock no longer lists: $(echo $extraneous)"
+  .venv/bin/python -m pip uninstall -q -y $extraneous
+fi
+.venv/bin/python -m pip check >/dev/null
 # Byte-compile our sources now: where PYTHONDONTWRITEBYTECODE is set (as on the CI machines) no
 # run would write them, and every process would compile the package again (measured: a whole
 # `vilain-tamp run` process 0.89 s without, 0.67 s with them).
