@@ -1,4 +1,6 @@
-"""The records every layer shares: failures, feedback and their kinds, as enums and dataclasses.
+"""The records every layer shares: failures, feedback and their kinds, as enums and dataclasses,
+and the environment fingerprint every record names (`environment_probe.current_environment()`
+collects this process's).
 
 `motion` writes failures and feedback, `tamp` adds the task planner's, `interpreter` reads them to
 revise a problem, `execution` adds its own, `pipeline` stores them. Keeping the vocabulary here,
@@ -6,11 +8,13 @@ below all of them, means none of them has to import another to speak it. This pa
 nothing of vilain_tamp but `errors`.
 """
 
+from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.skills import ExecutionClass
 
 __all__ = [
+    "EnvironmentFingerprint",
     "ExecutionClass",
     "Failure",
     "FailureKind",
