@@ -90,3 +90,8 @@ def test_run_execute_corrects_at_the_task_level_and_writes_every_round(tmp_path,
     assert [r["execution"]["success"] for r in rounds] == [False, True]
     assert rounds[0]["correction"]["record"]["plan"][0] == "(pick a_bot apple cutting_board)"
     assert rounds[0]["execution"]["feedback"]["kind"] == "execution_failure"
+    from vilain_tamp.contract.environment_probe import current_environment
+
+    here = current_environment().to_dict()  # every record in execution.json names its environment
+    assert [r["execution"]["environment"] for r in rounds] == [here, here]
+    assert rounds[0]["correction"]["record"]["environment"] == here

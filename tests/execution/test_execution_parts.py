@@ -80,6 +80,9 @@ def test_the_execute_command_plans_executes_and_writes_the_record(tmp_path, caps
     assert "replan before step 1" in printed and "goal (At apple plate) holds on the physical end state" in printed
     data = json.loads(out.read_text())
     assert data["success"] and data["replans"][0]["success"] and data["disturbances"]["move"] == 0.04
+    from vilain_tamp.contract.environment_probe import current_environment
+
+    assert data["environment"] == current_environment().to_dict()
 
 
 def test_the_execute_command_refuses_bad_input_in_one_line(capsys):

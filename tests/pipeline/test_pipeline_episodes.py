@@ -67,6 +67,9 @@ def test_run_on_a_hand_written_scene(tmp_path, capsys):
     assert code == 0 and out["success"]
     assert out["plan"][-1].startswith("(place") and out["plan"][-1].endswith("tomato bowl)")
     assert out["goal_reached_on_ground_truth"] is None
+    from vilain_tamp.contract.environment_probe import current_environment
+
+    assert out["environment"] == current_environment().to_dict()  # run --json names its environment
 
 
 @pytest.mark.parametrize("args, expected", [

@@ -177,6 +177,7 @@ def summary(record: EpisodeRecord) -> dict:
         "failure_mode": record.failure_mode,
         "error": record.error,
         "stop": record.stop,
+        "environment": record.environment.to_dict() if record.environment is not None else None,
     }
 
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from vilain_tamp.benchmark.dataset import load_problem
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.evaluation.execution_sweep import execute_verified
 from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
@@ -35,6 +36,7 @@ from vilain_tamp.pipeline import perception as _perception, run as _run, solutio
 from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: E402,F401
 
 _fd_fast.preload()
+current_environment()  # collected once in the fork server: every child's records name it at no cost
 
 try:  # warm import only: no OMPL state is created here
     from ompl import base as _ob, geometric as _og, util as _ou  # noqa: F401

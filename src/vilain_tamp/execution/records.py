@@ -1,10 +1,13 @@
-"""What one execution did, as plain data (JSON via `ExecutionRecord.to_dict`)."""
+"""What one execution did, as plain data (JSON via `ExecutionRecord.to_dict`), in the environment
+of the process that ran it (contract/environment.py)."""
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from vilain_tamp.contract.environment import EnvironmentFingerprint
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.execution.disturb import DisturbanceEvent
 from vilain_tamp.execution.effects import ExecutionFailure
 from vilain_tamp.execution.observe import ObservationRecord
@@ -92,6 +95,7 @@ class ExecutionRecord:
     time: dict[str, float] = field(default_factory=dict)  # where the wall time went
     video: str | None = None
     feedback: dict[str, Any] | None = None  # the first failure in the three feedback levels (feedback.py)
+    environment: EnvironmentFingerprint = field(default_factory=current_environment)
     #: the world as last observed (a WorldState), for a task-level correction; not part of the JSON
     final_belief: Any = field(default=None, repr=False, compare=False)
 
@@ -103,6 +107,7 @@ class ExecutionRecord:
             self.final_belief = belief
         data.pop("final_belief")
         data["observations"] = [o.to_dict() for o in self.observations]
+        data["environment"] = self.environment.to_dict()
         return data
 
     def perception_error(self) -> dict[str, float]:

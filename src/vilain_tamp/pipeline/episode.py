@@ -4,7 +4,9 @@ An episode record holds the inputs (instruction, scene, settings), every attempt
 plan, feedback and timings, and the verdict. It is enough to replay the episode: the same
 inputs and seed give the same record (up to wall times). The verified solution's trajectories
 go to a sidecar file the record names (`trajectories_file`, pipeline/solution.py), so a stored
-episode can be executed without planning its motions again.
+episode can be executed without planning its motions again. Every record names the environment
+it was made in (`environment`, contract/environment.py); one read from a file written before
+records did has None there: unknown.
 """
 
 from __future__ import annotations
@@ -13,6 +15,9 @@ import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, ClassVar
+
+from vilain_tamp.contract.environment import EnvironmentFingerprint
+from vilain_tamp.contract.environment_probe import current_environment
 
 RECORD_VERSION = 1
 
@@ -80,18 +85,25 @@ class EpisodeRecord:
     stop: dict[str, Any] | None = None
     #: the sidecar file (beside this record) holding the verified solution's trajectories, or null
     trajectories_file: str | None = None
+    #: the environment of the process that made the record (None: read from a record without one)
+    environment: EnvironmentFingerprint | None = field(default_factory=current_environment)
     version: int = RECORD_VERSION
     #: the verified solution's trajectories document (pipeline/solution.py), in memory only: `write`
     #: puts it in the sidecar file and names that file in `trajectories_file`
     solution: ClassVar[dict[str, Any] | None] = None
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        data = asdict(self)
+        data["environment"] = self.environment.to_dict() if self.environment is not None else None
+        return data
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> "EpisodeRecord":
+        """A record from its JSON form; a malformed `environment` is a ValueError naming the field."""
         fields = dict(data)
         fields["attempts"] = [Attempt(**a) for a in data.get("attempts", [])]
+        environment = data.get("environment")  # absent in records written before it existed: unknown
+        fields["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None
         return EpisodeRecord(**fields)
 
     def write(self, path: str | Path) -> Path:
