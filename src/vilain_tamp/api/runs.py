@@ -202,6 +202,7 @@ def evaluate(
     address: str | None = None,
     motion_time_s: float = 30.0,
     resume: bool = False,
+    allow_environment_change: bool = False,
     report_only: bool = False,
     show_progress: bool = False,
     model: str | None = None,
@@ -219,10 +220,12 @@ def evaluate(
     Each episode runs in a fresh process and is appended to out/results.jsonl at once (its record
     to out/episodes/); out/summary.json and out/report.md (with figures) are then rebuilt from
     results.jsonl, with out/index.html and a page per episode. `resume` continues an interrupted
-    sweep; `report_only` only rebuilds. `backend` "ray" runs the episodes as Ray tasks (the `ray`
-    extra; on the cluster at `address`, else on a local one started for the sweep; docs/ray.md),
-    with the same results as "local". Methods that cannot run (no model endpoint, say) are left
-    out and listed in `refused`; when none can run, `InputError`.
+    sweep (refused with `InputError` when this environment differs from the sweep's in the code,
+    Python or an engine's version, unless `allow_environment_change`); `report_only` only rebuilds.
+    `backend` "ray" runs the episodes as Ray tasks (the `ray` extra; on the cluster at `address`,
+    else on a local one started for the sweep; docs/ray.md), with the same results as "local".
+    Methods that cannot run (no model endpoint, say) are left out and listed in `refused`; when
+    none can run, `InputError`.
     """
     from vilain_tamp.benchmark.dataset import TASKS, resolve_root, tasks_in
     from vilain_tamp.evaluation import SweepGrid, default_workers, expand, run_sweep, split_runnable
@@ -272,7 +275,8 @@ def evaluate(
         raise InputError("the sweep has no episodes")
     local = backend == "local"
     outcome = run_sweep(jobs, folder, workers=workers or default_workers() if local else workers, resume=resume,
-                        show_progress=show_progress, backend=backend, address=address)
+                        show_progress=show_progress, backend=backend, address=address,
+                        allow_environment_change=allow_environment_change)
     outputs = _rebuilt(folder, root)
     return Evaluation(folder, outputs.summary, outputs.summary_path, outputs.report_path, outcome, tuple(refused))
 

@@ -34,7 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "DIR/index.html, a page with the report and a sortable, filterable row per episode linking to its record (or "
         "its page when one was written beside it), is written with them. One sweep at a time per DIR: a second exits "
         "2 naming the PID of the first (DIR/.lock). --resume moves lines "
-        "of results.jsonl that do not read (a write cut short by a kill) to results.jsonl.torn.",
+        "of results.jsonl that do not read (a write cut short by a kill) to results.jsonl.torn, and refuses (exit 2) "
+        "when the environment differs from the sweep's in what decides results (DIR/environment.json: the code, "
+        "Python, MuJoCo, OMPL, Fast Downward, unified-planning, numpy, openai; not the platform or CPU).",
         conflict_handler="resolve")
     sweep = parser.add_argument_group("the sweep")
     sweep.add_argument("--tasks", default="all", help="comma-separated benchmark tasks, or all (default)")
@@ -80,6 +82,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     output.add_argument("--out", required=True, metavar="DIR", type=output_dir,
                         help="where results.jsonl, episodes/, summary.json and report.md go")
     output.add_argument("--resume", action="store_true", help="skip the episodes already in DIR/results.jsonl")
+    output.add_argument("--allow-environment-change", action="store_true",
+                        help="with --resume: go on although this environment differs from the sweep's "
+                        "(DIR/environment.json) in the code, Python or an engine's version; summary.json then "
+                        "lists both")
     output.add_argument("--report-only", action="store_true",
                         help="only rebuild summary.json, report.md and index.html from DIR/results.jsonl")
     output.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -271,7 +277,8 @@ def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None,
 
     try:
         outcome = run_sweep(jobs, out, workers=workers, resume=args.resume, show_progress=not args.no_progress,
-                            backend=args.backend, address=args.address)
+                            backend=args.backend, address=args.address,
+                            allow_environment_change=args.allow_environment_change)
     except KeyboardInterrupt:
         import gc
 
@@ -279,6 +286,8 @@ def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None,
         print(f"vilain-tamp eval: interrupted; finished episodes are in {out / 'results.jsonl'}: "
               "rerun with --resume to continue", file=sys.stderr)
         return 130
+    if outcome.environment_note:
+        print(f"vilain-tamp eval: note: {outcome.environment_note}", file=sys.stderr)
     results = out / "results.jsonl"
     _print_listed([s.message(results, f"moved to {results}{TORN_SUFFIX}") for s in outcome.moved_aside],
                   "unreadable lines moved aside")

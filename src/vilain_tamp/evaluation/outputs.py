@@ -13,6 +13,7 @@ from vilain_tamp.evaluation.prices import sweep_prices
 from vilain_tamp.evaluation.report import write_report
 from vilain_tamp.evaluation.results_file import RESULTS_NAME, SkippedLine, read_results
 from vilain_tamp.evaluation.summary import Summary, summarize
+from vilain_tamp.evaluation.sweep_environment import sweep_environments
 
 SUMMARY_NAME = "summary.json"
 
@@ -32,10 +33,12 @@ def rebuild(out: Path, benchmark: str | Path | None = None) -> Outputs:
 
     `benchmark` is the directory the sweep ran on (None: the packaged benchmark); the report
     lists that benchmark's problems posed as infeasible. A price table the sweep was given
-    (out/prices.json, from `--prices`) adds the costs.
+    (out/prices.json, from `--prices`) adds the costs. The environments are the sweep's
+    (out/environment.json), not this process's: a rebuild elsewhere still describes the sweep.
     """
     results = read_results(out / RESULTS_NAME)
     summary = summarize(results.lines, [s.number for s in results.skipped], sweep_prices(out))
+    summary.environments = sweep_environments(out, has_results=bool(results.lines or results.skipped))
     out.mkdir(parents=True, exist_ok=True)
     summary_path = summary.write(out / SUMMARY_NAME)
     report_path = write_report(summary, out, benchmark=benchmark)

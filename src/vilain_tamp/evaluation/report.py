@@ -189,6 +189,7 @@ def render_report(summary: Summary, figures: dict[str, Path], benchmark: str | P
            f"{summary.episodes} episodes over {len(dict.fromkeys(tasks))} tasks, "
            f"{len({r.setting() for r in summary.rows})} settings (method, interpreter, N_CP,max, ICL). "
            "Rebuild with `vilain-tamp eval --out DIR --report-only`; numbers are in summary.json.", ""]
+    out += _environment_paragraph(summary)
     if any(r.interpreter == "rules" for r in summary.rows):
         out += [RULES_NOTE, ""]
     if poses and poses.get("poses") == "perceived":
@@ -210,6 +211,19 @@ def render_report(summary: Summary, figures: dict[str, Path], benchmark: str | P
             + label_section(summary.labels, len(summary.models()) > 1) + _kinds_section(summary, benchmark)
             + _quality_section(summary) + usage_section(summary) + execution_section(summary.execution, figures.get("execution")))
     return "\n".join(out)
+
+
+def _environment_paragraph(summary: Summary) -> list[str]:
+    """Where the episodes ran (summary.json's "environments"); several only after an allowed resume."""
+    described = [e.describe() if e is not None else "unknown (episodes recorded before sweeps kept their environment)"
+                 for e in summary.environments]
+    if not described:
+        return []
+    if len(described) == 1:
+        return [f"Environment: {described[0]}.", ""]
+    listed = "; ".join(f"({i}) {text}" for i, text in enumerate(described, 1))
+    return [f"Environments: the sweep was resumed in another environment, so its episodes ran in {len(described)}, "
+            f"and the numbers below pool them: {listed}.", ""]
 
 
 def _kinds_section(summary: Summary, benchmark: str | Path | None = None) -> list[str]:

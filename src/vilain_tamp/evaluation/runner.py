@@ -10,6 +10,9 @@ both written before the line. Killing the sweep loses only the episodes in fligh
 skips every key already in results.jsonl and first moves its unreadable lines aside
 (results.jsonl.torn).
 The whole run holds the directory's `SweepLock`, so two sweeps never write one results file.
+Before any episode runs, the sweep is pinned to this process's environment (environment.json,
+evaluation/sweep_environment.py): a resume in an environment that would change the results is
+refused unless allowed.
 
 Where the episodes run is the backend's business: `local` (this module: a process pool on this
 machine) or `ray` (evaluation/ray_backend.py: Ray tasks on a cluster). Either hands each finished
@@ -26,12 +29,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation.execution_sweep import EXECUTIONS_SUFFIX
 from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.evaluation.progress import SweepProgress
 from vilain_tamp.evaluation.result_line import ResultLine
+from vilain_tamp.evaluation.sweep_environment import pin_environment
 from vilain_tamp.workers import default_workers, fresh_process_pool, stop_pool
 from vilain_tamp.evaluation.results_file import (
     RESULTS_NAME,
@@ -63,6 +68,7 @@ class SweepOutcome:
     wall_s: float = 0.0
     moved_aside: list[SkippedLine] = field(default_factory=list)  # unreadable lines moved to results.jsonl.torn
     ran_on: str = ""  # where the episodes ran, for the closing line ("with 2 workers", "on Ray ...")
+    environment_note: str | None = None  # a resume added an environment to the sweep's (environment.json)
 
 
 def pending_jobs(jobs: list[EpisodeJob], existing: ReadResults, resume: bool, results_path: Path) -> list[EpisodeJob]:
@@ -177,13 +183,16 @@ def _with_workers(workers: int) -> str:
 
 
 def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool,
-              show_progress: bool = True, backend: str = "local", address: str | None = None) -> SweepOutcome:
+              show_progress: bool = True, backend: str = "local", address: str | None = None,
+              allow_environment_change: bool = False) -> SweepOutcome:
     """Run every job not yet in out/results.jsonl and append each as it finishes.
 
     `backend` is where the episodes run: "local" (`workers` processes, default the CPUs here) or
     "ray" (Ray tasks: on the cluster at `address`, else on a local cluster of `workers` CPUs
     started for the sweep; docs/ray.md). The results do not depend on it.
     Holds out/.lock throughout: raises `InputError` naming the PID of another sweep holding it.
+    A resume whose environment differs from the sweep's in what decides results raises `InputError`
+    naming the difference, unless `allow_environment_change` (out/environment.json then lists both).
     """
     if backend not in BACKENDS:
         raise InputError(f"unknown backend {backend!r} (backends: {', '.join(BACKENDS)})")
@@ -195,19 +204,23 @@ def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume:
         require_ray()
     with SweepLock(out):
         return _run_sweep(jobs, out, workers=workers, resume=resume, show_progress=show_progress, backend=backend,
-                          address=address)
+                          address=address, allow_environment_change=allow_environment_change)
 
 
 def _run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool, show_progress: bool,
-               backend: str, address: str | None) -> SweepOutcome:
+               backend: str, address: str | None, allow_environment_change: bool) -> SweepOutcome:
+
     started = time.perf_counter()
     results_path = out / RESULTS_NAME
     existing = read_results(results_path)
     todo = pending_jobs(jobs, existing, resume, results_path)
+    pinned = pin_environment(out, current_environment(), has_results=bool(existing.lines or existing.skipped),
+                             will_run=bool(todo), allow_change=allow_environment_change)
     keys = {job.key for job in jobs}
     earlier = [line for line in existing.lines if line.key in keys]
     outcome = SweepOutcome(planned=len(jobs), already_done=len(jobs) - len(todo))
     outcome.ran_on = "on Ray" if backend == "ray" else _with_workers(workers or default_workers())
+    outcome.environment_note = pinned.note
     if existing.skipped:  # resuming (pending_jobs refuses otherwise): leave a clean file behind
         outcome.moved_aside = repair_results(results_path)
     out.mkdir(parents=True, exist_ok=True)

@@ -19,7 +19,9 @@ setting names its `model`, and the models never pool. `model_usage` of a row hol
 tokens (spent ones too); with a price table (evaluation/prices.py) also their `cost`. summary.json
 ends with the whole sweep's usage (and cost) under "model_usage". Under "labels" it has the rows of
 success per feasibility label (evaluation/label_summary.py), where an infeasible problem counts as
-answered correctly when the system reports it infeasible.
+answered correctly when the system reports it infeasible. Under "environments" it lists the
+environments the sweep's episodes ran in (evaluation/sweep_environment.py): one, unless a resume
+was allowed to change it; null for episodes from before sweeps recorded theirs.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Iterable
 
+from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.evaluation.execution_summary import ExecutionRow, execution_rows
 from vilain_tamp.evaluation.keys import task_rank
 from vilain_tamp.evaluation.label_summary import LabelRow, label_rows, model_unavailable
@@ -101,9 +104,12 @@ class Summary:
     model_usage: dict[str, Any] | None = None  # the whole sweep's calls, tokens (and cost with a price table)
     prices: Prices | None = None  # the price table the costs were computed with
     labels: list[LabelRow] = field(default_factory=list)  # success per feasibility label
+    #: where the episodes ran, in order of first use (None: unknown, episodes from before it was recorded)
+    environments: tuple[EnvironmentFingerprint | None, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         data = {"version": SUMMARY_VERSION, "episodes": self.episodes, "skipped_lines": self.skipped_lines,
+                "environments": [e.to_dict() if e is not None else None for e in self.environments],
                 "rows": [row.to_dict() for row in self.rows]}
         if self.execution:
             data["execution"] = [row.to_dict() for row in self.execution]
