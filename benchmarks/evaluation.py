@@ -19,6 +19,7 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from vilain_tamp.benchmark.dataset import TASKS  # noqa: E402
+from vilain_tamp.contract.environment_probe import current_environment  # noqa: E402
 from vilain_tamp.evaluation import SweepGrid, default_workers, expand, read_results, rebuild, run_sweep  # noqa: E402
 from vilain_tamp.pipeline.methods import MethodSettings  # noqa: E402
 
@@ -37,6 +38,7 @@ def main() -> None:
     parser.add_argument("--max-cp", default="0,3", help="N_CP,max values (default 0,3)")
     parser.add_argument("--keep", metavar="DIR", help="write the sweep here instead of a temporary directory")
     args = parser.parse_args()
+    print(f"environment: {current_environment().describe()}")
     max_cps = tuple(sorted({int(v) for v in args.max_cp.split(",")}))
 
     with tempfile.TemporaryDirectory(prefix="vilain-eval-") as scratch:

@@ -14,6 +14,7 @@ import statistics
 import time
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.execution.disturb import Disturbances
 from vilain_tamp.execution.executor import ExecutionSettings, Executor
@@ -27,6 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
     args = parser.parse_args(argv)
+    print(f"environment: {current_environment().describe()}")
     runs = 2 if args.quick else 5
     looks = 5 if args.quick else 20
 

@@ -17,6 +17,7 @@ import time
 from collections import Counter
 
 from vilain_tamp.benchmark.dataset import list_problems
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 from vilain_tamp.symbolic.domain import load_domain
@@ -33,6 +34,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=None)
     parser.add_argument("--max-cp", default="0,3", help="comma-separated N_CP,max values")
     args = parser.parse_args()
+    print(f"environment: {current_environment().describe()}")
     levels = [float(v) for v in args.noise.split(",")]
     max_cps = [int(v) for v in args.max_cp.split(",")]
     seeds = args.seeds or (2 if args.quick else 5)

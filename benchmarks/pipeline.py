@@ -11,11 +11,13 @@ import time
 from collections import defaultdict
 
 from vilain_tamp.benchmark.dataset import list_problems
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 
 def main() -> None:
+    print(f"environment: {current_environment().describe()}")
     began = time.perf_counter()
     results: dict[tuple[str, int], list[bool]] = defaultdict(list)
     times: list[float] = []

@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.benchmark.catalogue import food_item, scene_dict
 from vilain_tamp.symbolic import plan_cache
 from vilain_tamp.symbolic.domain import load_domain
@@ -141,6 +142,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--figure", type=Path, default=Path("out/scaling.png"))
     parser.add_argument("--quick", action="store_true", help="sizes 1, 2 and 4 only, one timed solve each")
     args = parser.parse_args(argv)
+    print(f"environment: {current_environment().describe()}")
     began = time.perf_counter()
     sizes = [n for n in (1, 2, 4) if n <= args.foods] if args.quick else list(range(1, min(8, args.foods) + 1))
     repeat = 1 if args.quick else max(1, args.repeat)

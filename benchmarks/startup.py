@@ -20,6 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from vilain_tamp.contract.environment_probe import current_environment
+
 TARGET_HELP_S = 0.3
 TARGET_RUN_S = 0.8
 HEAVY = ("mujoco", "ompl", "unified_planning", "openai")
@@ -58,6 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeat", type=int, default=9, help="processes per measurement (median taken)")
     parser.add_argument("--quick", action="store_true", help="5 processes per measurement")
     args = parser.parse_args(argv)
+    print(f"environment: {current_environment().describe()}")
     repeat = 5 if args.quick else args.repeat
     cli = _cli()
     with tempfile.TemporaryDirectory(prefix="vilain-startup-") as scratch:

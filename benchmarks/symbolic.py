@@ -14,6 +14,7 @@ import statistics
 import time
 from typing import Callable
 
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.symbolic import (
     example_problem_path,
     list_example_problems,
@@ -40,6 +41,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="runs per measurement (default 5)")
     args = parser.parse_args()
+    print(f"environment: {current_environment().describe()}")
     repeats = max(1, args.repeats)
     domain = load_domain()
 

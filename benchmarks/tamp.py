@@ -15,6 +15,7 @@ import time
 from collections import defaultdict
 
 from vilain_tamp.benchmark.dataset import list_problems
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.planner import plan
 from vilain_tamp.motion.world_view import MAX_TRAVEL
@@ -26,6 +27,7 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--max-travel", type=float, default=MAX_TRAVEL, help="validation resolution in metres")
     args = parser.parse_args()
+    print(f"environment: {current_environment().describe()}")
     domain = load_domain()
     cache = KitchenCache(max_travel=args.max_travel)
     replay: dict[str, list[float]] = defaultdict(list)

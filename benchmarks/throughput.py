@@ -25,6 +25,8 @@ import sys
 import time
 from pathlib import Path
 
+from vilain_tamp.contract.environment_probe import current_environment
+
 CLI = [sys.executable, "-m", "vilain_tamp"]
 
 
@@ -70,6 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--work", type=Path, default=Path("out/bench-throughput"))
     parser.add_argument("--quick", action="store_true", help="40 problems instead of --n")
     args = parser.parse_args(argv)
+    print(f"environment: {current_environment().describe()}")
     n = 40 if args.quick else args.n
     args.work.mkdir(parents=True, exist_ok=True)
     benchmark, generate_s = generated(args.work, args.task, n, args.seed, args.workers)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 
 from symbolic import median_time  # benchmarks/symbolic.py: the scripts run from this folder
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.symbolic import load_domain, validate_problem
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES
 
@@ -42,6 +43,7 @@ def main() -> None:
                         help=f"object counts with one fact each (default {DEFAULT_FACT_SIZES})")
     parser.add_argument("--repeats", type=int, default=3, help="runs per measurement (default 3)")
     args = parser.parse_args()
+    print(f"environment: {current_environment().describe()}")
     series = {False: [int(size) for size in args.sizes.split(",")],
               True: [int(size) for size in args.fact_sizes.split(",")]}
     repeats = max(1, args.repeats)

@@ -14,6 +14,7 @@ import time
 import numpy as np
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.world.collision import CollisionChecker
 from vilain_tamp.world.model import build_model
 from vilain_tamp.world.pose import from_xyz_yaw, rot_x
@@ -37,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
     args = parser.parse_args(argv)
+    print(f"environment: {current_environment().describe()}")
     repeat = 500 if args.quick else 5000
 
     scene = resolve_scene("slice_serve_cucumber")

@@ -17,6 +17,9 @@ from vilain_tamp.contract import EnvironmentFingerprint
 from vilain_tamp.contract.environment import RESULT_FIELDS
 from vilain_tamp.contract.environment_probe import current_environment
 
+BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
+
+
 def test_the_running_environment_is_collected_once_and_names_the_engines() -> None:
     environment = current_environment()
     assert current_environment() is environment  # cached per process
@@ -94,3 +97,11 @@ def test_a_fingerprint_holds_no_host_user_path_or_key() -> None:
     private = {socket.gethostname(), getpass.getuser(), str(Path.home()), os.getcwd()}
     private |= {value for name, value in os.environ.items() if "KEY" in name or "TOKEN" in name}
     assert not private & {value for value in data.values() if isinstance(value, str)}
+
+
+def test_every_benchmark_prints_the_environment() -> None:
+    scripts = sorted(BENCHMARKS.glob("*.py"))
+    assert scripts
+    line = 'print(f"environment: {current_environment().describe()}")'
+    silent = [script.name for script in scripts if line not in script.read_text()]
+    assert not silent, f"benchmarks that do not print their environment first: {silent}"
