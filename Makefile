@@ -32,7 +32,7 @@ LATEST := .venv-latest
 test-latest:
 	rm -rf $(LATEST)
 	$${PYTHON:-python3} -m venv $(LATEST)
-	$(LATEST)/bin/python -m pip install -q --upgrade pip
+	$(LATEST)/bin/python -m pip install -q --upgrade pip setuptools wheel
 	$(LATEST)/bin/python -m pip install -q --upgrade -e '.[test]'
 	@echo "== newer than requirements.lock:"; $(LATEST)/bin/python scripts/lock_check.py --installed
 	$(LATEST)/bin/python -m compileall -q src
