@@ -79,6 +79,40 @@ def test_limit_bounds_backtracking_and_budget_stops_search():
     endless = Serial("plan", [choices("g", range(10**6)), require(lambda p: False, "no")])
     result = plan_stages(endless, InterfaceState(None), max_attempts=50)
     assert not result.success and "attempt limit" in result.budget_exhausted
+    assert result.stop_reason == "stage_attempts" and result.attempts == 51
+
+
+def _querying(queries: list[int], per_check: int):
+    """`require` that also counts `per_check` collision queries in `queries[0]` per call."""
+    check = require(lambda p: False, "no")
+    inner = check._fn
+
+    def fn(stage, state, ctx):
+        queries[0] += per_check
+        yield from inner(stage, state, ctx)
+
+    check._fn = fn
+    return check
+
+
+def test_a_collision_query_budget_stops_the_search_after_counted_work():
+    runs = []
+    for _ in range(2):
+        queries = [0]
+        endless = Serial("plan", [choices("g", range(10**6)), _querying(queries, 7)])
+        result = plan_stages(endless, InterfaceState(None), max_queries=100, meter=lambda: queries[0])
+        runs.append((result.stop_reason, result.attempts, result.queries, len(endless.children[1].failures)))
+    # 15 checks of 7 queries pass the 100; the 16th check's attempt finds the budget gone (the
+    # plan and the generator are one attempt each)
+    assert runs[0] == ("collision_queries", 2 + 16, 105, 15) and runs[1] == runs[0]
+    assert "collision query limit of 100" in result.budget_exhausted and result.stats()["collision_queries"] == 105
+
+
+def test_the_wall_clock_limit_is_a_stop_reason_of_its_own():
+    endless = Serial("plan", [choices("g", range(10**6)), require(lambda p: False, "no")])
+    result = plan_stages(endless, InterfaceState(None), wall_clock_limit_s=-1.0)  # already past
+    assert not result.success and result.stop_reason == "wall_clock_limit"
+    assert "wall-clock safety limit" in result.budget_exhausted and result.stats()["stop_reason"] == "wall_clock_limit"
 
 
 def _ctx():

@@ -52,7 +52,7 @@ def origin(world):
 def realise(world, origin, step: StepRef, state):
     """Plan one step alone from `state`, as the TAMP layer plans a plan of one step."""
     root = build_plan([step], world, origin)
-    result = plan_stages(root, InterfaceState(state), time_budget_s=20)
+    result = plan_stages(root, InterfaceState(state), wall_clock_limit_s=20)
     feedback = None if result.success else motion_feedback(root, [step], result.budget_exhausted)
     return result, feedback
 

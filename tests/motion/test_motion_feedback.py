@@ -31,7 +31,7 @@ RECORDS = {
     "collision": dict(comment=f"Collision between '{PAIR[0]}' and '{PAIR[1]}'", collisions=(PAIR,)),
     "cartesian_incomplete": dict(comment="straight-line motion stopped at 40% (4.0 of 10.0 cm): Collision",
                                  collisions=(PAIR,), details={"fraction": 0.4}),
-    "no_path": dict(comment="RRT-Connect found no collision-free path for a_bot in 1.00 s"),
+    "no_path": dict(comment="RRT-Connect found no collision-free path for a_bot within 20000 validity checks"),
     "skill_pose_infeasible": dict(comment="start pose out of reach of a_bot (cut at +0.30 length)"),
     "unknown_object": dict(comment="the scene has no object named 'plate'"),
     "precondition": dict(comment="cannot release object: 'apple' is not held"),

@@ -37,7 +37,7 @@ def world():
 def _planned(world, texts):
     start = initial_state(world.model)
     steps = [StepRef(i, text.split()[0], tuple(text.split()[1:])) for i, text in enumerate(texts, 1)]
-    result = plan_stages(build_plan(steps, world, start), InterfaceState(start), time_budget_s=20)
+    result = plan_stages(build_plan(steps, world, start), InterfaceState(start), wall_clock_limit_s=20)
     assert result.success, texts
     return result.solution.state.world
 

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from vilain_tamp.motion.core import InterfaceState, SearchContext
+from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, SearchContext
 from vilain_tamp.motion.grasps import approach_offset
 from vilain_tamp.motion.planners import interpolate
 from vilain_tamp.motion.pose_sources import grasp_source, place_source
@@ -190,7 +190,7 @@ def test_rrt_connect_finds_a_free_path_deterministically(world, start):
     q0, q1 = top_down(world, LOW_LEFT), top_down(world, LOW_RIGHT)
     paths = []
     for _ in range(2):
-        stage = RRTConnect("rrt connect", world, ROBOT, "goal_q", time_limit_s=2.0)
+        stage = RRTConnect("rrt connect", world, ROBOT, "goal_q", max_checks=40_000)
         (outcome,) = list(stage.expand(_at(start, q0, q1), ctx(seed=0)))
         (seg,) = outcome.segments
         paths.append(np.array(seg.waypoints))
@@ -198,6 +198,26 @@ def test_rrt_connect_finds_a_free_path_deterministically(world, start):
     assert np.allclose(path[0], q0) and np.allclose(path[-1], q1) and len(path) >= 3  # not the blocked line
     assert free_densely(world, start, ROBOT, list(path))
     assert paths[0].shape == paths[1].shape and np.array_equal(paths[0], paths[1])  # same seed, same path
+
+
+def test_rrt_connect_fails_after_its_counted_checks_and_says_how_many(world, start):
+    # OMPL checks the start, then its termination condition says the one check is spent
+    stage = RRTConnect("rrt connect", world, ROBOT, "goal_q", max_checks=1)
+    assert run(stage, _at(start, top_down(world, LOW_LEFT), top_down(world, LOW_RIGHT))) == []
+    (failure,) = stage.failures
+    assert failure.kind == "no_path" and failure.comment.endswith("within 1 validity check")
+
+
+def test_rrt_connect_cut_short_by_the_search_budget_stops_the_search(world, start):
+    """When the whole search's collision queries run out inside an RRT-Connect search, the search
+    stops as out of budget: no `no_path` failure the budget made is recorded."""
+    stage = RRTConnect("rrt connect", world, ROBOT, "goal_q")
+    # the stage checks both ends itself (2 queries), which leaves OMPL one
+    budgeted = SearchContext.create(10.0, 10_000, 0, max_queries=3, meter=world.queries)
+    with pytest.raises(BudgetExceeded) as stopped:
+        list(stage.expand(_at(start, top_down(world, LOW_LEFT), top_down(world, LOW_RIGHT)), budgeted))
+    assert stopped.value.reason == "collision_queries" and stage.failures == []
+    assert budgeted.queries_left() == 0
 
 
 def test_rrt_connect_refuses_a_colliding_goal_before_searching(world, start):
@@ -209,7 +229,7 @@ def test_rrt_connect_refuses_a_colliding_goal_before_searching(world, start):
 
 
 def test_rrt_connect_refuses_a_colliding_start_naming_the_pair(world, start):
-    stage = RRTConnect("rrt connect", world, ROBOT, "goal_q", time_limit_s=0.5)
+    stage = RRTConnect("rrt connect", world, ROBOT, "goal_q", max_checks=5_000)
     assert run(stage, _at(start, top_down(world, IN_THE_TABLE), top_down(world, HIGH))) == []
     (failure,) = stage.failures
     assert failure.kind == "collision" and failure.robot == ROBOT and "(at the start of the transit)" in failure.comment

@@ -12,6 +12,7 @@ import time
 from dataclasses import dataclass
 from typing import Iterator, Sequence
 
+from vilain_tamp.contract.budgets import HOPELESS
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
 
 
@@ -188,6 +189,8 @@ class ActionContainer(Serial):
 
 class HopelessFailure(BudgetExceeded):
     """The search stops: a failure that no earlier choice can change."""
+
+    reason = HOPELESS
 
 
 class Backjump(Exception):

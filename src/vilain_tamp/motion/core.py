@@ -16,44 +16,91 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any, Iterator, Mapping
+from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 
+from vilain_tamp.contract.budgets import COLLISION_QUERIES, STAGE_ATTEMPTS, WALL_CLOCK_LIMIT
 from vilain_tamp.contract.failures import Failure
 
 
 class BudgetExceeded(Exception):
-    """Raised inside the search when the time or attempt budget is spent."""
+    """Raised inside the search when a budget is spent; `reason` says which one."""
+
+    reason = STAGE_ATTEMPTS
+
+    def __init__(self, message: str, reason: str | None = None) -> None:
+        super().__init__(message)
+        if reason is not None:
+            self.reason = reason
+
+
+class WallClockLimit(BudgetExceeded):
+    """The outer wall-clock safety limit was reached: the search stopped where the clock said,
+    so what it found so far depends on the machine (the result says so)."""
+
+    reason = WALL_CLOCK_LIMIT
 
 
 @dataclass
 class SearchContext:
-    """What every stage may consult while planning: the budget and a seeded RNG."""
+    """What every stage may consult while planning: the budgets and a seeded RNG.
+
+    The budgets that decide the search are counted: stage attempts (`spend`) and collision
+    queries, read from `meter` (the collision checker's count; `max_queries` of them from the
+    count at creation), so the same inputs and seed give the same search on a quiet or a loaded
+    machine. `deadline` (time.monotonic) is only the outer safety limit: past it the search stops
+    with `WallClockLimit`.
+    """
 
     deadline: float
     max_attempts: int
     rng: np.random.Generator
     attempts: int = 0
+    max_queries: int | None = None
+    meter: Callable[[], int] | None = None
+    queries_at_start: int = 0
+    wall_clock_limit_s: float = float("inf")
 
     @staticmethod
-    def create(time_budget_s: float, max_attempts: int, seed: int) -> "SearchContext":
+    def create(wall_clock_limit_s: float, max_attempts: int, seed: int, *, max_queries: int | None = None,
+               meter: Callable[[], int] | None = None) -> "SearchContext":
         return SearchContext(
-            deadline=time.monotonic() + time_budget_s,
+            deadline=time.monotonic() + wall_clock_limit_s,
             max_attempts=max_attempts,
             rng=np.random.default_rng(seed),
+            max_queries=max_queries if meter is not None else None,
+            meter=meter,
+            queries_at_start=meter() if meter is not None else 0,
+            wall_clock_limit_s=wall_clock_limit_s,
         )
 
     def spend(self) -> None:
-        """Count one stage attempt; abort the search when the budget is gone."""
+        """Count one stage attempt; abort the search when a budget is gone."""
         self.attempts += 1
         if self.attempts > self.max_attempts:
-            raise BudgetExceeded(f"attempt limit of {self.max_attempts} stage attempts reached")
-        if time.monotonic() > self.deadline:
-            raise BudgetExceeded("time budget exhausted")
+            raise BudgetExceeded(f"attempt limit of {self.max_attempts} stage attempts reached", STAGE_ATTEMPTS)
+        if self.queries_left() == 0:
+            raise BudgetExceeded(f"collision query limit of {self.max_queries} queries reached", COLLISION_QUERIES)
+        self.check_clock()
 
-    def seconds_left(self) -> float:
-        return max(0.0, self.deadline - time.monotonic())
+    def queries(self) -> int:
+        """Collision queries made since the search began (0 without a meter)."""
+        return self.meter() - self.queries_at_start if self.meter is not None else 0
+
+    def queries_left(self) -> int | None:
+        """Collision queries the search may still make; None when they are not budgeted."""
+        if self.max_queries is None:
+            return None
+        return max(0, self.max_queries - self.queries())
+
+    def past_deadline(self) -> bool:
+        return time.monotonic() > self.deadline
+
+    def check_clock(self) -> None:
+        """Raise `WallClockLimit` once the outer safety limit has passed."""
+        if self.past_deadline():
+            raise WallClockLimit(f"the wall-clock safety limit of {self.wall_clock_limit_s:g} s was reached")
 
 
 @dataclass(frozen=True)

@@ -137,8 +137,12 @@ def failed_action_sentence(step: StepRef) -> str:
     return f"{robot} failed to {sentence}."
 
 
-def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | None = None) -> Feedback:
+def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | None = None,
+                    stop_reason: str | None = None) -> Feedback:
     """Build the three-level feedback for a plan whose stage tree found no solution.
+
+    `budget_note` and `stop_reason` say why the search stopped early, if it did (MotionResult's
+    `budget_exhausted` and `stop_reason`: a counted budget, or the wall-clock safety limit).
 
     The failed step is the furthest action the search reached without a solution: every
     action before it had solutions, and none of them could be continued past it.
@@ -182,7 +186,8 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         objects=tuple(step.args[1:]),
         reason=reason.kind if reason else None,
         collision=collision,
-        details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {})},
+        details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {}),
+                 **({"stop_reason": stop_reason} if stop_reason else {})},
     )
 
 

@@ -198,13 +198,21 @@ def plan_rrt_connect(
     is_valid: Validity,
     lower: Sequence[float],
     upper: Sequence[float],
-    time_limit_s: float,
+    max_checks: int,
     rng: np.random.Generator,
     resolution: Resolution | float = CHECK_RESOLUTION,
     clearance: Clearance | None = None,
     travel: Travel | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> list[Config] | None:
     """OMPL RRT-Connect in joint space, then shortcutting; None when no path was found.
+
+    The search is bounded by counted work, not time: it ends once OMPL's validity checker has
+    answered `max_checks` configurations. OMPL asks its termination condition (here one made
+    from a callable, evaluated in the planner's own thread, no timer) before every RRT-Connect
+    iteration, so the iteration under way finishes: where the search stops depends on the count
+    and the seed alone. `stop()`, when given, is asked there too: an outer safety limit (the
+    caller knows whether it fired).
 
     OMPL searches at its own coarse resolution; shortcuts and the final check use `resolution`,
     so a path it returns has been checked as densely as every other motion (walked by
@@ -226,14 +234,24 @@ def plan_rrt_connect(
     space.setBounds(bounds)
     space.setLongestValidSegmentFraction(CHECK_RESOLUTION / max(1e-9, space.getMaximumExtent()))
     setup = og.SimpleSetup(space)
-    setup.setStateValidityChecker(lambda s: bool(is_valid(np.array([s[i] for i in range(dim)]))))
+    checks = 0
+
+    def counted(s) -> bool:
+        nonlocal checks
+        checks += 1
+        return bool(is_valid(np.array([s[i] for i in range(dim)])))
+
+    def done() -> bool:
+        return checks >= max_checks or (stop is not None and stop())
+
+    setup.setStateValidityChecker(counted)
     start, goal = space.allocState(), space.allocState()
     for i in range(dim):
         start[i] = float(q0[i])
         goal[i] = float(q1[i])
     setup.setStartAndGoalStates(start, goal)
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
-    solved = setup.solve(float(time_limit_s))
+    solved = setup.solve(ob.PlannerTerminationCondition(done))
     if not solved or "Exact" not in str(solved):
         return None
     found = setup.getSolutionPath()

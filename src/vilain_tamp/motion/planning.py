@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
+from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
 
 
@@ -18,13 +19,18 @@ class MotionResult:
     root: Stage
     time_s: float
     attempts: int
-    budget_exhausted: str | None = None  # why the search stopped early, if it did
+    budget_exhausted: str | None = None  # why the search stopped early, if it did (a sentence)
+    #: the same as data: one of contract/budgets.py STOP_REASONS
+    stop_reason: str | None = None
+    queries: int = 0  # collision queries the search made (0 without a meter)
 
     def stats(self) -> dict[str, Any]:
         return {
             "motion_planning_s": round(self.time_s, 6),
             "stage_attempts": self.attempts,
+            "collision_queries": self.queries,
             "budget_exhausted": self.budget_exhausted,
+            "stop_reason": self.stop_reason,
         }
 
 
@@ -32,21 +38,27 @@ def plan_stages(
     root: Stage,
     start: InterfaceState,
     *,
-    time_budget_s: float = 20.0,
-    max_attempts: int = 200_000,
+    wall_clock_limit_s: float = WALL_CLOCK_LIMIT_S,
+    max_attempts: int = MAX_STAGE_ATTEMPTS,
+    max_queries: int = MAX_QUERIES,
+    meter: Callable[[], int] | None = None,
     seed: int = 0,
 ) -> MotionResult:
-    """Search `root` depth-first from `start` and return its first complete solution."""
+    """Search `root` depth-first from `start` and return its first complete solution.
+
+    The search is bounded by counted work: `max_attempts` stage attempts and, when `meter` counts
+    them (the collision checker's `queries`), `max_queries` collision queries; the wall-clock
+    limit is a safety net whose hitting the result reports as `stop_reason` "wall_clock_limit"."""
     root.reset()
-    ctx = SearchContext.create(time_budget_s, max_attempts, seed)
+    ctx = SearchContext.create(wall_clock_limit_s, max_attempts, seed, max_queries=max_queries, meter=meter)
     began = time.perf_counter()
     solution: Outcome | None = None
-    stopped: str | None = None
+    stopped: BudgetExceeded | None = None
     stream = root.expand(start, ctx)
     try:
         solution = next(stream, None)
-    except BudgetExceeded as error:  # includes HopelessFailure
-        stopped = str(error)
+    except BudgetExceeded as error:  # includes HopelessFailure and WallClockLimit
+        stopped = error
     finally:
         stream.close()
     return MotionResult(
@@ -55,5 +67,7 @@ def plan_stages(
         root=root,
         time_s=time.perf_counter() - began,
         attempts=ctx.attempts,
-        budget_exhausted=stopped,
+        budget_exhausted=None if stopped is None else str(stopped),
+        stop_reason=None if stopped is None else stopped.reason,
+        queries=ctx.queries(),
     )

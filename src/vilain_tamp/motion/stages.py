@@ -14,8 +14,9 @@ from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
+from vilain_tamp.contract.budgets import COLLISION_QUERIES, RRT_MAX_CHECKS
 from vilain_tamp.motion.containers import Fallbacks, Limit
-from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Segment, Stage
+from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Segment, Stage
 from vilain_tamp.contract.failures import collision_comment
 from vilain_tamp.motion.grasps import approach_offset
 from vilain_tamp.motion.planners import plan_rrt_connect
@@ -190,13 +191,18 @@ class ViaHome(Stage):
 
 
 class RRTConnect(Stage):
-    """Connect: OMPL RRT-Connect plus shortcutting when the straight line is blocked."""
+    """Connect: OMPL RRT-Connect plus shortcutting when the straight line is blocked.
+
+    Each search may make `max_checks` validity checks, fewer when the whole search's collision
+    query budget has less left; when that budget cuts it short, or the wall-clock safety limit
+    passes during it, the search stops there (BudgetExceeded) rather than report a failure the
+    budget made."""
 
     type_name = "RRTConnect"
 
-    def __init__(self, name: str, world: MotionWorld, robot: str, goal: str, time_limit_s: float = 1.0) -> None:
+    def __init__(self, name: str, world: MotionWorld, robot: str, goal: str, max_checks: int = RRT_MAX_CHECKS) -> None:
         super().__init__(name)
-        self.world, self.robot, self.goal, self.time_limit_s = world, robot, goal, time_limit_s
+        self.world, self.robot, self.goal, self.max_checks = world, robot, goal, max_checks
 
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         q0 = state.world.joint_values(self.robot)
@@ -211,14 +217,20 @@ class RRTConnect(Stage):
         limits = self.world.kinematics(self.robot).limits
         lower = np.maximum(limits[:, 0], np.minimum(q0, q1) - np.pi)
         upper = np.minimum(limits[:, 1], np.maximum(q0, q1) + np.pi)
-        budget = min(self.time_limit_s, max(0.05, ctx.seconds_left()))
+        left = ctx.queries_left()
+        budget = self.max_checks if left is None else min(self.max_checks, left)
         path = plan_rrt_connect(q0, q1, is_valid, lower, upper, budget, ctx.rng,
                                 resolution=self.world.resolution(state.world, self.robot),
                                 clearance=self.world.clearance(state.world, self.robot),
-                                travel=self.world.travel(state.world, self.robot))
+                                travel=self.world.travel(state.world, self.robot), stop=ctx.past_deadline)
         if path is None:
-            self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} in {budget:.2f} s",
-                      robot=self.robot, details={"q": np.round(q0, 4).tolist(), "goal_q": np.round(q1, 4).tolist()})
+            ctx.check_clock()
+            if ctx.queries_left() == 0:  # the whole search's budget ran out: not this transit's failure
+                raise BudgetExceeded(f"collision query limit of {ctx.max_queries} queries reached "
+                                     "(during an RRT-Connect search)", COLLISION_QUERIES)
+            self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} within {budget} "
+                      f"validity check{'s' if budget != 1 else ''}", robot=self.robot,
+                      details={"q": np.round(q0, 4).tolist(), "goal_q": np.round(q1, 4).tolist()})
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -237,12 +249,12 @@ def _moved(state: InterfaceState, robot: str, path: list[np.ndarray], stage_path
     return Outcome(end, (seg,), cost)
 
 
-def transit(name: str, world: MotionWorld, robot: str, goal: str, rrt_time_s: float = 1.0) -> Stage:
+def transit(name: str, world: MotionWorld, robot: str, goal: str, rrt_checks: int = RRT_MAX_CHECKS) -> Stage:
     """Move to a goal configuration: interpolation first, RRT-Connect as the fallback, one answer."""
     return Limit(name, Fallbacks(f"{name} planners", [
         JointInterpolation("interpolate", world, robot, goal),
         ViaHome("via home", world, robot, goal),
-        RRTConnect("rrt connect", world, robot, goal, rrt_time_s),
+        RRTConnect("rrt connect", world, robot, goal, rrt_checks),
     ]), 1)
 
 

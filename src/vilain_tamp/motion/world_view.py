@@ -56,6 +56,10 @@ class MotionWorld:
     def home(self, robot: str) -> np.ndarray:
         return self.model.home(robot)
 
+    def queries(self) -> int:
+        """Collision queries the checker has answered so far (the motion search's counted budget)."""
+        return self.checker.queries
+
     def is_free(self, state: WorldState) -> bool:
         return self.checker.is_collision_free(state)
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Sequence
 
+from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT_S
 from vilain_tamp.motion.actions import build_plan
 from vilain_tamp.motion.containers import ActionContainer, Serial, StepRef
 from vilain_tamp.motion.core import InterfaceState, Stage
@@ -39,13 +40,14 @@ class Replanned:
 
 
 def replan_to_failure(scene: Scene, steps: Sequence[PlanStep], failed_step: int, seed: int,
-                      motion_time_s: float = 30.0, world: MotionWorld | None = None) -> Replanned:
-    """Plan steps 1..failed_step again in `scene` with `seed` (no dense replay: it fails anyway)."""
+                      motion_time_s: float = WALL_CLOCK_LIMIT_S, world: MotionWorld | None = None) -> Replanned:
+    """Plan steps 1..failed_step again in `scene` with `seed` (no dense replay: it fails anyway), with
+    the default counted budgets; `motion_time_s` is the wall-clock safety limit."""
     world = world or MotionWorld(build_model(scene))
     start = initial_state(world.model, scene)
     refs = [StepRef(i + 1, s.action.lower(), tuple(a.lower() for a in s.args)) for i, s in enumerate(steps[:failed_step])]
     root = build_plan(refs, world, start)
-    result = plan_stages(root, InterfaceState(start), time_budget_s=motion_time_s, seed=seed)
+    result = plan_stages(root, InterfaceState(start), wall_clock_limit_s=motion_time_s, meter=world.queries, seed=seed)
     action = root.children[-1] if root.children else None
     if result.success or action is None or not isinstance(action, ActionContainer):
         return Replanned(world, start, root, None, f"planned again, step {failed_step} did not fail: the moment is lost")

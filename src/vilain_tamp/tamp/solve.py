@@ -11,6 +11,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
+from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
 from vilain_tamp.motion.actions import build_plan
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.containers import StepRef
@@ -34,14 +35,23 @@ from vilain_tamp.world.state import WorldState, initial_state
 
 @dataclass(frozen=True)
 class TampBudget:
-    """Limits of one TAMP call."""
+    """Limits of one TAMP call.
+
+    The motion search is decided by counted work: `max_stage_attempts` stage attempts and
+    `motion_queries` collision queries (each RRT-Connect search at most contract/budgets.py
+    `RRT_MAX_CHECKS` validity checks of them), so its answer does not depend on the machine's
+    speed or load; `motion_time_s` is only its outer wall-clock safety limit (hitting it is
+    reported as stop reason "wall_clock_limit"). Fast Downward has no counted bound on its
+    search (symbolic/planner.py): `task_time_limit_s` is its CPU-time limit.
+    """
 
     task_time_limit_s: float = 20.0
     task_memory_limit_mb: int = 2048
-    motion_time_s: float = 30.0
-    max_stage_attempts: int = 200_000
+    motion_time_s: float = WALL_CLOCK_LIMIT_S
+    max_stage_attempts: int = MAX_STAGE_ATTEMPTS
     seed: int = 0
     search: str = DEFAULT_SEARCH
+    motion_queries: int = MAX_QUERIES
 
 
 @dataclass
@@ -157,8 +167,9 @@ def realise_plan(
     world = (cache or _DEFAULT_CACHE).world(scene)
     state = start if start is not None else initial_state(world.model, scene)
     root = build_plan(refs, world, state)
-    motion = plan_stages(root, InterfaceState(state), time_budget_s=budget.motion_time_s,
-                         max_attempts=budget.max_stage_attempts, seed=budget.seed)
+    motion = plan_stages(root, InterfaceState(state), wall_clock_limit_s=budget.motion_time_s,
+                         max_attempts=budget.max_stage_attempts, max_queries=budget.motion_queries,
+                         meter=world.queries, seed=budget.seed)
     stats.update(motion.stats())
     stats["mp_attempts"] = 1
     stats["motion_planning_s"] = round(time.perf_counter() - began, 6)
@@ -180,4 +191,4 @@ def realise_plan(
         if violations:
             return TampResult(False, list(steps), [], validation_feedback(violations, refs), stats)
         return TampResult(True, list(steps), segments, None, stats)
-    return TampResult(False, list(steps), [], motion_feedback(root, refs, motion.budget_exhausted), stats)
+    return TampResult(False, list(steps), [], motion_feedback(root, refs, motion.budget_exhausted, motion.stop_reason), stats)

@@ -175,6 +175,10 @@ class CollisionChecker:
         self._held: WorldState | None = None
         self._moved: str | None = None
         self._inflated: InflatedModel | None = None  # made by the first arm_clearance
+        #: collision queries answered so far: one per `mj_collision` run for a query (the motion
+        #: search's counted budget reads it; the set-up of a state's clearance plan, kept with the
+        #: state, is not counted, so the count does not depend on what an earlier search left)
+        self.queries = 0
 
     # ------------------------------------------------------------------ setting a state
     def load(self, state: WorldState) -> mujoco.MjData:
@@ -245,6 +249,7 @@ class CollisionChecker:
             self._place_arm(state, motion, q)
             if not walkable:  # what the stand-ins do not cover: the plain verdict, no skipping
                 return far if self._free_as_loaded(state) else collision
+            self.queries += 1
             inflated.collide(movers, data)
             if data.ncon == 0:
                 return far
@@ -289,6 +294,7 @@ class CollisionChecker:
     def _free_as_loaded(self, state: WorldState) -> bool:
         """The verdict for what the MjData holds now (kinematics done), judged with `state`'s mask."""
         d = self._d
+        self.queries += 1
         mujoco.mj_collision(self._m, d)
         n = d.ncon
         if n == 0:
@@ -305,6 +311,7 @@ class CollisionChecker:
     def collisions(self, state: WorldState, involving: str | None = None) -> list[CollisionPair]:
         """All pairs in forbidden contact, sorted by names; `involving` keeps pairs with that body/robot."""
         d = self.load(state)
+        self.queries += 1
         mujoco.mj_collision(self._m, d)
         if d.ncon == 0:
             return []
