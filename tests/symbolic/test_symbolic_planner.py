@@ -89,7 +89,7 @@ def test_pick_and_place_is_solved(module_domain: Domain, pick_result) -> None:
     assert result.exit_code == 0 and "found a plan" in result.exit_meaning
     assert [step.action for step in result.steps] == ["pick", "place"]
     assert result.steps[0].args[1:] == ("apple", "tray") and result.steps[1].args[1:] == ("apple", "plate")
-    assert result.issues == [] and result.time_s > 0
+    assert result.issues == [] and result.time_s > 0 and result.limit is None
     problem = load_example_problem("pick_and_place", module_domain)
     assert validate_plan(module_domain, problem, result.steps).valid
 
@@ -131,6 +131,7 @@ def test_a_hard_problem_times_out(timeout_result) -> None:
     result = timeout_result
     assert result.status == fd.TIMEOUT, (result.exit_code, result.log_tail)
     assert result.steps == [] and "time" in result.exit_meaning
+    assert result.limit == fd.CPU_TIME_LIMIT and result.to_dict()["limit"] == "cpu_time_limit"  # FD's own limit
 
 
 def test_an_invalid_problem_does_not_start_the_planner(module_domain: Domain, monkeypatch) -> None:
@@ -162,6 +163,7 @@ def test_the_outer_timeout_kills_a_wedged_planner(module_domain: Domain, monkeyp
     result = plan(module_domain, load_example_problem("pick_and_place", module_domain))
     assert result.status == fd.TIMEOUT and result.exit_code is None
     assert "stopped Fast Downward" in result.exit_meaning
+    assert result.limit == fd.WALL_CLOCK_LIMIT  # the safety net, said as such
 
 
 def test_internal_errors_are_not_input_errors(module_domain: Domain, monkeypatch) -> None:

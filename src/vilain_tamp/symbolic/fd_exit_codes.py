@@ -22,6 +22,11 @@ ERROR = "error"  # the planner failed for a reason that is not the problem's fau
 
 STATUSES = (SOLVED, UNSOLVABLE, UNSOLVED, TIMEOUT, OUT_OF_MEMORY, INVALID_INPUT, ERROR)
 
+# Which time limit ended a run (`PlannerResult.limit`): Fast Downward's own CPU-time limit, or the
+# wall-clock safety net around it (the same word as contract/budgets.py WALL_CLOCK_LIMIT).
+CPU_TIME_LIMIT = "cpu_time_limit"
+WALL_CLOCK_LIMIT = "wall_clock_limit"
+
 
 @dataclass(frozen=True)
 class ExitCode:

@@ -10,6 +10,12 @@ process group, so a wedged planner cannot hang the pipeline.
 The usual path skips the driver's two interpreter start-ups: the translator runs in-process and
 the search binary straight after it, with the same options and limits (`fd_fast`); the driver
 remains for large problems and as the fallback. Definitive answers are cached (`plan_cache`).
+
+Budgets: Fast Downward's search is deterministic, but this build offers no bound on counted work
+(its searches take `bound`, a bound on plan cost, and `max_time`; there is no limit on expansions
+or evaluations), so the planner is bounded by time alone: its own CPU-time limit, which a loaded
+machine hardly changes, and our wall-clock safety net behind it. Which of them ended a run is
+recorded as data (`PlannerResult.limit`).
 """
 
 from __future__ import annotations
@@ -40,6 +46,7 @@ from vilain_tamp.symbolic.search_choice import (  # noqa: F401 - re-exported: th
 from vilain_tamp.symbolic.validate import internal_error, validate_problem
 
 DEFAULT_SEARCH = AUTO_SEARCH
+#: CPU seconds (Fast Downward has no counted bound on its search, see the module docstring)
 DEFAULT_TIME_LIMIT_S = 30.0
 DEFAULT_MEMORY_LIMIT_MB = 2048
 LOG_TAIL_LINES = 40
@@ -57,6 +64,7 @@ class PlannerResult:
     issues: list[Issue] = field(default_factory=list)
     log_tail: str = ""
     search: str = DEFAULT_SEARCH
+    limit: str | None = None  # the time limit that ended the run: fd.CPU_TIME_LIMIT or fd.WALL_CLOCK_LIMIT
 
     @property
     def solved(self) -> bool:
@@ -72,6 +80,7 @@ class PlannerResult:
             "exit_meaning": self.exit_meaning,
             "issues": [issue.to_dict() for issue in self.issues],
             "search": self.search,
+            "limit": self.limit,
             "log_tail": self.log_tail,
         }
 
@@ -282,6 +291,7 @@ def _interpret(
             ),
             log_tail=_tail(log),
             search=search,
+            limit=fd.WALL_CLOCK_LIMIT,
         )
     entry = fd.describe(code)
     meaning = fd.exit_meaning(code)
@@ -318,6 +328,7 @@ def _interpret(
         issues=result_issues,
         log_tail=_tail(log),
         search=search,
+        limit=fd.CPU_TIME_LIMIT if status == fd.TIMEOUT else None,
     )
 
 

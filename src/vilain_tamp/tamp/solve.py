@@ -122,6 +122,7 @@ def solve(
         "mp_attempts": 0,
         "planner_status": planned.status,
         "planner_exit_code": planned.exit_code,
+        "planner_limit": planned.limit,
         "plan_length": len(planned.steps),
     }
     if not planned.solved:

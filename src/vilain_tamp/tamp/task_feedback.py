@@ -47,7 +47,8 @@ def task_planner_feedback(result: PlannerResult) -> Feedback:
         summary=f"Fast Downward status: {result.status}{code}",
         trace="",
         message=f"Task planning has failed: {result.status}{code}. {advice}".strip(),
-        details={"status": result.status, "exit_code": result.exit_code, "exit_meaning": result.exit_meaning},
+        details={"status": result.status, "exit_code": result.exit_code, "exit_meaning": result.exit_meaning,
+                 **({"limit": result.limit} if result.limit else {})},
     )
 
 
