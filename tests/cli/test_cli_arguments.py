@@ -63,6 +63,16 @@ def test_a_motion_budget_must_be_a_positive_number_of_seconds(capsys, command: t
     assert line.endswith(f"got {value}")
 
 
+@pytest.mark.parametrize("command", [("run", *PROBLEM), ("tamp", "pick_and_place", "--scene", "pick_place_apple"),
+                                     ("eval", "--tasks", "pick_and_place", "--out", "OUT")])
+@pytest.mark.parametrize("value", ["0", "-5", "1.5", "many"])
+def test_a_counted_motion_budget_must_be_a_whole_number_of_queries(capsys, tmp_path: Path, command: tuple[str, ...],
+                                                                   value: str) -> None:
+    argv = [str(tmp_path / "out") if item == "OUT" else item for item in command]
+    line = one_error_line(capsys, *argv, "--motion-queries", value)
+    assert line.startswith(f"vilain-tamp {command[0]}: error: --motion-queries: expected a whole number of at least 1")
+
+
 @pytest.mark.parametrize("argv, message", [
     (("run", *PROBLEM, "--max-cp", "-1"), "--max-cp: expected a non-negative integer, got -1"),
     (("run", *PROBLEM, "--max-cp", "99999999999999999999"), "--max-cp: expected a whole number from 0 to 100"),

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping, Sequence, Union
 
+from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover - names for annotations only
@@ -185,15 +186,18 @@ def solve(
     *,
     domain: Domain | None = None,
     seed: int = 0,
-    motion_time_s: float = 30.0,
+    motion_time_s: float = WALL_CLOCK_LIMIT_S,
     task_time_limit_s: float = 20.0,
     budget: TampBudget | None = None,
+    motion_queries: int = MAX_QUERIES,
 ) -> SolveResult:
     """Task and motion planning (the paper's TAMP(P)): Fast Downward, then both arms' motions.
 
     `problem`: PDDL text, a file, a built-in example name or a `Problem`; `scene`: a `Scene`, a
-    file, an example-scene name or a dict. `budget` (a `TampBudget`) replaces `seed`,
-    `motion_time_s` and `task_time_limit_s` when given.
+    file, an example-scene name or a dict. The motion search is bounded by `motion_queries`
+    collision queries (counted work: the same answer on any machine); `motion_time_s` is only its
+    wall-clock safety limit. `budget` (a `TampBudget`) replaces `seed`, `motion_time_s`,
+    `motion_queries` and `task_time_limit_s` when given.
     """
     from vilain_tamp.symbolic.problem import Problem, parse_problem as read_problem
     from vilain_tamp.tamp.solve import TampBudget, solve as tamp_solve
@@ -201,7 +205,8 @@ def solve(
     the_scene = load_scene(scene)
     the_domain = domain or load_domain()
     value, _ = _problem_input(problem)
-    budget = budget or TampBudget(task_time_limit_s=task_time_limit_s, motion_time_s=motion_time_s, seed=seed)
+    budget = budget or TampBudget(task_time_limit_s=task_time_limit_s, motion_time_s=motion_time_s, seed=seed,
+                                  motion_queries=motion_queries)
     result = tamp_solve(the_domain, value, the_scene, budget)
     parsed = value if isinstance(value, Problem) else read_problem(value, the_domain).problem
     return SolveResult(result.success, tuple(result.plan), tuple(result.trajectories), result.feedback,

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Iterable, Sequence
 
 from vilain_tamp.api.inputs import SceneLike, load_benchmark_problem, load_domain, load_scene
+from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover - names for annotations only
@@ -56,7 +57,8 @@ def run_episode(
     method: str = "vilain-tamp",
     max_cp: int = 3,
     seed: int = 0,
-    motion_time_s: float = 30.0,
+    motion_time_s: float = WALL_CLOCK_LIMIT_S,
+    motion_queries: int = MAX_QUERIES,
     icl: int = 0,
     model: str | None = None,
     base_url: str | None = None,
@@ -121,7 +123,7 @@ def run_episode(
             if settings.needs_model():  # a model must see the image; the rules interpreter does without
                 raise
             rendered = False
-    budget = TampBudget(motion_time_s=motion_time_s, seed=seed)
+    budget = TampBudget(motion_time_s=motion_time_s, seed=seed, motion_queries=motion_queries)
     episode = run_with(settings, spec, max_cp=max_cp, seed=seed, budget=budget, domain=load_domain(),
                        image_png=image_png, progress=progress)
     if out is not None:
@@ -200,7 +202,8 @@ def evaluate(
     workers: int | None = None,
     backend: str = "local",
     address: str | None = None,
-    motion_time_s: float = 30.0,
+    motion_time_s: float = WALL_CLOCK_LIMIT_S,
+    motion_queries: int = MAX_QUERIES,
     resume: bool = False,
     report_only: bool = False,
     show_progress: bool = False,
@@ -257,6 +260,8 @@ def evaluate(
         raise InputError("samples, workers and limit must be at least 1, seed at least 0")
     if not motion_time_s > 0:
         raise InputError(f"motion_time_s must be positive, got {motion_time_s}")
+    if not motion_queries >= 1:
+        raise InputError(f"motion_queries must be at least 1, got {motion_queries}")
     candidates = [_method_settings(m, i, 0, model, base_url, api_key_env, detector_model, detector_base_url,
                                    model_config, cache_dir, record, replay)
                   for m in wanted_methods for i in wanted_interpreters]
@@ -266,7 +271,7 @@ def evaluate(
     grid = SweepGrid(tasks=tuple(chosen), settings=tuple(runnable), max_cps=_counts(max_cp, "max_cp"),
                      icls=_counts(icl, "icl"), samples=samples, seed=seed, limit=limit,
                      problems=_counts(list(problems), "problems") if problems is not None else None,
-                     motion_time_s=float(motion_time_s), benchmark=root)
+                     motion_time_s=float(motion_time_s), motion_queries=int(motion_queries), benchmark=root)
     jobs = expand(grid)
     if not jobs:
         raise InputError("the sweep has no episodes")

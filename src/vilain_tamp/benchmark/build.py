@@ -52,8 +52,8 @@ def verify(domain, problem: Problem, scene: Scene, instruction: str, max_cp: int
     """Is there a verified plan for the problem as posed? TAMP on the ground truth, then, if the
     motion level refuses it, up to `max_cp` corrections by the rules reviser (a problem whose
     ground truth needs a correction is a trap, not an error). Returns the last result and the
-    failure kinds that needed correcting. `budget`: each TAMP call's (default 60 s of motion)."""
-    budget = budget or TampBudget(motion_time_s=60)
+    failure kinds that needed correcting. `budget`: each TAMP call's (default: TampBudget's)."""
+    budget = budget or TampBudget()
     text = write_problem(problem)
     history = History()
     result = solve(domain, text, scene, budget)

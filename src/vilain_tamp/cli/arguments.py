@@ -18,6 +18,8 @@ import sys
 from pathlib import Path
 from typing import Callable, Iterable
 
+from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
+
 MAX_SEED = 2**32 - 1  # numpy's and OMPL's seeds are 32-bit
 MAX_SECONDS = 86_400.0  # a day: any budget beyond is a typo, and larger values overflow timers
 MAX_ROUNDS = 100  # N_CP,max and in-context examples
@@ -121,6 +123,17 @@ def counts(minimum: int = 0, maximum: int | None = None) -> Callable[[str], tupl
         return tuple(sorted({one(item) for item in items}))
 
     return parse
+
+
+def add_motion_budget(parser: argparse.ArgumentParser | argparse._ArgumentGroup, what: str = "each motion search") -> None:
+    """--motion-queries, the counted budget that decides a motion search, and --motion-time, only its
+    outer wall-clock safety limit (contract/budgets.py)."""
+    parser.add_argument("--motion-queries", type=count(1), default=MAX_QUERIES, metavar="N",
+                        help=f"collision queries {what} may make (default {MAX_QUERIES}): the counted budget "
+                        "that decides it, so the answer is the same on a quiet or a loaded machine")
+    parser.add_argument("--motion-time", type=seconds, default=WALL_CLOCK_LIMIT_S, metavar="S",
+                        help=f"wall-clock safety limit of {what} (s, default {WALL_CLOCK_LIMIT_S:g}); reaching it "
+                        "stops the search with stop reason wall_clock_limit")
 
 
 def port(text: str) -> int:

@@ -6,9 +6,10 @@ import argparse
 import json
 from pathlib import Path
 
-from vilain_tamp.cli.arguments import (MAX_ROUNDS, count, input_file, output_dir, output_file, path_text, positive,
-                                      seconds, seed)
+from vilain_tamp.cli.arguments import (MAX_ROUNDS, add_motion_budget, count, input_file, output_dir, output_file,
+                                      path_text, positive, seconds, seed)
 from vilain_tamp.cli.model_flags import add_sampling_arguments, sampling_flags
+from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings, render_observation_png, run_with
@@ -85,8 +86,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--max-cp", type=count(0, MAX_ROUNDS), default=3, metavar="N",
                      help="corrective planning rounds N_CP,max (default 3)")
     run.add_argument("--seed", type=seed, default=0, help="seed of the motion planner")
-    run.add_argument("--motion-time", type=seconds, default=30.0, metavar="S",
-                     help="motion planning budget per attempt (s)")
+    add_motion_budget(run, "each motion planning attempt")
     run.add_argument("--json", action="store_true", help="print the episode summary as JSON")
     run.add_argument("--out", metavar="DIR", type=output_dir,
                      help="write episode.json (and observation.png, and the final plan's key frames) here")
@@ -242,7 +242,7 @@ def _budget(args: argparse.Namespace):
     """The TAMP budget of the command's flags (the planner is imported only when an episode runs)."""
     from vilain_tamp.tamp.solve import TampBudget
 
-    return TampBudget(motion_time_s=args.motion_time, seed=args.seed)
+    return TampBudget(motion_time_s=args.motion_time, seed=args.seed, motion_queries=args.motion_queries)
 
 
 def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettings,
@@ -306,7 +306,7 @@ def run_demo(args: argparse.Namespace) -> int:
     spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
                        task=problem.task, problem_id=problem.number, scene_source=problem.id)
     print(f"vilain-tamp demo: {problem.id}: \"{problem.instruction}\" (rules interpreter, offline, N_CP,max = 3)")
-    ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=30.0)
+    ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=WALL_CLOCK_LIMIT_S, motion_queries=MAX_QUERIES)
     record = _episode(ns, spec, MethodSettings(), args.out, verbose=True)
     _print_verdict(record)
     print(f"wrote {Path(args.out) / 'episode.json'} and {Path(args.out) / 'observation.png'}")

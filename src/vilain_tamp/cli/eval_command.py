@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from vilain_tamp.cli.arguments import (MAX_ROUNDS, MAX_SEED, count, counts, input_file, output_dir, path_text, seconds,
-                                      seed)
+from vilain_tamp.cli.arguments import (MAX_ROUNDS, MAX_SEED, add_motion_budget, count, counts, input_file, output_dir,
+                                      path_text, seed)
 from vilain_tamp.cli.episode_commands import add_model_arguments, add_pose_arguments, method_settings
 from vilain_tamp.errors import InputError
 
@@ -59,8 +59,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sweep.add_argument("--address", metavar="ADDR",
                        help="with --backend ray: the Ray cluster to run on (auto, HOST:PORT or ray://HOST:PORT); "
                        "without it a local cluster on 127.0.0.1 is started for the sweep")
-    sweep.add_argument("--motion-time", type=seconds, default=30.0, metavar="S",
-                       help="motion planning budget per attempt (s)")
+    add_motion_budget(sweep, "each motion planning attempt")
     add_pose_arguments(sweep)  # one poses setting per sweep (DIR/poses.json): compare two sweeps
     sweep.add_argument("--limit", type=count(1), help=argparse.SUPPRESS)  # first N problems per task (tests)
     sweep.add_argument("--problems", type=counts(1), help=argparse.SUPPRESS)  # these problems only (tests)
@@ -136,7 +135,8 @@ def _grid(args: argparse.Namespace) -> "SweepGrid":
         print(f"vilain-tamp eval: {refusal.line()}; running the others", file=sys.stderr)
     return SweepGrid(tasks=tuple(tasks), settings=tuple(runnable), max_cps=args.max_cp, icls=args.icl,
                      samples=args.samples, seed=args.seed, limit=args.limit, problems=args.problems,
-                     motion_time_s=args.motion_time, benchmark=benchmark, execution=_execution(args))
+                     motion_time_s=args.motion_time, motion_queries=args.motion_queries, benchmark=benchmark,
+                     execution=_execution(args))
 
 
 def _studied(args: argparse.Namespace, candidates: list) -> list:

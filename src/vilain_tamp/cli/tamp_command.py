@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from vilain_tamp.cli.arguments import output_dir, path_text, problem_source, seconds, seed
+from vilain_tamp.cli.arguments import add_motion_budget, output_dir, path_text, problem_source, seed
 from vilain_tamp.cli.symbolic_commands import domain_argument, read_problem
 from vilain_tamp.world.scene_examples import list_example_scenes, resolve_scene
 
@@ -27,7 +27,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help=f"a scene file or an example scene ({', '.join(list_example_scenes())})")
     parser.add_argument("--domain", metavar="D", type=path_text,
                         help="PDDL domain file (default: the built-in cooking domain)")
-    parser.add_argument("--motion-time", type=seconds, default=30.0, metavar="S", help="motion planning budget (s)")
+    add_motion_budget(parser)
     parser.add_argument("--seed", type=seed, default=0, help="seed of the motion planner")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument("--trajectories", action="store_true", help="include the joint trajectories in the JSON")
@@ -44,7 +44,8 @@ def run(args: argparse.Namespace) -> int:
     scene = resolve_scene(args.scene)
     _, data = read_problem(args.problem)
     text = data.decode("utf-8", errors="replace")
-    result = solve(domain, text, scene, TampBudget(motion_time_s=args.motion_time, seed=args.seed))
+    result = solve(domain, text, scene, TampBudget(motion_time_s=args.motion_time, seed=args.seed,
+                                                      motion_queries=args.motion_queries))
     if args.out:
         from vilain_tamp.cli.report_command import write_tamp_pictures
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from vilain_tamp.benchmark.dataset import BenchmarkProblem, list_problems
+from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation.execution_sweep import ExecutionSweep
 from vilain_tamp.evaluation.keys import EpisodeKey
@@ -33,7 +34,8 @@ class SweepGrid:
     seed: int = 0
     limit: int | None = None  # only the first N problems of each task (tests, quick looks)
     problems: tuple[int, ...] | None = None  # only these problem numbers of each task (tests)
-    motion_time_s: float = 30.0
+    motion_time_s: float = WALL_CLOCK_LIMIT_S  # the outer safety limit of each motion search
+    motion_queries: int = MAX_QUERIES  # the counted budget that decides it
     benchmark: str | None = None  # a benchmark directory other than the packaged one (e.g. an import)
     execution: ExecutionSweep | None = None  # --execute: the executions after each verified plan
 
@@ -51,6 +53,7 @@ class EpisodeJob:
     benchmark: str | None = None  # where the problem's files are (None: the packaged benchmark)
     execution: ExecutionSweep | None = None  # executions after a verified plan (None: planning only)
     label: str = ""  # the problem's label (feasible, needs_correction, infeasible), kept in its result line
+    motion_queries: int = MAX_QUERIES  # the motion search's counted budget (motion_time_s: its safety limit)
 
 
 def wording(problem: BenchmarkProblem, sample: int) -> tuple[str, int]:
@@ -88,5 +91,6 @@ def expand(grid: SweepGrid) -> list[EpisodeJob]:
                                              max_cp, icl, sample, model)
                             jobs.append(EpisodeJob(key, grid.seed + sample, text, index,
                                                    replace(settings, icl=icl, sample=sample), grid.motion_time_s,
-                                                   grid.benchmark, grid.execution, problem.label))
+                                                   grid.benchmark, grid.execution, problem.label,
+                                                   grid.motion_queries))
     return sorted(jobs, key=lambda job: job.key.sort_key())

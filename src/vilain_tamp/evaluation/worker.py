@@ -60,7 +60,7 @@ def run_job(job: EpisodeJob) -> JobOutcome:
         problem = load_problem(job.key.task, job.key.problem, job.benchmark)
         spec = EpisodeSpec(job.instruction, problem.scene(), problem.ground_truth(), problem.robots,
                            task=problem.task, problem_id=problem.number, scene_source=problem.id)
-        budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed)
+        budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed, motion_queries=job.motion_queries)
         cache = KitchenCache()
         try:
             record = run_with(job.settings, spec, max_cp=job.key.max_cp, seed=job.seed, budget=budget, cache=cache)

@@ -50,7 +50,7 @@ class ExecutionSettings:
     position_tolerance: float = 0.01  # m an object may be off before its group is replanned
     yaw_tolerance: float = 0.15  # rad (objects whose yaw is observable)
     joint_tolerance: float = 0.02  # rad an arm may stand off the plan's start
-    budget: TampBudget = field(default_factory=lambda: TampBudget(motion_time_s=20.0))
+    budget: TampBudget = field(default_factory=TampBudget)  # counted budgets; its times are safety limits
     settle_s: float = 0.5  # physics settles this long before execution starts
 
 

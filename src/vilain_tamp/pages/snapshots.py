@@ -20,6 +20,7 @@ from typing import Any, Sequence
 import numpy as np
 from PIL import Image
 
+from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT_S
 from vilain_tamp.contract.failures import Failure
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.core import Stage
@@ -90,7 +91,7 @@ def _steps(plan: Sequence[PlanStep | str]) -> list[PlanStep]:
 
 
 def failure_snapshots(scene: Scene, plan: Sequence[PlanStep | str], feedback: Feedback | dict | None, seed: int, *,
-                      size: Sequence[int] = (640, 360), limit: int = 6, motion_time_s: float = 30.0,
+                      size: Sequence[int] = (640, 360), limit: int = 6, motion_time_s: float = WALL_CLOCK_LIMIT_S,
                       world: MotionWorld | None = None) -> Snapshots:
     """Pictures of the geometric failures behind a motion feedback (empty for any other feedback).
 
