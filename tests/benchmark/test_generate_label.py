@@ -90,3 +90,19 @@ def test_a_cannot_reach_fact_a_verified_plan_uses_is_found_and_dropped() -> None
     assert contradicted_facts(DOMAIN, posed, steps) == (str(guessed),)
     assert contradicted_facts(DOMAIN, truth, steps) == ()  # the true facts stand
     assert validate_plan(DOMAIN, without_facts(posed, (str(guessed),)), steps).valid
+
+
+def test_a_verdict_the_wall_clock_decided_says_so() -> None:
+    from vilain_tamp.benchmark.generate_label import _why
+    from vilain_tamp.symbolic import fd_exit_codes as fd
+    from vilain_tamp.symbolic.planner import PlannerResult
+    from vilain_tamp.tamp.solve import TampResult
+    from vilain_tamp.tamp.task_feedback import task_planner_feedback
+
+    feedback = task_planner_feedback(PlannerResult(fd.TIMEOUT, exit_meaning="stopped", limit=fd.WALL_CLOCK_LIMIT))
+    clocked = TampResult(False, [], [], feedback, {"planner_limit": fd.WALL_CLOCK_LIMIT})
+    assert _why(clocked).endswith("(stopped by the wall-clock safety limit: this verdict depends on the machine)")
+    motion = TampResult(False, [], [], feedback, {"stop_reason": "wall_clock_limit"})
+    assert "wall-clock safety limit" in _why(motion)
+    counted = TampResult(False, [], [], feedback, {"stop_reason": "collision_queries", "planner_limit": None})
+    assert "wall-clock" not in _why(counted)

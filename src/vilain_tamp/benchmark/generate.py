@@ -53,8 +53,10 @@ def _json(data: object) -> str:
 
 
 def budget_for(params: Params) -> TampBudget:
-    """The modest TAMP budget a generated problem is labelled with (each TAMP call's)."""
-    return TampBudget(task_time_limit_s=10.0, motion_time_s=params.motion_s, seed=params.seed % (2 ** 32))
+    """The modest TAMP budget a generated problem is labelled with (each TAMP call's): counted
+    (`params.motion_queries`), with `params.motion_s` only as the wall-clock safety limit."""
+    return TampBudget(task_time_limit_s=10.0, motion_time_s=params.motion_s, seed=params.seed % (2 ** 32),
+                      motion_queries=params.motion_queries)
 
 
 def draw(params: Params, number: int) -> tuple[Drawn, Scene, int] | tuple[None, list[str], int]:
@@ -115,7 +117,8 @@ def generate(params: Params, out: str | Path, render: bool = True, log: Callable
     budget = budget_for(params)
     report: dict = {"generator": GENERATOR, "parameters": params.to_dict(),
                     "budget": {"task_time_limit_s": budget.task_time_limit_s, "motion_time_s": budget.motion_time_s,
-                               "seed": budget.seed, "max_cp": MAX_CP}, "labels": {}, "problems": [], "skipped": []}
+                               "motion_queries": budget.motion_queries, "seed": budget.seed, "max_cp": MAX_CP},
+                    "labels": {}, "problems": [], "skipped": []}
     drawn_problems: list[tuple[Drawn, Scene, int, int]] = []  # drawn, scene, draw index, attempt
     for index in range(1, params.n + 1):
         drawn, scene_or_notes, attempt = draw(params, index)

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from vilain_tamp.benchmark.build import ground_truth, verify
 from vilain_tamp.benchmark.dataset import LABELS  # noqa: F401  (the labels this module gives)
 from vilain_tamp.benchmark.spec import ProblemSpec
+from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT
 from vilain_tamp.symbolic.plans import validate_plan
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
@@ -61,7 +62,7 @@ _MOTION_SKIP = ("Motion planning has failed.", "Motion failed during", "The sear
 
 def _why(result: TampResult) -> str:
     """Why TAMP failed, in one line: the source, the failure kind and the feedback message's words for
-    it (not the stage summary, whose attempt counts depend on how far a timed search got)."""
+    it (not the stage summary, which holds attempt counts)."""
     if result.feedback is None:
         return "TAMP failed without feedback"
     feedback = result.feedback
@@ -74,7 +75,16 @@ def _why(result: TampResult) -> str:
         text = ": ".join(line.rstrip(".") for line in words)
     else:
         text = lines[0].split(". ")[0].rstrip(".") if lines else ""
-    return f"{feedback.source}: {kind}: {text or feedback.summary.splitlines()[0]}"
+    return f"{feedback.source}: {kind}: {text or feedback.summary.splitlines()[0]}" + _clock_note(result)
+
+
+def _clock_note(result: TampResult) -> str:
+    """Said after a failure that the wall-clock safety limit, not a counted budget, decided (the
+    motion search's or Fast Downward's): then, and only then, the label depends on the machine."""
+    stats = result.stats
+    if WALL_CLOCK_LIMIT in (stats.get("stop_reason"), stats.get("planner_limit")):
+        return " (stopped by the wall-clock safety limit: this verdict depends on the machine)"
+    return ""
 
 
 def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, instruction: str,

@@ -19,6 +19,13 @@ SHAPES = tuple(sorted({shape for shape, _ in FOODS.values()}))
 #: the traps a generated problem may be built with (generate_traps.py), in a fixed order
 TRAPS = ("reach", "arm-collision", "transit-obstacle", "fit", "occupied")
 MAX_FOODS = 4
+#: The modest counted budget each labelling TAMP call's motion search gets (collision queries,
+#: contract/budgets.py): it decides the label, the same on a quiet or a loaded machine. About a
+#: third of a planning call's (the 10 s wall-clock budget labelling had beside 30 s).
+LABEL_QUERIES = 150_000
+#: The wall-clock safety limit (s) of a labelling motion search: generous beside the counted budget
+#: (at most about 40 s of work on the quiet development machine); a label it decided says so.
+LABEL_WALL_CLOCK_S = 120.0
 
 
 @dataclass(frozen=True)
@@ -30,25 +37,27 @@ class Params:
     seed: int
     foods: tuple[int, int] = (1, 2)
     distractors: int = 0
-    motion_s: float = 10.0
+    motion_s: float = LABEL_WALL_CLOCK_S  # the motion search's wall-clock safety limit (s)
     #: food shapes the foods are drawn from (all of the catalogue's by default)
     shapes: tuple[str, ...] = SHAPES
     #: traps a problem may draw (none by default)
     traps: tuple[str, ...] = ()
     #: also write observation.png, the rendered camera image
     observation: bool = False
+    #: the counted budget of each labelling motion search (collision queries)
+    motion_queries: int = LABEL_QUERIES
 
     def to_dict(self) -> dict:
         return {"task": self.task, "n": self.n, "seed": self.seed, "foods": list(self.foods),
                 "distractors": self.distractors, "motion_s": self.motion_s, "shapes": list(self.shapes),
-                "traps": list(self.traps), "observation": self.observation}
+                "traps": list(self.traps), "observation": self.observation, "motion_queries": self.motion_queries}
 
     @staticmethod
     def from_dict(data: dict) -> "Params":
         """The parameters as `to_dict` stored them (generated.json's "parameters")."""
         return Params(data["task"], data["n"], data["seed"], tuple(data["foods"]), data["distractors"],
                       data["motion_s"], tuple(data.get("shapes", SHAPES)), tuple(data.get("traps", ())),
-                      bool(data.get("observation", False)))
+                      bool(data.get("observation", False)), int(data.get("motion_queries", LABEL_QUERIES)))
 
     def food_pool(self) -> list[str]:
         """The catalogue's foods of the allowed shapes, in name order."""
@@ -78,6 +87,8 @@ def check_params(params: Params) -> None:
     low, high = params.foods
     if not 1 <= low <= high <= MAX_FOODS:
         raise InputError(f"--foods must be MIN..MAX with 1 <= MIN <= MAX <= {MAX_FOODS}, got {low}..{high}")
+    if params.motion_queries < 1:
+        raise InputError(f"--motion-queries must be at least 1, got {params.motion_queries}")
     if not 0 <= params.distractors <= 3:
         raise InputError(f"--distractors must be 0 to 3, got {params.distractors}")
     bad = [s for s in params.shapes if s not in SHAPES]

@@ -118,7 +118,7 @@ def _foods_range(text: str) -> tuple[int, int]:
 
 
 def _register_generate(sub: argparse._SubParsersAction) -> None:
-    from vilain_tamp.benchmark.generate_params import GENERATED_TASKS, SHAPES, TRAPS
+    from vilain_tamp.benchmark.generate_params import GENERATED_TASKS, LABEL_QUERIES, LABEL_WALL_CLOCK_S, SHAPES, TRAPS
 
     gen = sub.add_parser(
         "generate", help="sample new problems in the benchmark layout, each labelled by planning it",
@@ -139,7 +139,12 @@ def _register_generate(sub: argparse._SubParsersAction) -> None:
     gen.add_argument("--traps", default="", metavar="LIST",
                      help=f"traps a problem may draw, a comma list of {', '.join(TRAPS)}, or all (default none)")
     gen.add_argument("--distractors", type=count(0), default=0, metavar="K", help="boxes on the table (default 0)")
-    gen.add_argument("--motion-s", type=seconds, default=10.0, metavar="SEC", help="motion budget per TAMP call (default 10)")
+    gen.add_argument("--motion-queries", type=count(1), default=LABEL_QUERIES, metavar="N",
+                     help=f"collision queries each labelling motion search may make (default {LABEL_QUERIES}): the counted "
+                     "budget that decides the labels, the same on a quiet or a loaded machine")
+    gen.add_argument("--motion-s", type=seconds, default=LABEL_WALL_CLOCK_S, metavar="SEC",
+                     help=f"wall-clock safety limit of each labelling motion search (default {LABEL_WALL_CLOCK_S:g}); a label "
+                     "it decided says so")
     gen.add_argument("--workers", type=count(1, 256), default=None, metavar="N",
                      help="problems labelled at once, each in its own process (default: the CPUs available)")
     gen.add_argument("--observation", action="store_true", help="also write observation.png, the camera's image")
@@ -155,7 +160,7 @@ def run_generate(args: argparse.Namespace) -> int:
     shapes = names_list(args.shapes, SHAPES, "--shapes")
     traps = names_list(args.traps, TRAPS, "--traps") if args.traps.strip() else ()
     params = Params(args.task, args.n, args.seed, tuple(args.foods), args.distractors, args.motion_s, shapes, traps,
-                    args.observation)
+                    args.observation, args.motion_queries)
     log = None if args.json else (lambda row: print(f"{row['id']:26s} {row['label']:17s} {row['seconds']:5.1f}s  "
                                                     f"[{', '.join(row['traps']) or 'no trap'}] {row['reason']}", flush=True))
     report = generate(params, args.out, log=log, workers=args.workers)
