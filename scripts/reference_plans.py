@@ -7,6 +7,8 @@ tests/tamp/test_reference_plans.py can re-solve and compare exactly. The data is
 typed by hand: re-run this script only when a behaviour change is intended.
 
 Run: MUJOCO_GL=egl .venv/bin/python scripts/reference_plans.py [--only ID ...] [--out PATH]
+(with --only, the other problems' records already in PATH are kept). A problem whose motion search
+meets the wall-clock safety limit is refused: its record would depend on the machine.
 """
 
 from __future__ import annotations
@@ -21,20 +23,11 @@ from typing import Any
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.benchmark.dataset import BenchmarkProblem, list_problems
+from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, solve
 
 DEFAULT_OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "reference_plans.json"
-
-#: Problems whose motions depend on machine load, with the reason: their success and symbolic plan
-#: are compared, their motions are not. Found by generating the file twice from the same code on
-#: the loaded machine: only these two differed, in trajectories and stage attempts alone.
-LOAD_SENSITIVE: dict[str, str] = {
-    "slice_food/12": "RRT-Connect searches under a 1 s limit; under load one ran out of time, "
-                     "and the fallback gave other motions (same success and symbolic plan)",
-    "slice_and_serve/12": "RRT-Connect searches under a 1 s limit; under load one ran out of time, "
-                          "and the fallback gave other motions (same success and symbolic plan)",
-}
 
 
 def trajectory_digest(result: TampResult) -> str:
@@ -74,28 +67,33 @@ def solve_problem(problem: BenchmarkProblem, domain: Domain, cache: KitchenCache
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", nargs="*", default=None, help="problem ids (task/NN) to solve")
+    parser.add_argument("--only", nargs="*", default=None,
+                        help="problem ids (task/NN) to solve; the other problems' records in --out are kept")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     args = parser.parse_args(argv)
     domain = load_domain()
     problems = {}
+    if args.only and args.out.is_file():  # regenerate these problems only, keep the others' records
+        problems = json.loads(args.out.read_text())["problems"]
+    solved = 0
     for problem in list_problems():
         if args.only and problem.id not in args.only:
             continue
         began = time.perf_counter()
         result = solve_problem(problem, domain, KitchenCache())
         record = reference_of(result)
-        if "time budget" in str(result.stats.get("budget_exhausted") or ""):
-            record["load_sensitive"] = "the motion search hit its overall time budget"
-        elif problem.id in LOAD_SENSITIVE:
-            record["load_sensitive"] = LOAD_SENSITIVE[problem.id]
+        if result.stats.get("stop_reason") == WALL_CLOCK_LIMIT:  # the clock decided: not a reference
+            print(f"{problem.id}: the motion search hit its wall-clock safety limit, so what it found depends "
+                  "on the machine; nothing written", file=sys.stderr)
+            return 1
         problems[problem.id] = record
+        solved += 1
         print(f"{problem.id:24s} success={record['success']!s:5s} attempts={record['stage_attempts']} "
               f"{time.perf_counter() - began:6.2f} s", flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     data = {"generated_by": "scripts/reference_plans.py", "budget": "TampBudget(seed=0)", "problems": problems}
     args.out.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
-    print(f"wrote {len(problems)} problems to {args.out}")
+    print(f"wrote {len(problems)} problems to {args.out} ({solved} solved now)")
     return 0
 
 

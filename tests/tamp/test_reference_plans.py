@@ -5,9 +5,9 @@ from the code before the planning-speed work of issue 16. For every problem it h
 flag, the symbolic plan, the feedback kind and reason on failure, the stage attempts, the dense
 replay's check count and a digest of every trajectory waypoint; all of them must match exactly
 (the check count against the configurations the replay now covers, most of them vouched for by a
-clearance instead of a query each).
-Problems the file marks `load_sensitive` (an RRT-Connect search near its time limit) are compared
-on success and symbolic plan only.
+clearance instead of a query each). Every problem is compared in full: the motion search is
+bounded by counted work (issue 25), so its answer does not depend on the machine's load
+(tests/tamp/test_budgets_under_load.py runs some problems beside a busy process).
 
 Solving all 58 problems takes a few minutes on the shared 2-core machine, so by default (`make
 test`) a spread subset runs: every third problem plus every slice_and_serve problem. Set
@@ -59,8 +59,4 @@ def test_plan_unchanged(problem_id: str) -> None:
     problem = next(p for p in list_problems(task) if p.id == problem_id)
     expected = REFERENCE[problem_id]
     got = script.reference_of(script.solve_problem(problem, load_domain()))
-    if expected.get("load_sensitive"):
-        assert (got["success"], got["plan"]) == (expected["success"], expected["plan"])
-        return
-    expected = {k: v for k, v in expected.items() if k != "load_sensitive"}
     assert got == expected
