@@ -125,14 +125,16 @@ def counts(minimum: int = 0, maximum: int | None = None) -> Callable[[str], tupl
     return parse
 
 
-def add_motion_budget(parser: argparse.ArgumentParser | argparse._ArgumentGroup, what: str = "each motion search") -> None:
-    """--motion-queries, the counted budget that decides a motion search, and --motion-time, only its
+def add_motion_budget(parser: argparse.ArgumentParser | argparse._ArgumentGroup, what: str = "each motion search",
+                      queries: int = MAX_QUERIES, limit_s: float = WALL_CLOCK_LIMIT_S,
+                      time_flag: str = "--motion-time") -> None:
+    """--motion-queries, the counted budget that decides a motion search, and `time_flag`, only its
     outer wall-clock safety limit (contract/budgets.py)."""
-    parser.add_argument("--motion-queries", type=count(1), default=MAX_QUERIES, metavar="N",
-                        help=f"collision queries {what} may make (default {MAX_QUERIES}): the counted budget "
+    parser.add_argument("--motion-queries", type=count(1), default=queries, metavar="N",
+                        help=f"collision queries {what} may make (default {queries}): the counted budget "
                         "that decides it, so the answer is the same on a quiet or a loaded machine")
-    parser.add_argument("--motion-time", type=seconds, default=WALL_CLOCK_LIMIT_S, metavar="S",
-                        help=f"wall-clock safety limit of {what} (s, default {WALL_CLOCK_LIMIT_S:g}); reaching it "
+    parser.add_argument(time_flag, type=seconds, default=limit_s, metavar="S",
+                        help=f"wall-clock safety limit of {what} (s, default {limit_s:g}); reaching it "
                         "stops the search with stop reason wall_clock_limit")
 
 

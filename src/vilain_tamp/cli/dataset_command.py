@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from vilain_tamp.benchmark.dataset import TASKS, list_problems, load_problem
-from vilain_tamp.cli.arguments import count, output_dir, path_text, seconds
+from vilain_tamp.cli.arguments import add_motion_budget, count, output_dir, path_text
 
 _BENCHMARK_HELP = "a benchmark directory in this layout (e.g. written by `dataset import`) instead of the packaged one"
 
@@ -139,12 +139,7 @@ def _register_generate(sub: argparse._SubParsersAction) -> None:
     gen.add_argument("--traps", default="", metavar="LIST",
                      help=f"traps a problem may draw, a comma list of {', '.join(TRAPS)}, or all (default none)")
     gen.add_argument("--distractors", type=count(0), default=0, metavar="K", help="boxes on the table (default 0)")
-    gen.add_argument("--motion-queries", type=count(1), default=LABEL_QUERIES, metavar="N",
-                     help=f"collision queries each labelling motion search may make (default {LABEL_QUERIES}): the counted "
-                     "budget that decides the labels, the same on a quiet or a loaded machine")
-    gen.add_argument("--motion-s", type=seconds, default=LABEL_WALL_CLOCK_S, metavar="SEC",
-                     help=f"wall-clock safety limit of each labelling motion search (default {LABEL_WALL_CLOCK_S:g}); a label "
-                     "it decided says so")
+    add_motion_budget(gen, "each labelling motion search", LABEL_QUERIES, LABEL_WALL_CLOCK_S, "--motion-s")
     gen.add_argument("--workers", type=count(1, 256), default=None, metavar="N",
                      help="problems labelled at once, each in its own process (default: the CPUs available)")
     gen.add_argument("--observation", action="store_true", help="also write observation.png, the camera's image")
