@@ -192,4 +192,5 @@ def realise_plan(
         if violations:
             return TampResult(False, list(steps), [], validation_feedback(violations, refs), stats)
         return TampResult(True, list(steps), segments, None, stats)
-    return TampResult(False, list(steps), [], motion_feedback(root, refs, motion.budget_exhausted, motion.stop_reason), stats)
+    feedback = motion_feedback(root, refs, motion.budget_exhausted, motion.stop_reason)
+    return TampResult(False, list(steps), [], feedback, stats)
