@@ -18,6 +18,8 @@ import sys
 from pathlib import Path
 from typing import Callable, Iterable
 
+from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
+
 MAX_SEED = 2**32 - 1  # numpy's and OMPL's seeds are 32-bit
 MAX_SECONDS = 86_400.0  # a day: any budget beyond is a typo, and larger values overflow timers
 MAX_ROUNDS = 100  # N_CP,max and in-context examples
@@ -121,6 +123,19 @@ def counts(minimum: int = 0, maximum: int | None = None) -> Callable[[str], tupl
         return tuple(sorted({one(item) for item in items}))
 
     return parse
+
+
+def add_motion_budget(parser: argparse.ArgumentParser | argparse._ArgumentGroup, what: str = "each motion search",
+                      queries: int = MAX_QUERIES, limit_s: float = WALL_CLOCK_LIMIT_S,
+                      time_flag: str = "--motion-time") -> None:
+    """--motion-queries, the counted budget that decides a motion search, and `time_flag`, only its
+    outer wall-clock safety limit (contract/budgets.py)."""
+    parser.add_argument("--motion-queries", type=count(1), default=queries, metavar="N",
+                        help=f"collision queries {what} may make (default {queries}): the counted budget "
+                        "that decides it, so the answer is the same on a quiet or a loaded machine")
+    parser.add_argument(time_flag, type=seconds, default=limit_s, metavar="S",
+                        help=f"wall-clock safety limit of {what} (s, default {limit_s:g}); reaching it "
+                        "stops the search with stop reason wall_clock_limit")
 
 
 def port(text: str) -> int:
