@@ -82,6 +82,25 @@ def test_the_execute_command_plans_executes_and_writes_the_record(tmp_path, caps
     assert data["success"] and data["replans"][0]["success"] and data["disturbances"]["move"] == 0.04
 
 
+def test_run_execute_json_prints_the_execution_as_execution_json_holds_it(tmp_path, capsys):
+    """`run --execute --json`: stdout is one JSON document whose "execution" is the document
+    --out writes to execution.json (rounds; each execution's segments, replans, goal checks)."""
+    from vilain_tamp.cli import main
+
+    code = main(["run", "--task", "pick_and_place", "--problem", "1", "--max-cp", "0", "--execute", "--json",
+                 "--disturb", "move=0.04", "--out", str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert code == 0, printed
+    data = json.loads(printed)
+    assert data["success"] and data["plan"] == ["(pick a_bot apple tray)", "(place a_bot apple plate)"]
+    assert data["execution"] == json.loads((tmp_path / "execution.json").read_text())
+    (only,) = data["execution"]["rounds"]
+    execution = only["execution"]
+    assert execution["success"] and execution["plan"] == data["plan"] and "correction" not in only
+    assert execution["segments"] and execution["replans"][0]["success"] and execution["effect_checks"]
+    assert execution["goal"] == [{"goal": "(At apple plate)", "holds": True, "observed": "the apple is on plate"}]
+
+
 def test_the_execute_command_refuses_bad_input_in_one_line(capsys):
     from vilain_tamp.cli import main
 

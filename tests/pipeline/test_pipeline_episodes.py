@@ -67,6 +67,7 @@ def test_run_on_a_hand_written_scene(tmp_path, capsys):
     assert code == 0 and out["success"]
     assert out["plan"][-1].startswith("(place") and out["plan"][-1].endswith("tomato bowl)")
     assert out["goal_reached_on_ground_truth"] is None
+    assert "execution" not in out  # only `run --execute --json` reports an execution
 
 
 @pytest.mark.parametrize("args, expected", [

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from vilain_tamp.cli.arguments import (MAX_ROUNDS, count, input_file, output_dir, output_file, path_text, positive,
@@ -212,17 +213,19 @@ def run_run(args: argparse.Namespace) -> int:
     if not args.json:
         print(f"{shown}: {_echo(spec.instruction)}")
     record = _episode(args, spec, settings, args.out, verbose=not args.json)
-    if args.json:
-        print(json.dumps(summary(record), indent=2))
-    else:
+    if not args.json:
         _print_verdict(record)
     if args.out:
         from vilain_tamp.cli.report_command import executed_video, write_report, write_run_key_frames
 
         write_run_key_frames(args.out, record, quiet=args.json)
     code = 0 if record.success else 1
+    rounds = None
     if args.execute and record.success:
-        code = 0 if _execute_with_correction(args, spec, settings, record, shown) else 1
+        rounds = _execute_with_correction(args, spec, settings, record, shown)
+        code = 0 if rounds and rounds[-1].execution.success else 1
+    if args.json:
+        print(json.dumps(_json_summary(args, record, rounds), indent=2))
     if args.report:
         write_report(args.out, video=executed_video(args.video) if args.execute else None, quiet=args.json)
     return code
@@ -246,13 +249,13 @@ def _budget(args: argparse.Namespace):
 
 
 def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettings,
-                             record: EpisodeRecord, shown: str) -> bool:
+                             record: EpisodeRecord, shown: str):
     """Execute the verified plan; when adaptive execution finds no motion plan from the observed
     world, plan again on that world (paper V-D: back to the corrective loop, within N_CP) and
-    execute the new plan. Returns whether the last execution succeeded."""
+    execute the new plan. Returns the execution rounds (None when the plan could not be realised)."""
     from vilain_tamp.cli.execute_command import print_execution
     from vilain_tamp.pipeline.execute_episode import PlanNotRealised
-    from vilain_tamp.pipeline.execution_loop import execute_with_correction
+    from vilain_tamp.pipeline.execution_loop import execute_with_correction, rounds_document
 
     def show(done) -> None:
         if args.json:
@@ -269,12 +272,23 @@ def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settin
                                          budget=_budget(args), disturb=args.disturb, adaptive=not args.no_adaptive,
                                          video=args.video, source=shown, on_round=show)
     except PlanNotRealised as why:
-        print(why)
-        return False
+        print(why, file=sys.stderr if args.json else sys.stdout)  # --json keeps stdout one JSON document
+        return None
     if args.out:
         path = Path(args.out) / "execution.json"
-        path.write_text(json.dumps({"rounds": [r.to_dict() for r in rounds]}, indent=2) + "\n", encoding="utf-8")
-    return rounds[-1].execution.success
+        path.write_text(json.dumps(rounds_document(rounds), indent=2) + "\n", encoding="utf-8")
+    return rounds
+
+
+def _json_summary(args: argparse.Namespace, record: EpisodeRecord, rounds) -> dict:
+    """What `run --json` prints: the episode summary, and with --execute its "execution", the
+    document DIR/execution.json holds (null when nothing was executed)."""
+    data = summary(record)
+    if args.execute:
+        from vilain_tamp.pipeline.execution_loop import rounds_document
+
+        data["execution"] = rounds_document(rounds) if rounds is not None else None
+    return data
 
 
 def _print_verdict(record: EpisodeRecord) -> None:

@@ -10,7 +10,7 @@ of the episode's N_CP budget. Each correction is a record of its own; the caller
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 from vilain_tamp.execution.observed_scene import NoSceneForm, observed_scene
 from vilain_tamp.execution.records import ExecutionRecord
@@ -21,7 +21,7 @@ from vilain_tamp.world.scene import Scene
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["Correction", "ExecutionRound", "corrections_left", "needs_task_correction", "correct_after_execution",
-           "execute_with_correction"]
+           "execute_with_correction", "rounds_document"]
 
 #: the execution failures the task level may answer: the motion level found no plan from the
 #: world as observed (an effect the world contradicts after the fact is reported, not corrected)
@@ -87,6 +87,11 @@ class ExecutionRound:
         if self.correction is not None:
             data["correction"] = self.correction.to_dict()
         return data
+
+
+def rounds_document(rounds: Sequence[ExecutionRound]) -> dict[str, Any]:
+    """The rounds as JSON: `run --out DIR`'s DIR/execution.json, and the "execution" of `run --json`."""
+    return {"rounds": [r.to_dict() for r in rounds]}
 
 
 def execute_with_correction(spec: EpisodeSpec, settings: MethodSettings, record: EpisodeRecord, *, max_cp: int,
