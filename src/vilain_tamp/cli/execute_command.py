@@ -129,7 +129,7 @@ def print_execution(record, source: str) -> None:
     for replan in record.replans:
         moved = ", ".join(f"{d.name} {100 * d.distance_m:.1f} cm" for d in replan.deviations)
         print(f"  replan before step {replan.before_position} ({moved}): {'ok' if replan.success else 'failed'} "
-              f"in {replan.time_s:.2f} s")
+              f"in {replan.wall_s:.2f} s")
     for grasp in record.grasps:
         print(f"  step {grasp.position}: {grasp.robot} {grasp.event} {grasp.name}: fingers "
               f"{'both' if grasp.left_touch and grasp.right_touch else 'not both'} touching, weld assist "

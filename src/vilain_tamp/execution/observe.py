@@ -67,12 +67,12 @@ class ObservationRecord:
 
     label: str
     sim_time: float
-    cost_s: float
+    wall_s: float  # wall-clock seconds the look took (a timing: not fixed by the seed)
     estimates: dict[str, ObjectEstimate] = field(default_factory=dict)
     unseen: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict:
-        return {"label": self.label, "sim_time": round(self.sim_time, 4), "cost_s": round(self.cost_s, 4),
+        return {"label": self.label, "sim_time": round(self.sim_time, 4), "wall_s": round(self.wall_s, 4),
                 "estimates": [e.to_dict() for e in self.estimates.values()], "unseen": list(self.unseen)}
 
 
@@ -210,7 +210,7 @@ class Perception:
             error_yaw = None if period is None else abs(_wrap(yaw - yaw_of(truth), period))
             record.estimates[name] = ObjectEstimate(name, count, tuple(float(v) for v in xyz), float(yaw), rms,
                                                     float(np.linalg.norm(xyz - truth[:3, 3])), error_yaw)
-        record.cost_s = time.perf_counter() - began
+        record.wall_s = time.perf_counter() - began
         return record
 
     def _fit(self, name: str, points: np.ndarray, guess: np.ndarray | None) -> tuple[np.ndarray, float, float]:

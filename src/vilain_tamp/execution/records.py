@@ -1,4 +1,10 @@
-"""What one execution did, as plain data (JSON via `ExecutionRecord.to_dict`)."""
+"""What one execution did, as plain data (JSON via `ExecutionRecord.to_dict`).
+
+Same seed, same environment, same record -- except the wall-clock timings, which are the
+machine's: the record's `wall_time_s` and `time` (where the wall time went), each replan's
+`wall_s` and each observation's `wall_s`. Simulated times (`sim_time_s`, `sim_start`, `sim_time`,
+`duration`) are part of the record proper.
+"""
 
 from __future__ import annotations
 
@@ -62,7 +68,7 @@ class ReplanRecord:
     positions: list[int]
     deviations: list[Deviation]
     success: bool
-    time_s: float
+    wall_s: float  # wall-clock seconds the replan took (a timing)
     segments: int = 0
     feedback: dict[str, Any] | None = None
 
@@ -88,8 +94,8 @@ class ExecutionRecord:
     executed_positions: list[int] = field(default_factory=list)
     stopped_at: int | None = None  # the plan step execution halted at, if it halted
     sim_time_s: float = 0.0
-    wall_time_s: float = 0.0
-    time: dict[str, float] = field(default_factory=dict)  # where the wall time went
+    wall_time_s: float = 0.0  # wall clock (a timing)
+    time: dict[str, float] = field(default_factory=dict)  # where the wall time went (timings)
     video: str | None = None
     feedback: dict[str, Any] | None = None  # the first failure in the three feedback levels (feedback.py)
     #: the world as last observed (a WorldState), for a task-level correction; not part of the JSON
