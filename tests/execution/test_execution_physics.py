@@ -3,10 +3,11 @@ when an object was moved, and violated effects as execution failures."""
 
 from __future__ import annotations
 
-import numpy as np
+import copy
+import json
 
 from vilain_tamp.execution.disturb import Disturbances
-from vilain_tamp.execution.executor import ExecutionSettings
+from vilain_tamp.execution.executor import ExecutionSettings, Executor
 
 
 def _run(planned, **settings):
@@ -81,11 +82,38 @@ def test_a_slipping_grasp_gets_no_assist_and_loses_the_object(pick_place):
     assert record.failures[0].expected == "(Grasping a_bot apple)" and record.stopped_at == 1
 
 
+#: the execution record's wall-clock timings (execution/records.py): the machine's, not the seed's
+WALL_CLOCK = {"wall_time_s": None, "time": None, "replans": "wall_s", "observations": "wall_s"}
+
+
+def _without_wall_clock(data: dict) -> tuple[dict, dict]:
+    """(the record without its timings, the timings), from `ExecutionRecord.to_dict()`."""
+    data, timings = copy.deepcopy(data), {}
+    for key, inner in WALL_CLOCK.items():
+        if inner is None:
+            timings[key] = data.pop(key)
+        else:
+            timings[key] = [item.pop(inner) for item in data[key]]
+    return data, timings
+
+
 def test_execution_is_deterministic_under_a_seed(pick_place):
-    settings = dict(disturb=Disturbances(pose_noise=0.01, obs_noise=0.001), seed=7)
-    first, second = _run(pick_place, **settings), _run(pick_place, **settings)
-    assert first.success == second.success
-    assert [e.values for e in first.disturbance_events] == [e.values for e in second.disturbance_events]
-    a = [[e.xyz for e in o.estimates.values()] for o in first.observations]
-    b = [[e.xyz for e in o.estimates.values()] for o in second.observations]
-    assert np.allclose(a, b) and first.sim_time_s == second.sim_time_s
+    """Same seed, same environment: the same execution record, replan and noise draws included,
+    but for the wall-clock timings, which sit under names of their own and hold nothing else. The
+    executor is reused as a sweep reuses it, with a run between that halts with slippery pads."""
+    executor = Executor(pick_place.scene, cache=pick_place.executor.cache)
+
+    def execute(**settings):
+        return executor.run(pick_place.result.plan, pick_place.result.trajectories, pick_place.goal,
+                            ExecutionSettings(**settings)).to_dict()
+
+    settings = dict(disturb=Disturbances(pose_noise=0.01, obs_noise=0.001, move=0.04, move_at=1), seed=7)
+    first = execute(**settings)
+    assert execute(disturb=Disturbances(grasp_slip=1.0), seed=3)["stopped_at"] == 1  # the gripper never reopened
+    second = execute(**settings)
+    assert first["success"] and first["replans"] and first["disturbance_events"] and first["observations"]
+    (a, timings), (b, _) = _without_wall_clock(first), _without_wall_clock(second)
+    assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+    assert set(timings["time"]) == {"observe_s", "replan_s", "physics_s"}
+    assert all(isinstance(t, float) and t >= 0 for t in
+               [timings["wall_time_s"], *timings["time"].values(), *timings["replans"], *timings["observations"]])

@@ -29,7 +29,7 @@ from vilain_tamp.world.model import KitchenModel, MovableObject, compose_spec, s
 from vilain_tamp.world.model_geoms import lighter
 from vilain_tamp.world.scene import Scene
 
-__all__ = ["ArmGains", "PhysicsModel", "build_physics_model", "ARM_GAINS", "FINGER_KP", "FINGER_FORCE",
+__all__ = ["ArmGains", "PhysicsModel", "build_physics_model", "ARM_GAINS", "FINGER_KP", "FINGER_FORCE", "FRICTION",
            "CUT_BIT", "DENSITY"]
 
 # Rated joint torques of the UR5e (N m): 150 for base, shoulder and elbow, 28 for the wrists; the

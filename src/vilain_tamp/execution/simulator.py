@@ -19,7 +19,7 @@ from typing import Callable, Mapping
 import mujoco
 import numpy as np
 
-from vilain_tamp.execution.physics_model import CUT_BIT, PhysicsModel
+from vilain_tamp.execution.physics_model import CUT_BIT, FRICTION, PhysicsModel
 from vilain_tamp.execution.timing import TimedPath
 from vilain_tamp.world.robots import GRIPPER_OPEN
 
@@ -58,7 +58,7 @@ class Simulator:
         self._finger_dof = {r: np.array([self.m.jnt_dofadr[self.m.actuator_trnid[a, 0]]
                                          for a in physics.finger_actuators[r]]) for r in self.robots}
         self._cut_saved: dict[int, tuple[int, int]] = {}
-        self._pad_friction = float(self.m.geom_friction[physics.finger_geoms[self.robots[0]][0][0], 0])
+        self._pad_friction = FRICTION[0]  # as built: the shared model may still carry an earlier run's slip
         self.frame_hook: Callable[["Simulator"], None] | None = None
         self.frame_period = math.inf
         self._next_frame = 0.0
@@ -70,8 +70,13 @@ class Simulator:
         return float(self.d.time)
 
     def reset(self, poses: Mapping[str, np.ndarray]) -> None:
-        """Arms at home, grippers open, every object in `poses` there, every other one parked."""
+        """Arms at home, grippers open, every object in `poses` there, every other one parked; the
+        pads as built. The MjModel is the executor's, shared by its runs: what a run changes in it
+        (a slip's pad friction, the gravity compensation of parked objects) is set afresh here, so
+        that a run does not depend on the runs before it."""
         mujoco.mj_resetData(self.m, self.d)
+        for r in self.robots:
+            self.finger_friction(r, None)
         for r in self.robots:
             self.d.qpos[self._arm[r]] = self.q_ref[r]
             self.d.qpos[self._fingers[r]] = self.finger_ref[r]
