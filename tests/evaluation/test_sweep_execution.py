@@ -3,8 +3,10 @@ disturbance setting, with execution success, replans and times in results.jsonl,
 the report; the flags read strictly; old lines without executions still read; resume keeps to
 the execution settings it started with.
 
-The real sweep is one episode, slice_and_serve/02 (N_CP,max = 0): with the slices pushed 4 cm
-(seed 0) open-loop execution fails and adaptive execution replans the serving and succeeds.
+The real sweep is one episode, slice_and_serve/02 (N_CP,max = 0, seed 2): the slices pushed 10 cm
+across their row lie clear of the open fingers, so open-loop execution closes on air and fails
+on the serving's effects, and adaptive execution replans the serving and succeeds
+(tests/execution/test_execution_tasks.py measures the margins of the same push).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation import read_results, summarize
 from vilain_tamp.evaluation.execution_sweep import DisturbSetting, parse_disturb_sweep, parse_modes
 
-SWEEP = ("--tasks", "slice_and_serve", "--problems", "2", "--max-cp", "0", "--workers", "1", "--execute")
+SWEEP = ("--tasks", "slice_and_serve", "--problems", "2", "--max-cp", "0", "--seed", "2", "--workers", "1", "--execute")
 
 
 def test_disturb_sizes_make_one_setting_each_and_bad_flags_are_named() -> None:
@@ -90,21 +92,25 @@ def test_lines_without_executions_still_read_and_give_no_execution_rows(tmp_path
 
 @pytest.fixture(scope="module")
 def executed(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """One --execute sweep of slice_and_serve/02 with the slices pushed 4 cm."""
+    """One --execute sweep of slice_and_serve/02 with the slices pushed 10 cm."""
     out = tmp_path_factory.mktemp("executed")
     from vilain_tamp.cli import main
 
-    assert main(["eval", *SWEEP, "--disturb", "slice-displacement=0.04", "--no-progress", "--out", str(out)]) == 0
+    assert main(["eval", *SWEEP, "--disturb", "slice-displacement=0.1", "--no-progress", "--out", str(out)]) == 0
     return out
 
 
 def test_an_execute_sweep_records_both_modes_and_reports_them(executed: Path) -> None:
     (data,) = [json.loads(text) for text in (executed / "results.jsonl").read_text().splitlines()]
     assert data["plan_found"] and data["execution"]["modes"] == ["adaptive", "open-loop"]
-    assert data["execution"]["disturb"] == ["slice_shift=0.04"]
+    assert data["execution"]["disturb"] == ["slice_shift=0.1"]
     runs = {run["mode"]: run for run in data["execution"]["runs"]}
     assert runs["adaptive"]["success"] and runs["adaptive"]["replans"] >= 1 and runs["adaptive"]["goal_reached"]
-    assert not runs["open-loop"]["success"] and runs["open-loop"]["failure"]["reason"] == "effect_violated"
+    assert not runs["open-loop"]["success"] and runs["open-loop"]["stopped_at"] == 7
+    assert runs["open-loop"]["failure"] == {"reason": "effect_violated", "position": 7,
+                                            "action": "(serve_food a_bot carrot cutting_board plate)",
+                                            "expected": "(Served carrot plate)",
+                                            "observed": "the carrot's slices are on cutting_board"}
     assert all(run["sim_time_s"] > 10 and run["wall_time_s"] > 0 and run["error"] is None for run in runs.values())
     # the record names its trajectories, and the full execution records sit beside it
     record = json.loads((executed / data["episode"]).read_text())
@@ -113,20 +119,25 @@ def test_an_execute_sweep_records_both_modes_and_reports_them(executed: Path) ->
     full = json.loads((executed / data["execution"]["records"]).read_text())["executions"]
     assert [(r["mode"], r["success"]) for r in full] == [("adaptive", True), ("open-loop", False)]
     assert full[0]["replans"] and full[0]["observations"]
+    # the cause of the open-loop failure: the serving grasp closed on air, the slices 10 cm off
+    serving = [g for g in full[1]["grasps"] if g["name"] == "carrot_slices"]
+    assert [(g["left_touch"], g["right_touch"], g["assist"]) for g in serving] == [(False, False, False)]
+    (deviation,) = full[0]["replans"][0]["deviations"]
+    assert deviation["name"] == "carrot_slices" and 0.095 < deviation["distance_m"] < 0.105
     summary = json.loads((executed / "summary.json").read_text())
     rows = {(r["task"], r["mode"]): r for r in summary["execution"]}
     assert rows[("overall", "adaptive")]["success_rate"] == 1.0 and rows[("overall", "open-loop")]["success_rate"] == 0.0
     assert rows[("overall", "adaptive")]["recovered"] == rows[("overall", "adaptive")]["open_loop_failures"] == 1
     report = (executed / "report.md").read_text()
     assert "## Execution in physics" in report and "](execution_vs_disturbance.png)" in report
-    assert "| Slice and Serve | ViLaIn-TAMP (rules, true state), No-CP | adaptive | slice_shift=0.04 | 1/1 | 100.0 |" in report
+    assert "| Slice and Serve | ViLaIn-TAMP (rules, true state), No-CP | adaptive | slice_shift=0.1 | 1/1 | 100.0 |" in report
     assert (executed / "execution_vs_disturbance.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_resume_keeps_to_the_execution_settings_of_the_sweep(executed: Path, tmp_path: Path, capsys) -> None:
     out = tmp_path / "resumed"
     shutil.copytree(executed, out)
-    code, stdout, _ = run_eval(capsys, *SWEEP, "--disturb", "slice_shift=0.04", "--resume", "--out", str(out))
+    code, stdout, _ = run_eval(capsys, *SWEEP, "--disturb", "slice_shift=0.1", "--resume", "--out", str(out))
     assert code == 0 and "ran 0 of 1 episodes (1 already recorded)" in stdout
     assert "execution adaptive" in stdout and "recovered 1/1" in stdout
     code, _, err = run_eval(capsys, *SWEEP, "--disturb", "slice_shift=0.02", "--resume", "--out", str(out))

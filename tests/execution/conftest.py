@@ -21,6 +21,12 @@ class Planned:
     executor: object
 
 
+def look(record, label: str):
+    """The one observation of an execution record with this label ("start", "after step 2", ...)."""
+    (found,) = [o for o in record.observations if o.label == label]
+    return found
+
+
 def _planned(task: str, number: int) -> Planned:
     from vilain_tamp.execution.executor import Executor
 

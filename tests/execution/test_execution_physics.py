@@ -5,9 +5,14 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 
+import pytest
+
+from tests.execution.conftest import look
 from vilain_tamp.execution.disturb import Disturbances
 from vilain_tamp.execution.executor import ExecutionSettings, Executor
+from vilain_tamp.world.robots import FINGER_DEPTH, FINGER_THICKNESS, GRIPPER_OPEN
 
 
 def _run(planned, **settings):
@@ -60,10 +65,25 @@ def test_an_object_moved_between_two_actions_triggers_a_replan_that_succeeds(obs
 
 
 def test_without_adaptive_execution_a_moved_object_becomes_an_execution_failure(pick_place):
-    """The plan is executed as verified; the fingers close on air where the apple was."""
-    record = _run(pick_place, adaptive=False, disturb=Disturbances(move=0.04, move_at=1))
+    """The apple is moved 12 cm before the pick and the plan is executed as verified: the open
+    fingers come down about 3 cm clear of it and close on air. (A 4 cm move left a fingertip on
+    the apple, which the descending finger knocked away: the same verdict, by a collision's
+    chance. Every move from 10 to 14 cm misses the same way on MuJoCo 4.1.0 and 4.2.0.)"""
+    record = _run(pick_place, adaptive=False, disturb=Disturbances(move=0.12, move_at=1))
     assert not record.success and not record.replans
     assert record.stopped_at == 1 and record.executed_positions == [1]
+    # the cause: the apple lies clear of the open fingers around the planned grasp, untouched
+    (moved,) = [e for e in record.disturbance_events if e.kind == "move"]
+    assert moved.name == "apple" and math.hypot(*moved.values["offset_m"]) == pytest.approx(0.12, abs=1e-3)
+    planned = pick_place.scene.item("apple").pose.xyz
+    lying = look(record, "before step 1").estimates["apple"].xyz
+    radius, reach = 0.0375, math.hypot(GRIPPER_OPEN / 2 + FINGER_THICKNESS, FINGER_DEPTH / 2)
+    assert math.dist(lying[:2], planned[:2]) - radius - reach > 0.02
+    assert pick_place.scene.location("tray").contains_xy(*lying[:2])
+    (grasp,) = record.grasps
+    assert not grasp.assist and not (grasp.left_touch or grasp.right_touch)
+    assert math.dist(look(record, "after step 1").estimates["apple"].xyz, lying) < 0.002
+    # the outcome: the pick's effects fail on the apple left on the tray
     failure = record.failures[0]
     assert (failure.kind, failure.reason, failure.action, failure.position) == (
         "execution_failure", "effect_violated", "(pick a_bot apple tray)", 1)
@@ -71,8 +91,6 @@ def test_without_adaptive_execution_a_moved_object_becomes_an_execution_failure(
     assert failure.observed == "a_bot does not hold the apple"
     assert {f.expected for f in record.failures} >= {"(Grasping a_bot apple)", "(not (At apple tray))"}
     assert record.goal[0]["holds"] is False
-    (grasp,) = record.grasps
-    assert not grasp.assist and not (grasp.left_touch or grasp.right_touch)
 
 
 def test_a_slipping_grasp_gets_no_assist_and_loses_the_object(pick_place):
