@@ -70,6 +70,7 @@ def test_run_on_a_hand_written_scene(tmp_path, capsys):
     from vilain_tamp.contract.environment_probe import current_environment
 
     assert out["environment"] == current_environment().to_dict()  # run --json names its environment
+    assert "execution" not in out  # only `run --execute --json` reports an execution
 
 
 @pytest.mark.parametrize("args, expected", [
