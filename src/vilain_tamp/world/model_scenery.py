@@ -1,21 +1,18 @@
 """What the camera sees around the kitchen: floor, back wall, lights, and the camera itself.
 
-All of it is decoration: it never collides and carries no segmentation label.
+All of it is decoration: it never collides and carries no segmentation label. The camera's pose
+and field of view are world/camera_view.py's, which says where things appear without MuJoCo.
 """
 
 from __future__ import annotations
 
 import mujoco
 
+from vilain_tamp.world.camera_view import CAMERA_EYE, CAMERA_FOVY, CAMERA_NAME, CAMERA_TARGET
 from vilain_tamp.world.model_geoms import VISUAL_GROUP
 from vilain_tamp.world.pose import look_at, quat_from_matrix
 
-CAMERA_NAME = "front"
-# In front of the table (the +x side), above it, looking at the workspace centre: both arms
-# appear side by side (a_bot on the left, b_bot on the right) like a photo of the kitchen.
-CAMERA_EYE = (1.30, 0.0, 1.60)
-CAMERA_TARGET = (-0.02, 0.0, 0.93)
-CAMERA_FOVY = 45.0
+__all__ = ["CAMERA_NAME", "CAMERA_EYE", "CAMERA_TARGET", "CAMERA_FOVY", "add_camera", "add_decor"]
 
 
 def add_decor(spec: mujoco.MjSpec) -> None:
