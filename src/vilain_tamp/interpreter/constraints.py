@@ -1,39 +1,44 @@
 """Robot constraints of an instruction: which arms the task may use.
 
-"with one arm only", "using one arm", "only b_bot", "use b_bot to ...", "without the left arm",
-"with the right arm", "b_bot only". A constraint restricts the robots of the problem the rules
-interpreter writes, exactly as a task's `Observation.robots` restriction does (the excluded
-robots, and their HandEmpty facts, are left out of the problem).
+"with one arm only", "using one arm", "only use one robot", "one-handed", "only b_bot", "use b_bot
+to ...", "without the left arm", "with the right arm", "b_bot only". A constraint restricts the
+robots of the problem the rules interpreter writes, exactly as a task's `Observation.robots`
+restriction does (the excluded robots, and their HandEmpty facts, are left out of the problem).
 
 Sides: the camera looks at the kitchen from the front (+x side), and a_bot appears on the LEFT of
-the image and b_bot on the RIGHT (`vilain_tamp.world.model`, CAMERA_*: "a_bot on the left, b_bot
-on the right"), so "the left arm" is a_bot and "the right arm" is b_bot.
+the image and b_bot on the RIGHT (world/camera_view.py), so "the left arm" is a_bot and "the right
+arm" is b_bot.
 
-"one arm" without saying which: the first robot of the problem in scene order (a_bot in the
-benchmark scenes). The rules interpreter does not know which arm reaches what (it learns that
-from motion feedback), so it does not choose by reachability; the choice is recorded in a note.
-When the task already allows one arm, "one arm" keeps it.
+"one arm" without saying which means an arm that can do the task: the caller may pass a chooser
+that picks it by the scene's reachability of the objects involved (the rules interpreter does,
+arm_choice.py) and says why; without one, the first robot of the problem in scene order is taken
+and the note says so. When the task already allows one arm, "one arm" keeps it.
 
-Grammar (between or around the actions, like the other words that carry no goal)::
+Phrase (read anywhere around the actions, like the other words that carry no goal)::
 
-    arm  := [lead] {quantifier} (arm-word | robot) ["only" | "alone"] ["to"]
-    lead := "using" | "with" | "by" | "use" | "without" | "not using" | "only" ...
+    arm  := [lead] {quantifier} (arm-word | robot) ["only" | "alone"] ["to"] | "one-handed"
+    lead := "using" | "with" | "by" | "use" | "only use" | "without" | "not using" | "only" ...
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable, Sequence
 
 from vilain_tamp.interpreter.lexicon import ARM_QUANTIFIERS, ARM_WORDS, InstructionError
 
-__all__ = ["ArmConstraint", "SIDE_ROBOTS", "apply_arm_constraints"]
+__all__ = ["ArmChooser", "ArmConstraint", "SIDE_ROBOTS", "apply_arm_constraints", "read_arm_phrase"]
 
+#: picks one of the allowed robots for "one arm": (robot, why) -- see arm_choice.py
+ArmChooser = Callable[[Sequence[str]], tuple[str, str]]
 # The robot each side names (see the module docstring for the camera convention).
 SIDE_ROBOTS = {"left": "a_bot", "right": "b_bot"}
 _NEGATIVE_LEADS: tuple[tuple[str, ...], ...] = (("not", "using"), ("not", "with"), ("without",))
 _LEADS: tuple[tuple[str, ...], ...] = _NEGATIVE_LEADS + (
-    ("only", "using"), ("only", "use"), ("only", "with"), ("using",), ("with",), ("by",), ("use",), ("only",),
+    ("only", "using"), ("only", "use"), ("only", "with"), ("just", "use"), ("just", "using"), ("just", "with"),
+    ("do", "it", "with"), ("do", "this", "with"), ("using",), ("with",), ("by",), ("use",), ("only",), ("just",),
 )
+_HANDED = frozenset({("one", "handed"), ("single", "handed")})
 _SINGULAR = frozenset({"one", "single", "a", "just"})
 _ALL = frozenset({"both", "two", "arms", "hands", "grippers"})
 
@@ -52,39 +57,36 @@ class ArmConstraint:
         return bool(self.named) or self.one
 
 
-class _ArmPhrases:
-    """Parser mixin: reads an arm phrase in a gap and records it (`self.constraints`)."""
-
-    def arm_adjunct(self) -> bool:
-        save = self.pos
-        lead = self.accept_any(_LEADS)
-        words: list[str] = []
-        while self.peek() in ARM_QUANTIFIERS or self.peek() == "single":
-            words.append(self.peek())
-            self.pos += 1
-        head = self.peek()
-        if head not in ARM_WORDS and head not in self.lexicon.robots:
-            self.pos = save
-            return False
-        if lead is None and head not in self.lexicon.robots:
-            self.pos = save  # a bare "the arm" is not a constraint; "b_bot only" is
-            return False
-        self.pos += 1
-        trailing_only = self.accept("only") or self.accept("alone")
-        if lead is None and not trailing_only:
-            self.pos = save
-            return False
-        if lead in (("use",), ("only", "use")):
-            self.accept("to")
-        text = self.text(save, self.pos)
-        named = [head] if head in self.lexicon.robots else [SIDE_ROBOTS[w] for w in words if w in SIDE_ROBOTS]
-        one = not named and head in ARM_WORDS and bool(_SINGULAR & set(words)) and not (_ALL & (set(words) | {head}))
-        constraint = ArmConstraint(text, tuple(dict.fromkeys(named)), lead in _NEGATIVE_LEADS, one and lead not in
-                                   _NEGATIVE_LEADS)
-        self.constraints.append(constraint)
-        if not constraint.restricts:
-            self.notes.append(f"'{text}' does not restrict the arms")
-        return True
+def read_arm_phrase(words: list[str], at: int, robots: frozenset[str]) -> tuple[ArmConstraint, int] | None:
+    """The arm phrase starting at `at` and where it ends, or None (`robots`: the robot names known)."""
+    start = at
+    if tuple(words[at:at + 2]) in _HANDED:  # "one-handed", "single-handed"
+        return ArmConstraint(" ".join(words[at:at + 2]), one=True), at + 2
+    lead = next((option for option in _LEADS if tuple(words[at:at + len(option)]) == option), None)
+    if lead is not None:
+        at += len(lead)
+    said: list[str] = []
+    while at < len(words) and words[at] in ARM_QUANTIFIERS:
+        said.append(words[at])
+        at += 1
+    head = words[at] if at < len(words) else None
+    if head is None or (head not in ARM_WORDS and head not in robots):
+        return None
+    if lead is None and head not in robots:
+        return None  # a bare "the arm" is not a constraint; "b_bot only" is
+    at += 1
+    trailing = at < len(words) and words[at] in ("only", "alone")
+    if trailing:
+        at += 1
+    if lead is None and not trailing:
+        return None
+    if lead is not None and lead[-1] == "use" and at < len(words) and words[at] == "to":
+        at += 1
+    text = " ".join(words[start:at])
+    named = [head] if head in robots else [SIDE_ROBOTS[word] for word in said if word in SIDE_ROBOTS]
+    negative = lead in _NEGATIVE_LEADS
+    one = not named and head in ARM_WORDS and bool(_SINGULAR & set(said)) and not (_ALL & (set(said) | {head}))
+    return ArmConstraint(text, tuple(dict.fromkeys(named)), negative, one and not negative), at
 
 
 def _describe(constraint: ArmConstraint) -> str:
@@ -98,9 +100,10 @@ def _describe(constraint: ArmConstraint) -> str:
 
 
 def apply_arm_constraints(
-    constraints: list[ArmConstraint], robots: list[str], notes: list[str]
+    constraints: list[ArmConstraint], robots: list[str], notes: list[str], choose: ArmChooser | None = None
 ) -> tuple[str, ...] | None:
-    """The robots left by the constraints from `robots` (the problem's, in scene order); None if none restricts."""
+    """The robots left by the constraints from `robots` (the problem's, in scene order); None if none
+    restricts. `choose` picks the arm of "one arm" among those still allowed."""
     if not any(constraint.restricts for constraint in constraints):
         return None
     allowed = list(robots)
@@ -119,12 +122,14 @@ def apply_arm_constraints(
             allowed = [robot for robot in allowed if robot in constraint.named]
             notes.append(f"'{constraint.text}': the problem uses {sides} only")
         elif constraint.one:
-            if len(allowed) > 1:
-                notes.append(
-                    f"'{constraint.text}' does not say which arm; chose {allowed[0]}, the first arm of the scene "
-                    "(the rules interpreter does not know which arm reaches what)"
-                )
-            allowed = allowed[:1]
+            if len(allowed) > 1 and choose is not None:
+                robot, why = choose(tuple(allowed))
+                notes.append(f"'{constraint.text}' does not say which arm; chose {robot}: {why}")
+                allowed = [robot]
+            elif len(allowed) > 1:
+                notes.append(f"'{constraint.text}' does not say which arm; chose {allowed[0]}, the first arm of the "
+                             "scene (no reachability was given to choose by)")
+                allowed = allowed[:1]
         if not allowed:
             raise InstructionError(
                 f"'{constraint.text}' leaves no arm: the task allows only {', '.join(robots) or 'no arm'}",

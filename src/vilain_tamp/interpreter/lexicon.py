@@ -1,8 +1,12 @@
-"""Tokens and lexicon of the instruction grammar: the words, and what each word sequence names.
+"""The object lexicon of an instruction: what each word sequence names in this problem.
 
-The vocabulary is closed: the verbs and function words below, plus entries built per problem from
-its objects and the domain knowledge (names and their spellings, families such as plate/plate2,
-categories, description words used as modifiers). See `vilain_tamp.interpreter.instructions`.
+Entries are built per problem from its objects and the domain knowledge: names and their
+spellings ("cutting board", "plate 2", "plate two"), families (plate, plate2), categories
+("fruit", "vegetables"), objects the domain knows but the scene lacks (mentioning one is an
+error), and the description words of present objects, used as modifiers ("the orange
+vegetable"). The closed vocabulary (verbs, glue, order words) is the reader's
+(reading/words.py). Also here: `InstructionError` and the plain `tokenize` the rules reviser's
+wording check shares.
 """
 
 from __future__ import annotations
@@ -11,62 +15,22 @@ from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
 from vilain_tamp.errors import InputError
+from vilain_tamp.interpreter.reading import words as _words
+from vilain_tamp.interpreter.reading.words import (  # noqa: F401  (re-exported vocabulary)
+    DEFINITE, FREE_WORDS, GERUND, IGNORED_MODIFIERS, INDEFINITE, NUMBER_WORDS, ORDINALS, OTHER_WORDS, POSITIONS,
+    PRONOUNS, SIDE_TAILS, SLICE_NOUNS, SLICE_SIZES, SLICED_WORDS, VERBS,
+)
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 
 # Predicate names of the cooking domain the goals use (its canonical spellings).
 AT, SLICED, SERVED = "At", "isSliced", "Served"
 
-PUT_VERBS = frozenset({"put", "place", "move", "bring", "transfer", "set", "carry", "drop", "relocate"})
-PICK_VERBS = frozenset({"pick", "grab", "grasp", "take", "get", "fetch", "lift"})  # a put when a destination follows
-SLICE_VERBS = frozenset({"slice", "cut", "chop", "dice", "halve"})
-SERVE_VERBS = frozenset({"serve"})
-ALL_VERBS = PUT_VERBS | PICK_VERBS | SLICE_VERBS | SERVE_VERBS
-# Gerunds, read only where the grammar expects one ("leave the tray empty by putting ...").
-GERUNDS = {
-    "putting": "put", "placing": "place", "moving": "move", "bringing": "bring", "transferring": "transfer",
-    "setting": "set", "carrying": "carry", "dropping": "drop", "relocating": "relocate", "taking": "take",
-    "picking": "pick", "grabbing": "grab", "slicing": "slice", "cutting": "cut", "chopping": "chop",
-    "dicing": "dice", "halving": "halve", "serving": "serve",
-}
-
-DEST_PREPS: tuple[tuple[str, ...], ...] = (
-    ("on", "top", "of"), ("inside", "of"), ("on", "to"), ("in", "to"),
-    ("onto",), ("into",), ("inside",), ("on",), ("in",), ("to",), ("at",),
-)
-PARTICLES: tuple[tuple[str, ...], ...] = (("back",), ("up",), ("down",), ("away",))
-SOURCE_PREPS: tuple[tuple[str, ...], ...] = (("out", "of"), ("off", "of"), ("from",), ("off",))
-SLICE_RESULTS = frozenset({"slices", "pieces", "chunks", "bits", "halves", "half", "rounds", "cubes"})
-SLICE_SIZES = frozenset({"small", "thin", "thick", "even", "fine", "equal", "little"})
-SLICE_NOUNS = frozenset({"slices", "pieces", "chunks", "bits"})
-
-# Words around the actions that carry no goal: politeness, sequencing, thanks.
-FILLERS: tuple[tuple[str, ...], ...] = tuple(
-    sorted(
-        {
-            ("please",), ("kindly",), ("now",), ("then",), ("and",), ("also",), ("next",), ("finally",),
-            ("first",), ("afterwards",), ("lastly",), ("ok",), ("okay",), ("hey",), ("robot",), ("robots",),
-            ("thanks",), ("thank", "you"), ("for", "me"), ("after", "that"), ("and", "then"),
-            ("could", "you"), ("can", "you"), ("would", "you"), ("will", "you"), ("you", "should"),
-            ("i", "want", "you", "to"), ("i'd", "like", "you", "to"), ("i", "would", "like", "you", "to"),
-            ("i", "need", "you", "to"), ("let's",), ("lets",), ("go", "ahead", "and"), ("try", "to"),
-            ("help", "me"), ("your", "task", "is", "to"), ("the", "task", "is", "to"), ("first", "of", "all"),
-            ("we", "need", "to"), ("i'd", "like", "to"), ("you", "need", "to"), ("as", "well", "as"),
-        },
-        key=lambda words: -len(words),
-    )
-)
+# The closed vocabulary is the reader's (reading/words.py); these names stay importable here.
+ALL_VERBS = frozenset(VERBS)
+GERUNDS = {word: verb.lemma for word, verb in VERBS.items() if verb.form == GERUND}
+SLICE_RESULTS = SLICE_NOUNS
 PUNCTUATION = frozenset(",.;:!?")
-
-DEFINITE = frozenset({"the", "this", "that", "these", "those", "my", "your", "our"})
-INDEFINITE = frozenset({"a", "an", "some", "any"})
-PRONOUNS = frozenset({"it", "them", "they"})
-NUMBER_WORDS = {"one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8, "nine": 9}
 NUMBER_NAMES = {value: word for word, value in NUMBER_WORDS.items()}
-ORDINALS = {"first": 1, "second": 2, "third": 3, "fourth": 4, "fifth": 5, "1st": 1, "2nd": 2, "3rd": 3, "4th": 4}
-OTHER_WORDS = frozenset({"other", "remaining"})
-FREE_WORDS = frozenset({"empty", "free", "clear", "unoccupied", "vacant"})
-SLICED_WORDS = frozenset({"sliced", "chopped", "diced"})
-IGNORED_MODIFIERS = frozenset({"whole", "fresh"})
 ARM_WORDS = frozenset({"arm", "arms", "hand", "hands", "robot", "robots", "gripper", "grippers"})
 ARM_QUANTIFIERS = frozenset({"only", "just", "the", "a", "one", "single", "both", "two", "its", "their", "left", "right"})
 
@@ -89,7 +53,13 @@ _STOP_WORDS = frozenset(
      "or", "not", "there", "then", "than", "side", "away", "table", "robot", "arm", "arms", "each"}
 )
 
-ROLE_ITEM, ROLE_FOOD, ROLE_LOCATION = "item", "food", "location"
+#: the reader's own words, never description modifiers ("the back plate" is a side, not a description)
+_GRAMMAR_WORDS = frozenset(
+    set(VERBS) | DEFINITE | INDEFINITE | PRONOUNS | set(NUMBER_WORDS) | set(ORDINALS) | SLICE_NOUNS | set(POSITIONS)
+    | SIDE_TAILS | FREE_WORDS
+    | {word for phrase in _words.DEST_PREPS + _words.SOURCE_PREPS for word in phrase}
+    | {word for phrase in _words.FILLERS | _words.GLUE for word in phrase}
+)
 
 
 class InstructionError(InputError):
@@ -293,9 +263,7 @@ def _build_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None
         for plural in _plurals(word):
             lexicon.add((plural,), _Entry("category", tuple(names), label, True))
     # Modifiers: words of the descriptions of present objects ("long", "orange", "deep").
-    grammar_words = set(ALL_VERBS) | DEFINITE | INDEFINITE | PRONOUNS | set(NUMBER_WORDS) | set(ORDINALS)
-    grammar_words |= {word for prep in DEST_PREPS + SOURCE_PREPS for word in prep}
-    grammar_words |= {word for filler in FILLERS for word in filler} | SLICE_NOUNS
+    grammar_words = _GRAMMAR_WORDS
     words: set[str] = set()
     for name in objects:
         described = _description_words(name, knowledge)
@@ -305,12 +273,3 @@ def _build_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None
         word for word in words if word.isalpha() and len(word) > 2 and word not in _STOP_WORDS | grammar_words
     )
     return lexicon
-
-
-#: words that order an instruction's steps in time, so a later place of an object supersedes an earlier one
-SEQUENCE_WORDS = frozenset({"then", "next", "finally", "afterwards", "later"})
-
-
-def sequenced(tokens: list[str]) -> bool:
-    """True when the instruction orders its steps in time ('then', 'after that', ...)."""
-    return bool(SEQUENCE_WORDS.intersection(tokens)) or any(pair == ("after", "that") for pair in zip(tokens, tokens[1:]))
