@@ -11,6 +11,7 @@ wording check shares.
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
@@ -60,6 +61,7 @@ _GRAMMAR_WORDS = frozenset(
     | {word for phrase in _words.DEST_PREPS + _words.SOURCE_PREPS for word in phrase}
     | {word for phrase in _words.FILLERS | _words.GLUE for word in phrase}
 )
+_NOT_MODIFIERS = _STOP_WORDS | _GRAMMAR_WORDS
 
 
 class InstructionError(InputError):
@@ -186,7 +188,25 @@ def _description_words(name: str, knowledge: DomainKnowledge | None) -> frozense
     return frozenset(word for word in tokenize(entry.description) if word not in own and word not in PUNCTUATION)
 
 
+_CACHE: "OrderedDict[tuple, tuple[DomainKnowledge | None, _Lexicon]]" = OrderedDict()
+_CACHE_SIZE = 64
+
+
 def _build_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None) -> _Lexicon:
+    """The lexicon of a problem, built once per objects and knowledge (the last few are kept)."""
+    key = (tuple(objects.items()), id(knowledge))
+    cached = _CACHE.get(key)
+    if cached is not None and cached[0] is knowledge:
+        _CACHE.move_to_end(key)
+        return cached[1]
+    lexicon = _fresh_lexicon(objects, knowledge)
+    _CACHE[key] = (knowledge, lexicon)
+    while len(_CACHE) > _CACHE_SIZE:
+        _CACHE.popitem(last=False)
+    return lexicon
+
+
+def _fresh_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None) -> _Lexicon:
     lexicon = _Lexicon()
     lexicon.robots = frozenset(name for name, kind in objects.items() if kind == "robot") | frozenset(
         entry.name for entry in (knowledge.objects.values() if knowledge else ()) if entry.type == "robot"
@@ -263,13 +283,12 @@ def _build_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None
         for plural in _plurals(word):
             lexicon.add((plural,), _Entry("category", tuple(names), label, True))
     # Modifiers: words of the descriptions of present objects ("long", "orange", "deep").
-    grammar_words = _GRAMMAR_WORDS
     words: set[str] = set()
     for name in objects:
         described = _description_words(name, knowledge)
         lexicon.descriptions[name] = described
         words |= described
     lexicon.modifiers = frozenset(
-        word for word in words if word.isalpha() and len(word) > 2 and word not in _STOP_WORDS | grammar_words
+        word for word in words if word.isalpha() and len(word) > 2 and word not in _NOT_MODIFIERS
     )
     return lexicon

@@ -2,9 +2,12 @@
 
 It reads what a model cannot: the scene description the observation was rendered from. Objects
 and initial facts come from `tamp.facts` (the one place that relates scene geometry to symbols),
-the goal from the instruction grammar, and revisions from the rules reviser. It deliberately
-does not know which arm can reach what (`CanNotReach`): like ViLaIn, it learns that from motion
-feedback, so the corrective loop of Algorithm 1 is exercised rather than bypassed.
+the goal from the instruction reader (with where things appear in the camera image, for "the
+plate on the right"), and revisions from the rules reviser. Its problems deliberately state no
+reach (`CanNotReach`): like ViLaIn, it learns that from motion feedback, so the corrective loop of
+Algorithm 1 is exercised rather than bypassed. Only when an instruction asks for "one arm"
+without naming it does it ask the scene which arm can reach what the goal involves
+(arm_choice.py), so that "one arm" means an arm that can.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from __future__ import annotations
 import re
 
 from vilain_tamp.errors import InputError
+from vilain_tamp.interpreter.arm_choice import reach_chooser
 from vilain_tamp.interpreter.base import EpisodeContext, History, Interpretation, Interpreter, Observation
 from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules_reviser import revise_problem
@@ -19,7 +23,7 @@ from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
-from vilain_tamp.tamp.facts import scene_facts, scene_objects
+from vilain_tamp.tamp.facts import scene_facts, scene_image_places, scene_objects, scene_workspaces
 
 __all__ = ["RulesInterpreter"]
 
@@ -31,7 +35,7 @@ def _problem_name(scene_name: str) -> str:
 
 
 class RulesInterpreter(Interpreter):
-    """Scene description + instruction grammar -> problem; feedback -> rule-based revision."""
+    """Scene description + instruction reader -> problem; feedback -> rule-based revision."""
 
     name = "rules"
 
@@ -56,7 +60,8 @@ class RulesInterpreter(Interpreter):
         objects = scene_objects(scene, robots)
         init = scene_facts(scene, robots)
         locations_of_items = {item.name: item.on for item in scene.items if item.on in objects}
-        goal = parse_goal(instruction, objects, knowledge, locations_of_items)
+        goal = parse_goal(instruction, objects, knowledge, locations_of_items, scene_image_places(scene),
+                          scene_workspaces(scene), reach_chooser(scene))
         if goal.robots is not None:  # the instruction's arm phrases ("with the right arm") restrict them further
             slicing = [lit for lit in goal.literals if lit.atom.predicate == "isSliced"]
             if slicing and len(goal.robots) < 2:  # one arm holds the food down, the other cuts

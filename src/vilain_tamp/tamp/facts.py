@@ -2,12 +2,14 @@
 
 This is the one place (with `reachability.py`) that relates symbols to geometry: PDDL object
 names are the scene's names, locations are the scene's placement regions. `CanNotReach`
-facts are geometric and are computed in `reachability.py`, not here.
+facts are geometric and are computed in `reachability.py`, not here. Also here: which locations
+are workspaces, and where each object appears in the camera image (for "the plate on the right").
 """
 
 from __future__ import annotations
 
 from vilain_tamp.symbolic.logic import Atom
+from vilain_tamp.world.camera_view import ImagePlace, image_place
 from vilain_tamp.world.scene import Scene
 
 #: Location kinds of the scene that carry a symbolic role.
@@ -53,3 +55,15 @@ def scene_facts(scene: Scene, robots: tuple[str, ...] | None = None) -> set[Atom
         if location.kind in _HOLDER_KINDS:
             facts.add(Atom("ToolHolder", (location.name,)))
     return facts
+
+
+def scene_workspaces(scene: Scene) -> frozenset[str]:
+    """The locations where slicing happens (isWorkspace)."""
+    return frozenset(location.name for location in scene.locations if location.kind in _WORKSPACE_KINDS)
+
+
+def scene_image_places(scene: Scene) -> dict[str, ImagePlace]:
+    """Where each location (its surface centre) and item (its pose) appears in the camera image."""
+    places = {loc.name: image_place((loc.centre[0], loc.centre[1], loc.surface_z)) for loc in scene.locations}
+    places.update({item.name: image_place(item.pose.xyz) for item in scene.items})
+    return places

@@ -23,7 +23,7 @@ from vilain_tamp.interpreter.reading.references import (
 from vilain_tamp.interpreter.reading.shapes import Group, Place, Shape, shape_of
 from vilain_tamp.interpreter.reading.units import AWAY_WORD, COND, HERE, IN_WAY, RESULT, SOURCE, Unit
 from vilain_tamp.interpreter.reading.words import (
-    CLEAR, EVICT, HOLD, KEEP, KEEPING_LEMMAS, MOVE, PARTICIPLE, PICK, SERVE, SLICE,
+    CLEAR, EVICT, GERUND, HOLD, KEEP, KEEPING_LEMMAS, MOVE, PARTICIPLE, PICK, SERVE, SLICE,
 )
 
 __all__ = ["read_clause"]
@@ -47,11 +47,14 @@ class _Context:
 
 
 def read_clause(units: list[Unit], time: float, end: int, view: SceneView, memory: Memory,
-                notes: list[str]) -> list[Frame]:
-    """The frames of one clause (`end`: the token after it), resolving its mentions as it goes."""
+                notes: list[str], sub: bool = False) -> list[Frame]:
+    """The frames of one clause (`end`: the token after it), resolving its mentions as it goes.
+
+    A subordinate clause (`sub`: "once the apple is sliced") states what will be, so it is read as
+    a request; a main clause that only states how things are is checked against the scene."""
     shape = shape_of(units, end)
     context = _Context(view, memory, notes)
-    kind = _kind(shape, view)
+    kind = "statement" if shape.statement and not sub else _kind(shape, view)
     _resolve_all(shape, kind, context)
     frames = _BUILDERS[kind](shape, time, context)
     _check_leftovers(shape, frames, context)
@@ -78,6 +81,8 @@ def _kind(shape: Shape, view: SceneView) -> str:
 
 
 def _item_role(kind: str, subject: bool) -> str:
+    if kind == "statement":
+        return ANY
     if kind == HOLD and subject:
         return LOCATION
     if kind in (SLICE, SERVE):
@@ -97,6 +102,7 @@ def _resolve_all(shape: Shape, kind: str, context: _Context) -> None:
             jobs += [(place.mention, LOCATION, group) for place in group.places]
     jobs += [(place.mention, LOCATION, None) for place in shape.negated_places]
     jobs += [(mention, ANY, None) for mention in shape.withs]
+    jobs += [(mention, ITEM, None) for mention in shape.beneficiaries]
     memory = context.memory
     current: Group | None = None
     for mention, role, group in sorted(jobs, key=lambda job: job[0].start):
@@ -110,9 +116,11 @@ def _resolve_all(shape: Shape, kind: str, context: _Context) -> None:
         memory.mention(resolved.names)
         for note in resolved.notes:
             context.note(note)
-        if role == LOCATION and len(resolved.names) == 1:
-            memory.place = resolved.names[0]
-        elif is_item and role != LOCATION:
+        locations = [name for name in resolved.names if context.view.objects.get(name) == "location"]
+        if locations:
+            if len(locations) == 1:
+                memory.place = locations[0]
+        elif is_item:
             names = list(resolved.names) if group is not current else memory.items + [
                 name for name in resolved.names if name not in memory.items]
             memory.items, current = names, group
@@ -174,27 +182,30 @@ def _destination(group: Group, items: tuple[str, ...], context: _Context) -> str
 
 
 def _theme(shape: Shape, context: _Context) -> list[Group]:
-    """The groups whose items the clause acts on: after the verb, else its subject, else the
-    items last mentioned (ellipsis: "... sliced and served in the bowl")."""
-    groups = [group for group in shape.groups if group.items]
+    """The groups whose items the clause acts on: the subject's for a verb whose subject is what
+    moves ("the carrot goes on the plate and the cucumber in the bowl", "the apple must be placed
+    ..."), else the objects after the verb, else the subject, else the items last mentioned
+    (ellipsis: "... sliced and served in the bowl"). Places said apart ("on the plate, put the
+    apple") join the one group that has none."""
+    main = shape.main
+    subject_theme = main is None or main.verb.intransitive or main.verb.form == PARTICIPLE or (
+        main.verb.form == GERUND and shape.declarative)
+    before = [group for group in shape.subject if group.items]
+    after = [group for group in shape.groups if group.items]
+    groups = before + after if subject_theme and before else after or before
+    loose = [group for group in shape.subject + shape.groups if not group.items]
     if groups:
-        places = [group for group in shape.groups if not group.items]
-        if places and len(groups) == 1:  # "on the plate, put the apple"
-            groups[0].places[:0] = [place for group in places for place in group.places]
+        homeless = [group for group in groups if not group.dests]
+        if loose and len(homeless) == 1:
+            homeless[0].places[:0] = [place for group in loose for place in group.places]
+            homeless[0].markers += [marker for group in loose for marker in group.markers]
         return groups
-    subject = [group for group in shape.subject if group.items]
-    if subject:
-        if len(subject) == 1 and not subject[0].places:
-            subject[0].places += [place for group in shape.groups for place in group.places]
-            subject[0].markers += [marker for group in shape.groups for marker in group.markers]
-        return subject
     memory = context.memory
     if not memory.items:
         return []
-    elided = Group(places=[place for group in shape.groups for place in group.places],
-                   markers=[marker for group in shape.groups for marker in group.markers])
-    context.note(f"'{shape.main.text if shape.main else 'it'}' acts on what was named before: "
-                 f"{', '.join(memory.items)}")
+    elided = Group(places=[place for group in loose for place in group.places],
+                   markers=[marker for group in loose for marker in group.markers])
+    context.note(f"'{main.text if main else 'it'}' acts on what was named before: {', '.join(memory.items)}")
     return [_Elided(elided, tuple(memory.items))]
 
 
@@ -233,6 +244,37 @@ def _exist(shape: Shape, time: float, context: _Context) -> list[Frame]:
     return frames
 
 
+def _statement(shape: Shape, time: float, context: _Context) -> list[Frame]:
+    """"the tomato is on the plate", "the plate holds the tomato": checked against the scene; a
+    statement the scene contradicts is refused (it may be a request said as a fact)."""
+    pairs: list[tuple[str, str, str]] = []
+    located = [mention for group in shape.subject for mention in group.items
+               if mention.names_locations(context.view.objects)]
+    for group in shape.all_groups():
+        items = [name for name in _names(group.items, context) if context.view.objects.get(name) != "location"]
+        places = [_one_place(place, context) for place in group.dests]
+        if located and not places:
+            places = [context.get(located[0]).names[0]]
+        pairs += [(name, where, _text(group)) for name in items for where in places]
+    if shape.main is not None and shape.main.verb.frame == SLICE or not pairs and shape.free is None:
+        raise InstructionError(f"'{shape.main.text if shape.main else _text(shape.all_groups()[0])}': the reader takes "
+                               "requests, not statements of how things are; say what should happen ('slice the "
+                               "carrot', 'put the apple on the plate')", words=shape.main.text if shape.main else None)
+    for name, where, text in pairs:
+        now = context.view.locations_of_items.get(name)
+        if now != where:
+            raise InstructionError(f"'{text}' says the {name} is at the {where}, but the scene has it at the {now}; "
+                                   f"to move it there, say 'put the {name} on the {where}'", words=text)
+        context.note(f"the instruction says the {name} is at the {where}, as the scene shows; no goal")
+    if shape.free is not None:
+        place = context.get(shape.free).names[0]
+        on_it = [name for name, at in context.view.locations_of_items.items() if at == place]
+        if on_it:
+            raise InstructionError(f"'{shape.free.text}' is said to be empty, but the scene has {', '.join(on_it)} on "
+                                   "it; to clear it, say where those should go", words=shape.free.text)
+    return []
+
+
 def _hold(shape: Shape, time: float, context: _Context) -> list[Frame]:
     """"the bowl should hold the carrot", "the plate is where the apple goes": the subject is the place."""
     places = [mention for group in shape.subject for mention in group.items]
@@ -258,7 +300,7 @@ def _slice(shape: Shape, time: float, context: _Context) -> list[Frame]:
     if not groups:
         raise Unplaced(shape.end, "object:food")
     frames: list[Frame] = []
-    end_state = shape.declarative or shape.main.verb.form == PARTICIPLE
+    end_state = shape.main.verb.form == PARTICIPLE  # "should end up sliced on the plate", not "slice it on ..."
     later = [verb for verb in shape.verbs[1:]]
     for group in groups:
         foods = _items(group, context, FOOD)
@@ -310,14 +352,20 @@ def _clear(shape: Shape, time: float, context: _Context) -> list[Frame]:
         names = _names(group.items, context)
         places = [name for name in names if context.view.objects.get(name) == "location"]
         items = tuple(name for name in names if name not in places)
-        if not group.items:
-            places = [_one_place(place, context) for place in group.dests]
+        if not group.items:  # "make room on the plate"
+            frames += [Clear(time, place.mention.text, _one_place(place, context), shape.means is not None)
+                       for place in group.dests]
         _check_sources(group, context)
         frames += [Clear(time, _text(group), place, shape.means is not None) for place in places]
         if items:
             frames.append(Evict(time, _text(group), items))
     if not frames:
         raise Unplaced(shape.end, "a place to clear (e.g. 'clear the plate', 'make room on the plate')")
+    cleared = [frame.place for frame in frames if isinstance(frame, Clear)]
+    for mention in shape.beneficiaries:  # "make room on the plate for the apple": the apple goes there
+        if len(cleared) != 1:
+            raise InstructionError(f"'for {mention.text}': say which one place it should go to", words=mention.text)
+        frames.append(Move(time + 0.01, mention.text, context.get(mention).names, cleared[0], frozenset()))
     return frames
 
 
@@ -423,11 +471,13 @@ def _check_leftovers(shape: Shape, frames: list[Frame], context: _Context) -> No
         raise Unplaced(marker.start, EXPECT_GAP)
     if shape.withs and (shape.main is None or shape.main.verb.frame != SLICE):
         raise Unplaced(shape.withs[0].start - 1, EXPECT_GAP)
+    if shape.beneficiaries and (shape.main is None or shape.main.verb.frame != CLEAR):
+        raise Unplaced(shape.beneficiaries[0].start - 1, EXPECT_GAP)
 
 
 def _text(group: Group) -> str:
     return " and ".join(mention.text for mention in group.items)
 
 
-_BUILDERS = {"exist": _exist, HOLD: _hold, SLICE: _slice, SERVE: _serve, CLEAR: _clear, EVICT: _evict, KEEP: _keep,
+_BUILDERS = {"statement": _statement, "exist": _exist, HOLD: _hold, SLICE: _slice, SERVE: _serve, CLEAR: _clear, EVICT: _evict, KEEP: _keep,
              MOVE: _move, PICK: _move, "bare": _move}

@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from vilain_tamp.interpreter.reading.units import (
-    AND, BUT, BY, CLEFT, COMMA, DEST, EXIST, FILLER, GLUE_WORD, IN_WAY, MENTION, NOT, ORDER_WORD, STOP, SUB, VERB,
+    AND, BUT, BY, CLEFT, COMMA, DEST, EXIST, SOURCE, FILLER, GLUE_WORD, IN_WAY, MENTION, NOT, ORDER_WORD, STOP, SUB, VERB,
     Unit,
 )
 from vilain_tamp.interpreter.reading.words import BASE, GERUND, PARTICIPLE
@@ -74,6 +74,8 @@ def _new_subject(units: list[Unit], at: int) -> bool:
 
 def _starts_request(units: list[Unit], at: int, current: Clause, joiner: Unit) -> bool:
     """Whether the units from `at` (after `joiner`) begin a new request rather than continue this one."""
+    if current.units and current.units[0].kind in (DEST, SOURCE) and not current.has_verb():
+        return False  # "On the plate, put the apple": a place said first
     ahead = _skip(units, at)
     if ahead >= len(units):
         return False
@@ -87,7 +89,7 @@ def _starts_request(units: list[Unit], at: int, current: Clause, joiner: Unit) -
             return False  # "slice and serve the cucumber": two verbs, one object
         return True
     if unit.kind == MENTION:
-        return _new_subject(units, ahead)
+        return ahead > at or _new_subject(units, ahead)  # "..., but I want the apple there": a new wish
     return False
 
 
@@ -123,8 +125,11 @@ def split(units: list[Unit]) -> list[Clause]:
             close("and")
         elif unit.kind == VERB and unit.verb.form in (BASE, GERUND) and current.has_mention_after_verb() and \
                 units[at - 1].kind != BY and not current.causative():
+            negations = []  # "... without moving the knife": the "not" goes with the new request
+            while current.units and current.units[-1].kind == NOT:
+                negations.insert(0, current.units.pop())
             close("and")  # two requests side by side: "after slicing the apple serve it"
-            current.units.append(unit)
+            current.units.extend(negations + [unit])
         elif unit.kind == EXIST and current.units:
             close("and")
             current.units.append(unit)

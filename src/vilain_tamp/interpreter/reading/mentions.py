@@ -24,6 +24,8 @@ __all__ = ["Determiners", "Mention", "read_mention"]
 _PLACE_PRONOUNS = frozenset({"there"})
 _ITEM_PRONOUNS = frozenset({"it", "them", "they"})
 _SIDE_PREPS = frozenset({"on", "to", "at", "in", "toward", "towards"})
+_ARM_AFTER_ONE = frozenset({"handed", "arm", "hand", "robot", "gripper"})
+_HOLDING = (("that", "has"), ("that", "holds"), ("which", "has"), ("which", "holds"), ("holding",), ("with",))
 _RELATIVES = (("that", "is"), ("which", "is"), ("that", "are"), ("which", "are"), ("that", "sits"),
               ("that", "stands"), ("sitting",), ("standing",), ("lying",), ("currently",))
 
@@ -118,6 +120,9 @@ def _head(words: list[str], start: int, end: int, lexicon: _Lexicon) -> tuple[in
     best: tuple[int, int, _Entry, int] | None = None
     for at in range(start, min(end, len(words) - 1) + 1):
         matched = lexicon.match(words, at)
+        if matched is not None and words[at + matched[1] - 1] == "one" and at + matched[1] < len(words) and \
+                words[at + matched[1]] in _ARM_AFTER_ONE:
+            matched = lexicon.match(words[:at + matched[1] - 1], at)  # "the plate one-handed" is not plate one
         if matched is not None and (best is None or at + matched[1] > best[0]):
             best = (at + matched[1], at, matched[0], matched[1])
     return None if best is None else (best[1], best[2], best[3])
@@ -216,8 +221,9 @@ def _tail(words: list[str], mention: Mention, lexicon: _Lexicon, objects: Mappin
     if side is not None:
         name, at = side
         mention = replace(mention, end=at, sides=mention.sides + (name,))
-    if at < len(words) and words[at] == "with" and (_several(mention, lexicon, objects) or mention.pronoun == "one"):
-        inner = read_mention(words, at + 1, lexicon, objects)
+    holds = next((len(lead) for lead in _HOLDING if tuple(words[at:at + len(lead)]) == lead), 0)
+    if holds and (_several(mention, lexicon, objects) or mention.pronoun == "one"):
+        inner = read_mention(words, at + holds, lexicon, objects)
         if inner is not None and inner.head is not None and all(
                 objects.get(name) in ("food", "tool", "item") for name in inner.head.names):
             at = inner.end

@@ -22,7 +22,7 @@ from vilain_tamp.interpreter.reading.goals import goal_literals
 from vilain_tamp.interpreter.reading.mentions import Mention
 from vilain_tamp.interpreter.reading.references import Memory, SceneView, expect_object
 from vilain_tamp.interpreter.reading.tokens import ASIDE_OPEN, DASH, words_of
-from vilain_tamp.interpreter.reading.units import ARMS, ASIDE, FILLER, GLUE_WORD, MENTION, Unit, chunk
+from vilain_tamp.interpreter.reading.units import ARMS, ASIDE, COND, FILLER, GLUE_WORD, MENTION, STOP, Unit, chunk
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.world.camera_view import ImagePlace
@@ -59,7 +59,7 @@ def read(instruction: str, objects: Mapping[str, str], knowledge: DomainKnowledg
         memory, notes, frames = Memory(), [], []
         for index, clause in enumerate(clauses):
             end = clause.units[-1].end if index + 1 < len(clauses) else len(tokens)
-            frames += read_clause(clause.units, clause.time, end, view, memory, notes)
+            frames += read_clause(clause.units, clause.time, end, view, memory, notes, clause.sub)
     except Unplaced as stop:
         expected = stop.expected
         if expected.startswith("object:"):
@@ -98,9 +98,10 @@ def _aside(units: list[Unit], at: int, kept: list[Unit]) -> int:
     end = at + 1
     while end < len(units) and not (units[end].kind == ASIDE and units[end].value == closing):
         end += 1
-    inside = [unit for unit in units[at + 1:end] if unit.kind not in (FILLER, GLUE_WORD)]
+    inside = [unit for unit in units[at + 1:end] if unit.kind not in (FILLER, GLUE_WORD, STOP)]
     after = end + 1 if end < len(units) else end
-    if not inside:
+    if all(unit.kind == COND for unit in inside):  # "(if needed)": read as if it stood outside
+        kept.extend(inside)
         return after
     if opening.value == DASH and end >= len(units) and inside[0].kind != MENTION:
         raise Unplaced(opening.start, _EXPECT_ASIDE)

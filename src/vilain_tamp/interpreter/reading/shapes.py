@@ -22,10 +22,10 @@ from vilain_tamp.interpreter.reading.errors import (
 from vilain_tamp.interpreter.reading.mentions import Mention
 from vilain_tamp.interpreter.reading.references import ANY, FOOD, ITEM, LOCATION
 from vilain_tamp.interpreter.reading.units import (
-    AND, AWAY_WORD, BUT, BY, CLEFT, COMMA, COND, DEST, EXIST, FILLER, FREE, GLUE_WORD, HERE, IN_WAY, MENTION, NOT, OR,
+    AND, AWAY_WORD, BUT, BY, CLEFT, COMMA, COND, DEST, EXIST, FILLER, FOR, FREE, GLUE_WORD, HERE, IN_WAY, MENTION, NOT, OR,
     PARTICLE, RESULT, SOURCE, UNKNOWN, VERB, WITH, Unit,
 )
-from vilain_tamp.interpreter.reading.words import GERUND, MOVE, PARTICIPLE, SERVE, SLICE
+from vilain_tamp.interpreter.reading.words import COPULAS, GERUND, MOVE, PARTICIPLE, SERVE, SLICE, STATE_VERBS
 
 __all__ = ["Group", "Place", "Shape", "shape_of"]
 
@@ -68,6 +68,8 @@ class Shape:
     free: Mention | None = None  # "leave the plate empty": the place to keep free
     means: list[Unit] | None = None  # "by putting the cucumber on the plate"
     declarative: bool = False  # glue before the verb ("should", "I'd like", "could the ...")
+    glue: list[str] = field(default_factory=list)  # the glue before the verb, as written
+    beneficiaries: list[Mention] = field(default_factory=list)  # "make room for the apple"
     secondary_sliced: bool = False  # "serve the apple, sliced, on the plate"
     negated: bool = False  # "do not move the apple"
     exist: bool = False  # "there is a tomato on the plate"
@@ -77,6 +79,21 @@ class Shape:
     @property
     def main(self) -> Unit | None:
         return self.verbs[0] if self.verbs else None
+
+    @property
+    def statement(self) -> bool:
+        """Says how things are, not how they should be: "the tomato is on the plate", "the plate holds
+        the tomato" (a copula or a verb of state in the present, no modal or wish)."""
+        if self.exist or self.cleft or any(marker.kind == IN_WAY for marker in self.markers):
+            return False
+        if any(word not in COPULAS for word in self.glue):
+            return False
+        main = self.main
+        if main is None:
+            return bool(self.glue)
+        if main.verb.form == PARTICIPLE:
+            return bool(self.glue)
+        return main.verb.lemma in STATE_VERBS and main.text not in (main.verb.lemma,) and not self.glue
 
     def kinds(self) -> set[str]:
         return {marker.kind for marker in self.markers}
@@ -118,7 +135,9 @@ def shape_of(units: list[Unit], end: int) -> Shape:
         if kind in (FILLER, PARTICLE):
             pass
         elif kind == GLUE_WORD:
-            shape.declarative = shape.declarative or not shape.verbs
+            if not shape.verbs:
+                shape.declarative = True
+                shape.glue.append(unit.text)
         elif kind in (AND, COMMA, BUT):
             joined = True
         elif kind == NOT:
@@ -134,15 +153,17 @@ def shape_of(units: list[Unit], end: int) -> Shape:
         elif kind == MENTION:
             _mention(shape, unit, joined)
             joined = False
-        elif kind in (DEST, SOURCE, WITH):
+        elif kind in (DEST, SOURCE, WITH, FOR):
             following = units[at + 1] if at + 1 < len(units) else None
             if following is None or following.kind != MENTION:
                 where = following.start if following is not None else end
                 if following is not None and following.kind == UNKNOWN:
                     raise Unplaced(where, _expected(shape, following, unit))
-                raise Unplaced(where, "object:location" if kind != WITH else "object:any")
+                raise Unplaced(where, "object:location" if kind in (DEST, SOURCE) else "object:any")
             at += 1
-            if kind == WITH:
+            if kind == FOR:
+                shape.beneficiaries.append(following.mention)
+            elif kind == WITH:
                 if shape.free is not None:
                     raise Unplaced(unit.start, EXPECT_BY)
                 shape.withs.append(following.mention)
@@ -164,7 +185,7 @@ def shape_of(units: list[Unit], end: int) -> Shape:
             break
         elif kind == FREE:
             last = _last_mention(shape)
-            if last is None or previous is None or previous.kind != MENTION:
+            if last is None or previous is None or previous.kind not in (MENTION, GLUE_WORD):
                 raise Unplaced(unit.start, EXPECT_ACTION if shape.main is None else EXPECT_GAP)
             shape.free = last
         elif kind in (HERE, AWAY_WORD, IN_WAY, COND, RESULT):
@@ -219,6 +240,9 @@ def _verb(shape: Shape, unit: Unit, joined: bool, previous: Unit | None) -> None
 
 
 def _mention(shape: Shape, unit: Unit, joined: bool) -> None:
+    if unit.mention.pronoun == "there" and shape.groups and shape.groups[-1].items:
+        _place(shape, Place(DEST, unit.mention, ""))  # "put the apple there"
+        return
     groups = shape.groups
     if not groups:
         groups.append(Group([unit.mention]))
@@ -238,6 +262,10 @@ def _mention(shape: Shape, unit: Unit, joined: bool) -> None:
 
 
 def _place(shape: Shape, place: Place) -> None:
+    if not shape.groups and shape.subject and shape.subject[-1].items and shape.main is not None \
+            and shape.main.verb.intransitive:
+        shape.subject[-1].places.append(place)  # "the carrot goes on the plate"
+        return
     if not shape.groups:
         shape.groups.append(Group())
     shape.groups[-1].places.append(place)

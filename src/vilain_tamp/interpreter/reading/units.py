@@ -26,7 +26,7 @@ from vilain_tamp.interpreter.reading.words import (
 __all__ = ["Unit", "chunk"]
 
 # unit kinds
-VERB, MENTION, DEST, SOURCE, WITH, BY = "verb", "mention", "dest", "source", "with", "by"
+VERB, MENTION, DEST, SOURCE, WITH, BY, FOR = "verb", "mention", "dest", "source", "with", "by", "for"
 AND, OR, BUT, COMMA, STOP, ASIDE = "and", "or", "but", "comma", "stop", "aside"
 ORDER_WORD, SUB, GLUE_WORD, FILLER, COND = "order", "sub", "glue", "filler", "condition"
 HERE, AWAY_WORD, IN_WAY, FREE, EXIST, RESULT, NOT, ARMS, CLEFT = (
@@ -71,6 +71,7 @@ def _table() -> dict[tuple[str, ...], tuple[str, str]]:
         table[phrase] = (OR, "")
     table[("but",)] = (BUT, "")
     table[("by",)] = (BY, "")
+    table[("for",)] = (FOR, "")
     table[("is", "where")] = (CLEFT, "")
     table[("are", "where")] = (CLEFT, "")
     for word in ("not", "never", "no", "without"):
@@ -189,7 +190,8 @@ def chunk(words: list[str], lexicon: _Lexicon, objects: Mapping[str, str]) -> li
                 continue
             add(MENTION, mention.end, mention=mention)
             continue
-        if word in FREE_WORDS and units and units[-1].kind == MENTION:
+        if word in FREE_WORDS and units and (units[-1].kind == MENTION or (
+                units[-1].kind == GLUE_WORD and len(units) > 1 and units[-2].kind == MENTION)):
             add(FREE, at + 1)  # "leave the plate empty": the state of the place, not "empty the plate"
             continue
         verb = _verb(words, at)

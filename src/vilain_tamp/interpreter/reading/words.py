@@ -90,6 +90,10 @@ _VERBS: dict[str, tuple[str, tuple[str, ...]]] = {
     "touch": (KEEP, ()), "disturb": (KEEP, ()), "bother": (KEEP, ()),
 }
 INTRANSITIVE = frozenset({"go", "belong", "sit", "land", "stay", "remain", "rest", "stand"})
+#: verbs that describe how things are when said in the present ("the plate holds the tomato")
+STATE_VERBS = frozenset({"have", "hold", "contain", "sit", "stand", "rest"})
+#: the glue of a plain statement ("the tomato is on the plate")
+COPULAS = frozenset({"is", "are", "am", "was", "were"})
 
 
 def _verb_forms() -> dict[str, Verb]:
@@ -97,7 +101,7 @@ def _verb_forms() -> dict[str, Verb]:
     for lemma, (frame, irregular) in _VERBS.items():
         for word, form in _inflect(lemma, irregular).items():
             forms.setdefault(word, Verb(lemma, frame, form))
-    # "slicing" is also a noun ("it needs slicing"): the gerund reads the same
+    forms["has"] = Verb("have", MOVE, BASE)
     return forms
 
 
