@@ -75,7 +75,7 @@ def _slots(task: Task, setting: Setting, variant: int) -> dict[str, str] | None:
             slots["on2"] = _on(pairs[1][1])[0]
     if task.keeps:
         slots["spare"] = f"the {spoken(task.keeps[0])}"
-    for name in ("item", "food", "place", "obstacle", "food_word", "food2_word"):
+    for name in ("item", "food", "place", "obstacle", "spare", "food_word", "food2_word"):
         if name in slots:
             slots[_capital(name)] = _capital(slots[name])
     return slots
@@ -100,7 +100,7 @@ def _kinds(task: Task, setting: Setting, extended: bool) -> list[tuple[str, Task
 
 def _compose(kind: str, family: str, index: int, task: Task, setting: Setting, variant: int) -> Phrasing | None:
     mode, template = FAMILIES[kind][family]
-    slots = _slots(task, setting, variant)
+    slots = _slots(task, setting, variant + index * 3 if variant else 0)  # the first variant names things plainly
     if slots is None:
         return None
     try:

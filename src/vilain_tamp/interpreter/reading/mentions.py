@@ -99,6 +99,12 @@ def _determiners(words: list[str], at: int) -> tuple[Determiners, int]:
     return Determiners(definite, indefinite, other, plural, count, tuple(seen)), at
 
 
+def _one(words: list[str], at: int) -> bool:
+    """The anaphoric "one" ("the left one"), not "one-handed" or "one arm"."""
+    return at < len(words) and words[at] in ("one", "ones") and not (
+        at + 1 < len(words) and words[at + 1] in _ARM_AFTER_ONE)
+
+
 def _is_modifier(word: str, lexicon: _Lexicon, after_determiner: bool) -> bool:
     """A word that may stand before a head; one that is also a verb needs a determiner first
     ("cut the carrot" is an order, "the cut carrot" a phrase)."""
@@ -142,7 +148,7 @@ def _side_after(words: list[str], at: int, lexicon: _Lexicon) -> tuple[str, int]
     ahead += 1
     while ahead < len(words) and words[ahead] in SIDE_TAILS:
         ahead += 1
-    if ahead < len(words) and (lexicon.match(words, ahead) is not None or words[ahead] in ("one", "ones")):
+    if ahead < len(words) and (lexicon.match(words, ahead) is not None or _one(words, ahead)):
         return None
     return side, ahead
 
@@ -174,7 +180,7 @@ def read_mention(words: list[str], at: int, lexicon: _Lexicon, objects: Mapping[
         end += 1
     found = _head(words, head_start, end, lexicon)
     if found is None:
-        if end < len(words) and words[end] in ("one", "ones") and (end > head_start or det.any):
+        if _one(words, end) and (end > head_start or det.any):
             modifiers = tuple(words[head_start:end])
             mention = Mention(start, end + 1, text(end + 1), det, pronoun="one", **_split_modifiers(modifiers))
             return _tail(words, mention, lexicon, objects)

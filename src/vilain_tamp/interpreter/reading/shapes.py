@@ -240,7 +240,8 @@ def _verb(shape: Shape, unit: Unit, joined: bool, previous: Unit | None) -> None
 
 
 def _mention(shape: Shape, unit: Unit, joined: bool) -> None:
-    if unit.mention.pronoun == "there" and shape.groups and shape.groups[-1].items:
+    if unit.mention.pronoun == "there" and ((shape.groups and shape.groups[-1].items) or (
+            not shape.groups and shape.subject and shape.main is not None)):
         _place(shape, Place(DEST, unit.mention, ""))  # "put the apple there"
         return
     groups = shape.groups

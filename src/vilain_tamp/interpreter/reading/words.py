@@ -116,7 +116,7 @@ KEEPING_LEMMAS = frozenset({"move", "touch", "disturb", "bother", "shift", "take
 FILLERS: frozenset[tuple[str, ...]] = frozenset({
     ("please",), ("pls",), ("kindly",), ("thanks",), ("thank", "you"), ("cheers",), ("ok",), ("okay",), ("hey",),
     ("hi",), ("hello",), ("robot",), ("robots",), ("now",), ("just",), ("really",), ("also",), ("too",),
-    ("as", "well"), ("still",), ("anyway",), ("again",), ("quickly",), ("carefully",), ("gently",),
+    ("as", "well"), ("still",), ("anyway",), ("already",), ("again",), ("quickly",), ("carefully",), ("gently",),
     ("right", "away"), ("right", "now"), ("real", "quick"), ("for", "me"), ("for", "us"), ("yes",), ("well",),
     ("alright",), ("all", "right"), ("go", "ahead", "and"), ("try", "to"), ("help", "me"), ("together",),
     ("when", "you", "get", "a", "chance"), ("when", "you", "can"), ("when", "you", "have", "a", "moment"),
