@@ -2,9 +2,10 @@
 
 Words (tokens.py) are cut into units (units.py); fillers and arm phrases are taken out, asides
 checked against the phrase they refine; the rest is split into clauses ordered in time
-(clauses.py); each clause is read into frames (shapes.py, assembly.py) with its mentions resolved
-against the scene (references.py, positions.py); the frames become the goal (goals.py). A word
-that cannot be placed stops the reading with a one-line error naming it (errors.py).
+(clauses.py); each clause is read into frames (shapes.py, then assembly.py with context.py,
+requests.py and statements.py) with its mentions resolved against the scene (references.py,
+positions.py); the frames become the goal (goals.py). A word that cannot be placed stops the
+reading with a one-line error naming it (errors.py).
 """
 
 from __future__ import annotations
