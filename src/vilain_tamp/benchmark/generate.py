@@ -2,7 +2,8 @@
 
 Problem i (from 1) draws from `numpy.random.default_rng([seed, i])`: a spec (generate_sample.py),
 turned into a scene by the builder's own `build.scene_for`; when the scene reader refuses the draw
-(things interpenetrate) it draws again, up to `ATTEMPTS` times, then skips the problem with a note.
+(things interpenetrate), or the instruction reader does not read a drawn wording to its goal
+(generate_words.misread), it draws again, up to `ATTEMPTS` times, then skips the problem with a note.
 Every problem is drawn first, in the parent; then they are labelled in worker processes
 (generate_pool.py: ground truth by `build.ground_truth`, label by planning it, generate_label.py)
 and written in order. Each problem gets, besides the builder's files, `generated.json`
@@ -29,6 +30,7 @@ from vilain_tamp.benchmark.generate_label import LABELS, MAX_CP
 from vilain_tamp.benchmark.generate_params import Params, check_params
 from vilain_tamp.benchmark.generate_pool import LabelJob, Labelled, label_all
 from vilain_tamp.benchmark.generate_sample import Drawn, sample_spec
+from vilain_tamp.benchmark.generate_words import misread
 from vilain_tamp.errors import InputError
 from vilain_tamp.workers import default_workers
 from vilain_tamp.tamp.solve import TampBudget
@@ -67,9 +69,15 @@ def draw(params: Params, number: int) -> tuple[Drawn, Scene, int] | tuple[None, 
             notes.append(f"attempt {attempt}: a food or a box had no room, or a trap could not be built")
             continue
         try:
-            return drawn, scene_for(drawn.spec), attempt
+            scene = scene_for(drawn.spec)
         except SceneError as error:
             notes.append(f"attempt {attempt}: {error}")
+            continue
+        wrong = misread(drawn.spec.instructions, scene, drawn.spec.goal)
+        if wrong is not None:  # a generated instruction must read to its goal
+            notes.append(f"attempt {attempt}: {wrong}")
+            continue
+        return drawn, scene, attempt
     return None, notes, ATTEMPTS
 
 

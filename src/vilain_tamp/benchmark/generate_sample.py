@@ -3,7 +3,8 @@
 Everything is drawn from one seeded numpy `Generator`, so the same generator state gives the same
 spec. The task's sampler (generate_tasks.py, with its traps from generate_traps.py) decides the
 layout, the foods, the targets and the traps; generate_draft.py stands the foods on their supports
-and the distractor boxes on free parts of the table; generate_words.py words the goal. Whether two
+and the distractor boxes on free parts of the table; generate_words.py words the goal (from the
+phrasing corpus, against where the foods stand). Whether two
 things interpenetrate is left to the scene reader (the caller retries).
 """
 
@@ -16,7 +17,7 @@ import numpy as np
 from vilain_tamp.benchmark.generate_draft import Draft, draw_boxes, place_foods
 from vilain_tamp.benchmark.generate_params import GENERATED_TASKS, Params
 from vilain_tamp.benchmark.generate_tasks import SAMPLERS
-from vilain_tamp.benchmark.generate_words import pick_words, serve_words, slice_words, together_words
+from vilain_tamp.benchmark.generate_words import words_for
 from vilain_tamp.benchmark.spec import ProblemSpec
 
 __all__ = ["GENERATED_TASKS", "Params", "Drawn", "sample_spec", "goal_and_words"]
@@ -35,21 +36,21 @@ class Drawn:
         return {"layout": self.layout, "traps": [{"trap": name, "how": how} for name, how in self.traps]}
 
 
-def goal_and_words(rng: np.random.Generator, draft: Draft) -> tuple[tuple[str, ...], tuple[str, ...]]:
+def goal_and_words(rng: np.random.Generator, draft: Draft, foods: tuple) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """The goal literals (as spec.py writes them) and the instruction with two paraphrases."""
     food = draft.goal_foods[0]
     if draft.task == "slice_food":
-        return (f"(isSliced {food})",), slice_words(rng, food)
-    if draft.task == "slice_and_serve":
+        goal: tuple[str, ...] = (f"(isSliced {food})",)
+    elif draft.task == "slice_and_serve":
         pairs = [(f, draft.targets[f]) for f in draft.goal_foods]
         if draft.together:
             target = pairs[0][1]
             goal = tuple(f"(isSliced {f})" for f, _ in pairs) + tuple(f"(Served {f} {target})" for f, _ in pairs)
-            return goal, together_words(rng, draft.goal_foods, target)
-        goal = tuple(g for f, t in pairs for g in (f"(isSliced {f})", f"(Served {f} {t})"))
-        return goal, serve_words(rng, pairs)
-    target = draft.targets[food]
-    return (f"(At {food} {target})",), pick_words(rng, food, target)
+        else:
+            goal = tuple(g for f, t in pairs for g in (f"(isSliced {f})", f"(Served {f} {t})"))
+    else:
+        goal = (f"(At {food} {draft.targets[food]})",)
+    return goal, words_for(rng, goal, dict(draft.locations), foods)
 
 
 def sample_spec(task: str, number: int, rng: np.random.Generator, params: Params) -> Drawn | None:
@@ -66,7 +67,7 @@ def sample_spec(task: str, number: int, rng: np.random.Generator, params: Params
     boxes = draw_boxes(rng, params.distractors, draft.obstacles)
     if boxes is None:
         return None
-    goal, instructions = goal_and_words(rng, draft)
+    goal, instructions = goal_and_words(rng, draft, foods)
     notes = (f"generated ({draft.layout} layout)",) + tuple(draft.notes) + (("distractor boxes",) if boxes else ())
     spec = ProblemSpec(task, number, foods, dict(draft.locations), goal, instructions,
                        robots=("?",) if task == "pick_obstacle_single" else None, traps=notes,

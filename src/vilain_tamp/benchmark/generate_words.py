@@ -1,86 +1,57 @@
-"""The words of a generated problem: an instruction and two paraphrases, from varied templates.
+"""The words of a generated problem: an instruction and two paraphrases, from the phrasing corpus.
 
-Each task has several templates; a problem draws three different ones (in a drawn order), so its
-instruction and paraphrases never repeat each other. Slice and Serve says one clause per food
-("slice the carrot and serve it on the plate"), joined with "and", or, for several foods served
-into one container, names them together ("slice the carrot and the cucumber and serve them in
-the bowl"), as spec.py's `_serve` and `_serve_together` do.
+The goal is turned back into frames (`Task.of_goal`) and three phrasings of different template
+families are drawn for it (vilain_tamp.interpreter.phrasing), against the problem's layout: the
+foods where they stand, the locations, the knife in its holder, so that sides in the camera
+image ("the plate on the right"), categories ("the fruit") and relations ("the other plate") are
+said only where they name the right object. Once the scene is built, `misread` reads each
+wording back with the rules interpreter's reader: a generated instruction must read to its goal.
 """
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
-from vilain_tamp.benchmark.spec import _on, _say
+from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, KNIFE
+from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
+from vilain_tamp.interpreter.phrasing import Setting, Task, draw
+from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
+from vilain_tamp.world.scene import Scene
 
-#: {f} the food, {o} "on"/"in", {t} the target as said
-PICK_TEMPLATES = (
-    "Put the {f} {o} the {t}.",
-    "Move the {f} to the {t}.",
-    "Please place the {f} {o}to the {t}.",
-    "Could you put the {f} {o} the {t}?",
-    "Place the {f} {o} the {t}.",
-    "Pick up the {f} and put it {o} the {t}.",
-    "Take the {f} and place it {o} the {t}.",
-)
-SLICE_TEMPLATES = (
-    "Slice the {f}.",
-    "Cut the {f} into slices.",
-    "Please slice the {f}.",
-    "Could you slice the {f}?",
-    "Cut the {f}.",
-    "Please cut the {f} into slices.",
-)
-#: (sentence, clause): {c} the clauses joined ({C} capitalised); each clause names {f}, {o}, {t}
-SERVE_TEMPLATES = (
-    ("{C}.", "slice the {f} and serve it {o} the {t}"),
-    ("Please {c}.", "cut the {f} and put the slices {o} the {t}"),
-    ("Could you {c}?", "slice the {f} and serve it {o} the {t}"),
-    ("{C}.", "cut the {f} into slices and serve them {o} the {t}"),
-    ("Please {c}.", "slice the {f} and put the slices {o} the {t}"),
-    ("I would like you to {c}.", "slice the {f} and serve it {o} the {t}"),
-    ("{C}, please.", "cut up the {f} and serve it {o} the {t}"),
-)
-#: {fs} the foods ("the carrot and the cucumber"), {all} "both" or "all of them", {w} "in the bowl"
-TOGETHER_TEMPLATES = (
-    "Slice {fs} and serve them {w}.",
-    "Cut {fs} and put all the slices {w}.",
-    "Could you slice {fs} and serve {all} {w}?",
-    "Please slice {fs} and put the slices together {w}.",
-    "Cut up {fs} and serve them together {w}.",
-    "Slice {fs}, then serve {all} {w}.",
-)
+__all__ = ["words_for", "misread"]
+
+#: a food of a draft: name, the support it stands on, (x, y), yaw
+Food = tuple[str, str, tuple[float, float], float]
 
 
-def _three(rng: np.random.Generator, count: int) -> list[int]:
-    return [int(i) for i in rng.choice(count, size=3, replace=False)]
+@functools.cache
+def _knowledge() -> DomainKnowledge:
+    return load_knowledge()
 
 
-def pick_words(rng: np.random.Generator, food: str, target: str) -> tuple[str, ...]:
-    """Put the food at the target: the instruction, then two paraphrases."""
-    return tuple(PICK_TEMPLATES[i].format(f=food, o=_on(target), t=_say(target)) for i in _three(rng, len(PICK_TEMPLATES)))
+def words_for(rng: np.random.Generator, goal: tuple[str, ...], locations: dict[str, tuple[float, float]],
+              foods: tuple[Food, ...]) -> tuple[str, ...]:
+    """The instruction and two paraphrases of `goal` in a layout (the draft's location centres and foods)."""
+    items = {name: ("food", on, xy) for name, on, xy, _ in foods}
+    items[KNIFE["name"]] = ("tool", KNIFE["on"], tuple(KNIFE["pose"]["xyz"][:2]))
+    centres = {location["name"]: tuple(location["centre"]) for location in FIXED_LOCATIONS}
+    centres.update(locations)
+    setting = Setting.of_layout(centres, items, _knowledge())
+    return tuple(phrasing.text for phrasing in draw(Task.of_goal(goal), setting, rng))
 
 
-def slice_words(rng: np.random.Generator, food: str) -> tuple[str, ...]:
-    return tuple(SLICE_TEMPLATES[i].format(f=food) for i in _three(rng, len(SLICE_TEMPLATES)))
-
-
-def _and(parts: list[str]) -> str:
-    return parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
-
-
-def serve_words(rng: np.random.Generator, pairs: list[tuple[str, str]]) -> tuple[str, ...]:
-    """Slice each food and serve it at its target, one clause per food."""
-    out = []
-    for i in _three(rng, len(SERVE_TEMPLATES)):
-        sentence, clause = SERVE_TEMPLATES[i]
-        joined = ", and ".join(clause.format(f=f, o=_on(t), t=_say(t)) for f, t in pairs)
-        out.append(sentence.format(c=joined, C=joined[0].upper() + joined[1:]))
-    return tuple(out)
-
-
-def together_words(rng: np.random.Generator, foods: list[str], target: str) -> tuple[str, ...]:
-    """Slice several foods and serve them all into one container."""
-    words = {"fs": _and([f"the {f}" for f in foods]), "all": "both" if len(foods) == 2 else "all of them",
-             "w": f"{_on(target)} the {_say(target)}"}
-    return tuple(TOGETHER_TEMPLATES[i].format(**words) for i in _three(rng, len(TOGETHER_TEMPLATES)))
+def misread(instructions: tuple[str, ...], scene: Scene, goal: tuple[str, ...]) -> str | None:
+    """The first wording the reader does not read to `goal` in `scene`, and what it read; None if all do."""
+    setting = Setting.of_scene(scene, _knowledge())
+    wanted = sorted(goal)
+    for text in instructions:
+        try:
+            parsed = parse_goal(text, knowledge=_knowledge(), **setting.reading_inputs())
+        except InstructionError as error:
+            return f"the reader refuses '{text}': {error}"
+        got = sorted(str(literal) for literal in parsed.literals)
+        if got != wanted:
+            return f"the reader reads '{text}' as {' '.join(got)}, not {' '.join(wanted)}"
+    return None

@@ -5,7 +5,9 @@ This reads the instruction with the goal grammar's tokenizer and vocabulary (its
 object names, "cutting board", "second plate", "plate 2"), so the two agree on what a word names.
 A location counts as named when a phrase spells it and, if it has numbered siblings (plate,
 plate2), the phrase is definite ("the plate", not "a plate" or "another plate"); an indefinite
-phrase only tells the family ("a plate": any plate will do).
+phrase only tells the family ("a plate": any plate will do). A family picked by side or content
+("the plate on the right", "the plate with the tomato") counts as named whole: the reader chose
+one member by where it is, which this word check cannot tell, so no member may be swapped.
 """
 
 from __future__ import annotations
@@ -20,12 +22,17 @@ from vilain_tamp.interpreter.instructions import (
     NUMBER_NAMES,
     ORDINALS,
     OTHER_WORDS,
+    POSITIONS,
     tokenize,
 )
 
 __all__ = ["LocationWords", "family_of", "location_words"]
 
 _NON_SPECIFIC = INDEFINITE | OTHER_WORDS | FREE_WORDS | {"another"}
+#: words that pick one of a family by where it is or what it holds ("the left plate", "the plate with
+#: the tomato", "the right-hand one"): the reader resolved it to one member, so none of the family
+#: may be swapped for another
+_PLACING_WORDS = frozenset(POSITIONS) | {"one", "with", "holding", "has", "holds"}
 _NUMBER_TOKENS = frozenset(str(n) for n in range(10)) | frozenset(NUMBER_NAMES.values()) | {"number"}
 
 
@@ -104,10 +111,13 @@ def location_words(instruction: str, locations: Sequence[str], names: Sequence[s
                     mentioned.add(family_of(location))
                 else:
                     named.add(location)
+    placed = bool(_PLACING_WORDS.intersection(tokens))
     for family, members in families.items():
         parts = tuple(family.split("_"))
         plural = parts[:-1] + (parts[-1] + ("es" if parts[-1].endswith(("s", "x", "ch", "sh", "o")) else "s"),)
-        if len(members) > 1 and any(next(iter(_occurrences(tokens, words)), None) is not None
-                                    for words in (parts, plural)):
+        said = any(next(iter(_occurrences(tokens, words)), None) is not None for words in (parts, plural))
+        if len(members) > 1 and said and placed:
+            named.update(members)  # "the plate on the right": one of them, picked by where it is
+        elif len(members) > 1 and said:
             mentioned.add(family)
     return LocationWords(frozenset(named), frozenset(mentioned))
