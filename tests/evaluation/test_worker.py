@@ -38,3 +38,10 @@ def test_an_instruction_the_interpreter_cannot_read_is_a_recorded_failure() -> N
     assert "Frobnicate" in record["error"] and record["attempts"][0]["feedback"]["source"] == "interpreter"
     line = ResultLine.from_record(job(1).key, record, 0, "episodes/x.json", label="feasible")
     assert line.failure_kind == "unread_instruction" and line.error
+
+
+def test_the_record_says_whether_the_instruction_was_read_or_refused() -> None:
+    from dataclasses import replace
+
+    assert run_job(job(1)).record["instruction_read"] == "right"
+    assert run_job(replace(job(1), instruction="Frobnicate the apple vigorously.")).record["instruction_read"] == "refused"

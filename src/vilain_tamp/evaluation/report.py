@@ -15,6 +15,7 @@ from vilain_tamp.evaluation.label_report import label_section
 from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, task_label
 from vilain_tamp.evaluation.plots import combo_label, combo_of, combos, draw_all
+from vilain_tamp.evaluation.reading_report import reading_section
 from vilain_tamp.evaluation.summary import OVERALL, Summary, SummaryRow
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
 
@@ -207,7 +208,8 @@ def render_report(summary: Summary, figures: dict[str, Path], benchmark: str | P
     out += ["## Effect of corrective planning", "", f"![success against N_CP,max]({figures['cp'].name})", "",
             _cp_paragraph(summary), ""]
     out += (model_study_section(summary) + _table_section(summary)
-            + label_section(summary.labels, len(summary.models()) > 1) + _kinds_section(summary, benchmark)
+            + label_section(summary.labels, len(summary.models()) > 1) + reading_section(summary)
+            + _kinds_section(summary, benchmark)
             + _quality_section(summary) + usage_section(summary) + execution_section(summary.execution, figures.get("execution")))
     return "\n".join(out)
 

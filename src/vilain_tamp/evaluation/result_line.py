@@ -16,6 +16,7 @@ from vilain_tamp.benchmark.dataset import LABELS
 from vilain_tamp.evaluation.failures import failure_mode_of
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+from vilain_tamp.pipeline.reading import READINGS
 
 QUALITY_PARTS = ("objects", "init", "goal")
 QUALITY_SCORES = ("precision", "recall", "f1")
@@ -49,6 +50,8 @@ class ResultLine:
     execution: dict[str, Any] | None = None
     #: the problem's label when the sweep ran (feasible, needs_correction, infeasible; None in older lines)
     label: str | None = None
+    #: how the interpreter read the instruction (pipeline/reading.py: right, refused, wrong; None if unknown)
+    instruction_read: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         data = self.key.to_dict()
@@ -60,6 +63,8 @@ class ResultLine:
             data["execution"] = self.execution
         if self.label is not None:
             data["label"] = self.label
+        if self.instruction_read is not None:
+            data["instruction_read"] = self.instruction_read
         return data
 
     @staticmethod
@@ -88,6 +93,7 @@ class ResultLine:
             failure_kind=None if record["success"] else failure_kind_of(record),
             execution=execution,
             label=label or None,
+            instruction_read=record.get("instruction_read"),
         )
 
     @staticmethod
@@ -112,6 +118,9 @@ class ResultLine:
         label = data.get("label")
         if label is not None and label not in LABELS:
             raise ValueError(f"'label' must be one of {', '.join(LABELS)}, got {label!r}")
+        read = data.get("instruction_read")
+        if read is not None and read not in READINGS:
+            raise ValueError(f"'instruction_read' must be one of {', '.join(READINGS)}, got {read!r}")
         return ResultLine(
             key=key, seed=data["seed"], instruction=str(data.get("instruction", "")),
             paraphrase=int(data.get("paraphrase") or 0), success=data["success"], plan_found=data["plan_found"],
@@ -124,6 +133,7 @@ class ResultLine:
             failure_kind=data["failure_kind"] if isinstance(data.get("failure_kind"), str) else None,
             execution=_execution(data.get("execution")),
             label=label,
+            instruction_read=read,
         )
 
 

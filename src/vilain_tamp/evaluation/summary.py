@@ -19,7 +19,9 @@ setting names its `model`, and the models never pool. `model_usage` of a row hol
 tokens (spent ones too); with a price table (evaluation/prices.py) also their `cost`. summary.json
 ends with the whole sweep's usage (and cost) under "model_usage". Under "labels" it has the rows of
 success per feasibility label (evaluation/label_summary.py), where an infeasible problem counts as
-answered correctly when the system reports it infeasible.
+answered correctly when the system reports it infeasible. `instruction_reading` counts how the
+instructions were read (right, refused, wrong: a wrong goal accepted, counted apart from a refusal),
+and `paraphrase_reading` the same over the paraphrased wordings (pipeline/reading.py).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from vilain_tamp.evaluation.label_summary import LabelRow, label_rows, model_una
 from vilain_tamp.evaluation.prices import Prices, cost_of
 from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+from vilain_tamp.pipeline.reading import READINGS
 
 OVERALL = "overall"
 SUMMARY_VERSION = 1
@@ -72,6 +75,10 @@ class SummaryRow:
     #: episodes the model endpoint could not serve: not in n, the rates or the four failure modes
     model_unavailable: int = 0
     model: str = ""  # the model a model-driven setting asked ("" for the rules interpreter)
+    #: how the instructions were read (pipeline/reading.py): right, refused, wrong (a misread), over the
+    #: trials that say; `paraphrase_reading` the same over the trials that read a paraphrase
+    instruction_reading: dict[str, int] = field(default_factory=dict)
+    paraphrase_reading: dict[str, int] = field(default_factory=dict)
 
     def setting(self) -> tuple[str, str, int, int]:
         return (self.method, self.interpreter, self.max_cp, self.icl)
@@ -87,6 +94,9 @@ class SummaryRow:
                 del data[name]
         if not data["model"]:
             del data["model"]
+        for name in ("instruction_reading", "paraphrase_reading"):
+            if not data[name]:
+                del data[name]
         return data
 
 
@@ -176,7 +186,15 @@ def _row(task: str, method: str, interpreter: str, max_cp: int, icl: int, model:
         failure_kinds=dict(sorted(Counter(line.failure_kind for line in lines if not line.success and line.failure_kind).items())),
         model_unavailable=len(every) - n,
         model=model,
+        instruction_reading=_readings(lines),
+        paraphrase_reading=_readings([line for line in lines if line.paraphrase > 0]),
     )
+
+
+def _readings(lines: list[ResultLine]) -> dict[str, int]:
+    """Trials per reading of the instruction (empty when no line says, as in older sweeps)."""
+    said = [line.instruction_read for line in lines if line.instruction_read is not None]
+    return {reading: said.count(reading) for reading in READINGS} if said else {}
 
 
 def _quality(lines: list[ResultLine]) -> dict[str, Any] | None:

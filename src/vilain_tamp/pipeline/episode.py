@@ -80,6 +80,10 @@ class EpisodeRecord:
     stop: dict[str, Any] | None = None
     #: the sidecar file (beside this record) holding the verified solution's trajectories, or null
     trajectories_file: str | None = None
+    #: how the interpreter read the instruction, against the ground truth: "right" (its first problem's
+    #: goal is the ground truth's), "wrong" (another goal was accepted: a misread), "refused" (it could
+    #: not read the instruction); null without a ground truth or a first problem (pipeline/reading.py)
+    instruction_read: str | None = None
     version: int = RECORD_VERSION
     #: the verified solution's trajectories document (pipeline/solution.py), in memory only: `write`
     #: puts it in the sidecar file and names that file in `trajectories_file`

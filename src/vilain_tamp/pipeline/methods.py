@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import MODEL_UNAVAILABLE
+from vilain_tamp.pipeline.reading import REFUSED
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 
@@ -213,6 +214,7 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
         tp_attempts=0, mp_attempts=0, time={"total_s": 0.0, "model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
         task=spec.task, problem_id=spec.problem_id, robots=list(spec.robots) if spec.robots else None,
         scene_source=spec.scene_source, failure_mode="task_planning", error=message,
+        instruction_read=REFUSED if spec.ground_truth is not None else None,
     )
 
 

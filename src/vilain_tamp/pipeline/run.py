@@ -17,6 +17,7 @@ from vilain_tamp.models.base import ModelError
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.feedback import with_perceived
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.reading import instruction_read
 from vilain_tamp.pipeline.failure_modes import (
     MODEL_UNAVAILABLE,
     classify_failure,
@@ -312,6 +313,7 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
                                                                             last_feedback),
         error=stop["message"] if unavailable else None,
         stop=stop,
+        instruction_read=instruction_read(spec.ground_truth, attempts[0].problem_text if attempts else "", domain),
     )
 
 
