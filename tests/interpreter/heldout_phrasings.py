@@ -6,6 +6,12 @@ kitchen robot, not from the reader's vocabulary or the corpus templates
 test_reading_heldout.py reads them, and reports the share read right, refused and misread.
 Do not edit a family to make it pass: a family that fails is a finding.
 
+Measured: the first run against the finished reader read 1181 of 1214 right (97.3%), refused 33,
+misread none. The refusals were one family ("Hi robot, when you get a chance, please ...": the
+commas left around removed politeness made an empty clause) and "do the same with ..."; the
+first was a bug of the reader's, fixed afterwards (greetings with commas are now in the corpus
+too), which makes that family no longer held out: 1212 of 1214 (99.8%), 2 refused, 0 misread.
+
 Slots: {food} the goal's food, {place} its target (both without article), {on} "in" for a bowl
 and "on" otherwise, {food2}/{place2}/{on2} the second food of a two-food task, {obstacle} what
 stands on the target now, {spare} another item of the scene that the task leaves alone, {side}

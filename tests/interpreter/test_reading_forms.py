@@ -43,6 +43,7 @@ FORMS = [
     ("pick_and_place", 1, "The apple belongs in the bowl.", ["(At apple bowl)"]),
     ("pick_and_place", 1, "The bowl is where the apple goes.", ["(At apple bowl)"]),
     ("pick_and_place", 1, "On the cutting board, put the apple.", ["(At apple cutting_board)"]),
+    ("pick_and_place", 1, "Hello, robot, if you can, please, put the apple in the bowl.", ["(At apple bowl)"]),
     # places by side in the image, relation, category
     ("pick_and_place", 1, "Put the fruit on the right plate.", ["(At apple plate2)"]),
     ("pick_and_place", 1, "Put the apple on the plate on the left.", ["(At apple plate)"]),

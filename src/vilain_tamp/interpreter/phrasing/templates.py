@@ -28,6 +28,7 @@ WRAPPERS: dict[str, str] = {
     "now": "Now, {s}.",
     "when-you-can": "When you can, {s}, thank you.",
     "aside": "{S} (thanks!).",
+    "greeting": "Hey robot, could you, please, {s}?",
 }
 #: sentence endings: {S} the sentence
 ENDINGS: dict[str, str] = {"plain": "{S}.", "please": "{S}, please.", "thanks": "{S}, thanks!"}

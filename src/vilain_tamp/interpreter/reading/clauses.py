@@ -76,6 +76,8 @@ def _starts_request(units: list[Unit], at: int, current: Clause, joiner: Unit) -
     """Whether the units from `at` (after `joiner`) begin a new request rather than continue this one."""
     if current.units and current.units[0].kind in (DEST, SOURCE) and not current.has_verb():
         return False  # "On the plate, put the apple": a place said first
+    if not any(unit.kind in (VERB, MENTION, DEST, SOURCE, EXIST) for unit in current.units):
+        return False  # "could you, please, put ...": nothing asked yet, the words lead into the request
     ahead = _skip(units, at)
     if ahead >= len(units):
         return False
@@ -100,6 +102,8 @@ def split(units: list[Unit]) -> list[Clause]:
 
     def close(next_relation: str) -> None:
         nonlocal current
+        if all(unit.kind in _JOINERS for unit in current.units):
+            current.units = []  # only commas and "and" left of a greeting ("Hi robot, when you can, ...")
         if current.units:
             clauses.append(current)
             current = Clause(relation=next_relation)
