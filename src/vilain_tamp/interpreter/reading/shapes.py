@@ -114,6 +114,8 @@ def _expected(shape: Shape, unit: Unit, previous: Unit | None) -> str:
         return "object:" + role
     if shape.free is not None:
         return EXPECT_BY
+    if previous is not None and previous.kind in (AND, BUT):
+        return EXPECT_ACTION  # "... and juggle it"
     if shape.main is None:
         if not shape.subject and not shape.groups:
             return EXPECT_ACTION
@@ -140,6 +142,9 @@ def shape_of(units: list[Unit], end: int) -> Shape:
                 shape.glue.append(unit.text)
         elif kind in (AND, COMMA, BUT):
             joined = True
+            previous = unit
+            at += 1
+            continue
         elif kind == NOT:
             shape.negations.append(unit)
         elif kind == EXIST:
