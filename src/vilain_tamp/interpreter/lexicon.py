@@ -17,6 +17,7 @@ from typing import Iterable, Mapping
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.reading import words as _words
+from vilain_tamp.interpreter.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, pieces
 from vilain_tamp.interpreter.reading.words import (  # noqa: F401  (re-exported vocabulary)
     DEFINITE, FREE_WORDS, GERUND, IGNORED_MODIFIERS, INDEFINITE, NUMBER_WORDS, ORDINALS, OTHER_WORDS, POSITIONS,
     PRONOUNS, SIDE_TAILS, SLICE_NOUNS, SLICE_SIZES, SLICED_WORDS, VERBS,
@@ -77,28 +78,11 @@ class InstructionError(InputError):
 def tokenize(text: str) -> list[str]:
     """Lower-case words (letters, digits, '_' and inner apostrophes) and sentence punctuation.
 
-    Hyphens and other symbols separate words ("cutting-board" reads as "cutting board"); quotes
-    and brackets are dropped, so "'plate2'" is plate2.
+    The reader's own split (reading/tokens.py) without its aside marks: hyphens and other symbols
+    separate words ("cutting-board" reads as "cutting board"); quotes and brackets are dropped, so
+    "'plate2'" is plate2.
     """
-    tokens: list[str] = []
-    current: list[str] = []
-
-    def flush() -> None:
-        if current:
-            word = "".join(current).strip("'")
-            if word:
-                tokens.append(word)
-            current.clear()
-
-    for char in text.replace("\u2019", "'").lower():
-        if char.isalnum() or char in "_'":
-            current.append(char)
-        else:
-            flush()
-            if char in PUNCTUATION:
-                tokens.append(char)
-    flush()
-    return tokens
+    return [piece for piece in pieces(text) if piece not in (ASIDE_OPEN, ASIDE_CLOSE, DASH)]
 
 
 def _plurals(word: str) -> set[str]:

@@ -7,6 +7,8 @@ place, "not" before a verb the reader cannot make a goal of.
 
 from __future__ import annotations
 
+from typing import Callable
+
 from vilain_tamp.interpreter.lexicon import InstructionError
 from vilain_tamp.interpreter.reading.context import (
     ClauseContext, check_sources, destination, items_of, names_of, one_place, sliced_of, text_of, theme,
@@ -115,31 +117,35 @@ def clear_frames(shape: Shape, time: float, context: ClauseContext) -> list[Fram
     return frames
 
 
-def evict_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame]:
+def _per_group(shape: Shape, context: ClauseContext, frame_of: Callable[[Group], Frame]) -> list[Frame]:
+    """One frame per group the clause acts on (its sources checked); refused when there is none."""
     frames: list[Frame] = []
     for group in theme(shape, context):
         check_sources(group, context)
-        frames.append(Evict(time, text_of(group), items_of(group, context, ITEM)))
+        frames.append(frame_of(group))
     if not frames:
         raise Unplaced(shape.end, "object:item")
     return frames
+
+
+def evict_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame]:
+    """"remove the tomato": off its place, anywhere (goals.py asks where if nothing needs the place)."""
+    return _per_group(shape, context, lambda group: Evict(time, text_of(group), items_of(group, context, ITEM)))
 
 
 def keep_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame]:
     """"do not move the apple", "without touching the apple": it stays where it is."""
     if not shape.negated:
         raise Unplaced(shape.main.start, EXPECT_ACTION)
-    frames: list[Frame] = []
-    for group in theme(shape, context):
+
+    def keep(group: Group) -> Frame:
         if group.dests:
             raise InstructionError(f"'{shape.negations[-1].text} {shape.main.text} ... {group.dests[0].mention.text}': "
                                    "the reader cannot make a goal of where something must not go; say where it "
                                    "should be", words=group.dests[0].mention.text)
-        check_sources(group, context)
-        frames.append(Keep(time, text_of(group), items_of(group, context, ITEM)))
-    if not frames:
-        raise Unplaced(shape.end, "object:item")
-    return frames
+        return Keep(time, text_of(group), items_of(group, context, ITEM))
+
+    return _per_group(shape, context, keep)
 
 
 def move_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame]:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Token", "ASIDE_OPEN", "ASIDE_CLOSE", "STOPS", "words_of"]
+__all__ = ["Token", "ASIDE_OPEN", "ASIDE_CLOSE", "DASH", "STOPS", "pieces", "words_of"]
 
 #: sentence punctuation kept as tokens
 STOPS = frozenset(".;:!?")
@@ -38,7 +38,7 @@ class Token:
     word: int
 
 
-def _split(text: str) -> list[str]:
+def pieces(text: str) -> list[str]:
     """Raw pieces: runs of letters, digits, '_' and inner apostrophes; punctuation and asides alone."""
     pieces: list[str] = []
     current: list[str] = []
@@ -74,7 +74,7 @@ def words_of(text: str) -> list[Token]:
     """The tokens of an instruction, contractions spelt out, each with the number of its word."""
     tokens: list[Token] = []
     number = 0
-    for piece in _split(text):
+    for piece in pieces(text):
         if piece in STOPS or piece in (",", ASIDE_OPEN, ASIDE_CLOSE, DASH):
             tokens.append(Token(piece, number + 1))
             continue
