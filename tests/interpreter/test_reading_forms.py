@@ -127,3 +127,8 @@ def test_one_arm_without_a_scene_chooser_takes_the_first_and_says_so() -> None:
     parsed = read("pick_and_place", 1, "Only use one robot: move the apple to the plate.")
     assert parsed.robots == ("a_bot",)
     assert any("no reachability was given" in note for note in parsed.notes)
+
+
+def test_an_instruction_too_long_to_be_a_request_is_refused_at_once() -> None:
+    message = refusal("pick_and_place", 1, "please place " * 5000)
+    assert "10000 words" in message and "up to 300 words" in message

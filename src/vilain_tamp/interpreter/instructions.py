@@ -26,7 +26,7 @@ from typing import Callable, Mapping, Sequence
 from vilain_tamp.interpreter.constraints import ArmChooser, apply_arm_constraints
 from vilain_tamp.interpreter.lexicon import *  # noqa: F401,F403  (the public vocabulary stays importable here)
 from vilain_tamp.interpreter.lexicon import PUNCTUATION, InstructionError, tokenize
-from vilain_tamp.interpreter.reading.reader import read
+from vilain_tamp.interpreter.reading.reader import check_length, read
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.world.camera_view import ImagePlace
@@ -66,6 +66,7 @@ def parse_goal(
     """
     if not isinstance(instruction, str) or not instruction.strip():
         raise InstructionError("the instruction is empty; expected e.g. 'put the apple on the plate'")
+    check_length(instruction)
     if not any(token not in PUNCTUATION for token in tokenize(instruction)):
         raise InstructionError(
             f"the instruction '{instruction.strip()}' has no words; expected e.g. 'put the apple on the plate'"

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 from typing import Mapping
 
 from vilain_tamp.interpreter.constraints import ArmConstraint
-from vilain_tamp.interpreter.lexicon import _build_lexicon
+from vilain_tamp.interpreter.lexicon import InstructionError, _build_lexicon
 from vilain_tamp.interpreter.reading.assembly import read_clause
 from vilain_tamp.interpreter.reading.clauses import split
 from vilain_tamp.interpreter.reading.errors import Unplaced, refusal
@@ -28,7 +28,10 @@ from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.world.camera_view import ImagePlace
 
-__all__ = ["Reading", "read"]
+__all__ = ["MAX_WORDS", "Reading", "check_length", "read"]
+
+#: the longest instruction read (a person's request is a few dozen words; this bounds the work)
+MAX_WORDS = 300
 
 _EXPECT_ASIDE = "a short aside the reader can check against what it refines ('(the left one)')"
 
@@ -44,12 +47,24 @@ class Reading:
     frames: tuple[Frame, ...]
 
 
+def check_length(instruction: str) -> None:
+    """Refuse an instruction too long to be a request before any work is spent on it."""
+    count = len(instruction.split())
+    if count > MAX_WORDS or len(instruction) > MAX_WORDS * 24:
+        raise InstructionError(f"the instruction is {count} words ({len(instruction)} characters) long; the reader "
+                               f"takes up to {MAX_WORDS} words: say it in shorter requests, one at a time")
+
+
 def read(instruction: str, objects: Mapping[str, str], knowledge: DomainKnowledge | None = None,
          locations_of_items: Mapping[str, str] | None = None, places: Mapping[str, ImagePlace] | None = None,
          workspaces: frozenset[str] | None = None) -> Reading:
     """Read `instruction` against the scene: `objects` (name -> type), where items stand, the image
     places of objects (for "left"/"right") and the workspace locations. Raises InstructionError."""
+    check_length(instruction)
     tokens = words_of(instruction)
+    if tokens and tokens[-1].word > MAX_WORDS:
+        raise InstructionError(f"the instruction is {tokens[-1].word} words long; the reader takes up to {MAX_WORDS} "
+                               "words: say it in shorter requests, one at a time")
     words = [token.text for token in tokens]
     lexicon = _build_lexicon(objects, knowledge)
     view = SceneView(objects, lexicon, dict(locations_of_items or {}), places,
