@@ -1,7 +1,7 @@
 """Interpreters: from an instruction and an observation to a PDDL problem, and its revision.
 
 An `Interpreter` (base.py) has Algorithm 1's two operations: `initial` (ViLaIn-INITIAL) and
-`revise` (ViLaIn-REVISE). `RulesInterpreter` does both without a model (an instruction grammar
+`revise` (ViLaIn-REVISE). `RulesInterpreter` does both without a model (an instruction reader
 and a rules reviser, for offline runs and tests); `ViLaInInterpreter` asks a vision-language
 model through the three estimators (`estimators/`) and the `Reviser`; `BaselinePlanner` is the
 VLM-as-a-planner baseline, which writes the action sequence itself. Names are imported on

@@ -66,7 +66,7 @@ _NOT_MODIFIERS = _STOP_WORDS | _GRAMMAR_WORDS
 
 
 class InstructionError(InputError):
-    """An instruction the grammar cannot turn into a goal; the message says what and why."""
+    """An instruction the reader cannot turn into a goal; the message says what and why."""
 
     def __init__(self, message: str, *, words: str | None = None, expected: tuple[str, ...] = ()) -> None:
         self.words = words

@@ -41,6 +41,10 @@ def read_clause(units: list[Unit], time: float, end: int, view: SceneView, memor
     shape = shape_of(units, end)
     context = ClauseContext(view, memory, notes)
     kind = "statement" if shape.statement and not sub else _kind(shape, view)
+    if shape.negated and kind not in (KEEP, MOVE, PICK):
+        main = shape.main
+        raise InstructionError(f"the reader cannot follow '{shape.negations[-1].text} {main.text}': say what should "
+                               "happen instead", words=main.text)
     _resolve_all(shape, kind, context)
     frames = _BUILDERS[kind](shape, time, context)
     _check_leftovers(shape, frames, context)

@@ -134,8 +134,11 @@ def shape_of(units: list[Unit], end: int) -> Shape:
     while at < len(units):
         unit = units[at]
         kind = unit.kind
-        if kind in (FILLER, PARTICLE):
+        if kind == FILLER:
             pass
+        elif kind == PARTICLE:
+            if not shape.verbs or previous is None or previous.kind not in (VERB, MENTION):
+                raise Unplaced(unit.start, EXPECT_GAP)  # "... and back": a direction with no verb to go with
         elif kind == GLUE_WORD:
             if not shape.verbs:
                 shape.declarative = True

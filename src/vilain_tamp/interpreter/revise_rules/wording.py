@@ -1,7 +1,7 @@
 """Which locations an instruction names: the test that decides whether a goal location may move.
 
 A goal may only be moved to another location when the instruction leaves the location open.
-This reads the instruction with the goal grammar's tokenizer and vocabulary (its spellings of
+This reads the instruction with the goal reader's tokenizer and vocabulary (its spellings of
 object names, "cutting board", "second plate", "plate 2"), so the two agree on what a word names.
 A location counts as named when a phrase spells it and, if it has numbered siblings (plate,
 plate2), the phrase is definite ("the plate", not "a plate" or "another plate"); an indefinite
@@ -45,7 +45,7 @@ class LocationWords:
 
 
 def family_of(name: str) -> str:
-    """'plate2' -> 'plate', 'bowl_3' -> 'bowl', 'tray' -> 'tray' (the grammar's numbering)."""
+    """'plate2' -> 'plate', 'bowl_3' -> 'bowl', 'tray' -> 'tray' (the reader's numbering)."""
     stem = name.lower().rstrip("0123456789")
     return stem.rstrip("_") if stem and stem != name.lower() else name.lower()
 
