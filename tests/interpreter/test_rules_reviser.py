@@ -292,3 +292,15 @@ def test_unknown_object_of_a_step_is_told_apart_by_the_scene(interpreter, initia
     result = interpreter.revise(episode(interpreter, initial), feedback, History((latest,), (planner("timeout"),)))
     problem = validate_problem(result.problem_text, rules_domain, cross_check=False).problem
     assert "melon" not in problem.objects and "bowl" in problem.objects
+
+
+def test_a_place_picked_by_side_or_content_keeps_its_whole_family_named() -> None:
+    """"the plate on the right" is plate2 to the reader; the word check cannot tell which, so no
+    plate may be swapped for another when a food does not fit."""
+    from vilain_tamp.interpreter.revise_rules.wording import location_words
+
+    locations = ["tray", "plate", "plate2", "bowl"]
+    for instruction in ("Put the apple on the plate on the right.", "Put the apple on the left plate.",
+                        "Put the apple on the plate with the tomato."):
+        assert {"plate", "plate2"} <= location_words(instruction, locations).named, instruction
+    assert location_words("Put the apple on a plate.", locations).families == {"plate"}
