@@ -179,6 +179,14 @@ def _rebuild(out: Path, benchmark: str | None) -> None:
         print(f"{task_label(row.task):22s} {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} "
               f"ICL={row.icl}  n={row.n:<4d} success {100 * row.success_rate:5.1f}%  "
               f"#TP {row.tp_mean:.2f}  #MP {row.mp_mean:.2f}  time {row.time_mean_s:.2f} ± {row.time_sd_s:.2f} s")
+    for row in outputs.summary.overall_rows():
+        if row.instruction_reading:  # misreads apart from refusals, over every wording and the paraphrases
+            read = row.instruction_reading
+            paraphrased = row.paraphrase_reading
+            also = (f" (paraphrases: {paraphrased['right']} right, {paraphrased['refused']} refused, "
+                    f"{paraphrased['wrong']} misread)" if paraphrased else "")
+            print(f"instructions {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} ICL={row.icl}  "
+                  f"{read['right']} read right, {read['refused']} refused, {read['wrong']} misread{also}")
     for row in outputs.summary.execution:
         if row.task == "overall":
             recovered = f"  recovered {row.recovered}/{row.open_loop_failures}" if row.recovered is not None else ""
