@@ -131,4 +131,4 @@ def test_one_arm_without_a_scene_chooser_takes_the_first_and_says_so() -> None:
 
 def test_an_instruction_too_long_to_be_a_request_is_refused_at_once() -> None:
     message = refusal("pick_and_place", 1, "please place " * 5000)
-    assert "10000 words" in message and "up to 300 words" in message
+    assert "it is 10000 words long, and the reader takes up to 300" in message

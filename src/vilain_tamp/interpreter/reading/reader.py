@@ -51,8 +51,8 @@ def check_length(instruction: str) -> None:
     """Refuse an instruction too long to be a request before any work is spent on it."""
     count = len(instruction.split())
     if count > MAX_WORDS or len(instruction) > MAX_WORDS * 24:
-        raise InstructionError(f"the instruction is {count} words ({len(instruction)} characters) long; the reader "
-                               f"takes up to {MAX_WORDS} words: say it in shorter requests, one at a time")
+        raise InstructionError(f"cannot read the instruction '{instruction.strip()}': it is {count} words long, and the "
+                               f"reader takes up to {MAX_WORDS}; say it in shorter requests, one at a time")
 
 
 def read(instruction: str, objects: Mapping[str, str], knowledge: DomainKnowledge | None = None,
@@ -63,8 +63,8 @@ def read(instruction: str, objects: Mapping[str, str], knowledge: DomainKnowledg
     check_length(instruction)
     tokens = words_of(instruction)
     if tokens and tokens[-1].word > MAX_WORDS:
-        raise InstructionError(f"the instruction is {tokens[-1].word} words long; the reader takes up to {MAX_WORDS} "
-                               "words: say it in shorter requests, one at a time")
+        raise InstructionError(f"cannot read the instruction '{instruction.strip()}': it is {tokens[-1].word} words "
+                               f"long, and the reader takes up to {MAX_WORDS}; say it in shorter requests, one at a time")
     words = [token.text for token in tokens]
     lexicon = _build_lexicon(objects, knowledge)
     view = SceneView(objects, lexicon, dict(locations_of_items or {}), places,
