@@ -87,6 +87,10 @@ class EpisodeRecord:
     trajectories_file: str | None = None
     #: the environment of the process that made the record (None: read from a record without one)
     environment: EnvironmentFingerprint | None = field(default_factory=current_environment)
+    #: how the interpreter read the instruction, against the ground truth: "right" (its first problem's
+    #: goal is the ground truth's), "wrong" (another goal was accepted: a misread), "refused" (it could
+    #: not read the instruction); null without a ground truth or a first problem (pipeline/reading.py)
+    instruction_read: str | None = None
     version: int = RECORD_VERSION
     #: the verified solution's trajectories document (pipeline/solution.py), in memory only: `write`
     #: puts it in the sidecar file and names that file in `trajectories_file`
