@@ -66,6 +66,14 @@ def line(task: str = "pick_and_place", problem: int = 1, *, method: str = "vilai
 
 
 def write_lines(path: Path, lines: list[dict[str, Any]]) -> Path:
+    """Result lines as a sweep in this environment would have left them (its environment.json too,
+    so that a resume of it is not refused as a change of environment)."""
+    from vilain_tamp.contract.environment_probe import current_environment
+    from vilain_tamp.evaluation.results_file import RESULTS_NAME
+    from vilain_tamp.evaluation.sweep_environment import write_environments
+
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("".join(json.dumps(item) + "\n" for item in lines), encoding="utf-8")
+    if path.name == RESULTS_NAME:
+        write_environments(path.parent, (current_environment(),))
     return path

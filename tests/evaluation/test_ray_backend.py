@@ -27,7 +27,7 @@ from tests.support.ray_cluster import wait_gone
 
 from vilain_tamp.evaluation.results_file import RESULTS_NAME
 
-SWEEP = ("--tasks", "pick_and_place", "--problems", "1,8", "--max-cp", "0,3", "--motion-time", "1")
+SWEEP = ("--tasks", "pick_and_place", "--problems", "1,8", "--max-cp", "0,3")
 EPISODES = 4
 _WALL_TIMES = re.compile(r'"(time_mean_s|time_sd_s|latency_s)": [-+0-9.eE]+')
 

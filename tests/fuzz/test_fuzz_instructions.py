@@ -102,7 +102,7 @@ def test_run_command_holds_the_cli_contract(text: str, which: int, as_json: bool
     """Refused instructions exit 2 quickly; accepted ones plan (one attempt, a short motion budget)."""
     with tempfile.TemporaryDirectory() as folder:
         out = Path(folder) / "episode"
-        argv = ["run", "--scene", _scene_argument(which), "--instruction", text, "--max-cp", "0", "--motion-time", "2",
+        argv = ["run", "--scene", _scene_argument(which), "--instruction", text, "--max-cp", "0", "--motion-queries", "50000",
                 "--out", str(out), "--no-cache", *(["--json"] if as_json else []), *(["--robots", arms] if arms else [])]
         with Case("instruction", text) as case:
             case.cli(argv, outputs=[out], written_ok=(0, 1), deadline_s=90.0)
@@ -119,5 +119,5 @@ def test_run_as_a_real_process(text: str, which: int) -> None:
         out = Path(folder) / "episode"
         with Case("instruction", text) as case:
             case.process(["run", "--scene", _scene_argument(which), "--instruction", text, "--max-cp", "0",
-                          "--motion-time", "2", "--out", str(out), "--no-cache"], outputs=[out], written_ok=(0, 1),
+                          "--motion-queries", "50000", "--out", str(out), "--no-cache"], outputs=[out], written_ok=(0, 1),
                          deadline_s=90.0)

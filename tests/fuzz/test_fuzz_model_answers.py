@@ -301,7 +301,7 @@ def test_run_with_a_model_holds_the_cli_contract_and_the_key(spec: dict[str, Any
                 "--interpreter", "vilain", "--method", method, "--base-url", server.base_url, "--model", "fake-vlm",
                 "--api-key-env", KEY_VARIABLE, "--cache-dir", str(root / "cache"), "--record",
                 str(root / "calls.jsonl"), "--out", str(out), "--max-cp", "1", "--model-timeout", "3",
-                "--motion-time", "2", "--json"]
+                "--motion-queries", "50000", "--json"]
         previous = os.environ.get(KEY_VARIABLE)
         os.environ[KEY_VARIABLE] = key
         try:

@@ -127,5 +127,5 @@ def test_run_on_a_fuzzed_scene_holds_the_cli_contract(pair: tuple[bytes, str]) -
         path, out = Path(folder) / "scene.json", Path(folder) / "episode"
         path.write_bytes(data)
         with Case("scene", data[:2000]) as case:
-            case.cli(["run", "--scene", str(path), "--instruction", instruction, "--max-cp", "1", "--motion-time", "2",
+            case.cli(["run", "--scene", str(path), "--instruction", instruction, "--max-cp", "1", "--motion-queries", "50000",
                       "--out", str(out), "--no-cache"], outputs=[out], written_ok=(0, 1), deadline_s=120.0)
