@@ -52,8 +52,9 @@ def descendants(root: int, only_ray: bool = True) -> set[int]:
     return {pid for pid in found if _alive(pid) and (not only_ray or _is_ray(pid))}
 
 
-def wait_gone(pids: set[int], timeout_s: float = 20.0) -> set[int]:
-    """The pids still alive after waiting up to `timeout_s` for them to end."""
+def wait_gone(pids: set[int], timeout_s: float = 60.0) -> set[int]:
+    """The pids still alive after waiting up to `timeout_s` for them to end (a bound, generous: on a
+    loaded machine Ray's processes took over 20 s to go)."""
     deadline = time.monotonic() + timeout_s
     left = {pid for pid in pids if _alive(pid)}
     while left and time.monotonic() < deadline:
