@@ -44,11 +44,12 @@ from __future__ import annotations
 
 import importlib
 import sys
+from collections.abc import Callable
 
 __version__ = "0.1.0"
 
 
-def _lazy_exports(package: str, exports: dict[str, str]) -> tuple:
+def _lazy_exports(package: str, exports: dict[str, str]) -> tuple[Callable[[str], object], Callable[[], list[str]]]:
     """A module `__getattr__` and `__dir__` that import each exported name on first use.
 
     `exports` maps a public name to the module defining it (relative to `package`, e.g.

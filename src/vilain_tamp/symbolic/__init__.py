@@ -31,7 +31,7 @@ _EXPORTS = {
     "Atom": ".logic",
     "Literal": ".logic",
     "DEFAULT_SEARCH": ".planner",
-    "PlannerResult": ".planner",
+    "PlannerResult": ".planner_result",
     "plan": ".planner",
     "PlanStep": ".plans",
     "PlanValidation": ".plans",

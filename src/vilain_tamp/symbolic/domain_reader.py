@@ -73,7 +73,7 @@ class _DomainReader:
         sections = define.items[2:]
         # Declarations first, whatever order they were written in, so actions can refer to them.
         order = {":requirements": 0, ":types": 1, ":constants": 2, ":predicates": 3, ":action": 4}
-        keyed: list[tuple[int, int, SList]] = []
+        keyed: list[tuple[int, int, str, SList]] = []
         for position, section in enumerate(sections):
             if not isinstance(section, SList) or section.head is None or not section.head.startswith(":"):
                 self.issue(kinds.SYNTAX, "expected a section such as (:predicates ...) or (:action ...)", section)
@@ -88,9 +88,9 @@ class _DomainReader:
                     suggestion if suggestion != section.head else None,
                 )
                 continue
-            keyed.append((order[section.head], position, section))
-        for _, _, section in sorted(keyed, key=lambda entry: (entry[0], entry[1])):
-            getattr(self, "_" + section.head[1:])(section)
+            keyed.append((order[section.head], position, section.head, section))
+        for _, _, head, section in sorted(keyed, key=lambda entry: (entry[0], entry[1])):
+            getattr(self, "_" + head[1:])(section)
         if self.issues:
             return None
         return Domain(

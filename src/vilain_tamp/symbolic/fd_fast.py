@@ -21,6 +21,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.problem import Problem
@@ -102,7 +103,7 @@ def translate(work: Path, domain_file: str, problem_file: str, sas_file: str) ->
     A parse error or any other failure returns None too: the driver then reports it with its own
     exit code and message, exactly as before.
     """
-    translator = _load_translator()
+    translator: Any = _load_translator()  # the translator's module: its per-call counters are set below
     if translator is None:
         return None
     from fast_downward.translate import options

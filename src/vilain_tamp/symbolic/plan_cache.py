@@ -14,17 +14,14 @@ import hashlib
 import threading
 from collections import OrderedDict
 from dataclasses import replace
-from typing import TYPE_CHECKING
 
 from vilain_tamp.symbolic import fd_exit_codes as fd
-
-if TYPE_CHECKING:
-    from vilain_tamp.symbolic.planner import PlannerResult
+from vilain_tamp.symbolic.planner_result import PlannerResult
 
 MAX_ENTRIES = 256
 CACHEABLE_STATUSES = (fd.SOLVED, fd.UNSOLVABLE, fd.INVALID_INPUT)
 
-_entries: "OrderedDict[str, PlannerResult]" = OrderedDict()
+_entries: OrderedDict[str, PlannerResult] = OrderedDict()
 _lock = threading.Lock()
 _stats = {"hits": 0, "misses": 0}
 
@@ -38,7 +35,7 @@ def key(domain_text: str, problem_text: str, search: str, time_limit_s: float, m
     return digest.hexdigest()
 
 
-def get(entry_key: str | None) -> "PlannerResult | None":
+def get(entry_key: str | None) -> PlannerResult | None:
     """A copy of the stored result, or None."""
     if entry_key is None:
         return None
@@ -52,7 +49,7 @@ def get(entry_key: str | None) -> "PlannerResult | None":
     return replace(found, steps=list(found.steps), issues=list(found.issues))
 
 
-def put(entry_key: str | None, result: "PlannerResult") -> None:
+def put(entry_key: str | None, result: PlannerResult) -> None:
     """Keep a result if it is one that asking again cannot change."""
     if entry_key is None or result.status not in CACHEABLE_STATUSES or result.exit_code is None:
         return

@@ -30,19 +30,24 @@ import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 from vilain_tamp.symbolic import fd_exit_codes as fd
 from vilain_tamp.symbolic import fd_fast, plan_cache
 from vilain_tamp.symbolic import issues as kinds
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
+from vilain_tamp.symbolic.planner_result import PlannerResult
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text, validate_plan
 from vilain_tamp.symbolic.problem import Problem, write_problem
-from vilain_tamp.symbolic.search_choice import (  # noqa: F401 - re-exported: the planner's search names
-    AUTO_SEARCH, OPTIMAL_SEARCH, OPTIMAL_UP_TO_GOALS, SATISFICING_SEARCH, resolve_search)
+from vilain_tamp.symbolic.search_choice import (
+    AUTO_SEARCH,
+    OPTIMAL_SEARCH,
+    OPTIMAL_UP_TO_GOALS,
+    SATISFICING_SEARCH,
+    resolve_search,
+)
 from vilain_tamp.symbolic.validate import internal_error, validate_problem
 
 DEFAULT_SEARCH = AUTO_SEARCH
@@ -51,38 +56,11 @@ DEFAULT_TIME_LIMIT_S = 30.0
 DEFAULT_MEMORY_LIMIT_MB = 2048
 LOG_TAIL_LINES = 40
 
-
-@dataclass(frozen=True)
-class PlannerResult:
-    """What one planner call did: status, plan, the planner's exit code in words, time, issues."""
-
-    status: str  # one of fd_exit_codes.STATUSES
-    steps: list[PlanStep] = field(default_factory=list)
-    exit_code: int | None = None  # None when Fast Downward was not started or did not finish
-    exit_meaning: str = ""
-    time_s: float = 0.0
-    issues: list[Issue] = field(default_factory=list)
-    log_tail: str = ""
-    search: str = DEFAULT_SEARCH
-    limit: str | None = None  # the time limit that ended the run: fd.CPU_TIME_LIMIT or fd.WALL_CLOCK_LIMIT
-
-    @property
-    def solved(self) -> bool:
-        return self.status == fd.SOLVED
-
-    def to_dict(self) -> dict[str, Any]:
-        """The CLI's JSON form."""
-        return {
-            "status": self.status,
-            "plan": [str(step) for step in self.steps],
-            "time_s": round(self.time_s, 3),
-            "exit_code": self.exit_code,
-            "exit_meaning": self.exit_meaning,
-            "issues": [issue.to_dict() for issue in self.issues],
-            "search": self.search,
-            "limit": self.limit,
-            "log_tail": self.log_tail,
-        }
+__all__ = [
+    "AUTO_SEARCH", "DEFAULT_MEMORY_LIMIT_MB", "DEFAULT_SEARCH", "DEFAULT_TIME_LIMIT_S", "LOG_TAIL_LINES",
+    "OPTIMAL_SEARCH", "OPTIMAL_UP_TO_GOALS", "PlannerResult", "SATISFICING_SEARCH", "fast_downward_command",
+    "find_fast_downward", "plan", "resolve_search",
+]  # the search names and PlannerResult re-exported: where callers have always found them
 
 
 def find_fast_downward() -> Path | None:
@@ -380,7 +358,7 @@ def _limit(pid: int, cpu_s: int, memory_mb: int) -> None:
         pass  # it has finished already, or the platform refuses: our wall-clock timeout remains
 
 
-def _kill_group(process: subprocess.Popen) -> None:
+def _kill_group(process: subprocess.Popen[str]) -> None:
     try:
         os.killpg(process.pid, signal.SIGKILL)  # the group we created for this planner call only
     except (ProcessLookupError, PermissionError):

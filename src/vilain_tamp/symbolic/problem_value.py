@@ -73,7 +73,7 @@ class Problem:
         return self._replace(name=name)
 
     def _replace(self, **changes: Any) -> "Problem":
-        values = {
+        values: dict[str, Any] = {
             "name": self.name,
             "domain_name": self.domain_name,
             "objects": self.objects,

@@ -34,7 +34,7 @@ def _indexed_problem_class(base: type) -> type:
         return cached
     from unified_planning.exceptions import UPValueError
 
-    class IndexedProblem(base):  # type: ignore[misc, valid-type]
+    class IndexedProblem(base):  # type: ignore[misc]  # a base known at run time only (unified-planning's Problem)
         _index_names: dict[str, Any]
         _index_size: int
 
@@ -87,7 +87,8 @@ def _parse(reader: Any, domain_text: str, problem_text: str) -> None:
     except Exception:  # noqa: BLE001 - a broken install: parse as it is and let that report itself
         reader.parse_problem_string(domain_text, problem_text)
         return
-    if getattr(reader_module, "up", None) is not unified_planning:  # another version's layout
+    same_layout = getattr(reader_module, "up", None) is unified_planning  # (a name, not a test: keeps the module's type)
+    if not same_layout:  # another version's layout
         reader.parse_problem_string(domain_text, problem_text)
         return
     model = unified_planning.model
