@@ -244,6 +244,24 @@ def test_no_cycle_hidden_by_function_level_imports() -> None:
     assert cycle is None, "import cycle through a function-level import: " + " -> ".join(cycle or [])
 
 
+def test_no_cycle_hidden_by_type_checking_imports() -> None:
+    """Every import counts, at module level, in a function or under `if TYPE_CHECKING:`: a cycle
+    that only the type checker sees still ties two modules into one idea. Move the shared part down."""
+    cycle = _cycle(_graph({"module", "function", "typing"}))
+    assert cycle is None, "import cycle (function-level and TYPE_CHECKING imports included): " + " -> ".join(cycle or [])
+
+
+def test_the_cycle_check_sees_every_kind_of_import() -> None:
+    """A guard: the imports inside functions and under TYPE_CHECKING are read, and each closes a cycle."""
+    kinds = {imp.where for imp in OWN_IMPORTS}
+    assert kinds == {"module", "function", "typing"}, kinds
+    for where in ("function", "typing"):
+        imp = next(imp for imp in OWN_IMPORTS if imp.where == where)
+        edges = _graph({"module", "function", "typing"})
+        edges.setdefault(imp.target, set()).add(imp.source)  # the way back, as a cycle would have it
+        assert _cycle(edges) is not None, f"a {where}-level import is left out of the cycle check"
+
+
 # --------------------------------------------------------------------------------------- layers
 
 

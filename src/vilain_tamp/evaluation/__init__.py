@@ -18,7 +18,7 @@ _EXPORTS = {
     "ResultLine": ".result_line",
     "RESULTS_NAME": ".results_file", "ReadResults": ".results_file", "ResultsAppender": ".results_file",
     "read_results": ".results_file",
-    "SweepOutcome": ".runner", "default_workers": ".runner", "run_sweep": ".runner",
+    "SweepOutcome": ".recorder", "default_workers": ".runner", "run_sweep": ".runner",
     "OVERALL": ".summary", "Summary": ".summary", "SummaryRow": ".summary", "summarize": ".summary",
 }
 

@@ -1,7 +1,7 @@
 """The `ray` backend of a sweep: the pending episodes as Ray tasks, recorded by the driver.
 
 Only where the episodes run changes. The driver (this process) still holds the sweep's lock and
-is the only writer: each finished task's `JobOutcome` goes to the runner's `EpisodeRecorder`,
+is the only writer: each finished task's `JobOutcome` goes to the sweep's `EpisodeRecorder`,
 exactly as a local worker's does, so results.jsonl gets each episode once, a killed driver loses
 only the episodes in flight (its tasks die with it: Ray ends a dead driver's tasks) and `--resume`
 picks up from results.jsonl.
@@ -47,7 +47,7 @@ from vilain_tamp.workers import default_workers
 from vilain_tamp.models.throttle_ray import NAMESPACE, ActorPlace, start_limits_actor
 
 if TYPE_CHECKING:
-    from vilain_tamp.evaluation.runner import EpisodeRecorder
+    from vilain_tamp.evaluation.recorder import EpisodeRecorder
 
 INSTALL_HINT = "pip install 'vilain-tamp[ray]'"
 RETRIES = 2  # a task whose worker or node died runs again (same job, same seed: the same result)
