@@ -24,8 +24,8 @@ from PIL import Image
 from vilain_tamp.world.annotate import draw_boxes
 from vilain_tamp.world.gl import RenderingUnavailable, create_context
 from vilain_tamp.world.mjsync import StateWriter
-from vilain_tamp.world.model_ref import HoldsModelWeakly
 from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model_ref import HoldsModelWeakly
 from vilain_tamp.world.model_scenery import CAMERA_NAME
 from vilain_tamp.world.state import WorldState
 

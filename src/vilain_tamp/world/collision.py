@@ -23,11 +23,18 @@ from typing import Callable, Iterable
 import mujoco
 import numpy as np
 
-from vilain_tamp.world.clearance import (EXACT_BELOW, SLACK, InflatedModel, body_links, pair_rows, still_pairs_touch,
-                                         unbounded_movers)
+from vilain_tamp.world.clearance import (
+    EXACT_BELOW,
+    SLACK,
+    InflatedModel,
+    body_links,
+    pair_rows,
+    still_pairs_touch,
+    unbounded_movers,
+)
+from vilain_tamp.world.mjsync import ArmMotion, StateWriter
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.model_robots import default_allowed_link_pairs
-from vilain_tamp.world.mjsync import ArmMotion, StateWriter
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["AllowedCollisionMatrix", "CollisionChecker", "CollisionPair"]

@@ -14,11 +14,10 @@ joint limits; a joint with a +-2pi range is shifted by 2pi towards the reference
 from __future__ import annotations
 
 import math
-from typing import Sequence
 
 import numpy as np
 
-from vilain_tamp.world.pose import inverse
+from vilain_tamp.world.pose import Floats, inverse
 from vilain_tamp.world.robots import ARM_JOINT_LIMITS, TCP_OFFSET, UR5E_DH
 
 __all__ = ["ARM_JOINT_LIMITS", "UR5eKinematics", "dh_transform"]
@@ -88,7 +87,7 @@ class UR5eKinematics:
             array.setflags(write=False)
 
     # ---------------------------------------------------------------- forward kinematics
-    def link_frames(self, q: Sequence[float]) -> list[np.ndarray]:
+    def link_frames(self, q: Floats) -> list[np.ndarray]:
         """World poses of DH frames 0..6 (base, then one per joint; frame 6 is the flange)."""
         frames = [self.base]
         T = self.base
@@ -97,24 +96,24 @@ class UR5eKinematics:
             frames.append(T)
         return frames
 
-    def flange(self, q: Sequence[float]) -> np.ndarray:
+    def flange(self, q: Floats) -> np.ndarray:
         """World pose of the tool flange (DH frame 6)."""
         T = self.base
         for i in range(6):
             T = T @ _dh(i, float(q[i]))
         return T
 
-    def fk(self, q: Sequence[float]) -> np.ndarray:
+    def fk(self, q: Floats) -> np.ndarray:
         """World pose of the TCP (between the finger pads; z = approach, y = closing axis)."""
         return self.flange(q) @ self.tool
 
-    def within_limits(self, q: Sequence[float], tol: float = 1e-12) -> bool:
+    def within_limits(self, q: Floats, tol: float = 1e-12) -> bool:
         """True if every joint lies inside the limits."""
         qa = np.asarray(q, dtype=float)
         return bool(np.all(qa >= self.limits[:, 0] - tol) and np.all(qa <= self.limits[:, 1] + tol))
 
     # ---------------------------------------------------------------- inverse kinematics
-    def ik(self, T: np.ndarray, q_ref: Sequence[float] | None = None) -> list[np.ndarray]:
+    def ik(self, T: np.ndarray, q_ref: Floats | None = None) -> list[np.ndarray]:
         """All joint solutions (at most 8) putting the TCP at world pose `T`, within limits.
 
         Each joint of a solution is the representative (angle + 2 pi k) closest to `q_ref`

@@ -7,7 +7,7 @@ Every builder adds its geometry through `add_geom`, so what collides and what is
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Sequence
 
 import mujoco
 
@@ -22,7 +22,7 @@ def rgba_list(values: Sequence[float]) -> list[float]:
     return [float(v) for v in values]
 
 
-def add_geom(body: mujoco.MjsBody, *, visual: bool = False, **kwargs) -> mujoco.MjsGeom:
+def add_geom(body: mujoco.MjsBody, *, visual: bool = False, **kwargs: Any) -> mujoco.MjsGeom:
     """A geom that collides, or with `visual` a massless decoration that never does."""
     geom = body.add_geom(**kwargs)
     if visual:

@@ -13,7 +13,15 @@ import mujoco
 from vilain_tamp.world.model_geoms import add_geom, darker, lighter, rgba_list
 from vilain_tamp.world.model_names import wall_name
 from vilain_tamp.world.pose import from_xyz_yaw, quat_from_matrix, rot_y
-from vilain_tamp.world.scene_types import BOWL_FLOOR, BOWL_FLOOR_FRACTION, BOWL_WALL, TRAY_FLOOR, TRAY_WALL, Fixture, Location
+from vilain_tamp.world.scene_types import (
+    BOWL_FLOOR,
+    BOWL_FLOOR_FRACTION,
+    BOWL_WALL,
+    TRAY_FLOOR,
+    TRAY_WALL,
+    Fixture,
+    Location,
+)
 
 HOLDER_SLOT = 0.006  # width of a knife holder's slot (along x, centred)
 HOLDER_FLOOR = 0.012  # the slot's bottom above the table

@@ -8,11 +8,12 @@ the MuJoCo boundary and use MuJoCo's order (w, x, y, z).
 from __future__ import annotations
 
 import math
-from typing import Iterable, Sequence
+from typing import Sequence, TypeAlias
 
 import numpy as np
 
 __all__ = [
+    "Floats",
     "identity",
     "translation",
     "rot_x",
@@ -31,13 +32,16 @@ __all__ = [
     "look_at",
 ]
 
+#: A vector or joint configuration: a sequence of numbers or a numpy array (both are read by index).
+Floats: TypeAlias = Sequence[float] | np.ndarray
+
 
 def identity() -> np.ndarray:
     """A fresh identity transform (callers may mutate it)."""
     return np.eye(4)
 
 
-def translation(xyz: Sequence[float]) -> np.ndarray:
+def translation(xyz: Floats) -> np.ndarray:
     """Pure translation."""
     T = np.eye(4)
     T[:3, 3] = xyz
@@ -70,21 +74,21 @@ def rot_z(angle: float) -> np.ndarray:
     return _rot(2, angle)
 
 
-def from_xyz_rpy(xyz: Sequence[float], rpy: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+def from_xyz_rpy(xyz: Floats, rpy: Floats = (0.0, 0.0, 0.0)) -> np.ndarray:
     """Pose from position and roll-pitch-yaw (fixed axes x, then y, then z: R = Rz Ry Rx), as in URDF."""
     T = rot_z(rpy[2]) @ rot_y(rpy[1]) @ rot_x(rpy[0])
     T[:3, 3] = xyz
     return T
 
 
-def from_xyz_yaw(xyz: Sequence[float], yaw: float = 0.0) -> np.ndarray:
+def from_xyz_yaw(xyz: Floats, yaw: float = 0.0) -> np.ndarray:
     """Pose from position and a rotation about the world z axis (how scene objects are placed)."""
     T = rot_z(yaw)
     T[:3, 3] = xyz
     return T
 
 
-def from_rotation(R: np.ndarray, xyz: Sequence[float] = (0.0, 0.0, 0.0)) -> np.ndarray:
+def from_rotation(R: np.ndarray, xyz: Floats = (0.0, 0.0, 0.0)) -> np.ndarray:
     """Pose from a 3x3 rotation matrix and a position."""
     T = np.eye(4)
     T[:3, :3] = R
@@ -92,7 +96,7 @@ def from_rotation(R: np.ndarray, xyz: Sequence[float] = (0.0, 0.0, 0.0)) -> np.n
     return T
 
 
-def matrix_from_quat(quat: Sequence[float]) -> np.ndarray:
+def matrix_from_quat(quat: Floats) -> np.ndarray:
     """3x3 rotation from a (w, x, y, z) quaternion (normalised here, so any non-zero one works)."""
     w, x, y, z = (float(v) for v in quat)
     n = math.sqrt(w * w + x * x + y * y + z * z)
@@ -108,7 +112,7 @@ def matrix_from_quat(quat: Sequence[float]) -> np.ndarray:
     )
 
 
-def from_xyz_quat(xyz: Sequence[float], quat: Sequence[float]) -> np.ndarray:
+def from_xyz_quat(xyz: Floats, quat: Floats) -> np.ndarray:
     """Pose from position and (w, x, y, z) quaternion."""
     return from_rotation(matrix_from_quat(quat), xyz)
 
@@ -141,7 +145,7 @@ def to_xyz_quat(T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.array(T[:3, 3], dtype=float), quat_from_matrix(T[:3, :3])
 
 
-def compose(*transforms: np.ndarray | Iterable[np.ndarray]) -> np.ndarray:
+def compose(*transforms: np.ndarray) -> np.ndarray:
     """Product of transforms, left to right (``compose(A, B) = A @ B``)."""
     result = np.eye(4)
     for T in transforms:
@@ -163,7 +167,7 @@ def yaw_of(T: np.ndarray) -> float:
     return math.atan2(T[1, 0], T[0, 0])
 
 
-def look_at(eye: Sequence[float], target: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)) -> np.ndarray:
+def look_at(eye: Floats, target: Floats, up: Floats = (0.0, 0.0, 1.0)) -> np.ndarray:
     """Camera pose (MuJoCo/OpenGL convention: looks along its -z, x right, y up) at `eye` facing `target`."""
     eye_v = np.asarray(eye, dtype=float)
     forward = np.asarray(target, dtype=float) - eye_v

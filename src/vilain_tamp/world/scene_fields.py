@@ -121,14 +121,20 @@ class FieldReader:
         if low is not None or high is not None:
             expected += f" in [{low}, {high}]"
         numbers = [as_finite(v) for v in value] if isinstance(value, list) and len(value) in counts else [None]
+        checked: list[float] = []
         for v in numbers:
             if v is None or (positive and v <= 0) or (low is not None and v < low) or (high is not None and v > high):
                 raise self.fail(path, f"expected {expected}, got {show_value(value)}")
-        return tuple(numbers)  # type: ignore[arg-type]
+            checked.append(v)
+        return tuple(checked)
 
     def rgba(self, value: Any, path: str) -> tuple[float, float, float, float]:
         rgba = self.numbers(value, path, (3, 4), "colour components", low=0.0, high=1.0)
-        return (rgba + (1.0,)) if len(rgba) == 3 else rgba  # type: ignore[return-value]
+        if len(rgba) == 3:
+            red, green, blue = rgba
+            return red, green, blue, 1.0
+        red, green, blue, alpha = rgba
+        return red, green, blue, alpha
 
     def size(self, value: Any, path: str) -> tuple[float, float, float]:
         size = self.numbers(value, path, 3, "numbers (full extents x, y, z in metres)", positive=True)
@@ -138,13 +144,13 @@ class FieldReader:
             raise self.fail(
                 path, f"expected extents of at least {MIN_EXTENT} m (MuJoCo refuses thinner bodies), got {show_value(value)}"
             )
-        return size  # type: ignore[return-value]
+        return triple(size)
 
     def pose(self, value: Any, path: str) -> Pose:
         data = self.obj(value, path, ["xyz"], ["yaw"])
         xyz = self.numbers(data["xyz"], join_path(path, "xyz"), 3, low=-MAX_COORDINATE, high=MAX_COORDINATE)
         yaw = self.number(data.get("yaw", 0.0), join_path(path, "yaw"), low=-MAX_YAW, high=MAX_YAW)
-        return Pose(xyz, yaw)  # type: ignore[arg-type]
+        return Pose(triple(xyz), yaw)
 
     def array(self, value: Any, path: str, *, max_len: int = 64) -> list:
         if not isinstance(value, list):
@@ -152,6 +158,18 @@ class FieldReader:
         if len(value) > max_len:
             raise self.fail(path, f"expected at most {max_len} entries, got {len(value)}")
         return value
+
+
+def pair(numbers: tuple[float, ...]) -> tuple[float, float]:
+    """Two numbers read by `FieldReader.numbers(..., 2)`, typed as the pair they are."""
+    x, y = numbers
+    return x, y
+
+
+def triple(numbers: tuple[float, ...]) -> tuple[float, float, float]:
+    """Three numbers read by `FieldReader.numbers(..., 3)`, typed as the triple they are."""
+    x, y, z = numbers
+    return x, y, z
 
 
 def join_path(path: str, key: str | int) -> str:

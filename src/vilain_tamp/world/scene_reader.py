@@ -16,7 +16,15 @@ from typing import Any
 
 from vilain_tamp.world.scene_checks import check_kind_size, check_shape, check_support
 from vilain_tamp.world.scene_defaults import DEFAULT_RGBA, default_robots, default_table
-from vilain_tamp.world.scene_fields import MAX_COORDINATE, MAX_OFFSET, FieldReader, join_path, show_value
+from vilain_tamp.world.scene_fields import (
+    MAX_COORDINATE,
+    MAX_OFFSET,
+    FieldReader,
+    join_path,
+    pair,
+    show_value,
+    triple,
+)
 from vilain_tamp.world.scene_geometry import check_geometry
 from vilain_tamp.world.scene_home import check_initial_state
 from vilain_tamp.world.scene_types import (
@@ -133,7 +141,7 @@ def parse(data: Any, source: str = "") -> Scene:
         if not support.contains_xy(*centre):
             raise r.fail(join_path(p, "centre"), f"expected a point over fixture {on!r}, got {list(centre)}")
         rgba = r.rgba(d["rgba"], join_path(p, "rgba")) if "rgba" in d else DEFAULT_RGBA[kind]
-        locations.append(Location(name, kind, centre, size, rgba, on, support.top_z))  # type: ignore[arg-type]
+        locations.append(Location(name, kind, pair(centre), size, rgba, on, support.top_z))
     location_by_name = {loc.name: loc for loc in locations}
 
     # items
@@ -164,8 +172,8 @@ def parse(data: Any, source: str = "") -> Scene:
             check_shape(r, pshape, psize, join_path(pp, "size"))
             offset = r.numbers(dp["offset"], join_path(pp, "offset"), 3, low=-MAX_OFFSET, high=MAX_OFFSET)
             prgba = r.rgba(dp["rgba"], join_path(pp, "rgba")) if "rgba" in dp else rgba
-            parts.append(Part(pshape, psize, offset, prgba))  # type: ignore[arg-type]
-        item = Item(name, kind, shape, size, rgba, pose, on, tuple(parts))  # type: ignore[arg-type]
+            parts.append(Part(pshape, psize, triple(offset), prgba))
+        item = Item(name, kind, shape, size, rgba, pose, on, tuple(parts))
         check_support(r, item, p, location_by_name, fixture_by_name)
         items.append(item)
 

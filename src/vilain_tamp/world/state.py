@@ -16,12 +16,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
 import numpy as np
 
 from vilain_tamp.world.model import KitchenModel
-from vilain_tamp.world.pose import inverse, to_xyz_quat
+from vilain_tamp.world.pose import Floats, inverse, to_xyz_quat
 from vilain_tamp.world.robots import GRIPPER_CLOSED, GRIPPER_OPEN
 from vilain_tamp.world.scene_types import Scene
 
@@ -139,7 +139,7 @@ class WorldState:
         new.__dict__["_cache"] = cache
         return new
 
-    def with_joints(self, robot: str, q: Sequence[float]) -> "WorldState":
+    def with_joints(self, robot: str, q: Floats) -> "WorldState":
         """Copy with `robot`'s six joint angles set to `q`."""
         if robot not in self.joints:
             raise KeyError(f"no robot {robot!r}")

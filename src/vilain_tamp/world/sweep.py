@@ -22,9 +22,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from vilain_tamp.world.mjsync import StateWriter
 from vilain_tamp.world.model import KitchenModel
 from vilain_tamp.world.robots import GRIPPER_OPEN
-from vilain_tamp.world.mjsync import StateWriter
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["lever_arms", "lever_arms_by_link", "link_of_bodies", "travel_bound"]
