@@ -263,7 +263,7 @@ class FakeOpenAIServer:
     def start(self) -> "FakeOpenAIServer":
         httpd = ThreadingHTTPServer((HOST, self._requested_port), _Handler)
         httpd.daemon_threads = True
-        httpd.fake = self  # type: ignore[attr-defined]
+        httpd.fake = self  # type: ignore[attr-defined]  # read back by the handlers (_Handler.fake)
         self._httpd = httpd
         self._thread = threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": 0.05}, daemon=True)
         self._thread.start()
@@ -341,7 +341,7 @@ class _Handler(BaseHTTPRequestHandler):
 
     @property
     def fake(self) -> FakeOpenAIServer:
-        return self.server.fake  # type: ignore[attr-defined]
+        return self.server.fake  # type: ignore[attr-defined]  # set by FakeOpenAIServer.start
 
     def log_message(self, format: str, *args: Any) -> None:  # noqa: A002 - quiet, and never logs headers
         pass

@@ -349,7 +349,7 @@ class ChatModel(ABC):
         """
         return {"backend": type(self).__name__}
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 - not abstract: a default for backends with nothing to release
         """Release connections; the default has nothing to release."""
 
     def __enter__(self) -> "ChatModel":

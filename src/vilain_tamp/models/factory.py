@@ -13,7 +13,7 @@ detector of one episode. Without one, the backend makes its own from `episode_mo
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable, Mapping
+from typing import Any, Callable, Mapping
 
 from vilain_tamp.models.base import ChatModel
 from vilain_tamp.models.cache import CachingModel
@@ -69,7 +69,7 @@ def build_chat_model(
 
 def endpoint_limiter(config: ModelConfig, limits_dir: str | Path | None) -> Limiter:
     """The limiter of `config`'s endpoint: the sweep's Ray actor when `limits_dir` names one, else files."""
-    limits = dict(max_concurrent=config.max_concurrent, requests_per_minute=config.requests_per_minute,
+    limits: dict[str, Any] = dict(max_concurrent=config.max_concurrent, requests_per_minute=config.requests_per_minute,
                   tokens_per_minute=config.tokens_per_minute)
     place = ActorPlace.parse(str(limits_dir)) if limits_dir is not None else None
     if place is not None:

@@ -32,9 +32,6 @@ from vilain_tamp.models.config import LOCAL_PLACEHOLDER_KEY, ModelConfig
 from vilain_tamp.models.deadline import ModelTimeBudget
 from vilain_tamp.models.keys import request_key
 from vilain_tamp.models.openai_errors import CallFailure, classify, mentions_response_format, redact
-from vilain_tamp.models.redact import register_secret
-from vilain_tamp.models.throttle import Limiter, Slot, ThrottleTimeout, estimated_tokens
-from vilain_tamp.models.transport import ResponseTooLarge, make_transport
 from vilain_tamp.models.openai_wire import (
     MalformedResponse,
     RefusedResponse,
@@ -42,6 +39,9 @@ from vilain_tamp.models.openai_wire import (
     response_format,
     wire_messages,
 )
+from vilain_tamp.models.redact import register_secret
+from vilain_tamp.models.throttle import Limiter, Slot, ThrottleTimeout, estimated_tokens
+from vilain_tamp.models.transport import ResponseTooLarge, make_transport
 
 # With response_format="auto", the formats tried in turn when a server rejects one.
 _FALLBACK = {"json_schema": "json_object", "json_object": "none"}

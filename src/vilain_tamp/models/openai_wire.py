@@ -120,8 +120,9 @@ def parse_completion(body: str, requested_model: str) -> ParsedCompletion:
     if isinstance(content, list):
         # Some servers return content as a list of text parts.
         texts = [p.get("text") for p in content if isinstance(p, dict) and p.get("type") == "text"]
-        if texts and all(isinstance(t, str) for t in texts):
-            content = "".join(texts)
+        strings = [t for t in texts if isinstance(t, str)]
+        if texts and len(strings) == len(texts):
+            content = "".join(strings)
     if not isinstance(content, str):
         raise MalformedResponse("the message has no text content")
     finish = choice.get("finish_reason")

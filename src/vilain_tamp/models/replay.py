@@ -27,7 +27,7 @@ CASSETTE_VERSION = 1
 try:  # POSIX: serialise appends from several processes
     import fcntl
 except ImportError:  # pragma: no cover - not on Windows
-    fcntl = None  # type: ignore[assignment]
+    fcntl = None  # type: ignore[assignment]  # not POSIX: checked before use, appends are then not serialised
 
 
 class ReplayMiss(ModelError):

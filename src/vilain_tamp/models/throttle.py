@@ -28,15 +28,19 @@ import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable, TypeVar
+
+if TYPE_CHECKING:
+    from vilain_tamp.models.base import ChatRequest
 
 try:  # POSIX
     import fcntl
 except ImportError:  # pragma: no cover - not on Windows
-    fcntl = None  # type: ignore[assignment]
+    fcntl = None  # type: ignore[assignment]  # not POSIX: no file locks, so no limits shared across processes
 
 POLL_S = 0.02  # how often a waiting request looks for a free slot
 WINDOW_S = 60.0
+_Result = TypeVar("_Result")
 
 
 class ThrottleTimeout(Exception):
@@ -286,7 +290,7 @@ class EndpointLimiter(Limiter):
 
         return self._update(self._path("tokens"), step)
 
-    def _update(self, path: Path, change: Callable[[str], tuple]) -> object:
+    def _update(self, path: Path, change: Callable[[str], tuple[_Result, str | None]]) -> _Result:
         """Read `path`, apply `change(text) -> (result, new text or None)` and write it back, all
         under the file's lock (a torn or foreign file reads as empty)."""
         fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
@@ -364,13 +368,14 @@ def _settled(log: list, entry: float, used: int) -> tuple:
 IMAGE_TOKENS = 800
 
 
-def estimated_tokens(request) -> int:
+def estimated_tokens(request: ChatRequest) -> int:
     """A request's tokens before it is sent: its text at about 4 characters a token, each image as
     IMAGE_TOKENS, and the answer's max_tokens when set (else as much again as the prompt)."""
     text = sum(len(part.text) for message in request.messages for part in message.parts if hasattr(part, "text"))
     images = sum(1 for message in request.messages for part in message.parts if not hasattr(part, "text"))
     prompt = text // 4 + IMAGE_TOKENS * images
-    answer = request.max_tokens if getattr(request, "max_tokens", None) else max(256, prompt // 4)
+    max_tokens = getattr(request, "max_tokens", None)
+    answer = max_tokens if max_tokens else max(256, prompt // 4)
     return int(prompt + answer)
 
 

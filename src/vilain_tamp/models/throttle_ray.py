@@ -136,7 +136,8 @@ def start_limits_actor(place: ActorPlace, minute_s: float = WINDOW_S) -> Any:
 
     # on the driver's node: the sweep ends with that node anyway, so no other node's loss resets the limits
     here = NodeAffinitySchedulingStrategy(ray.get_runtime_context().get_node_id(), soft=True)
-    actor_class = ray.remote(num_cpus=0, max_restarts=0, scheduling_strategy=here)(LimitsState)
+    actor_class = ray.remote(  # type: ignore[call-overload]  # ray's stubs omit NodeAffinitySchedulingStrategy
+        num_cpus=0, max_restarts=0, scheduling_strategy=here)(LimitsState)
     for _ in range(50):  # a killed actor's name is freed shortly after
         try:
             actor = actor_class.options(name=place.name, namespace=place.namespace).remote(minute_s)

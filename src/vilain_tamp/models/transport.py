@@ -18,6 +18,7 @@ from __future__ import annotations
 import base64
 import contextlib
 import http.client
+import importlib
 import io
 import socket
 import ssl
@@ -48,10 +49,9 @@ def httpx_module() -> Any:
         if cls.__name__ == "Client" and root in ("httpx2", "httpx"):
             return sys.modules[root]
     try:
-        import httpx2 as module
+        return importlib.import_module("httpx2")
     except ImportError:  # pragma: no cover - older openai releases
-        import httpx as module  # type: ignore[no-redef]
-    return module
+        return importlib.import_module("httpx")
 
 
 class _Expired(TimeoutError):
@@ -110,7 +110,7 @@ def _proxy_for(scheme: str, host: str) -> str | None:
     if host.lower().strip("[]") in _LOOPBACK or host.lower().endswith(".localhost"):
         return None
     proxies = urllib.request.getproxies_environment()
-    if urllib.request.proxy_bypass_environment(host, proxies):
+    if urllib.request.proxy_bypass_environment(host, proxies):  # type: ignore[attr-defined]  # undocumented, so not in typeshed
         return None
     return proxies.get(scheme) or proxies.get("all")
 
@@ -143,8 +143,9 @@ def _transport_class() -> Any:
     if _CLASS is not None:
         return _CLASS
     httpx = httpx_module()
+    base: Any = httpx.BaseTransport  # (a name: the flavour is known at run time only)
 
-    class DeadlineTransport(httpx.BaseTransport):
+    class DeadlineTransport(base):
         """See the module docstring."""
 
         def __init__(self) -> None:
@@ -191,7 +192,7 @@ def _transport_class() -> Any:
                 sock, target = self._open(scheme, host, port, target, url, headers, deadline)
                 phase = "write"
                 conn = http.client.HTTPConnection(host, port)
-                conn.sock = sock  # type: ignore[assignment]
+                conn.sock = sock
                 conn.putrequest(request.method, target, skip_host=True, skip_accept_encoding=True)
                 for name, value in headers:
                     conn.putheader(name, value)
@@ -259,7 +260,7 @@ def _transport_class() -> Any:
             if auth:
                 lines.append(f"Proxy-Authorization: {auth}")
             sock.sendall(("\r\n".join(lines) + "\r\n\r\n").encode("latin-1"))
-            reply = http.client.HTTPResponse(sock, method="CONNECT")  # type: ignore[arg-type]
+            reply = http.client.HTTPResponse(sock, method="CONNECT")  # type: ignore[arg-type]  # it only calls makefile()
             reply.begin()
             if reply.status != 200:
                 raise OSError(f"the proxy refused to open a tunnel to {host}:{port} (HTTP {reply.status})")
