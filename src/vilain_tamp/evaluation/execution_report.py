@@ -8,6 +8,7 @@ execution rows alone, so `--report-only` rebuilds it.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -16,7 +17,7 @@ from vilain_tamp.evaluation.execution_summary import OVERALL, ExecutionRow
 from vilain_tamp.evaluation.labels import cp_label, method_label, task_label
 
 FIGURE = "execution_vs_disturbance.png"
-MODE_STYLES = {"adaptive": dict(linestyle="-", marker="o"), "open-loop": dict(linestyle="--", marker="s")}
+MODE_STYLES: dict[str, dict[str, Any]] = {"adaptive": dict(linestyle="-", marker="o"), "open-loop": dict(linestyle="--", marker="s")}
 KIND_LABELS = {"slice_shift": "slice displacement (m)", "pose_noise": "start pose noise SD (m)",
                "obs_noise": "depth noise SD (m)", "grasp_slip": "grasp slip probability",
                "move": "object moved between actions (m)"}

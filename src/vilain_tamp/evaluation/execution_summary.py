@@ -79,8 +79,8 @@ def execution_rows(lines: Iterable[ResultLine]) -> list[ExecutionRow]:
         for run in _runs(line):
             settings.setdefault((run["mode"], run["disturb"]), {"kind": run.get("kind"), "size": run.get("size", 0.0)})
     for line in lines:
-        for mode in line.execution.get("modes") or []:
-            for disturb in line.execution.get("disturb") or []:
+        for mode in (line.execution or {}).get("modes") or []:  # (never None: filtered above)
+            for disturb in (line.execution or {}).get("disturb") or []:
                 settings.setdefault((mode, disturb), _parsed(disturb))
     by_task: dict[tuple, list[ResultLine]] = {}
     for line in lines:
@@ -114,8 +114,8 @@ def _find(line: ResultLine, mode: str, disturb: str) -> dict[str, Any] | None:
 def _row(task: str, setting: tuple, mode: str, disturb: str, info: dict[str, Any],
          members: list[ResultLine]) -> ExecutionRow:
     method, interpreter, max_cp, icl = setting
-    asked = [ln for ln in members if mode in (ln.execution.get("modes") or [])
-             and disturb in (ln.execution.get("disturb") or [])]
+    asked = [ln for ln in members if mode in ((ln.execution or {}).get("modes") or [])
+             and disturb in ((ln.execution or {}).get("disturb") or [])]
     runs = [run for run in (_find(ln, mode, disturb) for ln in asked) if run is not None]
     successes = sum(1 for run in runs if run["success"])
     row = ExecutionRow(

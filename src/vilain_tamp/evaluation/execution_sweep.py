@@ -84,8 +84,8 @@ def parse_disturb_sweep(text: str | None) -> tuple[DisturbSetting, ...]:
     for size in sizes:
         parts = [f"{k}={size if k == kind else values[0]}" for k, values in groups]
         disturbances = parse_disturbances(",".join(parts))
-        value = float(getattr(disturbances, kind)) if kind else 0.0
-        setting = DisturbSetting(disturbances.text(), kind, value)
+        amount = float(getattr(disturbances, kind)) if kind else 0.0
+        setting = DisturbSetting(disturbances.text(), kind, amount)
         if any(s.text == setting.text for s in settings):
             raise InputError(f"size {size} of {kind} is listed twice", where="--disturb")
         settings.append(setting)

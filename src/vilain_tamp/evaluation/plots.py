@@ -7,6 +7,7 @@ global backend state), so drawing them in a process that also renders with MuJoC
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -141,7 +142,7 @@ def success_vs_cp(summary: Summary, path: Path) -> Path:
             points = sorted((r.max_cp, 100 * r.success_rate) for r in mine if r.task == task)
             if not points:
                 continue
-            style = dict(color="black", linestyle="--", linewidth=2) if task == OVERALL else {}
+            style: dict[str, Any] = dict(color="black", linestyle="--", linewidth=2) if task == OVERALL else {}
             axes.plot([p[0] for p in points], [p[1] for p in points], marker="o", label=task_label(task), **style)
         cps = sorted({r.max_cp for r in mine})
         axes.set_xticks(cps)

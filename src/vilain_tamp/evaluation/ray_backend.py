@@ -43,8 +43,8 @@ from typing import TYPE_CHECKING, Any, Iterator
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation.grid import EpisodeJob
-from vilain_tamp.workers import default_workers
 from vilain_tamp.models.throttle_ray import NAMESPACE, ActorPlace, start_limits_actor
+from vilain_tamp.workers import default_workers
 
 if TYPE_CHECKING:
     from vilain_tamp.evaluation.recorder import EpisodeRecorder
@@ -184,7 +184,7 @@ def connected(address: str | None, workers: int | None) -> Iterator[Cluster]:
     if ray.is_initialized():
         yield Cluster(False, address)
         return
-    quiet = dict(namespace=NAMESPACE, logging_level=logging.ERROR, log_to_driver=False)
+    quiet: dict[str, Any] = dict(namespace=NAMESPACE, logging_level=logging.ERROR, log_to_driver=False)
     given = "--address" if address else "RAY_ADDRESS"
     address = address or os.environ.get("RAY_ADDRESS") or None  # as `ray job submit` sets it
     if address is not None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from vilain_tamp.evaluation.execution_sweep import EXECUTIONS_SUFFIX
 from vilain_tamp.evaluation.grid import EpisodeJob
@@ -85,7 +85,7 @@ class EpisodeRecorder:
 
             record["trajectories_file"] = sidecar_name(relative)
             _write_json(out / EPISODES_DIR / record["trajectories_file"], result.solution, indent=None)
-        execution = None
+        execution: dict[str, Any] | None = None
         if job.execution is not None:
             execution = {**job.execution.requested(), "runs": result.executions or [], "records": None}
             if result.execution_records:

@@ -7,13 +7,12 @@ Everything here is computed from the summary, which is computed from results.jso
 from __future__ import annotations
 
 import json
-
 from pathlib import Path
 
 from vilain_tamp.evaluation.execution_report import execution_section
 from vilain_tamp.evaluation.label_report import label_section
-from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, task_label
+from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.plots import combo_label, combo_of, combos, draw_all
 from vilain_tamp.evaluation.summary import OVERALL, Summary, SummaryRow
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES

@@ -27,7 +27,7 @@ from vilain_tamp.evaluation.result_line import ResultLine
 try:
     import fcntl
 except ImportError:  # pragma: no cover - not POSIX: sweeps are not locked
-    fcntl = None  # type: ignore[assignment]
+    fcntl = None  # type: ignore[assignment]  # not POSIX: checked before use, sweeps are then not locked
 
 RESULTS_NAME = "results.jsonl"
 LOCK_NAME = ".lock"

@@ -141,8 +141,8 @@ class Summary:
 def summarize(lines: Iterable[ResultLine], skipped_lines: Iterable[int] = (), prices: Prices | None = None) -> Summary:
     """Group, aggregate, and order the rows (`prices`: a price table for the costs, optional)."""
     ordered = sorted(lines, key=lambda line: line.key.sort_key())
-    by_task: dict[tuple, list[ResultLine]] = {}
-    by_setting: dict[tuple, list[ResultLine]] = {}
+    by_task: dict[tuple[str, str, str, int, int, str], list[ResultLine]] = {}  # task, setting, model
+    by_setting: dict[tuple[str, str, int, int, str], list[ResultLine]] = {}  # setting, model
     for line in ordered:
         group = (*line.key.setting(), line.key.model)
         by_task.setdefault((line.key.task, *group), []).append(line)

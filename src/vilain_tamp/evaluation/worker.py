@@ -15,6 +15,11 @@ import traceback
 from dataclasses import dataclass
 from typing import Any
 
+# The imports named `_...` (noqa F401) are warm imports: what an episode imports on first use,
+# imported here so a fork server's children have it already (measured: a fresh child spent 0.16 s
+# of a 0.27 s pick-and-place episode importing these).
+import numpy.random  # noqa: F401
+
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.evaluation.execution_sweep import execute_verified
@@ -22,18 +27,14 @@ from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.execution import executor as _executor  # noqa: F401  (warm import, for --execute)
 from vilain_tamp.interpreter import rules as _rules  # noqa: F401  (warm import)
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.interpreter.lexicon import InstructionError
+from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: F401
+from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: F401
+from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import run_with, unread_instruction
+from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: F401
 from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget
-
-# what an episode imports on first use, imported here so a fork server's children have it already
-# (measured: a fresh child spent 0.16 s of a 0.27 s pick-and-place episode importing these)
-import numpy.random  # noqa: E402,F401
-from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: E402,F401
-from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: E402,F401
-from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: E402,F401
 
 _fd_fast.preload()
 current_environment()  # collected once in the fork server: every child's records name it at no cost
@@ -60,7 +61,8 @@ def run_job(job: EpisodeJob) -> JobOutcome:
     """Run one episode; an internal error comes back as data, so one bad episode stops nothing."""
     try:
         problem = load_problem(job.key.task, job.key.problem, job.benchmark)
-        spec = EpisodeSpec(job.instruction, problem.scene(), problem.ground_truth(), problem.robots,
+        truth = problem.ground_truth()
+        spec = EpisodeSpec(job.instruction, problem.scene(), truth, problem.robots,
                            task=problem.task, problem_id=problem.number, scene_source=problem.id)
         budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed, motion_queries=job.motion_queries)
         cache = KitchenCache()
@@ -71,7 +73,7 @@ def run_job(job: EpisodeJob) -> JobOutcome:
         if job.execution is None:
             return JobOutcome(job.key, record.to_dict(), solution=record.solution)
         solution = record.solution if record.plan_found else None
-        runs, full = execute_verified(job.execution, solution, spec.scene, tuple(spec.ground_truth.goal), job.seed,
+        runs, full = execute_verified(job.execution, solution, spec.scene, tuple(truth.goal), job.seed,
                                       cache)
         return JobOutcome(job.key, record.to_dict(), solution=record.solution, executions=runs,
                           execution_records=full)
