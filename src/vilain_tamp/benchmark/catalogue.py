@@ -27,17 +27,17 @@ LOCATION_SIZES = {"plate": ((0.2, 0.2, 0.015)), "bowl": ((0.16, 0.16, 0.06))}
 # Surfaces items stand on (z of the surface), matching world/scene.py's conventions.
 _SURFACE = {"tray": 0.78, "cutting_board": 0.79, "plate": 0.785, "bowl": 0.78}
 
-ROBOTS = [
+ROBOTS: list[dict[str, Any]] = [  # scene-file fragments (docs/scene-format.md), as JSON reads them
     {"name": "a_bot", "model": "ur5e", "base": {"xyz": [0.0, -0.527, 0.75], "yaw": 1.570796}},
     {"name": "b_bot", "model": "ur5e", "base": {"xyz": [0.0, 0.525, 0.75], "yaw": -1.570796}},
 ]
-TABLE = {"name": "table", "kind": "table", "size": [1.2, 0.9, 0.77], "pose": {"xyz": [0.0, 0.0, 0.385]}}
-FIXED_LOCATIONS = [
+TABLE: dict[str, Any] = {"name": "table", "kind": "table", "size": [1.2, 0.9, 0.77], "pose": {"xyz": [0.0, 0.0, 0.385]}}
+FIXED_LOCATIONS: list[dict[str, Any]] = [
     {"name": "tray", "kind": "tray", "centre": [0.14, 0.0], "size": [0.28, 0.4, 0.03]},
     {"name": "cutting_board", "kind": "board", "centre": [-0.12, 0.035], "size": [0.2, 0.3, 0.02]},
     {"name": "knife_holder", "kind": "holder", "centre": [-0.3, 0.35], "size": [0.1, 0.08, 0.06]},
 ]
-KNIFE = {
+KNIFE: dict[str, Any] = {
     "name": "knife", "kind": "tool", "shape": "box", "size": [0.1, 0.022, 0.028], "rgba": [0.1, 0.1, 0.1, 1.0],
     "pose": {"xyz": [-0.3, 0.44, 0.8], "yaw": 1.570796}, "on": "knife_holder",
     "parts": [

@@ -12,8 +12,14 @@ import json
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from vilain_tamp.errors import InputError
+
+if TYPE_CHECKING:
+    from vilain_tamp.symbolic.domain import Domain
+    from vilain_tamp.symbolic.problem import Problem
+    from vilain_tamp.world.scene import Scene
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
 #: what planning a problem's ground truth says of it (a generated problem stores its label in
@@ -98,12 +104,12 @@ class BenchmarkProblem:
     def id(self) -> str:
         return f"{self.task}/{self.number:02d}"
 
-    def scene(self):
+    def scene(self) -> Scene:
         from vilain_tamp.world.scene import load
 
         return load(self.scene_path)
 
-    def ground_truth(self, domain=None):
+    def ground_truth(self, domain: Domain | None = None) -> Problem:
         from vilain_tamp.symbolic.domain import load_domain
         from vilain_tamp.symbolic.problem import parse_problem
 

@@ -30,8 +30,8 @@ from vilain_tamp.benchmark.generate_params import Params, check_params
 from vilain_tamp.benchmark.generate_pool import LabelJob, Labelled, label_all
 from vilain_tamp.benchmark.generate_sample import Drawn, sample_spec
 from vilain_tamp.errors import InputError
-from vilain_tamp.workers import default_workers
 from vilain_tamp.tamp.solve import TampBudget
+from vilain_tamp.workers import default_workers
 from vilain_tamp.world.scene import Scene, SceneError, dumps
 
 __all__ = ["ATTEMPTS", "budget_for", "check_params", "draw", "generate"]
@@ -122,7 +122,7 @@ def generate(params: Params, out: str | Path, render: bool = True, log: Callable
     drawn_problems: list[tuple[Drawn, Scene, int, int]] = []  # drawn, scene, draw index, attempt
     for index in range(1, params.n + 1):
         drawn, scene_or_notes, attempt = draw(params, index)
-        if drawn is None:
+        if drawn is None or isinstance(scene_or_notes, list):  # (one is None when the other is a list)
             report["skipped"].append({"draw": index, "note": f"the scene reader refused {ATTEMPTS} draws",
                                       "refusals": scene_or_notes})
             continue

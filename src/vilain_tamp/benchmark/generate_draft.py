@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
@@ -158,6 +159,12 @@ def _turned(yaw: float) -> float:
     return round(yaw + HALF_PI if yaw < HALF_PI / 2 else yaw - HALF_PI, 3)
 
 
+def _fitting(areas: dict[str, tuple[float, float, float, float]], name: str, yaws: tuple[float, ...], grasped: bool,
+             on: str) -> float | None:
+    """The first of `yaws` at which `name` has room on `on`, or None."""
+    return next((y for y in yaws if _room(areas[on], _needs(name, y, on, grasped), on) is not None), None)
+
+
 def place_foods(rng: np.random.Generator, draft: Draft) -> tuple[Food, ...] | None:
     """Every food on its support (a drawn one unless the draft fixes it), turned a quarter if that is
     what fits; None when one finds no room."""
@@ -169,10 +176,7 @@ def place_foods(rng: np.random.Generator, draft: Draft) -> tuple[Food, ...] | No
         drawn = draw_yaw(rng, name)
         grasped = name in draft.goal_foods
         yaws = (drawn,) if FOODS[name][0] == "sphere" else (drawn, _turned(drawn))
-
-        def fitting(on: str) -> float | None:
-            return next((y for y in yaws if _room(areas[on], _needs(name, y, on, grasped), on) is not None), None)
-
+        fitting = partial(_fitting, areas, name, yaws, grasped)
         on = draft.supports.get(name)
         if on is None:
             options = [s for s in ("tray", "plate", "plate2") + (("cutting_board",) if name in draft.board_ok else ())
@@ -183,6 +187,7 @@ def place_foods(rng: np.random.Generator, draft: Draft) -> tuple[Food, ...] | No
             if on != "tray":
                 busy.add(on)
             yaw = fitting(on)
+            assert yaw is not None  # every option fits
             room = _room(areas[on], _needs(name, yaw, on, grasped), on)
         else:
             yaw = fitting(on)
@@ -192,6 +197,7 @@ def place_foods(rng: np.random.Generator, draft: Draft) -> tuple[Food, ...] | No
                 return None
             else:
                 room = _room(areas[on], _needs(name, yaw, on, grasped), on)
+        assert room is not None  # `fitting` chose a yaw with room on `on`
         half = footprint(name, yaw)
         grip = grip_room(name, yaw) if grasped else half
         cx, cy = areas[on][:2]

@@ -18,14 +18,27 @@ it. A task or trap that needs more foods than drawn (an occupant, two servings) 
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
 
 from vilain_tamp.benchmark.catalogue import FOODS, LOCATION_SIZES
 from vilain_tamp.benchmark.generate_draft import Draft
 from vilain_tamp.benchmark.generate_layout import draw_layout
 from vilain_tamp.benchmark.generate_params import Params
-from vilain_tamp.benchmark.generate_traps import (BOWL_OCCUPANTS, LONG_FOODS, OWNER, THIN_SLICES, WIDE_SLICES,
-                                                  block_transit, draw_traps, fits, layouts_for, occupant, park_over)
+from vilain_tamp.benchmark.generate_traps import (
+    BOWL_OCCUPANTS,
+    LONG_FOODS,
+    OWNER,
+    THIN_SLICES,
+    WIDE_SLICES,
+    block_transit,
+    draw_traps,
+    fits,
+    layouts_for,
+    occupant,
+    park_over,
+)
 from vilain_tamp.benchmark.spec import SERVING_BOWL
 
 PLATES = ("plate", "plate2")
@@ -35,7 +48,7 @@ PLATE_TRAPS = {"arm-collision", "transit-obstacle", "occupied"}
 TWO_FOODS, TOGETHER = 0.4, 0.3
 
 
-def _one(rng: np.random.Generator, options) -> str:
+def _one(rng: np.random.Generator, options: Iterable[str]) -> str:
     options = list(options)
     return options[int(rng.integers(len(options)))]
 

@@ -113,13 +113,13 @@ class _Translator:
         sections: dict[str, SList] = {}
         for item in defines[0].items[1:]:
             head = item.head if isinstance(item, SList) else None
-            if head not in _SECTIONS:
+            if head is None or not isinstance(item, SList) or head not in _SECTIONS:
                 self.fail("unsupported_section", f"'{_flat(item)[:40]}' is not a section this importer reads "
                           f"(expected {', '.join(_SECTIONS)})", item)
             elif head in sections:
                 self.fail("syntax", f"a second {head} section", item)
             else:
-                sections[head] = item  # type: ignore[assignment]
+                sections[head] = item
         for required in (":init", ":goal"):
             if required not in sections:
                 self.fail("syntax", f"no {required} section", defines[0])
@@ -195,11 +195,12 @@ class _Translator:
     def _init(self, section: SList) -> list[tuple[Atom, Symbol]]:
         kept: list[tuple[Atom, Symbol]] = []
         for node in section.items[1:]:
-            if not isinstance(node, SList) or not node.items or not all(isinstance(i, Symbol) for i in node.items):
+            symbols = [i for i in node.items if isinstance(i, Symbol)] if isinstance(node, SList) else []
+            if not isinstance(node, SList) or not node.items or len(symbols) != len(node.items):
                 self.fail("unsupported_fact", f"'{_flat(node)[:40]}' is not a fact (expected (predicate object ...))", node)
                 continue
-            head: Symbol = node.items[0]  # type: ignore[assignment]
-            args = tuple(self.name(arg) for arg in node.items[1:])  # type: ignore[arg-type]
+            head = symbols[0]
+            args = tuple(self.name(arg) for arg in symbols[1:])
             if head.lower in ("not", "="):
                 self.fail("unsupported_fact", f"'{_flat(node)[:40]}': the initial state lists true facts only", node)
                 continue
@@ -237,12 +238,13 @@ class _Translator:
                 self.fail("unsupported_goal", f"'{atom.head}' in the goal; this project's goals are conjunctions of "
                           "facts and negated facts", atom)
                 continue
-            if not isinstance(atom, SList) or not atom.items or not all(isinstance(i, Symbol) for i in atom.items):
+            symbols = [i for i in atom.items if isinstance(i, Symbol)] if isinstance(atom, SList) else []
+            if not isinstance(atom, SList) or not atom.items or len(symbols) != len(atom.items):
                 self.fail("unsupported_goal", f"'{_flat(node)[:40]}' is not a goal fact", node)
                 continue
-            head: Symbol = atom.items[0]  # type: ignore[assignment]
+            head = symbols[0]
             predicate = self.predicate(head) or head.text  # unknown ones stay for the strict reader to point at
-            goal.append(Literal(Atom(predicate, tuple(self.name(a) for a in atom.items[1:])), positive))  # type: ignore[arg-type]
+            goal.append(Literal(Atom(predicate, tuple(self.name(a) for a in symbols[1:])), positive))
         return goal
 
     def _types(self) -> dict[str, str]:

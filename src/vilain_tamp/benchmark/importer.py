@@ -25,11 +25,23 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from vilain_tamp.benchmark.dataset import TASKS
-from vilain_tamp.benchmark.import_layout import (FileRefused, SourceProblem, discover, read_instruction, read_json,
-                                                 read_text)
+from vilain_tamp.benchmark.import_layout import (
+    FileRefused,
+    SourceProblem,
+    discover,
+    read_instruction,
+    read_json,
+    read_text,
+)
 from vilain_tamp.benchmark.import_pddl import Translation, TranslationFailed, translate_problem
-from vilain_tamp.benchmark.import_report import (REPORT_NAME, Change, ImportedProblem, ImportIssue, ImportReport,
-                                                 SkippedProblem)
+from vilain_tamp.benchmark.import_report import (
+    REPORT_NAME,
+    Change,
+    ImportedProblem,
+    ImportIssue,
+    ImportReport,
+    SkippedProblem,
+)
 from vilain_tamp.benchmark.import_scene import Box, SceneRefused, build_scene, read_boxes
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain, load_domain

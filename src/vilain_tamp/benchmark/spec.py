@@ -75,8 +75,8 @@ def _slice(n, foods, locs, food, traps=()):
 
 def _serve(n, foods, locs, pairs, traps=()):
     goal = tuple(g for food, loc in pairs for g in (f"(isSliced {food})", f"(Served {food} {loc})"))
-    clauses = [f"slice the {f} and serve it {_on(l)} the {_say(l)}" for f, l in pairs]
-    cuts = [f"cut the {f} and put the slices {_on(l)} the {_say(l)}" for f, l in pairs]
+    clauses = [f"slice the {f} and serve it {_on(loc)} the {_say(loc)}" for f, loc in pairs]
+    cuts = [f"cut the {f} and put the slices {_on(loc)} the {_say(loc)}" for f, loc in pairs]
     first = ", and ".join(clauses)
     return ProblemSpec("slice_and_serve", n, foods, locs, goal, (
         first[0].upper() + first[1:] + ".", "Please " + ", and ".join(cuts) + ".", "Could you " + first + "?"),
