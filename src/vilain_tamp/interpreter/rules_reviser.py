@@ -29,6 +29,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Collection, Iterable, Sequence
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.revise_rules.draft import (
     CAN_NOT_REACH,
@@ -43,7 +44,6 @@ from vilain_tamp.interpreter.revise_rules.draft import (
 from vilain_tamp.interpreter.revise_rules.fit import revise_for_fit
 from vilain_tamp.interpreter.revise_rules.reach import REACH_REASONS, add_reach_fact
 from vilain_tamp.interpreter.revise_rules.state import correct_state
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom
@@ -275,14 +275,14 @@ def _walk(forms: list[Node]) -> Iterable[tuple[list[SList], Node]]:
 def _fact_to_drop(ancestors: list[SList], fact: SList) -> tuple[SList, str] | None:
     """The node to delete for a fact (its (not ...) wrapper in a goal) and the section it is in."""
     chain = ancestors + [fact]
-    section = next((node for node in chain if node.head in (":init", ":goal")), None)
+    section = next((node.head for node in chain if node.head is not None and node.head in (":init", ":goal")), None)
     if section is None:
         return None
     target = fact
     parent = ancestors[-1] if ancestors else None
     if parent is not None and parent.head == "not":
         target = parent
-    return target, section.head  # type: ignore[return-value]
+    return target, section
 
 
 def _plan_edits(text: str, issues: Sequence[Issue], domain: Domain) -> tuple[list[_Edit], list[str]]:

@@ -56,10 +56,15 @@ def _numbers(value: Any) -> tuple[float, ...] | None:
     return None
 
 
+def _details(failure: dict[str, Any]) -> dict[str, Any]:
+    found = failure.get("details")
+    return found if isinstance(found, dict) else {}
+
+
 def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
     """The arm configuration a failure stored: `details.joints` ({arm: six angles}), or `details.q`
     / `details.config` (six angles of the failure's arm); empty when it stored none."""
-    details = failure.get("details") if isinstance(failure.get("details"), dict) else {}
+    details = _details(failure)
     out: dict[str, tuple[float, ...]] = {}
     joints = details.get("joints")
     if isinstance(joints, dict):
@@ -75,7 +80,7 @@ def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
 
 
 def _target(failure: dict[str, Any]) -> tuple[tuple[float, ...], ...] | None:
-    details = failure.get("details") if isinstance(failure.get("details"), dict) else {}
+    details = _details(failure)
     rows = details.get("target_tcp")
     if isinstance(rows, list) and len(rows) == 4 and all(
             isinstance(r, list) and len(r) == 4 and all(isinstance(v, (int, float)) and not isinstance(v, bool)

@@ -42,7 +42,8 @@ class GeomShape:
     faces: np.ndarray | None = None
 
     def rgb255(self) -> tuple[int, int, int]:
-        return tuple(int(round(255 * min(1.0, max(0.0, c)))) for c in self.rgba[:3])  # type: ignore[return-value]
+        red, green, blue = (int(round(255 * min(1.0, max(0.0, c)))) for c in self.rgba[:3])
+        return red, green, blue
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,16 @@ class BodyShapes:
     body_id: int
     name: str
     geoms: tuple[GeomShape, ...]
+
+
+def _three(values: np.ndarray) -> tuple[float, float, float]:
+    x, y, z = (float(v) for v in values)
+    return x, y, z
+
+
+def _four(values: np.ndarray) -> tuple[float, float, float, float]:
+    w, x, y, z = (float(v) for v in values)
+    return w, x, y, z
 
 
 def _mesh(mj: mujoco.MjModel, mesh_id: int) -> tuple[np.ndarray, np.ndarray]:
@@ -74,10 +85,10 @@ def body_shapes(mj: mujoco.MjModel) -> list[BodyShapes]:
             vertices, faces = _mesh(mj, int(mj.geom_dataid[g]))
         by_body.setdefault(body, []).append(GeomShape(
             name=mj.geom(g).name or f"geom{g}", kind=kind,
-            size=tuple(float(v) for v in mj.geom_size[g]),  # type: ignore[arg-type]
-            position=tuple(float(v) for v in mj.geom_pos[g]),  # type: ignore[arg-type]
-            wxyz=tuple(float(v) for v in mj.geom_quat[g]),  # type: ignore[arg-type]
-            rgba=tuple(float(v) for v in mj.geom_rgba[g]),  # type: ignore[arg-type]
+            size=_three(mj.geom_size[g]),
+            position=_three(mj.geom_pos[g]),
+            wxyz=_four(mj.geom_quat[g]),
+            rgba=_four(mj.geom_rgba[g]),
             vertices=vertices, faces=faces))
     return [BodyShapes(body, mj.body(body).name or f"body{body}", tuple(geoms))
             for body, geoms in sorted(by_body.items())]

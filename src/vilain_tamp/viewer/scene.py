@@ -39,9 +39,8 @@ def _add_geom(scene: Any, name: str, geom: GeomShape) -> Any:
         return scene.add_icosphere(name, radius=1.0, color=color, scale=scale, **common)
     if geom.kind == "capsule":
         vertices, faces = capsule_mesh(sx, sy)
-    else:
-        vertices, faces = geom.vertices, geom.faces
-    return scene.add_mesh_simple(name, vertices, faces, color=color, **common)
+        return scene.add_mesh_simple(name, vertices, faces, color=color, **common)
+    return scene.add_mesh_simple(name, geom.vertices, geom.faces, color=color, **common)
 
 
 class KitchenScene:

@@ -92,4 +92,4 @@ class SnapshotFinder:
             where = f"no configuration stored; {where}"
         target = np.asarray(failure.target, dtype=float) if failure.target is not None else None
         ok = target is not None and target.shape == (4, 4) and bool(np.all(np.isfinite(target)))
-        return SnapshotPose(state, where, (target,) if ok else ())
+        return SnapshotPose(state, where, (target,) if target is not None and ok else ())
