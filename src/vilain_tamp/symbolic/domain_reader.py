@@ -8,8 +8,7 @@ supports exactly the fragment our simulator executes: typed parameters, conjunct
 
 from __future__ import annotations
 
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import ROOT_TYPE, ActionSchema, Domain, TypedParam
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -311,7 +310,7 @@ class _DomainReader:
         if predicate is None:
             self.issue(
                 kinds.UNKNOWN_PREDICATE,
-                f"'{node.items[0].text}' is not a declared predicate (in the {what})",  # type: ignore[union-attr]
+                f"'{node.head_text}' is not a declared predicate (in the {what})",
                 node.items[0],
                 names.closest(node.head, self.predicates),
             )

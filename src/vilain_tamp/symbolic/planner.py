@@ -33,9 +33,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from vilain_tamp.symbolic import fd_exit_codes as fd
-from vilain_tamp.symbolic import fd_fast, plan_cache
-from vilain_tamp.symbolic import issues as kinds
+from vilain_tamp.symbolic import fd_exit_codes as fd, fd_fast, issues as kinds, plan_cache
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.planner_result import PlannerResult

@@ -13,8 +13,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain import ActionSchema, Domain
 from vilain_tamp.symbolic.guard import check_text
 from vilain_tamp.symbolic.issues import Issue, shorten

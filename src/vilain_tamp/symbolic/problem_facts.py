@@ -6,8 +6,7 @@ facts here, so a fact is held to the same rules wherever it appears.
 
 from __future__ import annotations
 
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import TypedParam
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem_reader_state import ReaderState, listing

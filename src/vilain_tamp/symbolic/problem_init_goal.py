@@ -135,7 +135,7 @@ class InitGoalReader(FactReader):
         if head == "=" or head in CONNECTIVES and head not in self.predicate_keys:
             self.issue(
                 kinds.UNSUPPORTED_CONSTRUCT,
-                f"'{node.items[0].text}' is not supported in :goal; the goal must be a conjunction of facts "  # type: ignore[union-attr]
+                f"'{node.head_text}' is not supported in :goal; the goal must be a conjunction of facts "
                 f"and negated facts, like {GOAL_FORM}",
                 node,
             )

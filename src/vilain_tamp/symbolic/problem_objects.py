@@ -6,8 +6,7 @@ objects and types that the facts of :init and :goal are checked against.
 
 from __future__ import annotations
 
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import ROOT_TYPE
 from vilain_tamp.symbolic.problem_reader_state import ReaderState, listing
 from vilain_tamp.symbolic.problem_syntax import MAX_ISSUES, RESERVED_WORDS

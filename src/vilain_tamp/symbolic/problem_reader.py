@@ -17,8 +17,7 @@ from __future__ import annotations
 
 from typing import Iterator
 
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import Domain
 from vilain_tamp.symbolic.issues import Issue, shorten
 from vilain_tamp.symbolic.problem_init_goal import InitGoalReader
@@ -180,7 +179,8 @@ class ProblemReader(InitGoalReader, ObjectsReader):
                 "(the ')' that closes '(define' came before it)",
                 stray,
             )
-        return forms[position]  # type: ignore[return-value]
+        define = forms[position]
+        return define if isinstance(define, SList) else None  # (it is: found by its head)
 
     def _read_define(self, define: SList) -> Problem | None:
         header = define.items[1] if len(define.items) > 1 else None
@@ -199,16 +199,16 @@ class ProblemReader(InitGoalReader, ObjectsReader):
         last_rank = -1
         for item in define.items[2:]:
             head = item.head if isinstance(item, SList) else None
-            if head is None or not head.startswith(":"):
+            if not isinstance(item, SList) or head is None or not head.startswith(":"):
                 self._stray_in_body(item)
                 continue
             if head not in SECTION_ORDER:
                 suggestion = names.closest(head, SECTION_ORDER, 0.75)
                 self.issue(
                     kinds.UNKNOWN_SECTION,
-                    f"'{item.items[0].text}' is not a section of a PDDL problem; sections are "  # type: ignore[union-attr]
+                    f"'{item.head_text}' is not a section of a PDDL problem; sections are "
                     + " ".join(SECTION_ORDER[:5]),
-                    item.items[0],  # type: ignore[union-attr]
+                    item.items[0],
                     suggestion,
                 )
                 continue
@@ -218,7 +218,7 @@ class ProblemReader(InitGoalReader, ObjectsReader):
                     kinds.DUPLICATE_SECTION,
                     f"second {head} section (the first is at {first.line}:{first.column}); "
                     "merge them into one",
-                    item.items[0],  # type: ignore[union-attr]
+                    item.items[0],
                 )
                 continue
             rank = SECTION_ORDER.index(head)
@@ -227,10 +227,10 @@ class ProblemReader(InitGoalReader, ObjectsReader):
                 self.issue(
                     kinds.SECTION_ORDER,
                     f"{head} must come before {later}; the order is " + " ".join(SECTION_ORDER[:5]),
-                    item.items[0],  # type: ignore[union-attr]
+                    item.items[0],
                 )
             last_rank = max(last_rank, rank)
-            sections[head] = item  # type: ignore[assignment]
+            sections[head] = item
         for head, reason in UNSUPPORTED_SECTIONS.items():
             if head in sections:
                 self.issue(kinds.UNSUPPORTED_CONSTRUCT, reason, sections[head].items[0])
@@ -268,7 +268,7 @@ class ProblemReader(InitGoalReader, ObjectsReader):
         if isinstance(item, SList) and item.head and names.closest(":" + item.head, SECTION_ORDER, 0.8):
             self.issue(
                 kinds.UNKNOWN_SECTION,
-                f"'{item.items[0].text}' is not a section keyword; section keywords start with ':'",  # type: ignore[union-attr]
+                f"'{item.head_text}' is not a section keyword; section keywords start with ':'",
                 item.items[0],
                 names.closest(":" + item.head, SECTION_ORDER, 0.8),
             )

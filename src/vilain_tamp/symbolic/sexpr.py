@@ -70,6 +70,13 @@ class SList:
             return self.items[0].lower
         return None
 
+    @property
+    def head_text(self) -> str:
+        """The first element as written when it is a symbol (what `head` lower-cases), else ''."""
+        if self.items and isinstance(self.items[0], Symbol):
+            return self.items[0].text
+        return ""
+
 
 Node = Union[Symbol, SList]
 
