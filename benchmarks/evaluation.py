@@ -23,7 +23,6 @@ from vilain_tamp.contract.environment_probe import current_environment  # noqa: 
 from vilain_tamp.evaluation import SweepGrid, default_workers, expand, read_results, rebuild, run_sweep  # noqa: E402
 from vilain_tamp.pipeline.methods import MethodSettings  # noqa: E402
 
-
 #: issue 16: the rules sweep (then 96 episodes, now 116: 58 problems x N_CP,max 0 and 3) in 8 s wall
 TARGET_SWEEP_S = 8.0
 

@@ -14,8 +14,8 @@ import statistics
 import time
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
-from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.benchmark.dataset import load_problem
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.execution.disturb import Disturbances
 from vilain_tamp.execution.executor import ExecutionSettings, Executor
 from vilain_tamp.execution.simulator import Simulator

@@ -24,8 +24,8 @@ from typing import Callable
 import numpy as np
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
-from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.benchmark.dataset import list_problems
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.planner import plan
@@ -64,8 +64,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--task", default=None, help="only this task")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
-    MotionWorld.validity = _timed(MotionWorld.validity, "validity")  # type: ignore[method-assign]
-    MotionWorld.clearance = _timed(MotionWorld.clearance, "clearance")  # type: ignore[method-assign]
+    MotionWorld.validity = _timed(MotionWorld.validity, "validity")  # type: ignore[method-assign]  # counted, for this run
+    MotionWorld.clearance = _timed(MotionWorld.clearance, "clearance")  # type: ignore[method-assign]  # counted, for this run
     domain = load_domain()
     problems = [p for p in list_problems(args.task) if not p.infeasible]
     if args.quick:

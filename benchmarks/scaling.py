@@ -22,8 +22,8 @@ import time
 from pathlib import Path
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
-from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.benchmark.catalogue import food_item, scene_dict
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.symbolic import plan_cache
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal

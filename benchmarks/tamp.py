@@ -16,9 +16,9 @@ from collections import defaultdict
 
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.contract.environment_probe import current_environment
+from vilain_tamp.motion.world_view import MAX_TRAVEL
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.planner import plan
-from vilain_tamp.motion.world_view import MAX_TRAVEL
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 
 from symbolic import median_time  # benchmarks/symbolic.py: the scripts run from this folder
+
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.symbolic import load_domain, validate_problem
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES

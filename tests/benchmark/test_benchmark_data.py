@@ -10,7 +10,6 @@ from vilain_tamp.benchmark.spec import all_specs
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.problem import write_problem
-from vilain_tamp.tamp.solve import TampBudget, solve
 from vilain_tamp.world.scene import to_dict
 
 DOMAIN = load_domain()

@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 import pytest
-from tests.evaluation.conftest import line, write_lines
 
+from tests.evaluation.conftest import line, write_lines
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.evaluation.grid import SweepGrid, expand
 from vilain_tamp.evaluation.label_report import label_section

@@ -22,9 +22,9 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+
 from tests.evaluation.conftest import run_eval
 from tests.support.ray_cluster import wait_gone
-
 from vilain_tamp.evaluation.results_file import RESULTS_NAME
 
 SWEEP = ("--tasks", "pick_and_place", "--problems", "1,8", "--max-cp", "0,3", "--motion-time", "1")

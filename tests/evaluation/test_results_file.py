@@ -6,7 +6,6 @@ import json
 from pathlib import Path
 
 from tests.evaluation.conftest import line, write_lines
-
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.evaluation.result_line import ResultLine
 from vilain_tamp.evaluation.results_file import ResultsAppender, read_results, repair_results

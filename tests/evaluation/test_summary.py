@@ -7,8 +7,8 @@ import math
 from pathlib import Path
 
 import pytest
-from tests.evaluation.conftest import line, write_lines
 
+from tests.evaluation.conftest import line, write_lines
 from vilain_tamp.evaluation.outputs import rebuild
 from vilain_tamp.evaluation.results_file import read_results
 from vilain_tamp.evaluation.summary import summarize

@@ -11,6 +11,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+
 from tests.evaluation.conftest import run_eval, summary_without_times
 
 SMALL = ("--tasks", "pick_and_place", "--max-cp", "0,1")

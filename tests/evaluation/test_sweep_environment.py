@@ -14,8 +14,8 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from tests.evaluation.conftest import run_eval
 
+from tests.evaluation.conftest import run_eval
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation.sweep_environment import pin_environment, read_environments

@@ -14,8 +14,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-from tests.evaluation.conftest import line, run_eval, write_lines
 
+from tests.evaluation.conftest import line, run_eval, write_lines
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation import read_results, summarize
 from vilain_tamp.evaluation.execution_sweep import DisturbSetting, parse_disturb_sweep, parse_modes

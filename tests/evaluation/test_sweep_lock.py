@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 from tests.evaluation.conftest import line, run_eval, write_lines
-
 from vilain_tamp.evaluation.results_file import LOCK_NAME, RESULTS_NAME, TORN_SUFFIX
 
 ONE = ("--tasks", "pick_and_place", "--problems", "1", "--max-cp", "0", "--workers", "1")

@@ -15,8 +15,7 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from hypothesis import given
-from hypothesis import strategies as st
+from hypothesis import given, strategies as st
 
 from tests.fuzz.contract import Case
 from tests.fuzz.mutations import dumps_loose, json_text_mutation, json_values, mutated_json, pick

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pytest
 
+from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History, Observation
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.interpreter.rules_reviser import revise_problem
-from vilain_tamp.contract.failures import Failure
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic import Atom, load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.scene import Item, Location, Pose, Robot, Scene
 

@@ -17,7 +17,6 @@ if str(_ROOT) not in sys.path:  # `pytest` (not `python -m pytest`) does not put
     sys.path.insert(0, str(_ROOT))
 
 from tests.support.openai_server import openai_server_fixture  # noqa: E402
-
 from vilain_tamp.models import ModelConfig  # noqa: E402
 
 openai_server = openai_server_fixture()
@@ -78,7 +77,6 @@ def answer_schema() -> dict:
 def make_request():
     """A typical estimator request: system prompt, instruction and a scene image."""
     from tests.support.images import tiny_png
-
     from vilain_tamp.models import ChatMessage, ChatRequest
 
     def make(text: str = "List the objects on the table.", image: bytes | None = None, **overrides):

@@ -7,9 +7,9 @@ import json
 
 import openai
 import pytest
+
 from tests.support.images import tiny_png
 from tests.support.openai_server import FakeOpenAIServer, Malformed, Reply, bad_request
-
 from vilain_tamp.models import CallLog, ChatMessage, ChatRequest, ImagePart, LoggingModel, ModelError, request_key
 
 

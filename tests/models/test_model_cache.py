@@ -7,9 +7,9 @@ import json
 import multiprocessing
 
 import pytest
+
 from tests.support.images import tiny_png
 from tests.support.openai_server import FakeOpenAIServer, Reply
-
 from vilain_tamp.models import CachingModel, ChatResponse, ResponseCache, Usage, request_key
 
 

@@ -13,8 +13,8 @@ from __future__ import annotations
 import time
 
 import pytest
-from tests.support.openai_server import Drop, Garbage, Hang, Reply, Trickle, rate_limited
 
+from tests.support.openai_server import Drop, Garbage, Hang, Reply, Trickle, rate_limited
 from vilain_tamp.models import ModelConfig, ModelError, build_chat_model
 from vilain_tamp.models.openai_compat import OpenAICompatModel
 

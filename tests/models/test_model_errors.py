@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+
 from tests.support.openai_server import (
     FakeOpenAIServer,
     Hang,
@@ -18,7 +19,6 @@ from tests.support.openai_server import (
     server_error,
     unauthorized,
 )
-
 from vilain_tamp.models import ModelConfig, ModelError
 from vilain_tamp.models.openai_compat import OpenAICompatModel
 

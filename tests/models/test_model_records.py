@@ -6,8 +6,8 @@ from email.utils import formatdate
 from pathlib import Path
 
 import pytest
-from tests.support.images import tiny_png
 
+from tests.support.images import tiny_png
 from vilain_tamp.errors import InputError
 from vilain_tamp.models import (
     CallLog,

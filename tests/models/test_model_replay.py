@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import pytest
-from tests.support.openai_server import FakeOpenAIServer, Reply
 
+from tests.support.openai_server import FakeOpenAIServer, Reply
 from vilain_tamp.errors import InputError
 from vilain_tamp.models import (
     CallLog,

@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import pytest
-from tests.support.openai_server import FakeOpenAIServer, Hang, Malformed, Reply, server_error, unauthorized
 
+from tests.support.openai_server import FakeOpenAIServer, Hang, Malformed, Reply, server_error, unauthorized
 from vilain_tamp.errors import InputError
 from vilain_tamp.models import CallLog, ModelConfig, ModelError, build_chat_model, resolve_model_settings
 

@@ -11,12 +11,11 @@ from __future__ import annotations
 import json
 
 from tests.support.openai_server import Reply
-
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.answer_boxes import parse_boxes
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
 from vilain_tamp.models import ChatMessage
-from vilain_tamp.contract.feedback import Feedback
 
 HUGE = "x" * 1_000_000
 BOXES = '{"objects": [{"label": "plate", "box": [0.1, 0.1, 0.2, 0.2]}]}'

@@ -13,10 +13,17 @@ from pathlib import Path
 import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems
-from vilain_tamp.symbolic import Domain, PlannerResult, example_problem_path, load_domain, plan
-from vilain_tamp.symbolic import fd_exit_codes as fd
-from vilain_tamp.symbolic import fd_fast, plan_cache
-from vilain_tamp.symbolic import planner as planner_module
+from vilain_tamp.symbolic import (
+    Domain,
+    PlannerResult,
+    example_problem_path,
+    fd_exit_codes as fd,
+    fd_fast,
+    load_domain,
+    plan,
+    plan_cache,
+    planner as planner_module,
+)
 
 DRIVER_MARK = "Planner time:"  # the driver's last log line; the fast path never prints it
 

@@ -16,14 +16,14 @@ from vilain_tamp.symbolic import (
     PlannerResult,
     Problem,
     example_problem_path,
+    fd_exit_codes as fd,
+    issues as kinds,
     load_domain,
     load_example_problem,
     plan,
+    planner as planner_module,
     validate_plan,
 )
-from vilain_tamp.symbolic import fd_exit_codes as fd
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import planner as planner_module
 
 
 @pytest.fixture(autouse=True)

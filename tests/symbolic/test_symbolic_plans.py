@@ -12,12 +12,12 @@ from vilain_tamp.symbolic import (
     Literal,
     PlanStep,
     Problem,
+    issues as kinds,
     parse_plan_text,
     simulate,
     validate_plan,
     write_problem,
 )
-from vilain_tamp.symbolic import issues as kinds
 from vilain_tamp.symbolic.plans import check_step
 
 SLICE_PLAN = [

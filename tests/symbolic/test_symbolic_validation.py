@@ -8,9 +8,16 @@ from typing import Callable
 
 import pytest
 
-from vilain_tamp.symbolic import Domain, builtin_domain_path, example_problem_path, list_example_problems, parse_problem, validate_problem
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import validate as validate_module
+from vilain_tamp.symbolic import (
+    Domain,
+    builtin_domain_path,
+    example_problem_path,
+    issues as kinds,
+    list_example_problems,
+    parse_problem,
+    validate as validate_module,
+    validate_problem,
+)
 
 BASE = example_problem_path("slice_and_serve").read_text(encoding="utf-8")
 GOAL = "(:goal (and\n    (isSliced cucumber)\n    (Served cucumber bowl)\n  ))"
@@ -124,7 +131,7 @@ CORPUS: dict[str, tuple[Callable[[], object], str, int | None]] = {
 
 @pytest.fixture(scope="module")
 def reports(domain: Domain) -> dict[str, validate_module.ValidationReport]:
-    return {name: validate_problem(make(), domain) for name, (make, _, _) in CORPUS.items()}  # type: ignore[arg-type]
+    return {name: validate_problem(make(), domain) for name, (make, _, _) in CORPUS.items()}  # type: ignore[arg-type]  # non-text too, on purpose
 
 
 def test_the_corpus_is_large_and_distinct() -> None:
