@@ -177,7 +177,7 @@ class Case:
             return result
         except FuzzHang as error:
             self.hang(name, str(error))
-        except allowed as error:  # type: ignore[misc]
+        except allowed as error:
             _event(f"{name} -> {type(error).__name__}")
             return error
         except Exception as error:  # noqa: BLE001 - sorting exceptions is the point

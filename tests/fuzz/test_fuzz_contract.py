@@ -83,5 +83,5 @@ def test_a_crash_site_names_the_innermost_frame_of_vilain_tamp() -> None:
     from vilain_tamp.symbolic.guard import read_limited
 
     with pytest.raises(TypeError) as caught:
-        read_limited(None)  # type: ignore[arg-type]
+        read_limited(None)  # type: ignore[arg-type]  # the wrong type on purpose: the crash under test
     assert crash_site(caught.value).startswith("TypeError at symbolic/guard.py:")

@@ -237,7 +237,7 @@ def _feedback() -> Any:
     try:
         from vilain_tamp.contract.feedback import Feedback
     except ImportError:  # before the shared records moved to vilain_tamp.contract
-        from vilain_tamp.motion.feedback import Feedback  # type: ignore[no-redef]
+        from vilain_tamp.motion.feedback import Feedback  # type: ignore[no-redef]  # the older home of the same class
     return Feedback(source="motion", kind="motion_failure", summary="pick_1 (Pick) failed: no IK",
                     trace=" 1) pick a_bot apple tray [FAILURE]", message="a_bot cannot reach the apple.",
                     failed_step=1, failed_action="pick", robot="a_bot", objects=("apple", "tray"), reason="no_ik")
