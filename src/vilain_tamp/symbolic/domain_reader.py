@@ -8,8 +8,7 @@ supports exactly the fragment our simulator executes: typed parameters, conjunct
 
 from __future__ import annotations
 
-from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic import names
+from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import ROOT_TYPE, ActionSchema, Domain, TypedParam
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -73,7 +72,7 @@ class _DomainReader:
         sections = define.items[2:]
         # Declarations first, whatever order they were written in, so actions can refer to them.
         order = {":requirements": 0, ":types": 1, ":constants": 2, ":predicates": 3, ":action": 4}
-        keyed: list[tuple[int, int, SList]] = []
+        keyed: list[tuple[int, int, str, SList]] = []
         for position, section in enumerate(sections):
             if not isinstance(section, SList) or section.head is None or not section.head.startswith(":"):
                 self.issue(kinds.SYNTAX, "expected a section such as (:predicates ...) or (:action ...)", section)
@@ -88,9 +87,9 @@ class _DomainReader:
                     suggestion if suggestion != section.head else None,
                 )
                 continue
-            keyed.append((order[section.head], position, section))
-        for _, _, section in sorted(keyed, key=lambda entry: (entry[0], entry[1])):
-            getattr(self, "_" + section.head[1:])(section)
+            keyed.append((order[section.head], position, section.head, section))
+        for _, _, head, section in sorted(keyed, key=lambda entry: (entry[0], entry[1])):
+            getattr(self, "_" + head[1:])(section)
         if self.issues:
             return None
         return Domain(
@@ -311,7 +310,7 @@ class _DomainReader:
         if predicate is None:
             self.issue(
                 kinds.UNKNOWN_PREDICATE,
-                f"'{node.items[0].text}' is not a declared predicate (in the {what})",  # type: ignore[union-attr]
+                f"'{node.head_text}' is not a declared predicate (in the {what})",
                 node.items[0],
                 names.closest(node.head, self.predicates),
             )
