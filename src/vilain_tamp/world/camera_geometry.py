@@ -64,3 +64,13 @@ class CameraGeometry:
         u = self.width / 2 + self.focal * local[0] / depth
         v = self.height / 2 - self.focal * local[1] / depth
         return float(u / self.width), float(v / self.height)
+
+    def project(self, points: np.ndarray) -> np.ndarray | None:
+        """Pixel coordinates (N x 2: column, row, from the top left corner) of world points (N x 3);
+        None if any lies behind the camera (or on its plane)."""
+        local = (np.asarray(points, dtype=float) - self.position) @ self.rotation
+        depth = -local[:, 2]
+        if not np.all(depth > 1e-6):
+            return None
+        return np.stack([self.width / 2 + self.focal * local[:, 0] / depth,
+                         self.height / 2 - self.focal * local[:, 1] / depth], axis=-1)
