@@ -227,7 +227,7 @@ def evaluate(
     Methods that cannot run (no model endpoint, say) are left out and listed in `refused`; when
     none can run, `InputError`.
     """
-    from vilain_tamp.benchmark.dataset import TASKS, resolve_root, tasks_in
+    from vilain_tamp.benchmark.dataset import ALL_TASKS, TASKS, resolve_root, tasks_in
     from vilain_tamp.evaluation import SweepGrid, default_workers, expand, run_sweep, split_runnable
     from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS
 
@@ -247,8 +247,8 @@ def evaluate(
     if not chosen:
         raise InputError("tasks: name at least one task, or all")
     for task in chosen:
-        if task not in TASKS:
-            raise InputError(f"tasks: no task '{task}' (tasks: {', '.join(TASKS)}, or all)")
+        if task not in ALL_TASKS:
+            raise InputError(f"tasks: no task '{task}' (tasks: {', '.join(ALL_TASKS)}, or all)")
     wanted_methods, wanted_interpreters = _names(methods), _names(interpreters)
     for what, given, known in (("methods", wanted_methods, METHODS), ("interpreters", wanted_interpreters, INTERPRETERS)):
         if not given:

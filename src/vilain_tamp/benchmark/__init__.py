@@ -9,7 +9,7 @@ from vilain_tamp import _lazy_exports
 
 _EXPORTS = {
     **{name: ".dataset" for name in (
-        "TASKS", "BenchmarkProblem", "benchmark_dir", "list_problems", "load_problem", "resolve_root", "tasks_in",
+        "TASKS", "ALL_TASKS", "BenchmarkProblem", "RecordedFailure", "benchmark_dir", "list_problems", "load_problem", "resolve_root", "tasks_in",
     )},
     "ProblemSpec": ".spec",
     "all_specs": ".spec",

@@ -4,11 +4,18 @@ The packaged benchmark is the default; every reader also takes `root`, another d
 same layout (`<task>/<NN>/{scene.json, problem.pddl, instruction.json, boxes.json}`), such as one
 written by `vilain-tamp dataset import`. Such a directory is user input: a missing or malformed
 file is an `InputError` naming it, never a traceback.
+
+Tasks: the paper's five (`TASKS`, the packaged benchmark's), and those another directory may hold
+besides (`EXTRA_TASKS`: the authors' published dataset has a sixth, `reachability`). An imported
+problem may also name, in its instruction.json, the authors' photo of it (`observation`, a file
+of its folder) and their recorded wrong interpretations of it (`recorded_failures`, PDDL files
+under its folder, each with the facts it lacks and adds against the ground truth).
 """
 
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -16,6 +23,9 @@ from pathlib import Path
 from vilain_tamp.errors import InputError
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
+#: tasks a benchmark directory may hold beyond the paper's five (the packaged benchmark has none of them)
+EXTRA_TASKS = ("reachability",)
+ALL_TASKS = TASKS + EXTRA_TASKS
 #: what planning a problem's ground truth says of it (a generated problem stores its label in
 #: instruction.json; another problem's is read from its infeasible and needs-correction fields)
 LABELS = ("feasible", "needs_correction", "infeasible")
@@ -41,7 +51,7 @@ def resolve_root(root: str | Path | None) -> Path:
 def tasks_in(root: str | Path | None = None) -> list[str]:
     """The tasks that have at least one problem in a benchmark directory, in benchmark order."""
     base = resolve_root(root)
-    return [task for task in TASKS if _numbered(base / task)]
+    return [task for task in ALL_TASKS if _numbered(base / task)]
 
 
 def _numbered(folder: Path) -> list[Path]:
@@ -50,6 +60,20 @@ def _numbered(folder: Path) -> list[Path]:
         return []
     found = [p for p in folder.iterdir() if p.is_dir() and p.name.isascii() and p.name.isdigit()]
     return sorted(found, key=lambda p: (int(p.name), p.name))
+
+
+@dataclass(frozen=True)
+class RecordedFailure:
+    """A wrong interpretation of a problem kept with it (the authors' failure_problems/ file)."""
+
+    file: str  # relative to the problem's folder
+    source: str  # where it came from
+    lacks: tuple[str, ...]  # facts (and goal literals) of the ground truth it does not have
+    adds: tuple[str, ...]  # ... and those it has that the ground truth does not
+
+    def to_dict(self, directory: Path) -> dict:
+        return {"problem": str(directory / self.file), "source": self.source, "lacks": list(self.lacks),
+                "adds": list(self.adds)}
 
 
 @dataclass(frozen=True)
@@ -73,6 +97,9 @@ class BenchmarkProblem:
     source: str = ""
     #: the label stored with the problem ("" when it has none: then `label` derives it)
     stored_label: str = ""
+    #: the photo of the problem's scene kept with it (a file name in `directory`; "" for none)
+    observation: str = ""
+    recorded_failures: tuple[RecordedFailure, ...] = ()
 
     @property
     def label(self) -> str:
@@ -93,6 +120,11 @@ class BenchmarkProblem:
     @property
     def boxes_path(self) -> Path:
         return self.directory / "boxes.json"
+
+    @property
+    def observation_path(self) -> Path | None:
+        """The photo of the scene kept with the problem (an imported problem's authors' photo), or None."""
+        return self.directory / self.observation if self.observation else None
 
     @property
     def id(self) -> str:
@@ -129,18 +161,21 @@ class BenchmarkProblem:
             "scene": str(self.scene_path),
             "problem_file": str(self.problem_path),
             "boxes": str(self.boxes_path),
+            **({"observation": str(self.observation_path)} if self.observation else {}),
+            **({"recorded_failures": [f.to_dict(self.directory) for f in self.recorded_failures]}
+               if self.recorded_failures else {}),
         }
 
 
 def _check_task(task: str) -> None:
-    if task not in TASKS:
-        raise InputError(f"no task '{task}' (tasks: {', '.join(TASKS)})")
+    if task not in ALL_TASKS:
+        raise InputError(f"no task '{task}' (tasks: {', '.join(ALL_TASKS)})")
 
 
 def list_problems(task: str | None = None, root: str | Path | None = None) -> list[BenchmarkProblem]:
     """Every problem of a task (or of all tasks), from the packaged benchmark or from `root`."""
     base = resolve_root(root)
-    tasks = [task] if task else list(TASKS)
+    tasks = [task] if task else list(ALL_TASKS)
     out = []
     for name in tasks:
         _check_task(name)
@@ -170,6 +205,36 @@ def _strings(value: object, path: Path, key: str) -> tuple[str, ...]:
     return tuple(value)
 
 
+_FILE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$")
+
+
+def _own_file(value: object, path: Path, key: str) -> str:
+    """A file of the problem's folder named in instruction.json: a relative path, no '..', existing."""
+    parts = value.split("/") if isinstance(value, str) else []
+    if not parts or len(parts) > 2 or not all(_FILE_NAME.match(p) and p.strip(".") for p in parts):
+        raise InputError(f"'{key}' must name a file of the problem's folder (such as observation.png or "
+                         f"recorded_failures/01.pddl), got {value!r}", where=str(path))
+    target = path.parent / value  # type: ignore[operator]
+    if target.is_symlink() or not target.is_file():
+        raise InputError(f"'{key}' names {value}, which is not a file in {path.parent}", where=str(path))
+    return value  # type: ignore[return-value]
+
+
+def _failures(value: object, path: Path) -> tuple[RecordedFailure, ...]:
+    if not isinstance(value, list):
+        raise InputError("'recorded_failures' must be a list of objects with problem, source, lacks and adds",
+                         where=str(path))
+    out = []
+    for i, entry in enumerate(value):
+        key = f"recorded_failures[{i}]"
+        if not isinstance(entry, dict) or not isinstance(entry.get("source", ""), str):
+            raise InputError(f"'{key}' must be an object with problem, source, lacks and adds", where=str(path))
+        out.append(RecordedFailure(_own_file(entry.get("problem"), path, f"{key}.problem"), entry.get("source", ""),
+                                   _strings(entry.get("lacks", []), path, f"{key}.lacks"),
+                                   _strings(entry.get("adds", []), path, f"{key}.adds")))
+    return tuple(out)
+
+
 def _read(task: str, directory: Path) -> BenchmarkProblem:
     path = directory / "instruction.json"
     try:
@@ -194,4 +259,6 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
                             _strings(meta.get("paraphrases", []), path, "paraphrases"), robots,
                             _strings(meta.get("traps", []), path, "traps"), str(meta.get("infeasible", "")),
                             _strings(meta.get("ground_truth_needs_correction", []), path, "ground_truth_needs_correction"),
-                            str(meta.get("source", "")), label)
+                            str(meta.get("source", "")), label,
+                            _own_file(meta["observation"], path, "observation") if meta.get("observation") else "",
+                            _failures(meta.get("recorded_failures", []), path))

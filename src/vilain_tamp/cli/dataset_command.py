@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from vilain_tamp.benchmark.dataset import TASKS, list_problems, load_problem
+from vilain_tamp.benchmark.dataset import ALL_TASKS, list_problems, load_problem
 from vilain_tamp.cli.arguments import count, output_dir, path_text, seconds
 
 _BENCHMARK_HELP = "a benchmark directory in this layout (e.g. written by `dataset import`) instead of the packaged one"
@@ -17,12 +17,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                    description="The five-task cooking benchmark (paper Section V).")
     sub = parser.add_subparsers(dest="dataset_command", metavar="{list,show,import,generate}")
     lister = sub.add_parser("list", help="every problem, one line each")
-    lister.add_argument("--task", choices=TASKS, help="only this task")
+    lister.add_argument("--task", choices=ALL_TASKS, help="only this task")
     lister.add_argument("--benchmark", metavar="DIR", type=path_text, help=_BENCHMARK_HELP)
     lister.add_argument("--json", action="store_true", help="print JSON")
     lister.set_defaults(func=run_list)
     shower = sub.add_parser("show", help="one problem: files, instruction, paraphrases")
-    shower.add_argument("task", choices=TASKS, metavar="TASK", help=f"one of {', '.join(TASKS)}")
+    shower.add_argument("task", choices=ALL_TASKS, metavar="TASK", help=f"one of {', '.join(ALL_TASKS)}")
     shower.add_argument("number", type=count(1), metavar="N", help="problem number (from 1)")
     shower.add_argument("--benchmark", metavar="DIR", type=path_text, help=_BENCHMARK_HELP)
     shower.add_argument("--json", action="store_true", help="print JSON")
@@ -32,8 +32,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Read DIR in the layout the ViLaIn-TAMP authors published (per task folder: problems/problemN.pddl "
         "or success_problems/ and failure_problems/, instructions/problemN.txt, bboxes/problemN.json and "
         "bboxes/fixed_objects.json, optionally observations/ and descriptions/), translate each problem into this "
-        "project's domain, build this kitchen's scene for it, and write OUT/<task>/<NN>/{scene.json, problem.pddl, "
-        "instruction.json, boxes.json} and OUT/import_report.json, which lists every translation made. Use the result "
+        "project's domain, build this kitchen's scene for it (foods sized from their boxes), and write "
+        "OUT/<task>/<NN>/{scene.json, problem.pddl, instruction.json, boxes.json}, the authors' photo as "
+        "observation.png|jpg and their failure_problems/ file as recorded_failures/01.pddl, and OUT/import_report.json, "
+        "which lists every translation made and every size estimated. Use the result "
         "with --benchmark OUT in `dataset`, `run` and `eval`. Exit 0 when at least one problem was imported, 1 when "
         "none could be, 2 on bad input.")
     importer.add_argument("source", metavar="DIR", type=path_text,
@@ -58,7 +60,9 @@ def run_list(args: argparse.Namespace) -> int:
         arms = f" [{', '.join(p.robots)} only]" if p.robots else ""
         label = " [infeasible as posed]" if p.infeasible else ""
         source = f" [authors' {p.source.replace('_', ' ')}]" if p.source and p.source != "problems" else ""
-        print(f"{p.task:22s} {p.number:2d}  {p.instruction}{arms}{label}{source}")
+        failures = f" [{len(p.recorded_failures)} recorded failure{'s' if len(p.recorded_failures) > 1 else ''}]" \
+            if p.recorded_failures else ""
+        print(f"{p.task:22s} {p.number:2d}  {p.instruction}{arms}{label}{source}{failures}")
     print(f"; {len(problems)} problems")
     return 0
 
@@ -81,6 +85,11 @@ def run_show(args: argparse.Namespace) -> int:
     if p.source:
         print(f"  imported from the authors' {p.source}")
     print(f"  scene: {p.scene_path}\n  ground truth: {p.problem_path}\n  boxes: {p.boxes_path}")
+    if p.observation_path:
+        print(f"  observation: {p.observation_path}")
+    for k, failure in enumerate(p.recorded_failures, 1):
+        print(f"  recorded failure {k}: {p.directory / failure.file}" + (f" (from {failure.source})" if failure.source else ""))
+        print(f"    lacks: {', '.join(failure.lacks) or 'nothing'}; adds: {', '.join(failure.adds) or 'nothing'}")
     return 0
 
 

@@ -102,7 +102,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _grid(args: argparse.Namespace) -> "SweepGrid":
-    from vilain_tamp.benchmark.dataset import TASKS, resolve_root, tasks_in
+    from vilain_tamp.benchmark.dataset import ALL_TASKS, TASKS, resolve_root, tasks_in
     from vilain_tamp.evaluation import SweepGrid, split_runnable
     from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS
 
@@ -110,14 +110,14 @@ def _grid(args: argparse.Namespace) -> "SweepGrid":
     if args.tasks.strip() == "all":
         tasks = tasks_in(benchmark) if benchmark else list(TASKS)
         if not tasks:
-            raise InputError(f"--benchmark: {benchmark} holds no problems of any task ({', '.join(TASKS)})")
+            raise InputError(f"--benchmark: {benchmark} holds no problems of any task ({', '.join(ALL_TASKS)})")
     else:
         tasks = _names(args.tasks)
     if not tasks:
         raise InputError("--tasks: name at least one task, or all")
     for task in tasks:
-        if task not in TASKS:
-            raise InputError(f"--tasks: no task '{task}' (tasks: {', '.join(TASKS)}, or all)")
+        if task not in ALL_TASKS:
+            raise InputError(f"--tasks: no task '{task}' (tasks: {', '.join(ALL_TASKS)}, or all)")
     methods, interpreters = _names(args.methods), _names(args.interpreter)
     for flag, given, known in (("--methods", methods, METHODS), ("--interpreter", interpreters, INTERPRETERS)):
         if not given:

@@ -11,7 +11,7 @@ import re
 from dataclasses import asdict, dataclass, fields
 from typing import Any
 
-from vilain_tamp.benchmark.dataset import TASKS
+from vilain_tamp.benchmark.dataset import ALL_TASKS
 
 
 @dataclass(frozen=True)
@@ -89,4 +89,4 @@ def model_slug(model: str) -> str:
 
 def task_rank(task: str) -> int:
     """Position of a task in the benchmark (unknown tasks, e.g. from newer data, sort last)."""
-    return TASKS.index(task) if task in TASKS else len(TASKS)
+    return ALL_TASKS.index(task) if task in ALL_TASKS else len(ALL_TASKS)

@@ -8,6 +8,7 @@ TASK_LABELS = {
     "pick_obstacle_single": "Pick Obstacle Single",
     "slice_food": "Slice Food",
     "slice_and_serve": "Slice and Serve",
+    "reachability": "Reachability",
     "overall": "Overall",
 }
 METHOD_LABELS = {"vilain-tamp": "ViLaIn-TAMP", "baseline": "Baseline"}
