@@ -57,8 +57,11 @@ def surface_of(location: str) -> float:
     return _SURFACE[location_kind(location)]
 
 
-def food_item(name: str, on: str, xy: tuple[float, float], yaw: float = 0.0) -> dict[str, Any]:
-    shape, size = FOODS[name]
+def food_item(name: str, on: str, xy: tuple[float, float], yaw: float = 0.0,
+              size: tuple[float, float, float] | None = None) -> dict[str, Any]:
+    """The food `name` standing on `on`, of its catalogue size unless `size` says otherwise."""
+    shape, usual = FOODS[name]
+    size = size or usual
     z = surface_of(on) + size[2] / 2 + 0.0005
     return {"name": name, "kind": "food", "shape": shape, "size": list(size),
             "pose": {"xyz": [xy[0], xy[1], round(z, 4)], "yaw": yaw}, "on": on}

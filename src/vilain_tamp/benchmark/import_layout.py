@@ -1,14 +1,18 @@
 """The layout the ViLaIn-TAMP authors published their dataset in, read strictly.
 
-One folder per task (`moving`, `object_collision-dual`, `slicing`, ... or this project's own task
-names in any reasonable spelling), each holding `problems/problemN.pddl` (or
+One folder per task (`moving`, `object_collision-dual`, `slicing`, `reachability`, ... or this
+project's own task names in any reasonable spelling), each holding `problems/problemN.pddl` (or
 `success_problems/` and `failure_problems/`), `instructions/problemN.txt`, `bboxes/problemN.json`
 with `bboxes/fixed_objects.json`, and optionally `observations/problemN.png|jpg` and
 `descriptions/problemN.txt`. The directory is untrusted: symbolic links are not followed, files
 are size-capped, text must be UTF-8 and JSON must be JSON; every refusal names the file.
 
-A folder whose name matches none of the five tasks is reported and skipped: the benchmark
-layout, the sweep keys and the report all know exactly these five tasks.
+A `failure_problems/problemN.pddl` is the authors' wrong interpretation of problem N of its
+folder (import_failures.py): it is attached to that problem, not read as one; one without a
+problem N beside it is reported. `mtc_ablation_slicing_only` (the authors' ablation of the
+motion-level feedback: Slice Food problems without the `CanNotReach` facts) is a second set of
+slice_food, numbered after the first. A folder whose name matches no task is reported and
+skipped.
 """
 
 from __future__ import annotations
@@ -19,10 +23,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from vilain_tamp.benchmark.dataset import TASKS
+from vilain_tamp.benchmark.dataset import ALL_TASKS
 from vilain_tamp.benchmark.import_report import ImportIssue
 
 PROBLEM_SETS = ("problems", "success_problems", "failure_problems")
+FAILURES = "failure_problems"
 SIDE_FOLDERS = ("instructions", "bboxes", "observations", "descriptions")
 MAX_FILE_BYTES = 1 << 20  # a problem, instruction or box file is a few KiB
 _PROBLEM_FILE = re.compile(r"^problem([0-9]{1,4})\.pddl$")
@@ -39,8 +44,12 @@ TASK_ALIASES = {
     "slicefood": "slice_food", "slicingonly": "slice_food", "slicingfood": "slice_food",
     "sliceandserve": "slice_and_serve", "sliceserve": "slice_and_serve", "slicing": "slice_and_serve",
     "slicingandserving": "slice_and_serve", "slicingserving": "slice_and_serve",
+    "reachability": "reachability",
+    "mtcablationslicingonly": "slice_food",
 }
-assert set(TASK_ALIASES.values()) == set(TASKS)
+#: folders holding a variant of another folder's problems: numbered after it
+VARIANT_FOLDERS = {"mtcablationslicingonly"}
+assert set(TASK_ALIASES.values()) == set(ALL_TASKS)
 
 
 class FileRefused(Exception):
@@ -51,9 +60,13 @@ class FileRefused(Exception):
         self.issue = issue
 
 
+def _key(name: str) -> str:
+    return re.sub(r"[^a-z0-9]", "", name.lower())
+
+
 def task_for_folder(name: str) -> str | None:
     """This project's task for an authors' folder name (`PickAndPlace`, `pick-and-place`, `moving`)."""
-    return TASK_ALIASES.get(re.sub(r"[^a-z0-9]", "", name.lower()))
+    return TASK_ALIASES.get(_key(name))
 
 
 @dataclass(frozen=True)
@@ -70,9 +83,11 @@ class SourceProblem:
     fixed_objects: str | None = None
     observation: str | None = None
     description: str | None = None
+    failures: tuple[str, ...] = ()  # failure_problems/problemN.pddl of the same folder: recorded wrong interpretations
 
     def sort_key(self) -> tuple:
-        return (TASKS.index(self.task), self.folder, PROBLEM_SETS.index(self.problem_set), self.number)
+        return (ALL_TASKS.index(self.task), _key(self.folder) in VARIANT_FOLDERS, self.folder,
+                PROBLEM_SETS.index(self.problem_set), self.number)
 
 
 @dataclass
@@ -82,6 +97,8 @@ class Layout:
     root: Path
     problems: list[SourceProblem] = field(default_factory=list)
     notes: list[ImportIssue] = field(default_factory=list)
+    #: failure files with no problem of their number beside them: (task, file)
+    unpaired: list[tuple[str, str]] = field(default_factory=list)
 
 
 def _rel(root: Path, path: Path) -> str:
@@ -128,8 +145,8 @@ def discover(root: Path) -> Layout:
 
 
 def _unknown_task(name: str) -> str:
-    return (f"folder '{name}' matches none of this project's tasks ({', '.join(TASKS)}; also moving, "
-            "object_collision[-dual|-single], slicing_only, slicing); skipped")
+    return (f"folder '{name}' matches none of this project's tasks ({', '.join(ALL_TASKS)}; also moving, "
+            "object_collision[-dual|-single], slicing_only, mtc_ablation_slicing_only, slicing); skipped")
 
 
 def _task_folder(layout: Layout, folder: Path, task: str) -> None:
@@ -148,6 +165,7 @@ def _task_folder(layout: Layout, folder: Path, task: str) -> None:
                                         f"no {', '.join(PROBLEM_SETS)} folder"))
     fixed = _side_file(root, folder, "bboxes", "fixed_objects.json")
     name = folder.name if folder != root else ""
+    found: dict[str, dict[int, str]] = {}
     for problem_set in sets:
         for entry in _entries(problem_set):
             rel = _rel(root, entry)
@@ -155,13 +173,28 @@ def _task_folder(layout: Layout, folder: Path, task: str) -> None:
             if entry.is_symlink() or not entry.is_file() or not match:
                 layout.notes.append(ImportIssue(rel, "ignored", "expected problemN.pddl files only"))
                 continue
-            n, stem = int(match.group(1)), entry.name[: -len(".pddl")]
+            n = int(match.group(1))
+            if n in found.setdefault(problem_set.name, {}):
+                layout.notes.append(ImportIssue(rel, "ignored", f"a second problem {n} in {problem_set.name}/ "
+                                                f"(beside {found[problem_set.name][n]})"))
+                continue
+            found[problem_set.name][n] = rel
+    failures = found.pop(FAILURES, {})
+    paired: set[int] = set()
+    for problem_set, files in found.items():
+        for n, rel in sorted(files.items()):
+            stem = Path(rel).stem
             observation = next((o for o in (_side_file(root, folder, "observations", stem + s) for s in _IMAGE_SUFFIXES) if o), None)
+            # a failure file is the wrong interpretation of the success problem of its number (else of problems/)
+            mine = n in failures and (problem_set == "success_problems" or n not in found.get("success_problems", {}))
+            paired |= {n} if mine else set()
             layout.problems.append(SourceProblem(
-                task, name, problem_set.name, n, rel,
+                task, name, problem_set, n, rel,
                 instruction=_side_file(root, folder, "instructions", f"{stem}.txt"),
                 bboxes=_side_file(root, folder, "bboxes", f"{stem}.json"), fixed_objects=fixed,
-                observation=observation, description=_side_file(root, folder, "descriptions", f"{stem}.txt")))
+                observation=observation, description=_side_file(root, folder, "descriptions", f"{stem}.txt"),
+                failures=(failures[n],) if mine else ()))
+    layout.unpaired += [(task, rel) for n, rel in sorted(failures.items()) if n not in paired]
     layout.problems.sort(key=SourceProblem.sort_key)
 
 

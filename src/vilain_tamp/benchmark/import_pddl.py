@@ -48,6 +48,7 @@ class Translation:
     goal: tuple[Literal, ...]
     changes: tuple[Change, ...]
     name: str = ""  # the authors' problem name
+    cannot_reach: tuple[tuple[str, ...], ...] = ()  # the arguments of their CanNotReach facts, as written
 
 
 class TranslationFailed(Exception):
@@ -76,6 +77,7 @@ class _Translator:
     facts: dict[str, list[tuple[str, Symbol]]] = field(default_factory=dict)  # name -> (type, where) from type facts
     renamed: set[str] = field(default_factory=set)
     spelled: set[str] = field(default_factory=set)
+    unreachable: list[tuple[str, ...]] = field(default_factory=list)
 
     def change(self, what: str, before: str, after: str, why: str = "") -> None:
         self.changes.append(Change(self.file, what, before, after, why))
@@ -142,7 +144,8 @@ class _Translator:
         kept = tuple(dict.fromkeys(atom for atom, _ in init))
         header = sections.get("problem")
         name = header.items[1].text if header and len(header.items) == 2 and isinstance(header.items[1], Symbol) else ""
-        return Translation(self.file, objects, robots, restricted, kept, at_nodes, tuple(goal), tuple(self.changes), name)
+        return Translation(self.file, objects, robots, restricted, kept, at_nodes, tuple(goal), tuple(self.changes), name,
+                           tuple(dict.fromkeys(self.unreachable)))
 
     def _domain(self, section: SList | None) -> None:
         given = section.items[1].text if section and len(section.items) == 2 and isinstance(section.items[1], Symbol) else None
@@ -213,6 +216,7 @@ class _Translator:
                          if len(args) == 2 else f"{len(args)} arguments")
                 self.change("cannot_reach", _flat(node), "", f"{shape}; the true CanNotReach facts are recomputed from "
                             "this kitchen's geometry, which is not the authors'")
+                self.unreachable.append(args)
                 continue
             canonical = self.predicate(head)
             if canonical is None:

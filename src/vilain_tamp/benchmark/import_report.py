@@ -11,7 +11,11 @@ from __future__ import annotations
 
 import json
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from vilain_tamp.benchmark.import_failures import RecordedFailure
+    from vilain_tamp.benchmark.import_sizes import CameraFit, SizeEstimate
 
 REPORT_NAME = "import_report.json"
 
@@ -65,11 +69,17 @@ class ImportedProblem:
     warnings: tuple[ImportIssue, ...] = ()
     planner_status: str = ""  # Fast Downward on the translated ground truth: solved, unsolvable, ...
     plan_length: int | None = None
+    camera: CameraFit | None = None  # fitted to the authors' photo's reference boxes
+    sizes: tuple[SizeEstimate, ...] = ()  # every food's size from its box
+    recorded_failures: tuple[RecordedFailure, ...] = ()  # the authors' failure_problems/ files, attached
 
     def to_dict(self) -> dict[str, Any]:
         return {"id": self.id, "source": self.source, "problem_set": self.problem_set,
                 "planner_status": self.planner_status, "plan_length": self.plan_length,
-                "changes": [asdict(c) for c in self.changes], "warnings": [asdict(w) for w in self.warnings]}
+                "changes": [asdict(c) for c in self.changes], "warnings": [asdict(w) for w in self.warnings],
+                "camera": self.camera.to_dict() if self.camera else None,
+                "size_estimates": [e.to_dict() for e in self.sizes],
+                "recorded_failures": [f.to_dict() for f in self.recorded_failures]}
 
 
 @dataclass(frozen=True)
@@ -108,6 +118,7 @@ class ImportReport:
             "imported": len(self.imported),
             "skipped": len(self.skipped),
             "changes_by_kind": dict(sorted(kinds.items())),
+            "size_estimates": [{"id": p.id, **e.to_dict()} for p in self.imported for e in p.sizes],
             "problems": [p.to_dict() for p in self.imported],
             "skipped_problems": [s.to_dict() for s in self.skipped],
             "notes": [asdict(n) for n in self.notes],
@@ -125,11 +136,31 @@ class ImportReport:
             out.append(f"{problem.source} -> {problem.id} ({len(problem.changes)} changes; {status})")
             if details:
                 out.extend(f"    {change.render()}" for change in problem.changes)
+            for failure in problem.recorded_failures:
+                out.append(f"    recorded failure {failure.file} <- {failure.source}: lacks {', '.join(failure.lacks) or 'nothing'}; "
+                           f"adds {', '.join(failure.adds) or 'nothing'}")
             out.extend(f"    warning: {w.render()}" for w in problem.warnings)
         for skipped in self.skipped:
             out.append(f"{skipped.source}: skipped")
             out.extend(f"    {issue.render()}" for issue in skipped.issues)
         for note in self.notes:
             out.append(f"note: {note.render()}")
+        out.extend(self._sizes())
         out.append(f"; imported {len(self.imported)} problems, skipped {len(self.skipped)}")
         return "\n".join(out)
+
+    def _sizes(self) -> list[str]:
+        """The size estimates, one line each, and the plates' and bowls' measured diameters."""
+        rows = [(p, e) for p in self.imported for e in p.sizes]
+        if not rows:
+            return []
+        out = ["sizes from the authors' boxes (camera fitted to the fixed objects; applied unless said):"]
+        out.extend(f"    {p.id}: {e.render()}" for p, e in rows)
+        measured: dict[str, list[float]] = {}
+        for p in self.imported:
+            for name, diameter in (p.camera.diameters.items() if p.camera else ()):
+                measured.setdefault(name, []).append(diameter)
+        for name, values in sorted(measured.items()):
+            out.append(f"    {name} (not applied: the kitchen's size stays): {len(values)} photos, diameter "
+                       f"{min(values):.3f} to {max(values):.3f} m, median {sorted(values)[len(values) // 2]:.3f} m")
+        return out

@@ -2,18 +2,27 @@
 
 Fixed locations come from this kitchen's layout (catalogue.py: tray, cutting board, knife
 holder, always present) and the plates and bowl the problem names stand where the benchmark's
-NEAR layout puts them; a location this kitchen does not have is an error. Foods get their size
-and shape from the catalogue (a name such as `apple2` is an apple); the knife is the kitchen's.
+NEAR layout puts them, at this kitchen's sizes; a location this kitchen does not have is an error.
+Foods get their shape from the catalogue (a name such as `apple2` is an apple) and its size scaled
+by the factor the importer measured from the authors' boxes (import_sizes.py), else the
+catalogue's; the knife is the kitchen's.
 
 Where a food stands on its location (the rule): the authors' boxes are normalised image
 coordinates from a camera in front of the table, as ours is (image right = world +y, towards
 b_bot; image down = world +x, towards the camera). The food's box centre, taken relative to its
 location's box (from the problem's boxes, else `fixed_objects.json`), is mapped linearly into the
 location's usable extent; the same map turns the box's extents into world extents, whose longer
-side gives an elongated food's axis. Without a usable box the food takes the free spot nearest
-the location's centre, lying along the location's longer side. Either way the spot must fit
-inside the location and keep 2 cm from foods already placed, searched on a 1 cm grid nearest the
-target, first with the preferred axis, then turned by 90 degrees. Every choice is a `Change`.
+side gives an elongated food's axis. Where the camera fitted to the photo (import_sizes.py) places
+both the food and its location, that place relative to the location's centre is the target
+instead (perspective makes the linear map misplace tall foods by a few centimetres). Without a usable box the food takes the free spot nearest
+the location's centre, lying along the location's longer side. The spot is searched on a 1 cm
+grid nearest the target, with the preferred axis, then turned by 90 degrees, in passes: inside the
+location keeping 2 cm from foods already placed; overhanging the rim of a flat location (a plate,
+the board: its centre on the location, its outline clear of every other location and fixture);
+then touching the foods beside it; then turned by 45 degrees. Whether an overhanging food rests
+there is for physics to judge, not the importer: no food is refused for lack of room. Only when
+no spot keeps it out of the foods placed before it (the scene reader refuses interpenetrating
+foods) is the problem refused. Every choice is a `Change`.
 """
 
 from __future__ import annotations
@@ -30,6 +39,7 @@ from vilain_tamp.benchmark.import_pddl import Translation
 from vilain_tamp.benchmark.import_report import Change, ImportIssue
 from vilain_tamp.benchmark.spec import NEAR
 from vilain_tamp.world.scene import Location, Scene, SceneError, parse
+from vilain_tamp.world.scene_geometry import Prism, depth, fixture_prism, location_prism
 
 HALF_PI = 1.570796
 CLEARANCE = 0.02  # between foods on one location, for the fingers
@@ -93,26 +103,49 @@ def catalogue_food(name: str) -> str | None:
     return match.group(1) if match and match.group(1) in FOODS else None
 
 
-def _half_extents(food: str, yaw: float) -> tuple[float, float]:
-    sx, sy, _ = FOODS[food][1]
-    return (sx / 2, sy / 2) if abs(yaw) < 0.1 else (sy / 2, sx / 2)
+def _corners(x: float, y: float, yaw: float, half: tuple[float, float]) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[x + c * a * half[0] - s * b * half[1], y + s * a * half[0] + c * b * half[1]]
+                     for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
 
 
-def _fits(location: Location, x: float, y: float, half: tuple[float, float], placed: list[tuple[float, float, float, float]]) -> bool:
-    hx, hy = half
-    corners = np.array([[x - hx, y - hy], [x + hx, y - hy], [x + hx, y + hy], [x - hx, y + hy]])
-    if not location.fits(corners, margin=0.003):
-        return False
-    return all(abs(x - px) >= hx + phx + CLEARANCE or abs(y - py) >= hy + phy + CLEARANCE for px, py, phx, phy in placed)
+@dataclass(frozen=True)
+class _Room:
+    """What a food placed on a location must keep clear of: the foods placed before it, the other
+    locations and the fixtures (scene_geometry's prisms, which the scene reader checks)."""
+
+    support: Location
+    foods: list[Prism]
+    others: list[Prism]
+
+    def free(self, x: float, y: float, yaw: float, half: tuple[float, float], z: tuple[float, float], *,
+             inside: bool, clearance: float) -> bool:
+        """Whether the food fits at (x, y, yaw): its footprint inside the usable extent (`inside`), or
+        only its centre on the location (overhanging the rim); `clearance` from every placed food."""
+        if inside:
+            if not self.support.fits(_corners(x, y, yaw, half), margin=0.003):
+                return False
+        elif not self.support.contains_xy(x, y, margin=0.005):
+            return False
+        grown = Prism((x, y), (half[0] + clearance, half[1] + clearance), yaw, *z)
+        if any(depth(grown, food, heights=False) > 0.0 for food in self.foods):
+            return False
+        margin = Prism((x, y), (half[0] + 0.005, half[1] + 0.005), yaw, *z)
+        return inside or all(depth(margin, other) <= 0.0 for other in self.others)
 
 
 def _grid(location: Location, target: tuple[float, float]) -> list[tuple[float, float]]:
-    """Grid points over the location's usable extent, nearest the target first (ties by x, y)."""
-    ux, uy = location.usable_extent
+    """Grid points over the location's extent, nearest the target first (ties by x, y)."""
     cx, cy = location.centre
-    nx, ny = int(ux / 2 / GRID), int(uy / 2 / GRID)
+    nx, ny = int(location.size[0] / 2 / GRID), int(location.size[1] / 2 / GRID)
     points = [(round(cx + i * GRID, 3), round(cy + j * GRID, 3)) for i in range(-nx, nx + 1) for j in range(-ny, ny + 1)]
     return sorted(points, key=lambda p: (round(math.hypot(p[0] - target[0], p[1] - target[1]), 6), p))
+
+
+#: the searches, in order: inside the location with room for the fingers, overhanging its rim (flat
+#: locations: a plate, a board), then touching the foods beside it, then turned by 45 degrees
+_PASSES = ((True, CLEARANCE, False), (False, CLEARANCE, False), (True, 0.003, False), (False, 0.003, False),
+           (True, 0.003, True), (False, 0.003, True))
 
 
 def _box_target(location: Location, food_box: Box, location_box: Box) -> tuple[float, float, float, float] | None:
@@ -129,10 +162,12 @@ def _box_target(location: Location, food_box: Box, location_box: Box) -> tuple[f
     return round(x, 3), round(y, 3), ex, ey
 
 
-def _place(file: str, name: str, food: str, location: Location, boxes: dict[str, Box],
-           placed: list[tuple[float, float, float, float]]) -> tuple[float, float, float, Change | None, str]:
-    """Where a food stands on its location: (x, y, yaw, the change that says so, or None if no room; why)."""
-    sx, sy, _ = FOODS[food][1]
+def _place(file: str, name: str, size: tuple[float, float, float], room: _Room, boxes: dict[str, Box],
+           offset: tuple[float, float] | None = None) -> tuple[float, float, float, Change | None, str]:
+    """Where a food of `size` stands on its location: (x, y, yaw, the change that says so, or None if
+    no layout keeps it apart from the others; why)."""
+    location = room.support
+    sx, sy, sz = size
     elongated = not math.isclose(sx, sy)
     ux, uy = location.usable_extent
     target = location.centre
@@ -150,22 +185,51 @@ def _place(file: str, name: str, food: str, location: Location, boxes: dict[str,
             target = (x, y)
             yaw = (0.0 if ex >= ey else HALF_PI) if elongated else 0.0
             why = "box centre mapped into the location's extent"
+            if offset is not None:
+                target = (round(location.centre[0] + offset[0], 3), round(location.centre[1] + offset[1], 3))
+                why = "where the camera fitted to the photo puts it on its location"
     elif food_box:
         before = f"box {food_box}, but no box for {location.name}"
-    for turn in ((yaw, HALF_PI - yaw) if elongated else (yaw,)):
-        half = _half_extents(food, turn)
-        for x, y in [target] + _grid(location, target):
-            if _fits(location, x, y, half, placed):
-                placed.append((x, y, *half))
-                moved = "" if (x, y) == tuple(target) else "; the nearest spot that fits"
-                turned = "" if turn == yaw else "; turned by 90 degrees to fit"
-                after = f"{name} at ({x:.3f}, {y:.3f}) on {location.name}, yaw {turn:.2f}"
-                return x, y, turn, Change(file, "placement", before, after, why + moved + turned), ""
-    return 0.0, 0.0, 0.0, None, f"no room for the {name} on the {location.name} beside the foods placed before it"
+    flat = location.kind not in ("tray", "bowl")  # walls: nothing overhangs them
+    z = (location.surface_z, location.surface_z + sz)
+    candidates = [target] + _grid(location, target)
+    for inside, clearance, diagonal in _PASSES:
+        if not (inside or flat):
+            continue
+        turns = (yaw + math.pi / 4, yaw - math.pi / 4) if diagonal else (yaw, HALF_PI - yaw) if elongated else (yaw,)
+        for turn in turns if elongated or not diagonal else ():
+            half = (sx / 2, sy / 2)
+            for x, y in candidates:
+                if room.free(x, y, turn, half, z, inside=inside, clearance=clearance):
+                    room.foods.append(Prism((x, y), half, turn, *z))
+                    said = [why] + (["the nearest spot that fits"] if (x, y) != tuple(target) else [])
+                    said += [f"turned by {round(math.degrees(abs(turn - yaw)))} degrees to fit"] if turn != yaw else []
+                    if not inside and not location.fits(_corners(x, y, turn, half), margin=0.0):
+                        said.append(f"overhangs the {location.name}'s rim (physics decides whether it rests there)")
+                    if clearance < CLEARANCE:
+                        said.append(f"less than {CLEARANCE * 100:.0f} cm from the food beside it")
+                    after = f"{name} at ({x:.3f}, {y:.3f}) on {location.name}, yaw {turn:.2f}"
+                    return x, y, turn, Change(file, "placement", before, after, "; ".join(said)), ""
+    return 0.0, 0.0, 0.0, None, (f"no layout keeps the {name} apart from the foods placed before it with its centre on "
+                                 f"the {location.name} (a scene's foods may touch but not stand in one another)")
 
 
-def build_scene(translation: Translation, boxes: dict[str, Box], name: str) -> tuple[Scene, list[Change]]:
-    """The scene of this kitchen the problem describes; SceneRefused when it cannot be built."""
+def food_locations(translation: Translation) -> dict[str, str]:
+    """Each food's one location in the authors' initial state (foods with none or several are left out)."""
+    out = {}
+    for item, kind in translation.objects.items():
+        facts = [atom for atom, _, _ in translation.at_nodes.get(item, []) if len(atom.args) == 2]
+        if kind == "food" and len(facts) == 1 and catalogue_food(item):
+            out[item] = facts[0].args[1]
+    return out
+
+
+def build_scene(translation: Translation, boxes: dict[str, Box], name: str, factors: dict[str, float] | None = None,
+                offsets: dict[str, tuple[float, float]] | None = None) -> tuple[Scene, list[Change]]:
+    """The scene of this kitchen the problem describes; SceneRefused when it cannot be built.
+
+    `factors` scales a food's catalogue size and `offsets` says where it stands relative to its
+    location's centre (both measured in the photo, import_sizes.py); else the box rule decides."""
     file = translation.file
     issues: list[ImportIssue] = []
     fixed = [loc["name"] for loc in FIXED_LOCATIONS]
@@ -212,19 +276,23 @@ def build_scene(translation: Translation, boxes: dict[str, Box], name: str) -> t
     except SceneError as error:  # the kitchen's own layout: our bug if it fails
         raise RuntimeError(f"the kitchen layout does not parse: {error}") from None
     changes: list[Change] = []
-    placed: dict[str, list[tuple[float, float, float, float]]] = {}
-    items: list[tuple[str, str, tuple[float, float], float]] = []
+    placed: list[Prism] = []
+    items: list[tuple[str, str, tuple[float, float], float, tuple[float, float, float]]] = []
     for item, where in foods:
-        x, y, yaw, change, problem = _place(file, item, catalogue_food(item) or item, empty.location(where), boxes,
-                                            placed.setdefault(where, []))
+        factor = (factors or {}).get(item, 1.0)
+        size = tuple(round(v * factor, 4) for v in FOODS[catalogue_food(item) or item][1])
+        support = empty.location(where)
+        others = [location_prism(loc) for loc in empty.locations if loc.name != where]
+        room = _Room(support, placed, others + [fixture_prism(f) for f in empty.fixtures])
+        x, y, yaw, change, problem = _place(file, item, size, room, boxes, (offsets or {}).get(item))  # type: ignore[arg-type]
         if change is None:
-            issues.append(ImportIssue(file, "no_room", problem))
+            issues.append(ImportIssue(file, "no_layout", problem))
             continue
         changes.append(change)
-        items.append((item, where, (x, y), yaw))
+        items.append((item, where, (x, y), yaw, size))  # type: ignore[arg-type]
     if issues:
         raise SceneRefused(issues)
-    said = ", ".join(f"{item} on the {where}" for item, where, _, _ in items)
+    said = ", ".join(f"{item} on the {where}" for item, where, _, _, _ in items)
     try:
         scene = parse(_with_shapes(scene_dict(name, f"imported from {file}: {said}.", plates, []), items), name)
     except SceneError as error:
@@ -232,11 +300,13 @@ def build_scene(translation: Translation, boxes: dict[str, Box], name: str) -> t
     return scene, changes
 
 
-def _with_shapes(scene: dict[str, Any], items: list[tuple[str, str, tuple[float, float], float]]) -> dict[str, Any]:
-    """The scene dict with the foods added, each with its catalogue food's shape (`apple2` as an apple)."""
+def _with_shapes(scene: dict[str, Any],
+                 items: list[tuple[str, str, tuple[float, float], float, tuple[float, float, float]]]) -> dict[str, Any]:
+    """The scene dict with the foods added, each with its catalogue food's shape (`apple2` as an apple)
+    at its size."""
     foods = []
-    for item, where, xy, yaw in items:
-        entry = food_item(catalogue_food(item) or item, where, xy, yaw)
+    for item, where, xy, yaw, size in items:
+        entry = food_item(catalogue_food(item) or item, where, xy, yaw, size)
         entry["name"] = item
         foods.append(entry)
     scene["items"] = foods + scene["items"]

@@ -8,13 +8,19 @@ the difference is recorded as a change. The result must pass the project's stric
 reader (a file that still fails is skipped with the reader's line, column and message), and Fast
 Downward is asked whether it has a plan (a proven "no" marks it infeasible as posed).
 
-Output: `<task>/<NN>/{scene.json, problem.pddl, instruction.json, boxes.json}` plus
+Foods are sized from their boxes (import_sizes.py: a camera fitted to the fixed objects' boxes in
+the authors' photo); the authors' photo is kept as `observation.png|jpg` (import_photo.py) and a
+`failure_problems/problemN.pddl` is attached to problem N as a recorded wrong interpretation
+(import_failures.py), not imported as a problem.
+
+Output: `<task>/<NN>/{scene.json, problem.pddl, instruction.json, boxes.json}`, with
+`observation.png|jpg` and `recorded_failures/NN.pddl` when the authors have them, plus
 `import_report.json`. Problem numbers are the authors' N of `problemN`, unless they repeat within
-a task (success_problems/problem1 and failure_problems/problem1, or two folders of one task):
-then the task's problems are numbered 1..K in the order folder, set, N, and a note says so.
-`instruction.json` says which set a problem came from (`source`) and its files (`imported_from`).
-Nothing is written when nothing can be imported; the output must be empty unless `force`, which
-replaces only what an import writes (the five task folders and the report).
+a task (two folders of one task, such as slicing_only and mtc_ablation_slicing_only): then the
+first folder keeps its numbers and each later one is numbered on after the highest so far, and a
+note says so. `instruction.json` says which set a problem came from (`source`) and its files
+(`imported_from`). Nothing is written when nothing can be imported; the output must be empty
+unless `force`, which replaces only what an import writes (the task folders and the report).
 """
 
 from __future__ import annotations
@@ -24,13 +30,17 @@ import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from vilain_tamp.benchmark.dataset import TASKS
+from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, LOCATION_SIZES, location_kind
+from vilain_tamp.benchmark.dataset import ALL_TASKS
+from vilain_tamp.benchmark.import_failures import RecordedFailure, attach_failures
 from vilain_tamp.benchmark.import_layout import (FileRefused, SourceProblem, discover, read_instruction, read_json,
                                                  read_text)
 from vilain_tamp.benchmark.import_pddl import Translation, TranslationFailed, translate_problem
+from vilain_tamp.benchmark.import_photo import copy_photo, photo_name, usable_photo_size
 from vilain_tamp.benchmark.import_report import (REPORT_NAME, Change, ImportedProblem, ImportIssue, ImportReport,
                                                  SkippedProblem)
-from vilain_tamp.benchmark.import_scene import Box, SceneRefused, build_scene, read_boxes
+from vilain_tamp.benchmark.import_scene import Box, SceneRefused, build_scene, catalogue_food, food_locations, read_boxes
+from vilain_tamp.benchmark.import_sizes import CameraFit, SizeEstimate, estimate_food, fit_camera
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
@@ -42,6 +52,7 @@ _WHY_ADDED = {
     "isWorkspace": "the cutting board is this kitchen's workspace",
     "ToolHolder": "the knife holder is where this kitchen keeps its tools",
 }
+_FIXED = {loc["name"] for loc in FIXED_LOCATIONS}
 #: predicates whose initial facts the scene decides (besides any others tamp/facts.py derives)
 _SCENE_PREDICATES = ("At", "HandEmpty", "isNotFree", "isWorkspace", "ToolHolder")
 
@@ -59,6 +70,10 @@ class _Prepared:
     warnings: list[ImportIssue] = field(default_factory=list)
     planner_status: str = ""
     plan_length: int | None = None
+    photo: str | None = None  # the authors' photo to keep
+    failures: list[RecordedFailure] = field(default_factory=list)
+    camera: CameraFit | None = None
+    sizes: list[SizeEstimate] = field(default_factory=list)
 
     @property
     def directory(self) -> str:
@@ -83,16 +98,25 @@ def _check_paths(source: Path, out: Path, force: bool) -> None:
 def _numbers(problems: list[SourceProblem]) -> tuple[dict[SourceProblem, int], list[ImportIssue]]:
     numbers: dict[SourceProblem, int] = {}
     notes: list[ImportIssue] = []
-    for task in TASKS:
+    for task in ALL_TASKS:
         mine = sorted((p for p in problems if p.task == task), key=SourceProblem.sort_key)
         if len({p.number for p in mine}) == len(mine):
             numbers.update({p: p.number for p in mine})
             continue
-        numbers.update({p: i for i, p in enumerate(mine, 1)})
-        folders = sorted({f"{p.folder}/{p.problem_set}".lstrip("/") for p in mine})
-        notes.append(ImportIssue(task, "renumbered", f"problem numbers repeat across {', '.join(folders)}: {task} is "
-                                 f"numbered 1 to {len(mine)} in the order folder, set (problems, success_problems, "
-                                 "failure_problems), N; each instruction.json names its source"))
+        groups: dict[str, list[SourceProblem]] = {}
+        for p in mine:
+            groups.setdefault(f"{p.folder}/{p.problem_set}".lstrip("/"), []).append(p)
+        (first, kept), *later = groups.items()
+        task_numbers = {p: p.number for p in kept}
+        said = []
+        for folder, group in later:
+            start = max(task_numbers.values()) + 1
+            task_numbers.update({p: start + i for i, p in enumerate(group)})
+            said.append(f"{folder} {start}" + (f" to {start + len(group) - 1}" if len(group) > 1 else ""))
+        numbers.update(task_numbers)
+        notes.append(ImportIssue(task, "renumbered", f"problem numbers repeat across {', '.join(groups)}: {first} keeps "
+                                 f"its numbers, then {', '.join(said)} (in the order of N); each instruction.json names "
+                                 "its source"))
     return numbers, notes
 
 
@@ -138,7 +162,49 @@ def _fact_changes(file: str, translation: Translation, ground: Problem, left_out
     return changes, refused
 
 
-def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain) -> _Prepared | SkippedProblem:
+#: the photo's size assumed when the authors give none: this kitchen's camera's, 16:9 like theirs
+ASSUMED_PHOTO = (1280, 720)
+
+
+def _sizes(source: SourceProblem, translation: Translation, boxes: dict[str, Box], photo: tuple[int, int] | None,
+           warnings: list[ImportIssue], cameras: dict) -> tuple[CameraFit | None, list[SizeEstimate]]:
+    """The camera of the authors' photo and each food's size from its box (import_sizes.py)."""
+    where = {item: loc for item, loc in food_locations(translation).items() if item in boxes}
+    if not where:
+        return None, []
+    if photo is None:
+        warnings.append(ImportIssue(source.pddl, "no_photo", f"no photo beside it: its boxes are read as from a "
+                                    f"{ASSUMED_PHOTO[0]} x {ASSUMED_PHOTO[1]} photo (16:9, as this kitchen's camera)"))
+        photo = ASSUMED_PHOTO
+    key = (photo, tuple(sorted((n, (b.xmin, b.ymin, b.xmax, b.ymax)) for n, b in boxes.items() if n not in where)))
+    if key not in cameras:
+        cameras[key] = fit_camera({n: b for n, b in boxes.items() if n not in where}, photo)
+    fit = cameras[key]
+    if fit is None:
+        warnings.append(ImportIssue(source.bboxes or source.pddl, "no_reference", "no box of a fixed object (tray, "
+                                    "cutting_board, knife_holder): the foods keep the catalogue's sizes"))
+        return None, []
+    estimates = [estimate_food(fit, item, catalogue_food(item) or item, loc, boxes[item]) for item, loc in where.items()]
+    warnings.extend(ImportIssue(source.bboxes or source.pddl, "size", f"{e.food}: {e.note}") for e in estimates
+                    if not e.applied)
+    return fit, estimates
+
+
+def _offsets(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Translation) -> dict[str, tuple[float, float]]:
+    """Where each food stands relative to its location's centre, as the fitted camera sees it."""
+    where = food_locations(translation)
+    out = {}
+    for estimate in sizes if camera else ():
+        location = where[estimate.food]
+        diameter = LOCATION_SIZES[location_kind(location)][0] if location not in _FIXED else None
+        offset = camera.offset(estimate, location, diameter)  # type: ignore[union-attr]
+        if offset is not None:
+            out[estimate.food] = offset
+    return out
+
+
+def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
+             cameras: dict | None = None) -> _Prepared | SkippedProblem:
     from vilain_tamp.symbolic.planner import plan
     from vilain_tamp.tamp.grounding import ground_truth_problem
 
@@ -172,8 +238,12 @@ def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain) -> 
             description = " ".join(read_text(root, source.description).split())
         except FileRefused as refused:
             warnings.append(refused.issue)
+    boxes = _boxes(root, source, warnings)
+    photo = usable_photo_size(root, source.observation, warnings)
+    camera, sizes = _sizes(source, translation, boxes, photo, warnings, {} if cameras is None else cameras)
+    offsets = _offsets(camera, sizes, translation)
     try:
-        scene, placements = build_scene(translation, _boxes(root, source, warnings), name)
+        scene, placements = build_scene(translation, boxes, name, {e.food: e.factor for e in sizes if e.applied}, offsets)
     except SceneRefused as refused:
         return skip(*refused.issues)
     changes += placements
@@ -211,11 +281,18 @@ def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain) -> 
         ("problem", source.pddl), ("instruction", source.instruction), ("bboxes", source.bboxes),
         ("fixed_objects", source.fixed_objects), ("observation", source.observation),
         ("description", source.description)) if value}
+    if photo is not None and source.observation:
+        meta["observation"] = photo_name(source.observation)
+        meta["observation_size"] = list(photo)
+    failures = attach_failures(root, source.failures, translation, name, domain, warnings)
+    if failures:
+        meta["recorded_failures"] = [f.meta() for f in failures]
     return _Prepared(source, number, scene, text, meta, changes, warnings, result.status,
-                     len(result.steps) if result.solved else None)
+                     len(result.steps) if result.solved else None, source.observation if photo else None, failures,
+                     camera, sizes)
 
 
-def _write(out: Path, prepared: list[_Prepared], render: bool) -> None:
+def _write(root: Path, out: Path, prepared: list[_Prepared], render: bool) -> None:
     unavailable: str | None = None if render else "not rendered (render=False)"
     for item in prepared:
         directory = out / item.directory
@@ -224,6 +301,11 @@ def _write(out: Path, prepared: list[_Prepared], render: bool) -> None:
         (directory / "problem.pddl").write_text(item.problem_text, encoding="utf-8")
         (directory / "instruction.json").write_text(json.dumps(item.meta, indent=2, ensure_ascii=False) + "\n",
                                                     encoding="utf-8")
+        if item.photo:
+            copy_photo(root, item.photo, directory)
+        for failure in item.failures:
+            (directory / failure.file).parent.mkdir(exist_ok=True)
+            (directory / failure.file).write_text(failure.text, encoding="utf-8")
         if unavailable is None:
             unavailable = _render_boxes(item.scene, directory / "boxes.json")
         if unavailable is not None:
@@ -245,9 +327,26 @@ def _render_boxes(scene: Scene, path: Path) -> str | None:
     return None
 
 
+def _same_problems(prepared: list[_Prepared]) -> list[ImportIssue]:
+    """A note for each imported problem that poses the same problem as an earlier one of its task:
+    the same instruction, ground truth and scene (but for their names)."""
+    seen: dict[tuple, str] = {}
+    notes = []
+    for item in prepared:
+        scene = {k: v for k, v in json.loads(dumps(item.scene)).items() if k not in ("name", "description")}
+        truth = item.problem_text.replace(f"{item.source.task}_{item.number:02d}", "")
+        key = (item.source.task, item.meta["instruction"], truth, json.dumps(scene, sort_keys=True))
+        if key in seen:
+            notes.append(ImportIssue(item.directory, "same_problem", f"{item.source.pddl} poses in this kitchen the same "
+                                     f"problem as {seen[key]} (instruction, scene and ground truth)"))
+        else:
+            seen[key] = item.directory
+    return notes
+
+
 def _clear(out: Path) -> None:
     """Remove what an earlier import wrote (and nothing else)."""
-    for task in TASKS:
+    for task in ALL_TASKS:
         if (out / task).is_dir() and not (out / task).is_symlink():
             shutil.rmtree(out / task)
     if (out / REPORT_NAME).is_file():
@@ -266,22 +365,29 @@ def import_dataset(source: str | Path, out: str | Path, *, force: bool = False, 
     layout = discover(source)
     numbers, notes = _numbers(layout.problems)
     report = ImportReport(notes=layout.notes + notes)
+    report.skipped += [SkippedProblem(rel, task, (ImportIssue(rel, "no_ground_truth", "a recorded wrong interpretation "
+                                                              "needs the problem it belongs to: no problems/ or "
+                                                              "success_problems/ file of its number beside it"),))
+                       for task, rel in layout.unpaired]
     prepared: list[_Prepared] = []
+    cameras: dict = {}
     for problem in layout.problems:
-        outcome = _prepare(source, problem, numbers[problem], domain)
+        outcome = _prepare(source, problem, numbers[problem], domain, cameras)
         if isinstance(outcome, SkippedProblem):
             report.skipped.append(outcome)
         else:
             prepared.append(outcome)
+    report.notes += _same_problems(prepared)
     if not prepared:
         return report
     try:
         if force and out.is_dir():
             _clear(out)
         out.mkdir(parents=True, exist_ok=True)
-        _write(out, prepared, render)
+        _write(source, out, prepared, render)
         report.imported = [ImportedProblem(p.directory, p.source.pddl, p.source.problem_set, tuple(p.changes),
-                                           tuple(p.warnings), p.planner_status, p.plan_length) for p in prepared]
+                                           tuple(p.warnings), p.planner_status, p.plan_length, p.camera, tuple(p.sizes),
+                                           tuple(p.failures)) for p in prepared]
         (out / REPORT_NAME).write_text(report.dumps(), encoding="utf-8")
     except OSError as error:  # a full disk, a read-only directory
         raise InputError(f"cannot write {error.filename or out}: {error.strerror or error}") from None
