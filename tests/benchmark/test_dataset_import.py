@@ -44,23 +44,64 @@ def test_every_problem_lands_in_the_benchmark_layout(imported):
     assert [(p["source"], p["id"]) for p in report["problems"]] == [
         ("moving/problems/problem1.pddl", "pick_and_place/01"),
         ("moving/problems/problem2.pddl", "pick_and_place/02"),
+        ("object_collision-dual/problems/problem1.pddl", "pick_obstacle_dual/01"),
         ("object_collision-single/success_problems/problem1.pddl", "pick_obstacle_single/01"),
-        ("object_collision-single/failure_problems/problem1.pddl", "pick_obstacle_single/02"),
+        ("slicing_only/problems/problem1.pddl", "slice_food/01"),
+        ("mtc_ablation_slicing_only/problems/problem1.pddl", "slice_food/02"),  # a second set, numbered after
         ("slicing/problems/problem1.pddl", "slice_and_serve/01"),
+        ("reachability/success_problems/problem1.pddl", "reachability/01"),  # a task of its own
     ]
-    assert tasks_in(out) == ["pick_and_place", "pick_obstacle_single", "slice_and_serve"]
+    assert tasks_in(out) == ["pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food",
+                             "slice_and_serve", "reachability"]
     for problem in list_problems(root=out):
-        assert {p.name for p in problem.directory.iterdir()} == {"scene.json", "problem.pddl", "instruction.json"}
+        files = {p.name for p in problem.directory.iterdir()}
+        assert {"scene.json", "problem.pddl", "instruction.json"} <= files <= {
+            "scene.json", "problem.pddl", "instruction.json", "observation.png", "recorded_failures"}, problem.id
+        assert ("observation.png" in files) == (problem.observation == "observation.png")
         assert problem.scene().robot_names == ("a_bot", "b_bot")
     single = load_problem("pick_obstacle_single", 1, out)
     assert single.robots == ("a_bot",) and single.source == "success_problems"
-    failure = load_problem("pick_obstacle_single", 2, out)
-    assert failure.robots is None and failure.source == "failure_problems"
     meta = json.loads((out / "pick_and_place" / "01" / "instruction.json").read_text())
     assert meta["instruction"] == "Put the apple on the plate." and meta["traps"] == [] and meta["feasible"]
     assert meta["description"].startswith("The robot has to move the 'apple'")
     assert meta["imported_from"]["observation"] == "moving/observations/problem1.png"
     assert meta["imported_from"]["problem"] == "moving/problems/problem1.pddl"
+
+
+def test_a_failure_file_is_a_recorded_wrong_interpretation_of_its_problem(imported):
+    out, report = imported
+    assert not [p for p in report["problems"] if "failure_problems" in p["source"]]  # none is a problem of its own
+    dual = load_problem("pick_obstacle_dual", 1, out)
+    (failure,) = dual.recorded_failures
+    assert (failure.file, failure.source) == ("recorded_failures/01.pddl", "object_collision-dual/failure_problems/problem1.pddl")
+    assert failure.lacks == ("(isNotFree plate)",)  # the authors' mistakes, as they made them
+    assert failure.adds == ("(CanNotReach a_bot lemon plate)",)  # two arguments: the lemon's place is the third
+    text = (dual.directory / failure.file).read_text()
+    parsed = parse_problem(text, DOMAIN)
+    assert parsed.ok and parsed.problem.name == "pick_obstacle_dual_01_recorded_failure_1"
+    assert "(isNotFree plate)" in dual.problem_path.read_text() and "isNotFree" not in text
+    reach = load_problem("reachability", 1, out)
+    assert [f.lacks for f in reach.recorded_failures] == [("(CanNotReach a_bot knife knife_holder)",
+                                                           "(CanNotReach b_bot carrot tray)")]
+    assert load_problem("pick_obstacle_single", 1, out).recorded_failures[0].source.endswith("failure_problems/problem1.pddl")
+    (entry,) = [p for p in report["problems"] if p["id"] == "pick_obstacle_dual/01"]
+    assert entry["recorded_failures"][0]["lacks"] == ["(isNotFree plate)"]
+    # a failure file with no problem of its number: reported, and nothing else lost
+    (orphan,) = [s for s in report["skipped_problems"] if s["source"] == "object_collision-dual/failure_problems/problem2.pddl"]
+    assert orphan["issues"][0]["kind"] == "no_ground_truth"
+
+
+def test_two_foods_on_one_plate_are_both_placed(imported):
+    out, report = imported
+    scene = load_problem("pick_obstacle_dual", 1, out).scene()
+    cucumber, lemon = scene.item("cucumber"), scene.item("lemon")
+    assert cucumber.on == lemon.on == "plate"
+    assert cucumber.size[0] > scene.location("plate").size[0]  # 0.252 m long on a 0.2 m plate: it overhangs
+    changes = [c for c in report["problems"][2]["changes"] if c["what"] == "placement"]
+    assert "overhangs the plate's rim" in changes[0]["why"]
+    x0, y0, x1, y1 = cucumber.footprint()
+    lx0, ly0, lx1, ly1 = lemon.footprint()
+    assert x1 <= lx0 or lx1 <= x0 or y1 <= ly0 or ly1 <= y0  # side by side, not in one another
 
 
 def test_the_report_lists_every_translation(imported):
@@ -89,15 +130,15 @@ def test_the_report_lists_every_translation(imported):
     assert ("type_fact", "(Location bowl)", "bowl - location") in serve  # untyped :objects, typed by facts
     assert ("cannot_reach", "(CanNotReach b_bot cucumber)", "") in serve
     counts = report["changes_by_kind"]
-    assert counts["type_fact"] == 24 and counts["robot_left_out"] == 1
+    assert counts["type_fact"] == 32 and counts["robot_left_out"] == 1
     assert sum(counts.values()) == sum(len(p["changes"]) for p in report["problems"])
 
 
 def test_bad_files_are_reported_and_skipped_and_nothing_else_is_lost(imported):
     _, report = imported
     skipped = {s["source"]: s["issues"] for s in report["skipped_problems"]}
-    assert sorted(skipped) == ["moving/problems/problem3.pddl", "slicing/problems/problem2.pddl",
-                               "slicing/problems/problem3.pddl"]
+    assert sorted(skipped) == ["moving/problems/problem3.pddl", "object_collision-dual/failure_problems/problem2.pddl",
+                               "slicing/problems/problem2.pddl", "slicing/problems/problem3.pddl"]
     (broken,) = skipped["moving/problems/problem3.pddl"]
     assert (broken["kind"], broken["line"], broken["column"]) == ("syntax", 11, 9)
     assert "'(At lemon tray' is not closed" in broken["message"]
@@ -109,8 +150,9 @@ def test_bad_files_are_reported_and_skipped_and_nothing_else_is_lost(imported):
     translated = [s for s in report["skipped_problems"] if s["source"].endswith("slicing/problems/problem3.pddl")][0]
     assert translated["translated"].splitlines()[sliced["line"] - 1].strip() == "(Sliced carrot)"
     notes = {(n["file"], n["kind"]) for n in report["notes"]}
-    assert ("reachability", "unrecognised_task") in notes and ("domain.pddl", "ignored") in notes
-    assert ("pick_obstacle_single", "renumbered") in notes
+    assert ("domain.pddl", "ignored") in notes and ("slice_food", "renumbered") in notes
+    assert ("slice_food/02", "same_problem") in notes  # the ablation's problem is slicing_only's, in this kitchen
+    assert not [n for n in report["notes"] if n["kind"] == "unrecognised_task"]
 
 
 def test_written_problems_parse_and_fast_downward_solves_them(imported):
@@ -156,7 +198,8 @@ def test_task_folder_names_in_reasonable_spellings():
     assert task_for_folder("object_collision-single") == "pick_obstacle_single"
     assert task_for_folder("slicing_only") == task_for_folder("SliceFood") == "slice_food"
     assert task_for_folder("slicing") == task_for_folder("slice-and-serve") == "slice_and_serve"
-    assert task_for_folder("mtc_ablation_slicing_only") is None
+    assert task_for_folder("mtc_ablation_slicing_only") == "slice_food"
+    assert task_for_folder("reachability") == "reachability" and task_for_folder("shopping") is None
 
 
 PROBLEM = """(define (problem p) (:domain cooking)

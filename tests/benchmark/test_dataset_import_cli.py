@@ -40,13 +40,18 @@ def benchmark(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
 def test_import_writes_the_layout_and_the_report(benchmark):
     out, printed = benchmark
     assert json.loads((out / "import_report.json").read_text()) == printed
-    assert (printed["imported"], printed["skipped"]) == (5, 3)
+    assert (printed["imported"], printed["skipped"]) == (8, 4)
     for entry in printed["problems"]:
         directory = out / entry["id"]
-        assert sorted(p.name for p in directory.iterdir()) == ["boxes.json", "instruction.json", "problem.pddl", "scene.json"]
+        names = {p.name for p in directory.iterdir()}
+        assert {"boxes.json", "instruction.json", "problem.pddl", "scene.json"} <= names
+        assert names - {"boxes.json", "instruction.json", "problem.pddl", "scene.json"} <= {"observation.png", "recorded_failures"}
         labels = [label for label, _ in json.loads((directory / "boxes.json").read_text())]
         assert {"a_bot", "b_bot", "tray", "knife"} <= set(labels)
-        assert not entry["warnings"]
+        assert all(w["kind"] == "no_photo" for w in entry["warnings"]), entry["warnings"]
+    photo = out / "pick_and_place" / "01" / "observation.png"
+    assert photo.read_bytes() == (FIXTURE / "moving" / "observations" / "problem1.png").read_bytes()
+    assert {e["food"] for e in printed["size_estimates"]} >= {"apple", "cucumber", "lemon", "carrot", "tomato"}
 
 
 def test_the_printed_summary_names_changes_and_skips(tmp_path: Path, capsys):
@@ -57,6 +62,11 @@ def test_the_printed_summary_names_changes_and_skips(tmp_path: Path, capsys):
     assert "type_fact: (PhysicalObject cucumber) -> cucumber - food" in out
     assert "problems/problem2.pddl: skipped" in out and "unknown_food" in out
     assert "; imported 1 problems, skipped 2" in out
+    assert main(["dataset", "import", str(FIXTURE / "object_collision-dual"), "--out", str(tmp_path / "two"), "--brief"]) == 0
+    out = capsys.readouterr().out
+    assert "sizes from the authors' boxes" in out
+    assert "pick_obstacle_dual/01: cucumber: box [411, 524, 483, 672] px -> length 0.25" in out  # 0.252 m projected
+    assert "recorded failure recorded_failures/01.pddl <- failure_problems/problem1.pddl: lacks (isNotFree plate)" in out
 
 
 def test_bad_paths_exit_2_in_one_line_and_nothing_importable_exits_1(benchmark, tmp_path: Path, capsys):
@@ -74,13 +84,25 @@ def test_dataset_list_and_show_read_the_import(benchmark, capsys):
     out, _ = benchmark
     assert main(["dataset", "list", "--benchmark", str(out)]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[-1] == "; 5 problems"
-    assert any("pick_obstacle_single" in ln and "[a_bot only]" in ln and "success problems" in ln for ln in lines)
-    assert main(["dataset", "show", "pick_obstacle_single", "2", "--benchmark", str(out), "--json"]) == 0
+    assert lines[-1] == "; 8 problems"
+    assert any("pick_obstacle_single" in ln and "[a_bot only]" in ln and "success problems" in ln
+               and "[1 recorded failure]" in ln for ln in lines)
+    assert any(ln.startswith("reachability") for ln in lines)
+    assert main(["dataset", "show", "pick_obstacle_dual", "1", "--benchmark", str(out), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["source"] == "failure_problems" and data["id"] == "pick_obstacle_single/02"
-    assert main(["dataset", "show", "slice_food", "1", "--benchmark", str(out)]) == 2
-    assert "task 'slice_food' has no problems" in capsys.readouterr().err
+    assert data["observation"] == str(out / "pick_obstacle_dual" / "01" / "observation.png")
+    (failure,) = data["recorded_failures"]
+    assert failure["problem"] == str(out / "pick_obstacle_dual" / "01" / "recorded_failures" / "01.pddl")
+    assert failure["lacks"] == ["(isNotFree plate)"] and failure["adds"] == ["(CanNotReach a_bot lemon plate)"]
+    assert main(["dataset", "show", "reachability", "1", "--benchmark", str(out)]) == 0
+    shown = capsys.readouterr().out
+    assert f"observation: {out / 'reachability' / '01' / 'observation.png'}" in shown
+    assert "recorded failure 1: " in shown and "(from reachability/failure_problems/problem1.pddl)" in shown
+    assert "lacks: (CanNotReach a_bot knife knife_holder), (CanNotReach b_bot carrot tray); adds: nothing" in shown
+    assert main(["dataset", "show", "pick_obstacle_single", "2", "--benchmark", str(out)]) == 2
+    assert "task 'pick_obstacle_single' has no problem 2" in capsys.readouterr().err
+    assert main(["dataset", "show", "reachability", "1"]) == 2  # the packaged benchmark has no such task
+    assert "task 'reachability' has no problems" in capsys.readouterr().err
 
 
 def test_run_solves_an_imported_problem_end_to_end(benchmark, capsys):
@@ -103,6 +125,18 @@ def test_eval_sweeps_the_imported_benchmark(benchmark, tmp_path: Path, capsys):
     assert (line["task"], line["problem"], line["success"]) == ("pick_and_place", 1, True)
     summary = json.loads((tmp_path / "sweep" / "summary.json").read_text())
     assert summary["rows"][0]["problem_quality"]["objects_f1"] == 1.0
-    code = main(["eval", "--benchmark", str(out), "--tasks", "slice_food", "--problems", "1", "--max-cp", "0",
+    code = main(["eval", "--benchmark", str(out), "--tasks", "slice_food", "--problems", "9", "--max-cp", "0",
                  "--no-progress", "--out", str(tmp_path / "none")])
-    assert code == 2 and "task 'slice_food' has no problem 1 (problems: none)" in capsys.readouterr().err
+    assert code == 2 and "task 'slice_food' has no problem 9 (problems: 1, 2)" in capsys.readouterr().err
+
+
+def test_eval_sweeps_a_task_the_packaged_benchmark_lacks(benchmark, tmp_path: Path, capsys):
+    out, _ = benchmark
+    code = main(["eval", "--benchmark", str(out), "--tasks", "reachability", "--interpreter", "rules", "--max-cp", "0",
+                 "--workers", "1", "--no-progress", "--out", str(tmp_path / "reach")])
+    assert code == 0, capsys.readouterr().err
+    (line,) = [json.loads(text) for text in (tmp_path / "reach" / "results.jsonl").read_text().splitlines()]
+    assert (line["task"], line["problem"]) == ("reachability", 1)
+    summary = json.loads((tmp_path / "reach" / "summary.json").read_text())
+    assert {row["task"] for row in summary["rows"]} >= {"reachability"}
+    assert "Reachability" in (tmp_path / "reach" / "report.md").read_text()
