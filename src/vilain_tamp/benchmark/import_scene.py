@@ -14,7 +14,10 @@ location's box (from the problem's boxes, else `fixed_objects.json`), is mapped 
 location's usable extent; the same map turns the box's extents into world extents, whose longer
 side gives an elongated food's axis. Where the camera fitted to the photo (import_sizes.py) places
 both the food and its location, that place relative to the location's centre is the target
-instead (perspective makes the linear map misplace tall foods by a few centimetres). Without a usable box the food takes the free spot nearest
+instead (perspective makes the linear map misplace tall foods by a few centimetres), and the
+fitted yaw the preferred one (between 0 and 90 degrees: a box does not tell a diagonal from its
+mirror image, and the authors' diagonal foods mostly run from the image's top left to its
+bottom right, which is this yaw). Without a usable box the food takes the free spot nearest
 the location's centre, lying along the location's longer side. The spot is searched on a 1 cm
 grid nearest the target, with the preferred axis, then turned by 90 degrees, in passes: inside the
 location keeping 2 cm from foods already placed; overhanging the rim of a flat location (a plate,
@@ -163,7 +166,7 @@ def _box_target(location: Location, food_box: Box, location_box: Box) -> tuple[f
 
 
 def _place(file: str, name: str, size: tuple[float, float, float], room: _Room, boxes: dict[str, Box],
-           offset: tuple[float, float] | None = None) -> tuple[float, float, float, Change | None, str]:
+           seen: tuple[float, float, float] | None = None) -> tuple[float, float, float, Change | None, str]:
     """Where a food of `size` stands on its location: (x, y, yaw, the change that says so, or None if
     no layout keeps it apart from the others; why)."""
     location = room.support
@@ -185,9 +188,10 @@ def _place(file: str, name: str, size: tuple[float, float, float], room: _Room, 
             target = (x, y)
             yaw = (0.0 if ex >= ey else HALF_PI) if elongated else 0.0
             why = "box centre mapped into the location's extent"
-            if offset is not None:
-                target = (round(location.centre[0] + offset[0], 3), round(location.centre[1] + offset[1], 3))
-                why = "where the camera fitted to the photo puts it on its location"
+            if seen is not None:
+                target = (round(location.centre[0] + seen[0], 3), round(location.centre[1] + seen[1], 3))
+                yaw = round(seen[2], 4) if elongated else 0.0
+                why = "where and how the camera fitted to the photo shows it on its location"
     elif food_box:
         before = f"box {food_box}, but no box for {location.name}"
     flat = location.kind not in ("tray", "bowl")  # walls: nothing overhangs them
@@ -196,14 +200,15 @@ def _place(file: str, name: str, size: tuple[float, float, float], room: _Room, 
     for inside, clearance, diagonal in _PASSES:
         if not (inside or flat):
             continue
-        turns = (yaw + math.pi / 4, yaw - math.pi / 4) if diagonal else (yaw, HALF_PI - yaw) if elongated else (yaw,)
-        for turn in turns if elongated or not diagonal else ():
+        turns = (yaw + math.pi / 4, yaw - math.pi / 4) if diagonal else (yaw, yaw + HALF_PI) if elongated else (yaw,)
+        for turn in (round(t % math.pi, 4) if t != yaw else t for t in turns) if elongated or not diagonal else ():
             half = (sx / 2, sy / 2)
             for x, y in candidates:
                 if room.free(x, y, turn, half, z, inside=inside, clearance=clearance):
                     room.foods.append(Prism((x, y), half, turn, *z))
                     said = [why] + (["the nearest spot that fits"] if (x, y) != tuple(target) else [])
-                    said += [f"turned by {round(math.degrees(abs(turn - yaw)))} degrees to fit"] if turn != yaw else []
+                    turned = round(math.degrees((turn - yaw) % math.pi))
+                    said += [f"turned by {min(turned, 180 - turned)} degrees to fit"] if turn != yaw else []
                     if not inside and not location.fits(_corners(x, y, turn, half), margin=0.0):
                         said.append(f"overhangs the {location.name}'s rim (physics decides whether it rests there)")
                     if clearance < CLEARANCE:
@@ -225,11 +230,12 @@ def food_locations(translation: Translation) -> dict[str, str]:
 
 
 def build_scene(translation: Translation, boxes: dict[str, Box], name: str, factors: dict[str, float] | None = None,
-                offsets: dict[str, tuple[float, float]] | None = None) -> tuple[Scene, list[Change]]:
+                seen: dict[str, tuple[float, float, float]] | None = None) -> tuple[Scene, list[Change]]:
     """The scene of this kitchen the problem describes; SceneRefused when it cannot be built.
 
-    `factors` scales a food's catalogue size and `offsets` says where it stands relative to its
-    location's centre (both measured in the photo, import_sizes.py); else the box rule decides."""
+    `factors` scales a food's catalogue size and `seen` says where it stands relative to its
+    location's centre and its yaw (both measured in the photo, import_sizes.py); else the box
+    rule decides."""
     file = translation.file
     issues: list[ImportIssue] = []
     fixed = [loc["name"] for loc in FIXED_LOCATIONS]
@@ -284,7 +290,7 @@ def build_scene(translation: Translation, boxes: dict[str, Box], name: str, fact
         support = empty.location(where)
         others = [location_prism(loc) for loc in empty.locations if loc.name != where]
         room = _Room(support, placed, others + [fixture_prism(f) for f in empty.fixtures])
-        x, y, yaw, change, problem = _place(file, item, size, room, boxes, (offsets or {}).get(item))  # type: ignore[arg-type]
+        x, y, yaw, change, problem = _place(file, item, size, room, boxes, (seen or {}).get(item))  # type: ignore[arg-type]
         if change is None:
             issues.append(ImportIssue(file, "no_layout", problem))
             continue

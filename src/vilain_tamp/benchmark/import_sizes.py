@@ -116,6 +116,8 @@ class SizeEstimate:
     applied: bool
     note: str = ""
     xy: tuple[float, float] = (0.0, 0.0)  # where the fit puts it, in the fitted camera's world
+    #: how it lies (rad, 0 to pi/2 from the x axis: a box cannot tell a yaw from its mirror image)
+    yaw: float = 0.0
 
     @property
     def factor(self) -> float:
@@ -361,4 +363,10 @@ def estimate_food(fit: CameraFit, name: str, food: str, location: str, box: Box)
         note = "its box is cut off by the photo's border"
     return SizeEstimate(name, tuple(int(round(v)) for v in observed), measure, catalogue * factor, catalogue,
                         camera.focal / depth if depth > 0 else 0.0, fit.references, residual_px, applied, note,
-                        (float(p[0]), float(p[1])))
+                        (float(p[0]), float(p[1])), _folded(p[3]) if turns else 0.0)
+
+
+def _folded(yaw: float) -> float:
+    """A yaw folded into [0, pi/2]: an elongated shape's box is the same turned by pi or mirrored."""
+    yaw = yaw % math.pi
+    return round(min(yaw, math.pi - yaw), 4)

@@ -190,8 +190,8 @@ def _sizes(source: SourceProblem, translation: Translation, boxes: dict[str, Box
     return fit, estimates
 
 
-def _offsets(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Translation) -> dict[str, tuple[float, float]]:
-    """Where each food stands relative to its location's centre, as the fitted camera sees it."""
+def _seen(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Translation) -> dict[str, tuple[float, float, float]]:
+    """Where each food stands relative to its location's centre, and its yaw, as the fitted camera sees it."""
     where = food_locations(translation)
     out = {}
     for estimate in sizes if camera else ():
@@ -199,7 +199,7 @@ def _offsets(camera: CameraFit | None, sizes: list[SizeEstimate], translation: T
         diameter = LOCATION_SIZES[location_kind(location)][0] if location not in _FIXED else None
         offset = camera.offset(estimate, location, diameter)  # type: ignore[union-attr]
         if offset is not None:
-            out[estimate.food] = offset
+            out[estimate.food] = (*offset, estimate.yaw)
     return out
 
 
@@ -241,9 +241,9 @@ def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
     boxes = _boxes(root, source, warnings)
     photo = usable_photo_size(root, source.observation, warnings)
     camera, sizes = _sizes(source, translation, boxes, photo, warnings, {} if cameras is None else cameras)
-    offsets = _offsets(camera, sizes, translation)
+    seen = _seen(camera, sizes, translation)
     try:
-        scene, placements = build_scene(translation, boxes, name, {e.food: e.factor for e in sizes if e.applied}, offsets)
+        scene, placements = build_scene(translation, boxes, name, {e.food: e.factor for e in sizes if e.applied}, seen)
     except SceneRefused as refused:
         return skip(*refused.issues)
     changes += placements
