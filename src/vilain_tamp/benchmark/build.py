@@ -12,15 +12,15 @@ import json
 import sys
 from pathlib import Path
 
+from vilain_tamp.benchmark.catalogue import scene_dict
 from vilain_tamp.benchmark.dataset import benchmark_dir
 from vilain_tamp.benchmark.spec import ProblemSpec, all_specs
-from vilain_tamp.benchmark.catalogue import scene_dict
+from vilain_tamp.interpreter.base import History
+from vilain_tamp.interpreter.rules_reviser import revise_problem
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.grounding import ground_truth_problem
-from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.rules_reviser import revise_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene, dumps, parse
 
