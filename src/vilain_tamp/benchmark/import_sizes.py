@@ -242,7 +242,7 @@ class _Problem:
             sx, sy, sz = _REFERENCES[name]
             x, y = _ground_point(camera, (observed[0] + observed[2]) / 2, observed[3], TABLE_Z + sz)
             p += [x - sx / 2, y]
-        for _, kind, observed, _ in self.discs:
+        for _, _kind, observed, _ in self.discs:
             x, y = _ground_point(camera, (observed[0] + observed[2]) / 2, (observed[1] + observed[3]) / 2, TABLE_Z)
             depth = float(-((np.array([x, y, TABLE_Z]) - camera.position) @ camera.rotation)[2])
             p += [x, y, math.log(max((observed[2] - observed[0]) * depth / focal, 0.02))]
