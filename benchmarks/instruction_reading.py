@@ -18,6 +18,7 @@ import statistics
 import time
 
 from vilain_tamp.benchmark.dataset import list_problems
+from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.interpreter import lexicon
 from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
 from vilain_tamp.interpreter.phrasing import Setting, Task, phrasings
@@ -41,6 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="passes over the instructions (median over all)")
     args = parser.parse_args(argv)
+    print(f"environment: {current_environment().describe()}")
     knowledge = load_knowledge()
     cases = _cases(knowledge)
     times: list[float] = []
