@@ -24,7 +24,7 @@ from tests.fuzz.seeds import Pool, instructions, problems, scene_names
 from tests.fuzz.tally import examples
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter import lexicon
-from vilain_tamp.interpreter.base import Interpretation, Observation
+from vilain_tamp.interpreter.base import Observation, Proposal
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge
@@ -82,7 +82,7 @@ def test_the_rules_interpreter_writes_a_valid_problem_or_refuses(text: str, whic
                            KNOWLEDGE, allowed=(InputError,))
         if isinstance(result, InputError):
             case.check(bool(str(result).strip()), "an InputError without a message", repr(result))
-        elif isinstance(result, Interpretation):
+        elif isinstance(result, Proposal):
             report = case.call(validate_problem, result.problem_text, DOMAIN, cross_check=False)
             if report is not None:
                 case.check(report.valid, "the rules interpreter wrote an invalid problem",

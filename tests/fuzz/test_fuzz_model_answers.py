@@ -10,7 +10,7 @@ answers with transport trouble (late, trickled, dropped, hanging, garbage, malfo
 errors, the key echoed back).
 
 The contract: a reader returns a checked value or raises `AnswerError` (a `ReaderBug` is a
-crash); ViLaIn returns an `Interpretation` or raises `ModelError`/`InputError`, within the
+crash); ViLaIn returns a `Proposal` or raises `ModelError`/`InputError`, within the
 episode's model time plus a margin; the key shows up in no file under the cache, the cassette or
 --out, nor in what is returned or printed; the command exits 0/1/2 with one line of error.
 """
@@ -45,7 +45,7 @@ from vilain_tamp.interpreter.answers import (
     read_section,
     strip_fences,
 )
-from vilain_tamp.interpreter.base import History, Interpretation, Observation
+from vilain_tamp.interpreter.base import History, Observation, Proposal
 from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS
 from vilain_tamp.interpreter.vilain import ViLaInInterpreter
 from vilain_tamp.models import CallLog, ModelConfig, ModelError, build_chat_model
@@ -244,7 +244,7 @@ def _feedback() -> Any:
 
 
 def _scan_records(case: Case, key: str, value: Any, where: str) -> None:
-    if isinstance(value, Interpretation):
+    if isinstance(value, Proposal):
         text = json.dumps({"text": value.problem_text, "notes": value.notes, "calls": value.model_calls,
                            "error": value.error}, default=str)
     elif isinstance(value, BaseException):
@@ -274,7 +274,7 @@ def test_vilain_over_a_misbehaving_server_keeps_its_deadline_and_the_key(spec: d
                 result = case.call(interpreter.initial, problem.instruction, observation, KNOWLEDGE,
                                    allowed=(ModelError, InputError), deadline_s=MODEL_TIME_S, margin_s=MARGIN_S)
                 _scan_records(case, key, result, "ViLaIn's initial interpretation")
-                if isinstance(result, Interpretation) and spec["revise"]:
+                if isinstance(result, Proposal) and spec["revise"]:
                     revised = case.call(interpreter.revise, result.context, _feedback(), History(),
                                         allowed=(ModelError, InputError), deadline_s=MODEL_TIME_S, margin_s=MARGIN_S)
                     _scan_records(case, key, revised, "ViLaIn's revision")

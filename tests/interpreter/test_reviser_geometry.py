@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 import vilain_tamp
-from vilain_tamp.interpreter.base import History, Observation
+from vilain_tamp.interpreter.base import History, Observation, Proposal
 from vilain_tamp.interpreter.revise_rules.wording import location_words
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.interpreter.rules_reviser import revise_problem
@@ -141,7 +141,7 @@ def test_the_same_correction_is_not_made_again(domain):
     first_feedback = mismatch("pick", "a_bot", "cucumber", "tray", obj="cucumber", expected="on tray",
                               actual="on cutting_board")
     first = revise_problem(initial, first_feedback, History(), domain)
-    history = History().appended(first.problem_text, first_feedback)
+    history = History().appended(Proposal(problem_text=first.problem_text), first_feedback)
     back = mismatch("pick", "a_bot", "cucumber", "cutting_board", obj="cucumber", expected="on cutting_board",
                     actual="on tray")
     second = revise_problem(initial, back, history, domain)
@@ -156,7 +156,8 @@ def test_the_same_mismatch_again_changes_nothing(domain):
     feedback = mismatch("pick", "a_bot", "cucumber", "tray", obj="cucumber", expected="on tray",
                         actual="on cutting_board")
     first = revise_problem(initial, feedback, History(), domain)
-    second = revise_problem(initial, feedback, History().appended(first.problem_text, feedback), domain)
+    history = History().appended(Proposal(problem_text=first.problem_text), feedback)
+    second = revise_problem(initial, feedback, history, domain)
     assert not second.changed and second.problem_text == first.problem_text
     assert ("the problem already puts the cucumber on cutting_board and nowhere else (revision 1 already added "
             "(At cucumber cutting_board)") in notes_of(second)
@@ -182,7 +183,8 @@ def test_an_object_the_other_arm_holds_down_sends_the_planner_to_that_arm(domain
     assert any(note.startswith("added (CanNotReach a_bot cucumber tray): the motion level reports the cucumber is "
                                "fixtured by b_bot") for note in revision.notes)
     # The same mismatch again: the fact is there, so it cannot help a second time.
-    again = revise_problem(initial, feedback, History().appended(revision.problem_text, feedback), domain)
+    history = History().appended(Proposal(problem_text=revision.problem_text), feedback)
+    again = revise_problem(initial, feedback, history, domain)
     assert not again.changed and again.problem_text == revision.problem_text
     assert "already in the problem or was withdrawn, so it cannot help again" in notes_of(again)
 
@@ -263,7 +265,7 @@ def test_an_open_instruction_moves_the_goal_then_never_back(domain):
                                "does not fit the plate (0.144 m usable)") for note in first.notes)
     assert "tray: named by the instruction" in notes_of(first)
 
-    history = History().appended(first.problem_text, first_feedback)
+    history = History().appended(Proposal(problem_text=first.problem_text), first_feedback)
     second_feedback = too_big("serve_food", "b_bot", "carrot", "cutting_board", "plate2", obj="carrot",
                               location="plate2")
     second = revise_problem(initial, second_feedback, history, domain, instruction=instruction)
@@ -286,7 +288,7 @@ def test_an_indefinite_location_stays_in_its_family(domain):
     feedback = too_big("serve_food", "b_bot", "carrot", "cutting_board", "plate", obj="carrot", location="plate")
     first = revise_problem(initial, feedback, History(), domain, instruction=instruction)
     assert goal_of(first.problem_text, domain) == ["(isSliced carrot)", "(Served carrot plate2)"]
-    history = History().appended(first.problem_text, feedback)
+    history = History().appended(Proposal(problem_text=first.problem_text), feedback)
     second = revise_problem(initial, too_big("serve_food", "b_bot", "carrot", "cutting_board", "plate2",
                                              obj="carrot", location="plate2"), history, domain,
                             instruction=instruction)

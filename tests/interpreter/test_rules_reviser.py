@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from vilain_tamp.interpreter.base import History, Observation
+from vilain_tamp.interpreter.base import History, Observation, Proposal
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.interpreter.rules_reviser import revise_problem
 from vilain_tamp.contract.failures import Failure
@@ -144,14 +144,14 @@ def test_a_failure_that_is_not_about_reach_adds_nothing(interpreter, initial):
 def test_a_repeated_failure_tries_the_next_fact(interpreter, initial, rules_domain):
     feedback = motion("serve_food", "b_bot", "cucumber", "cutting_board", "bowl")
     first = interpreter.revise(episode(interpreter, initial), feedback, History())
-    history = History().appended(first.problem_text, feedback)
+    history = History().appended(first, feedback)
     second = interpreter.revise(episode(interpreter, initial), feedback, history)
     assert reach_facts(second.problem_text, rules_domain) == {
         "(CanNotReach b_bot cucumber bowl)",
         "(CanNotReach b_bot cucumber cutting_board)",
     }
     assert any("(CanNotReach b_bot cucumber bowl) is already in the problem" in note for note in second.notes)
-    third = interpreter.revise(episode(interpreter, initial), feedback, history.appended(second.problem_text, feedback))
+    third = interpreter.revise(episode(interpreter, initial), feedback, history.appended(second, feedback))
     assert third.problem_text == second.problem_text
     assert any("nothing is added" in note for note in third.notes)
 
@@ -164,7 +164,7 @@ def test_revision_loop_never_adds_the_same_fact_twice(interpreter, initial, rule
     for _ in range(3):
         revised = interpreter.revise(episode(interpreter, initial), feedback, history)
         problems.append(revised.problem_text)
-        history = history.appended(revised.problem_text, feedback)
+        history = history.appended(revised, feedback)
     assert problems[0].count("(CanNotReach a_bot knife knife_holder)") == 1
     assert problems[1] == problems[0] and problems[2] == problems[0]
     assert reach_facts(problems[2], rules_domain) == {"(CanNotReach a_bot knife knife_holder)"}
@@ -224,7 +224,7 @@ def test_invalid_problem_in_the_history_is_the_one_fixed(interpreter, initial, r
                                                                                     "(Att cucumber tray)")
     issues = [issue.to_dict() for issue in validate_problem(broken, rules_domain, cross_check=False).issues]
     feedback = planner("invalid_problem", issues)
-    result = interpreter.revise(episode(interpreter, initial), feedback, History((broken,), (motion("pick", "a_bot", "cucumber", "tray"),)))
+    result = interpreter.revise(episode(interpreter, initial), feedback, History().appended(Proposal(problem_text=broken), motion("pick", "a_bot", "cucumber", "tray")))
     # 'Att' is renamed; the arity error of HandEmpty has no rule and stays, so the result is still invalid.
     assert "(At cucumber tray)" in result.problem_text
     assert result.error is not None and "wrong_arity" in result.error
@@ -234,7 +234,7 @@ def test_invalid_problem_in_the_history_is_the_one_fixed(interpreter, initial, r
 def test_unsolvable_after_adding_a_fact_removes_it(interpreter, initial, rules_domain):
     motion_feedback = motion("pick", "a_bot", "cucumber", "tray")
     added = interpreter.revise(episode(interpreter, initial), motion_feedback, History())
-    history = History().appended(added.problem_text, motion_feedback)
+    history = History().appended(added, motion_feedback)
     result = interpreter.revise(episode(interpreter, initial), planner("unsolvable"), history)
     assert reach_facts(result.problem_text, rules_domain) == set()
     assert any(
@@ -242,7 +242,7 @@ def test_unsolvable_after_adding_a_fact_removes_it(interpreter, initial, rules_d
         for note in result.notes
     )
     # The same motion failure again: the withdrawn fact is not added back.
-    history = history.appended(result.problem_text, planner("unsolvable"))
+    history = history.appended(result, planner("unsolvable"))
     again = interpreter.revise(episode(interpreter, initial), motion_feedback, history)
     assert reach_facts(again.problem_text, rules_domain) == set()
     assert any("was withdrawn earlier" in note for note in again.notes)
@@ -274,7 +274,7 @@ def test_unknown_object_is_dropped_with_its_facts(interpreter, initial, rules_do
     assert validate_problem(latest, rules_domain, cross_check=False).valid
     feedback = Feedback("grounding", "unknown_object", "", "", "melon is not in the scene",
                         details={"unknown_objects": ["melon"]})
-    result = interpreter.revise(episode(interpreter, initial), feedback, History((latest,), (planner("timeout"),)))
+    result = interpreter.revise(episode(interpreter, initial), feedback, History().appended(Proposal(problem_text=latest), planner("timeout")))
     report = validate_problem(result.problem_text, rules_domain, cross_check=False)
     assert report.valid
     assert "melon" not in report.problem.objects
@@ -289,6 +289,6 @@ def test_unknown_object_is_dropped_with_its_facts(interpreter, initial, rules_do
 def test_unknown_object_of_a_step_is_told_apart_by_the_scene(interpreter, initial, rules_domain):
     latest = with_melon(initial)
     feedback = motion("pick", "a_bot", "melon", "bowl", reason="unknown_object")
-    result = interpreter.revise(episode(interpreter, initial), feedback, History((latest,), (planner("timeout"),)))
+    result = interpreter.revise(episode(interpreter, initial), feedback, History().appended(Proposal(problem_text=latest), planner("timeout")))
     problem = validate_problem(result.problem_text, rules_domain, cross_check=False).problem
     assert "melon" not in problem.objects and "bowl" in problem.objects

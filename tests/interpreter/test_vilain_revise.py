@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from vilain_tamp.interpreter.base import History
+from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.vilain import ViLaInInterpreter
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic import Atom, validate_problem
@@ -67,7 +67,7 @@ def test_earlier_rounds_are_shown_in_order(openai_server, first):
     interpreter, initial, context = first
     round_one = with_fact(initial, "(CanNotReach a_bot carrot tray)")
     later = Feedback("task_planner", "unsolvable", "", "", "The task planner found no plan: the problem is unsolvable.")
-    history = History().appended(round_one, equip_feedback())
+    history = History().appended(Proposal(problem_text=round_one), equip_feedback())
     openai_server.push(with_fact(initial, "(CanNotReach a_bot knife knife_holder)"))
 
     revised = interpreter.revise(context, later, history)

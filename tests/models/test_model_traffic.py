@@ -13,7 +13,7 @@ import json
 from tests.support.openai_server import Reply
 
 from vilain_tamp.interpreter.answer_boxes import parse_boxes
-from vilain_tamp.interpreter.base import History
+from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
 from vilain_tamp.models import ChatMessage
 from vilain_tamp.contract.feedback import Feedback
@@ -60,7 +60,7 @@ def test_the_reviser_keeps_no_oversized_answer_and_sends_a_capped_history(openai
 
     # a history that holds huge texts anyway (an older record, a long feedback) is capped when sent
     big_feedback = Feedback("motion", "motion_failure", "s" * 300_000, "t" * 300_000, "m" * 300_000)
-    history = History((revised.problem_text, HUGE), (feedback, big_feedback))
+    history = History().appended(revised, feedback).appended(Proposal(problem_text=HUGE), big_feedback)
     openai_server.push(Reply(initial))
     again = interpreter.revise(context, big_feedback, history)
     assert again.error is None

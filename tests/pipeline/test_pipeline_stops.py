@@ -53,7 +53,7 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
     def revise(feedback):
         nonlocal history
         revised = interpreter.revise(initial.context, feedback, history)
-        history = history.appended(revised.problem_text, feedback)
+        history = history.appended(revised, feedback)
         return revised
 
     def facts(interpretation):

@@ -100,7 +100,7 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
     from vilain_tamp.contract.feedback import Feedback
     from vilain_tamp.interpreter.answer_pddl import init_text
     from vilain_tamp.interpreter.base import History, Observation
-    from vilain_tamp.interpreter.baseline import BaselinePlanner, PlanHistory
+    from vilain_tamp.interpreter.baseline import BaselinePlanner
     from vilain_tamp.interpreter.estimators.prompting import render, template_versions
     from vilain_tamp.interpreter.vilain import ViLaInInterpreter
     from vilain_tamp.models.scripted import ScriptedModel
@@ -151,7 +151,7 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
               + (("examples_block", "example_plan") if examples else ()), "baseline_planner_system",
               planner.planner_prompt(instruction, objects, knowledge), False, boxes_note),
         shown(name, "baseline_reviser", ("baseline_planner_system", "baseline_reviser"), "baseline_planner_system",
-              planner.revision_prompt(context, feedback, PlanHistory()), False,
+              planner.revision_prompt(context, feedback, History()), False,
               boxes_note + "; the first plan is Fast Downward's plan for the ground-truth problem, the feedback a "
               "placeholder"),
     ]

@@ -1,21 +1,23 @@
-"""Interpreters: from an instruction and an observation to a PDDL problem, and its revision.
+"""Proposers: from an instruction and an observation to a PDDL problem (or a plan), and its revision.
 
-An `Interpreter` (base.py) has Algorithm 1's two operations: `initial` (ViLaIn-INITIAL) and
-`revise` (ViLaIn-REVISE). `RulesInterpreter` does both without a model (an instruction grammar
-and a rules reviser, for offline runs and tests); `ViLaInInterpreter` asks a vision-language
-model through the three estimators (`estimators/`) and the `Reviser`; `BaselinePlanner` is the
-VLM-as-a-planner baseline, which writes the action sequence itself. Names are imported on
-first use, so `import vilain_tamp.interpreter` loads no model client.
+A `Proposer` (base.py) has Algorithm 1's two operations: `initial` (ViLaIn-INITIAL) and `revise`
+(ViLaIn-REVISE), each answering a `Proposal` (a problem text or a plan) given the `History` of
+earlier rounds. The problem
+proposers are `Interpreter`s: `RulesInterpreter` does both without a model (an instruction grammar
+and a rules reviser, for offline runs and tests); `ViLaInInterpreter` asks a vision-language model
+through the three estimators (`estimators/`) and the `Reviser`. `BaselinePlanner` is the
+VLM-as-a-planner baseline, which proposes the action sequence itself. Names are imported on first
+use, so `import vilain_tamp.interpreter` loads no model client.
 """
 
 from vilain_tamp import _lazy_exports
 
 _EXPORTS = {
-    **{name: ".base" for name in ("EpisodeContext", "History", "Interpretation", "Interpreter", "Observation")},
+    **{name: ".base" for name in ("EpisodeContext", "History", "Interpreter", "Observation", "Proposal", "Proposer")},
     "RulesInterpreter": ".rules",
     "ViLaInInterpreter": ".vilain",
     "Reviser": ".reviser",
-    **{name: ".baseline" for name in ("BaselinePlanner", "PlanHistory", "PlanProposal")},
+    "BaselinePlanner": ".baseline",
     "REACH_REASONS": ".rules_reviser",
     "revise_problem": ".rules_reviser",
     **{name: ".instructions" for name in ("GoalParse", "InstructionError", "parse_goal", "tokenize")},

@@ -6,19 +6,19 @@ model answers with a JSON list of actions. The list is read strictly and every s
 against the domain (action name, arity, argument types) and the objects; a step that does not
 fit is sent back with the reason and a suggestion, a bounded number of times. No PDDL problem
 and no task planner are involved: the pipeline runs the motion level on the proposal, and its
-feedback drives the same corrective loop (`revise_plan`). Errors follow ViLaIn's rules: an
+feedback drives the same corrective loop (`revise`). Errors follow ViLaIn's rules: an
 unusable answer is a proposal with `error` set; a failed model call raises `ModelError`.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answer_plans import PLAN_FORM, PLAN_SCHEMA, parse_plan
-from vilain_tamp.interpreter.base import EpisodeContext, Observation
+from vilain_tamp.interpreter.base import EpisodeContext, History, Observation, Proposal
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, converse, model_speakers
 from vilain_tamp.interpreter.estimators.examples import parse_examples
 from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS, ObjectEstimate, ObjectEstimator
@@ -38,31 +38,6 @@ from vilain_tamp.symbolic.plans import PlanStep
 PLANNER_PURPOSE = "baseline_planner"
 REVISER_PURPOSE = "baseline_reviser"
 EXPECTED = f"Answer again with only the JSON object, like {PLAN_FORM}, using only the listed actions and objects."
-
-
-@dataclass
-class PlanProposal:
-    """A plan written by the model, with the objects it may use and what it cost."""
-
-    steps: list[PlanStep]
-    objects: dict[str, str]  # name -> type, from the object estimator
-    notes: list[str] = field(default_factory=list)
-    model_calls: list[dict[str, Any]] = field(default_factory=list)
-    model_time_s: float = 0.0
-    error: str | None = None  # set when no usable plan was written (steps then hold none)
-    #: the episode's context, set by `initial_plan` (its `data` holds the objects and the first plan)
-    context: EpisodeContext | None = None
-
-
-@dataclass(frozen=True)
-class PlanHistory:
-    """Earlier rounds of the baseline's corrective loop; `feedbacks[i]` is what `plans[i]` answered."""
-
-    plans: tuple[tuple[PlanStep, ...], ...] = ()
-    feedbacks: tuple[Feedback, ...] = ()
-
-    def appended(self, plan: Sequence[PlanStep], feedback: Feedback) -> "PlanHistory":
-        return PlanHistory(self.plans + (tuple(plan),), self.feedbacks + (feedback,))
 
 
 @dataclass(frozen=True)
@@ -170,7 +145,7 @@ class BaselinePlanner:
         )
 
     def reviser_prompt(
-        self, task: _Task, initial_plan: Sequence[PlanStep], feedback: Feedback, history: PlanHistory
+        self, task: _Task, initial_plan: Sequence[PlanStep], feedback: Feedback, history: History
     ) -> str:
         rounds = "\n".join(
             render("baseline_round", number=str(number), feedback=earlier.render(), revision=plan_lines(plan))
@@ -188,15 +163,16 @@ class BaselinePlanner:
             feedback=feedback.render(),
         )
 
-    def revision_prompt(self, context: EpisodeContext, feedback: Feedback, history: PlanHistory) -> str:
-        """The reviser's user turn for an episode's context (what `revise_plan` sends; `prompts show` prints it)."""
+    def revision_prompt(self, context: EpisodeContext, feedback: Feedback, history: History) -> str:
+        """The reviser's user turn for an episode's context (what `revise` sends; `prompts show` prints it)."""
         task = _Task(context.instruction, context.knowledge or self.knowledge or load_knowledge(), context.data["objects"])
         return self.reviser_prompt(task, context.data["initial_plan"], feedback, history)
 
     # -- the two operations --------------------------------------------------------------------
 
-    def initial_plan(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> PlanProposal:
-        """Detect the objects, then ask for the plan; raises `ModelError` if a call fails."""
+    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Proposal:
+        """Detect the objects, then ask for the plan (the answer's context holds the objects, `data["objects"]`);
+        raises `ModelError` if a call fails."""
         if not isinstance(instruction, str) or not instruction.strip():
             raise InputError("the instruction is empty")
         if not observation.image_png:
@@ -205,31 +181,29 @@ class BaselinePlanner:
         objects = self.objects.estimate(observation.image_png, knowledge, observation.robots, ledger)
         notes = list(objects.notes)
         if objects.error is not None:
-            proposal = PlanProposal([], objects.types, notes, ledger.dicts(), ledger.time_s, f"object estimator: {objects.error}")
-            proposal.context = self.resume(instruction, observation, knowledge, objects, proposal.steps)
-            return proposal
+            return Proposal(plan=(), notes=tuple(notes), model_calls=tuple(ledger.dicts()), model_time_s=ledger.time_s,
+                            error=f"object estimator: {objects.error}",
+                            context=self.resume(instruction, observation, knowledge, objects, ()))
         parts: list[Any] = [self.planner_prompt(instruction, objects, knowledge)]
         if self.include_image:
             parts.append(ImagePart(observation.image_png))
         messages = [ChatMessage.system(render("baseline_planner_system")), ChatMessage.user(*parts)]
         templates = ("baseline_planner_system", "baseline_planner") + (("examples_block", "example_plan") if self.examples else ())
         proposal = self._ask(PLANNER_PURPOSE, messages, objects, ledger, notes, templates)
-        proposal.context = self.resume(instruction, observation, knowledge, objects, proposal.steps)
-        return proposal
+        return replace(proposal, context=self.resume(instruction, observation, knowledge, objects, proposal.plan or ()))
 
     def resume(self, instruction: str, observation: Observation, knowledge: DomainKnowledge | None,
                objects: ObjectEstimate, initial_plan_steps: Sequence[PlanStep]) -> EpisodeContext:
-        """The episode's context (as `initial_plan` returns it): REVISE needs the detected objects and
+        """The episode's context (as `initial` returns it): REVISE needs the detected objects and
         the first plan again."""
         chosen = knowledge if knowledge is not None else (self.knowledge or load_knowledge())
         return EpisodeContext(instruction, observation, chosen,
                               data={"objects": objects, "initial_plan": tuple(initial_plan_steps)})
 
-    def revise_plan(self, context: EpisodeContext, feedback: Feedback, history: PlanHistory) -> PlanProposal:
+    def revise(self, context: EpisodeContext, feedback: Feedback, history: History) -> Proposal:
         """A complete revised plan from the motion-level feedback; raises `ModelError` if a call fails."""
         if not isinstance(context, EpisodeContext) or "objects" not in context.data:
-            raise TypeError("revise_plan() takes the episode's context (PlanProposal.context from initial_plan(), "
-                            "or resume())")
+            raise TypeError("revise() takes the episode's context (Proposal.context from initial(), or resume())")
         task = _Task(context.instruction, context.knowledge or self.knowledge or load_knowledge(), context.data["objects"])
         ledger = CallLedger()
         messages = [
@@ -237,14 +211,12 @@ class BaselinePlanner:
             ChatMessage.user(self.revision_prompt(context, feedback, history)),
         ]
         templates = ("baseline_planner_system", "baseline_reviser") + (("baseline_round",) if history.plans else ())
-        proposal = self._ask(REVISER_PURPOSE, messages, task.objects, ledger, [], templates)
-        proposal.context = context
-        return proposal
+        return replace(self._ask(REVISER_PURPOSE, messages, task.objects, ledger, [], templates), context=context)
 
     def _ask(
         self, purpose: str, messages: list[ChatMessage], objects: ObjectEstimate, ledger: CallLedger, notes: list[str],
         templates: Sequence[str] = (),
-    ) -> PlanProposal:
+    ) -> Proposal:
         types = objects.types
         exchange = converse(
             self.speaker,
@@ -260,6 +232,8 @@ class BaselinePlanner:
         )
         if exchange.value is None:
             notes.append(f"{purpose}: no usable plan after {exchange.rounds} rounds")
-            return PlanProposal([], types, notes, ledger.dicts(), ledger.time_s, f"{purpose}: {exchange.error}")
+            return Proposal(plan=(), notes=tuple(notes), model_calls=tuple(ledger.dicts()), model_time_s=ledger.time_s,
+                            error=f"{purpose}: {exchange.error}")
         notes.append(f"{purpose}: {len(exchange.value)} steps (answer round {exchange.rounds})")
-        return PlanProposal(list(exchange.value), types, notes, ledger.dicts(), ledger.time_s, None)
+        return Proposal(plan=tuple(exchange.value), notes=tuple(notes), model_calls=tuple(ledger.dicts()),
+                        model_time_s=ledger.time_s)

@@ -15,11 +15,9 @@ each cut saying how much it left out.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from vilain_tamp.interpreter.answer_pddl import parse_problem_answer
 from vilain_tamp.interpreter.answer_text import MAX_ANSWER_CHARS, AnswerError, strip_fences
-from vilain_tamp.interpreter.base import History
+from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse, shown_answer
 from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates, describe_types, render
 from vilain_tamp.models.base import ChatMessage
@@ -32,13 +30,6 @@ PURPOSE = "reviser"
 EXPECTED = "Answer again with only the complete revised problem, (define (problem ...) ...), and nothing else."
 MAX_SHOWN_CHARS = 20_000  # one problem or one feedback as shown (this domain's are a few kilobytes)
 MAX_ROUNDS_CHARS = 60_000  # all earlier rounds together
-
-
-@dataclass
-class Revision:
-    problem_text: str
-    error: str | None = None
-    notes: list[str] = field(default_factory=list)
 
 
 def clip(text: str, limit: int = MAX_SHOWN_CHARS, what: str = "text") -> str:
@@ -103,7 +94,8 @@ class Reviser:
         feedback: Feedback,
         history: History,
         ledger: CallLedger,
-    ) -> Revision:
+    ) -> Proposal:
+        """The revised problem (its calls are in `ledger`; the caller adds them and the context)."""
         messages = [
             ChatMessage.system(render("reviser_system")),
             ChatMessage.user(self.prompt(instruction, knowledge, initial_problem, feedback, history)),
@@ -120,17 +112,17 @@ class Reviser:
         )
         if exchange.value is None:
             error = exchange.error
-            return Revision(
-                _best_text(exchange.answer, error),
-                f"reviser: {error}" if error else "reviser: no answer",
-                [f"reviser: no usable revision after {exchange.rounds} rounds"],
+            return Proposal(
+                problem_text=_best_text(exchange.answer, error),
+                error=f"reviser: {error}" if error else "reviser: no answer",
+                notes=(f"reviser: no usable revision after {exchange.rounds} rounds",),
             )
         text = write_problem(exchange.value)
         notes = [f"reviser: revised problem accepted (answer round {exchange.rounds})"]
         previous = parse_problem(history.problems[-1] if history.problems else initial_problem, self.domain).problem
         if previous is not None and write_problem(previous) == text:
             notes.append("reviser: the revision is identical to the problem it revises")
-        return Revision(text, None, notes)
+        return Proposal(problem_text=text, notes=tuple(notes))
 
 
 def _best_text(answer: str, error: AnswerError | None) -> str:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import EpisodeContext, History, Interpretation, Interpreter, Observation
+from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Observation, Proposal
 from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules_reviser import revise_problem
 from vilain_tamp.contract.feedback import Feedback
@@ -39,7 +39,7 @@ class RulesInterpreter(Interpreter):
         self.domain = domain if domain is not None else load_domain()
         self.knowledge = knowledge
 
-    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Interpretation:
+    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Proposal:
         """Objects and initial facts from the scene, goals from the instruction; no CanNotReach facts."""
         scene = observation.scene
         if scene is None:
@@ -84,7 +84,7 @@ class RulesInterpreter(Interpreter):
             error = "the problem does not validate: " + "; ".join(issue.render() for issue in parsed.issues[:3])
             notes.append(error)
         context = self.resume(instruction, observation, knowledge, text)
-        return Interpretation(problem_text=text, notes=notes, error=error, context=context)
+        return Proposal(problem_text=text, notes=tuple(notes), error=error, context=context)
 
     def resume(self, instruction: str, observation: Observation, knowledge: DomainKnowledge | None,
                initial_problem: str) -> EpisodeContext:
@@ -97,14 +97,14 @@ class RulesInterpreter(Interpreter):
                 [robot.name for robot in scene.robots] + list(scene.location_names) + list(scene.item_names))
         return context
 
-    def revise(self, context: EpisodeContext, feedback: Feedback, history: History) -> Interpretation:
+    def revise(self, context: EpisodeContext, feedback: Feedback, history: History) -> Proposal:
         """Apply the rules reviser to the latest problem; the notes list every fact added or removed.
 
         A task that cannot be done as instructed is reported as `infeasible` (the problem text is
         still the best effort), so the corrective loop stops and the record says why.
         """
         if not isinstance(context, EpisodeContext):
-            raise TypeError("revise() takes the episode's context (Interpretation.context from initial(), or resume())")
+            raise TypeError("revise() takes the episode's context (Proposal.context from initial(), or resume())")
         revision = revise_problem(
             context.initial_problem,
             feedback,
@@ -114,5 +114,5 @@ class RulesInterpreter(Interpreter):
             instruction=context.instruction,
         )
         infeasible = f"the task cannot be done as instructed: {revision.infeasible}" if revision.infeasible else None
-        return Interpretation(problem_text=revision.problem_text, notes=list(revision.notes), error=revision.error,
-                              infeasible=infeasible, context=context)
+        return Proposal(problem_text=revision.problem_text, notes=revision.notes, error=revision.error,
+                        infeasible=infeasible, context=context)

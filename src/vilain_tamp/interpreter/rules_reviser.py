@@ -13,7 +13,7 @@ its behaviour is known exactly:
   arm (`revise_rules.state`);
 - an object too large for its target (`does_not_fit`) -> the goal moved to another free location
   when the instruction leaves the location open, else the task is declared infeasible
-  (`Revision.infeasible`) and the goal kept (`revise_rules.fit`);
+  (`Edit.infeasible`) and the goal kept (`revise_rules.fit`);
 - a finished plan the dense re-check rejected (`validation`) -> nothing: a motion planner fault;
 - invalid problem -> apply the validator's suggestions, drop facts naming undeclared objects and
   `CanNotReach` facts of the wrong arity;
@@ -33,7 +33,7 @@ from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.revise_rules.draft import (
     CAN_NOT_REACH,
     Draft,
-    Revision,
+    Edit,
     drop_objects,
     parse_latest,
     parsed,
@@ -50,7 +50,7 @@ from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
 from vilain_tamp.symbolic.sexpr import Node, SList, Symbol, read
 
-__all__ = ["Revision", "revise_problem", "REACH_REASONS"]
+__all__ = ["Edit", "revise_problem", "REACH_REASONS"]
 
 _MAX_FIX_ROUNDS = 3
 
@@ -63,7 +63,7 @@ def revise_problem(
     *,
     scene_objects: Collection[str] | None = None,
     instruction: str | None = None,
-) -> Revision:
+) -> Edit:
     """Revise the latest problem (the last of `history.problems`, else the initial one) from feedback.
 
     `scene_objects`, when known, names what the scene really has; it tells an unknown object

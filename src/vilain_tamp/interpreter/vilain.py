@@ -5,7 +5,7 @@ the image and the boxes, then the goal from the instruction) and assembles the p
 `write_problem`. REVISE asks the reviser for a complete new problem from the feedback.
 
 What can go wrong, and where it goes:
-- an answer that stays unusable after the retries: the `Interpretation` has `error` set and the
+- an answer that stays unusable after the retries: the `Proposal` has `error` set and the
   best-effort problem text (the model's last section where it had one), which the pipeline's
   validation turns into task-planner feedback for the reviser;
 - a model call that fails (`ModelError`: endpoint down, rate limit or 5xx after the backend's
@@ -20,11 +20,12 @@ The interpreter never reads `observation.scene`: it sees the scene through the i
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Sequence
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answer_pddl import goal_text, init_text, problem_text
-from vilain_tamp.interpreter.base import EpisodeContext, History, Interpretation, Interpreter, Observation
+from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Observation, Proposal
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, model_speakers
 from vilain_tamp.interpreter.estimators.examples import parse_examples
 from vilain_tamp.interpreter.estimators.goal import GoalEstimator
@@ -89,7 +90,7 @@ class ViLaInInterpreter(Interpreter):
 
     # -- ViLaIn-INITIAL ------------------------------------------------------------------------
 
-    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Interpretation:
+    def initial(self, instruction: str, observation: Observation, knowledge: DomainKnowledge) -> Proposal:
         """Write (O, I, G) from the image and the instruction; raises `ModelError` if a call fails."""
         if not isinstance(instruction, str) or not instruction.strip():
             raise InputError("the instruction is empty")
@@ -143,14 +144,14 @@ class ViLaInInterpreter(Interpreter):
         ledger: CallLedger,
         errors: list[str],
         boxes: list | None = None,
-    ) -> Interpretation:
+    ) -> Proposal:
         context = self.resume(instruction, observation, knowledge, text)
         if boxes:  # where the object estimator saw the movable objects (for perceived poses)
             context.data["boxes"] = boxes
-        return Interpretation(
+        return Proposal(
             problem_text=text,
-            notes=notes,
-            model_calls=ledger.dicts(),
+            notes=tuple(notes),
+            model_calls=tuple(ledger.dicts()),
             model_time_s=ledger.time_s,
             error="\n".join(errors) if errors else None,
             context=context,
@@ -164,18 +165,11 @@ class ViLaInInterpreter(Interpreter):
 
     # -- ViLaIn-REVISE -------------------------------------------------------------------------
 
-    def revise(self, context: EpisodeContext, feedback: Feedback, history: History) -> Interpretation:
+    def revise(self, context: EpisodeContext, feedback: Feedback, history: History) -> Proposal:
         """A complete revised problem from the latest feedback; raises `ModelError` if a call fails."""
         if not isinstance(context, EpisodeContext):
-            raise TypeError("revise() takes the episode's context (Interpretation.context from initial(), or resume())")
+            raise TypeError("revise() takes the episode's context (Proposal.context from initial(), or resume())")
         knowledge = context.knowledge if context.knowledge is not None else (self.knowledge or load_knowledge())
         ledger = CallLedger()
         revision = self.reviser.revise(context.instruction, knowledge, context.initial_problem, feedback, history, ledger)
-        return Interpretation(
-            problem_text=revision.problem_text,
-            notes=revision.notes,
-            model_calls=ledger.dicts(),
-            model_time_s=ledger.time_s,
-            error=revision.error,
-            context=context,
-        )
+        return replace(revision, model_calls=tuple(ledger.dicts()), model_time_s=ledger.time_s, context=context)

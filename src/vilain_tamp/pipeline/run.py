@@ -12,7 +12,7 @@ import time
 from typing import Any, Callable
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
+from vilain_tamp.interpreter.base import History, Interpreter, Observation, Proposal
 from vilain_tamp.models.base import ModelError
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.feedback import with_perceived
@@ -34,7 +34,7 @@ from vilain_tamp.world.scene import to_dict as scene_to_dict
 Progress = Callable[[Attempt], None]
 
 
-def _interpreter_feedback(interpretation: Interpretation) -> Feedback:
+def _interpreter_feedback(interpretation: Proposal) -> Feedback:
     """An interpreter that could not produce a problem reports it as task-planner feedback."""
     return Feedback(
         source="task_planner",
@@ -47,7 +47,7 @@ def _interpreter_feedback(interpretation: Interpretation) -> Feedback:
 
 
 def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
-          interpretation: Interpretation) -> TampResult:
+          interpretation: Proposal) -> TampResult:
     if interpretation.error and not text.strip():
         fb = _interpreter_feedback(interpretation)
         return TampResult(False, [], [], fb, {"task_planning_s": 0.0, "motion_planning_s": 0.0, "tp_attempts": 1, "mp_attempts": 0})
@@ -58,7 +58,7 @@ def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cach
     return result
 
 
-def _attempt(index: int, interpretation: Interpretation, result: TampResult) -> Attempt:
+def _attempt(index: int, interpretation: Proposal, result: TampResult) -> Attempt:
     return Attempt(
         index=index,
         problem_text=interpretation.problem_text,
@@ -114,13 +114,13 @@ def run_episode(
     if perceive is not None and context.data.get("boxes"):  # plan where the model saw the objects
         spec = perceive(context.data["boxes"])
 
-    def revise(feedback: Feedback) -> Interpretation:
+    def revise(feedback: Feedback) -> Proposal:
         nonlocal history
         revised = interpreter.revise(context, feedback, history)
-        history = history.appended(revised.problem_text, feedback)  # H_P and H_E of Algorithm 1
+        history = history.appended(revised, feedback)  # H_P and H_E of Algorithm 1
         return revised
 
-    def tamp(interpretation: Interpretation) -> TampResult:
+    def tamp(interpretation: Proposal) -> TampResult:
         return _tamp(domain, interpretation.problem_text, spec, budget, cache, interpretation)
 
     attempts, result, last, stop = _corrective_loop(initial, revise, tamp, _attempt, max_cp, progress,
@@ -332,24 +332,22 @@ def run_baseline_episode(
     domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
-    from vilain_tamp.interpreter.baseline import PlanHistory
-
     try:
-        initial = planner.initial_plan(spec.instruction, observation, knowledge)
+        initial = planner.initial(spec.instruction, observation, knowledge)
     except ModelError as error:
         return _unavailable_at_start(getattr(planner, "name", "baseline"), "baseline", spec, error, max_cp, seed, began,
                                      domain, progress)
-    history = PlanHistory()
+    history = History()
 
     def revise(feedback: Feedback) -> Any:
         nonlocal history
-        revised = planner.revise_plan(initial.context, feedback, history)
-        history = history.appended(revised.steps, feedback)
+        revised = planner.revise(initial.context, feedback, history)
+        history = history.appended(revised, feedback)
         return revised
 
     attempts, result, _, stop = _corrective_loop(initial, revise, lambda p: _realise(p, spec, budget, cache),
                                                  _plan_attempt, max_cp, progress,
-                                                 key=lambda p: tuple((s.action, tuple(s.args)) for s in p.steps))
+                                                 key=lambda p: tuple((s.action, tuple(s.args)) for s in p.plan))
     return _with_solution(_finish(getattr(planner, "name", "baseline"), "baseline", spec, attempts, result, max_cp,
                                   seed, began, domain, final_problem_text=None, stop=stop), result, spec, cache)
 
@@ -365,11 +363,11 @@ def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec,
 
 
 def _realise(proposal: Any, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache) -> TampResult:
-    if proposal.error and not proposal.steps:
+    if proposal.error and not proposal.plan:
         fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
         return TampResult(False, [], [], fb, {"tp_attempts": 0, "mp_attempts": 0})
-    steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.steps]
+    steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.plan]
     if spec.planning is None:
         return realise_plan(steps, spec.scene, budget, cache=cache)
     result = realise_plan(steps, spec.planning.scene, budget, cache=cache)
@@ -381,7 +379,7 @@ def _plan_attempt(index: int, proposal: Any, result: TampResult) -> Attempt:
     return Attempt(
         index=index,
         problem_text="",
-        plan=[str(s) for s in proposal.steps],
+        plan=[str(s) for s in proposal.plan],
         success=result.success,
         feedback=result.feedback.to_dict() if result.feedback else None,
         notes=list(getattr(proposal, "notes", [])),

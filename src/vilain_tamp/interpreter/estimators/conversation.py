@@ -3,7 +3,7 @@
 Every stage of ViLaIn, the reviser and the baseline talk to models the same way: a request, a
 strict reader for the answer, and on an `AnswerError` the rejected answer plus the reason sent
 back in the same conversation. Every call lands in a `CallLedger`, which becomes
-`Interpretation.model_calls` and `model_time_s`. A `ModelError` (endpoint down, time-out, retries
+`Proposal.model_calls` and `model_time_s`. A `ModelError` (endpoint down, time-out, retries
 used up) is not the model's mistake and is not retried here: it propagates, carrying the ledger.
 
 An answer too long to be one (over `MAX_ANSWER_CHARS`, rejected as such by every reader) is not

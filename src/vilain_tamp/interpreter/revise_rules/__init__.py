@@ -10,7 +10,7 @@ from vilain_tamp import _lazy_exports
 
 _EXPORTS = {
     "Draft": ".draft",
-    "Revision": ".draft",
+    "Edit": ".draft",
     **{name: ".reach" for name in (
         "REACH_REASONS", "Collision", "add_first_reach_fact", "add_reach_fact", "reach_pairs", "read_collision",
     )},

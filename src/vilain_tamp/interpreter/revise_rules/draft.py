@@ -1,7 +1,7 @@
 """A revision being built, and the edits every rule of the rules reviser shares.
 
 Each rule edits a `Draft` and writes a note for every fact it adds or removes; `Draft.done()`
-makes the `Revision`, adding the note that nothing changed when nothing did, so no rule can
+makes the finished `Edit`, adding the note that nothing changed when nothing did, so no rule can
 change the problem silently or leave it unchanged without saying so.
 """
 
@@ -17,7 +17,7 @@ from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
 __all__ = [
     "CAN_NOT_REACH",
     "Draft",
-    "Revision",
+    "Edit",
     "drop_objects",
     "parse_latest",
     "parsed",
@@ -30,8 +30,10 @@ CAN_NOT_REACH = "CanNotReach"
 
 
 @dataclass(frozen=True)
-class Revision:
-    """The revised problem text, what changed, and why (the notes go into the episode record).
+class Edit:
+    """What the rules reviser did to the problem: the revised text, the facts added and removed,
+    and why (the notes go into the episode record). Not a proposer's answer: `RulesInterpreter`
+    makes its `Proposal` from it; `changed`, `added` and `removed` are for the reviser's callers.
 
     `error` is set when no usable problem could be produced; `infeasible` when the problem is
     fine but the task cannot be done as instructed (e.g. the object does not fit the location
@@ -59,12 +61,12 @@ class Draft:
     error: str | None = None
     infeasible: str | None = None
 
-    def done(self) -> Revision:
+    def done(self) -> Edit:
         """The finished revision; says so when the problem is unchanged."""
         if not self.changed:
             self.notes.append("the revised problem is identical to the previous one")
-        return Revision(self.text, tuple(self.added), tuple(self.removed), tuple(self.notes), self.changed,
-                        self.error, self.infeasible)
+        return Edit(self.text, tuple(self.added), tuple(self.removed), tuple(self.notes), self.changed,
+                    self.error, self.infeasible)
 
 
 def parsed(text: str, domain: Domain) -> Problem | None:
