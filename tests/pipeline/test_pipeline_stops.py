@@ -36,43 +36,38 @@ def test_a_revision_that_changes_nothing_stops_with_no_progress():
 
 
 def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
-    """The loop on plain callables, with the real rules reviser: serving fails; blaming the bowl
+    """The loop on a plain callable, with the real rules reviser: serving fails; blaming the bowl
     makes the problem unsolvable, so the reviser withdraws that fact (the initial problem again)
     and then blames the cutting board, which works. The loop must let it get there."""
-    from vilain_tamp.interpreter.base import History, Observation
     from vilain_tamp.contract.feedback import Feedback
-    from vilain_tamp.pipeline.run import _attempt, _corrective_loop, _problem_key
+    from vilain_tamp.interpreter.base import Observation
+    from vilain_tamp.interpreter.corrective import corrective_loop
+    from vilain_tamp.pipeline.run import proposal_key
     from vilain_tamp.symbolic.problem import parse_problem
     from vilain_tamp.tamp.solve import TampResult
 
     problem = load_problem("slice_and_serve", 1)
     interpreter = RulesInterpreter(DOMAIN, KNOWLEDGE)
     initial = interpreter.initial(problem.instruction, Observation(scene=problem.scene()), None)
-    history = History()
 
-    def revise(feedback):
-        nonlocal history
-        revised = interpreter.revise(initial.context, feedback, history)
-        history = history.appended(revised, feedback)
-        return revised
+    def facts(proposal):
+        return {str(atom) for atom in parse_problem(proposal.problem_text, DOMAIN).problem.init}
 
-    def facts(interpretation):
-        return {str(atom) for atom in parse_problem(interpretation.problem_text, DOMAIN).problem.init}
-
-    def realise(interpretation):
-        if "(CanNotReach a_bot cucumber bowl)" in facts(interpretation):
+    def realise(proposal):
+        if "(CanNotReach a_bot cucumber bowl)" in facts(proposal):
             return TampResult(False, [], [], Feedback("task_planner", "unsolvable", "", "", "no plan"), {})
-        if "(CanNotReach a_bot cucumber cutting_board)" in facts(interpretation):
+        if "(CanNotReach a_bot cucumber cutting_board)" in facts(proposal):
             return TampResult(True, [], [], None, {})
         serve = Feedback("motion", "motion_failure", "", "", "serving failed", failed_step=7, failed_action="serve_food",
                          robot="a_bot", objects=("cucumber", "cutting_board", "bowl"), reason="no_ik",
                          details={"step_robot": "a_bot"})
         return TampResult(False, [], [], serve, {})
 
-    attempts, result, _, stop = _corrective_loop(initial, revise, realise, _attempt, 4, None, key=_problem_key(DOMAIN))
-    assert result.success and stop is None
-    assert attempts[2].problem_text == attempts[0].problem_text  # back at the start, not planned again
-    assert attempts[2].stats["reused_attempt"] == 0
+    loop = corrective_loop(interpreter, initial.context, initial, realise, 4, key=proposal_key(DOMAIN))
+    assert loop.result.success and loop.stop is None
+    rounds = loop.rounds
+    assert rounds[2].proposal.problem_text == rounds[0].proposal.problem_text  # back at the start, not planned again
+    assert rounds[2].reused == 0 and rounds[3].reused is None
 
 
 def test_an_infeasible_instruction_stops_after_the_first_failure():

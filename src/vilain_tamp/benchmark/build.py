@@ -19,8 +19,10 @@ from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.grounding import ground_truth_problem
-from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.interpreter.base import Observation, Proposal
+from vilain_tamp.interpreter.corrective import Policy, corrective_loop
+from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene, dumps, parse
 
@@ -47,25 +49,33 @@ def ground_truth(spec: ProblemSpec, scene: Scene, robots: tuple[str, ...] | None
     return ground_truth_problem(scene, goal_literals(spec.goal), name=name, robots=robots)
 
 
+def _motion_feedback(feedback: Feedback) -> bool:
+    return feedback.source == "motion"
+
+
+#: a ground truth is corrected for what the motion level refuses, and only for that; every
+#: revision is planned (a problem is built once, not in a hurry) until one changes nothing
+GROUND_TRUTH = Policy("ground_truth", reuse_results=False, max_returns=None, same_failure_limit=None,
+                      revises=_motion_feedback)
+
+
 def verify(domain, problem: Problem, scene: Scene, instruction: str, max_cp: int = 3,
            budget: TampBudget | None = None) -> tuple[TampResult, list[str]]:
     """Is there a verified plan for the problem as posed? TAMP on the ground truth, then, if the
-    motion level refuses it, up to `max_cp` corrections by the rules reviser (a problem whose
-    ground truth needs a correction is a trap, not an error). Returns the last result and the
-    failure kinds that needed correcting. `budget`: each TAMP call's (default: TampBudget's)."""
+    motion level refuses it, up to `max_cp` corrections by the rules reviser, in the corrective
+    loop under the `GROUND_TRUTH` policy (a problem whose ground truth needs a correction is a
+    trap, not an error). Returns the last result and the failure kinds that needed correcting.
+    `budget`: each TAMP call's (default: TampBudget's)."""
     budget = budget or TampBudget()
     text = write_problem(problem)
-    history = History()
-    result = solve(domain, text, scene, budget)
-    corrections: list[str] = []
-    while not result.success and len(corrections) < max_cp and result.feedback and result.feedback.source == "motion":
-        revision = revise_problem(text, result.feedback, history, domain, instruction=instruction)
-        if not revision.changed or revision.infeasible:
-            break
-        corrections.append(result.feedback.reason or result.feedback.kind)
-        history = history.appended(revision.problem_text, result.feedback)
-        result = solve(domain, revision.problem_text, scene, budget)
-    return result, corrections
+    rules = RulesInterpreter(domain)
+    context = rules.resume(instruction, Observation(), None, text)  # motion feedback needs no scene names
+    loop = corrective_loop(rules, context, Proposal(problem_text=text),
+                           lambda proposal: solve(domain, proposal.problem_text or "", scene, budget), max_cp,
+                           policy=GROUND_TRUTH, key=lambda proposal: proposal.problem_text)
+    corrections = [done.result.feedback.reason or done.result.feedback.kind
+                   for done in loop.rounds[:-1] if done.result.feedback is not None]
+    return loop.result, corrections
 
 
 def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:

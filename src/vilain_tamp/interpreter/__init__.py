@@ -2,18 +2,20 @@
 
 A `Proposer` (base.py) has Algorithm 1's two operations: `initial` (ViLaIn-INITIAL) and `revise`
 (ViLaIn-REVISE), each answering a `Proposal` (a problem text or a plan) given the `History` of
-earlier rounds. The problem
-proposers are `Interpreter`s: `RulesInterpreter` does both without a model (an instruction grammar
-and a rules reviser, for offline runs and tests); `ViLaInInterpreter` asks a vision-language model
-through the three estimators (`estimators/`) and the `Reviser`. `BaselinePlanner` is the
-VLM-as-a-planner baseline, which proposes the action sequence itself. Names are imported on first
-use, so `import vilain_tamp.interpreter` loads no model client.
+earlier rounds; `corrective_loop` (corrective.py) is Algorithm 1's loop over a proposer, under a
+`Policy` that says when to stop early. The problem proposers are `Interpreter`s:
+`RulesInterpreter` does both without a model (an instruction grammar and a rules reviser, for
+offline runs and tests); `ViLaInInterpreter` asks a vision-language model through the three
+estimators (`estimators/`) and the `Reviser`. `BaselinePlanner` is the VLM-as-a-planner baseline,
+which proposes the action sequence itself. Names are imported on first use, so
+`import vilain_tamp.interpreter` loads no model client.
 """
 
 from vilain_tamp import _lazy_exports
 
 _EXPORTS = {
     **{name: ".base" for name in ("EpisodeContext", "History", "Interpreter", "Observation", "Proposal", "Proposer")},
+    **{name: ".corrective" for name in ("STOP_EARLY", "Correction", "Policy", "Round", "corrective_loop")},
     "RulesInterpreter": ".rules",
     "ViLaInInterpreter": ".vilain",
     "Reviser": ".reviser",

@@ -1,7 +1,8 @@
-"""Algorithm 1 (ViLaIn-TAMP planning): initial problem, TAMP, then up to N_CP,max revisions.
+"""Algorithm 1 (ViLaIn-TAMP planning) as an episode: the first proposal, TAMP, then up to N_CP,max revisions.
 
-The baseline (VLM-as-a-planner) runs the same loop on action sequences instead of problems.
-A model call that fails (`ModelError`) ends the episode with the outcome `model_unavailable`: the
+`run_episode` runs any proposer through the one corrective loop (`interpreter/corrective.py`): a
+problem proposal goes to TAMP, a plan proposal (the VLM-as-a-planner baseline's) to the motion
+level, and every round becomes an `Attempt` of the record. A model call that fails (`ModelError`) ends the episode with the outcome `model_unavailable`: the
 attempts before it are kept, a last attempt holds the calls of the failed interpretation, its
 time and feedback from the source "model", and `stop` says which request failed and why.
 """
@@ -12,7 +13,8 @@ import time
 from typing import Any, Callable
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import History, Interpreter, Observation, Proposal
+from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Observation, Proposal, Proposer
+from vilain_tamp.interpreter.corrective import STOP_EARLY, Policy, Round, corrective_loop
 from vilain_tamp.models.base import ModelError
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.feedback import with_perceived
@@ -34,22 +36,23 @@ from vilain_tamp.world.scene import to_dict as scene_to_dict
 Progress = Callable[[Attempt], None]
 
 
-def _interpreter_feedback(interpretation: Proposal) -> Feedback:
+def _interpreter_feedback(proposal: Proposal) -> Feedback:
     """An interpreter that could not produce a problem reports it as task-planner feedback."""
     return Feedback(
         source="task_planner",
         kind="invalid_problem",
-        summary=f"The interpreter produced no usable problem: {interpretation.error}",
+        summary=f"The interpreter produced no usable problem: {proposal.error}",
         trace="",
-        message=f"Task planning has failed: no valid PDDL problem was produced ({interpretation.error}).",
-        details={"issues": [], "interpreter_error": interpretation.error},
+        message=f"Task planning has failed: no valid PDDL problem was produced ({proposal.error}).",
+        details={"issues": [], "interpreter_error": proposal.error},
     )
 
 
-def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
-          interpretation: Proposal) -> TampResult:
-    if interpretation.error and not text.strip():
-        fb = _interpreter_feedback(interpretation)
+def _tamp(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBudget,
+          cache: KitchenCache) -> TampResult:
+    text = proposal.problem_text or ""
+    if proposal.error and not text.strip():
+        fb = _interpreter_feedback(proposal)
         return TampResult(False, [], [], fb, {"task_planning_s": 0.0, "motion_planning_s": 0.0, "tp_attempts": 1, "mp_attempts": 0})
     if spec.planning is None:
         return solve(domain, text, spec.scene, budget, cache=cache)
@@ -58,34 +61,16 @@ def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cach
     return result
 
 
-def _attempt(index: int, interpretation: Proposal, result: TampResult) -> Attempt:
-    return Attempt(
-        index=index,
-        problem_text=interpretation.problem_text,
-        plan=[str(s) for s in result.plan],
-        success=result.success,
-        feedback=result.feedback.to_dict() if result.feedback else None,
-        notes=list(interpretation.notes),
-        interpreter_error=interpretation.error,
-        model_calls=list(interpretation.model_calls),
-        time={
-            "model_s": round(interpretation.model_time_s, 6),
-            "task_planning_s": float(result.stats.get("task_planning_s", 0.0)),
-            "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0)),
-        },
-        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
-    )
-
-
 def _defaults(domain, knowledge, budget, cache, seed):
     return (domain or load_domain(), knowledge or load_knowledge(), budget or TampBudget(seed=seed),
             cache or KitchenCache())
 
 
 def run_episode(
-    interpreter: Interpreter,
+    proposer: Proposer,
     spec: EpisodeSpec,
     *,
+    method: str = "vilain-tamp",
     max_cp: int = 3,
     seed: int = 0,
     budget: TampBudget | None = None,
@@ -95,141 +80,104 @@ def run_episode(
     progress: Progress | None = None,
     cache: KitchenCache | None = None,
     perceive: Callable[[Any], EpisodeSpec] | None = None,
+    policy: Policy = STOP_EARLY,
 ) -> EpisodeRecord:
     """Run Algorithm 1 for one instruction in one scene and return the episode record.
 
-    `perceive`, given the boxes the interpreter detected (`EpisodeContext.data["boxes"]`), returns
-    the spec planning on the poses perceived from them (`--poses perceived` with a model)."""
+    The proposer's problems go to TAMP, its plans (the baseline's) to the motion level; `method`
+    names the method in the record. `perceive`, given the boxes the interpreter detected
+    (`EpisodeContext.data["boxes"]`), returns the spec planning on the poses perceived from them
+    (`--poses perceived` with a model). `policy` says when corrective planning stops early."""
     domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
 
     try:
-        initial = interpreter.initial(spec.instruction, observation, knowledge)
+        initial = proposer.initial(spec.instruction, observation, knowledge)  # ViLaIn-INITIAL
     except ModelError as error:
-        return _unavailable_at_start(interpreter.name, "vilain-tamp", spec, error, max_cp, seed, began, domain, progress)
-    history = History()
-    # the episode's context from INITIAL (an interpreter that sets none gets the default one)
-    context = initial.context or interpreter.resume(spec.instruction, observation, knowledge, initial.problem_text)
+        return _unavailable_at_start(proposer.name, method, spec, error, max_cp, seed, began, domain, progress)
+    context = _context(proposer, initial, spec.instruction, observation, knowledge)
     if perceive is not None and context.data.get("boxes"):  # plan where the model saw the objects
         spec = perceive(context.data["boxes"])
+    attempts: list[Attempt] = []
 
-    def revise(feedback: Feedback) -> Proposal:
-        nonlocal history
-        revised = interpreter.revise(context, feedback, history)
-        history = history.appended(revised, feedback)  # H_P and H_E of Algorithm 1
-        return revised
-
-    def tamp(interpretation: Proposal) -> TampResult:
-        return _tamp(domain, interpretation.problem_text, spec, budget, cache, interpretation)
-
-    attempts, result, last, stop = _corrective_loop(initial, revise, tamp, _attempt, max_cp, progress,
-                                                    key=_problem_key(domain))
-    return _with_solution(_finish(interpreter.name, "vilain-tamp", spec, attempts, result, max_cp, seed, began, domain,
-                                  final_problem_text=last.problem_text, stop=stop), result, spec, cache)
-
-
-def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Callable[[Any], TampResult],
-                     record: Callable[[int, Any, TampResult], Attempt], max_cp: int,
-                     progress: Progress | None, key: Callable[[Any], Any] | None = None,
-                     ) -> tuple[list[Attempt], TampResult, Any, dict[str, Any] | None]:
-    """Algorithm 1's loop: realise a proposal; while it fails and rounds remain, revise and retry.
-
-    A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care. A
-    revision that brings back a proposal already tried is not planned again: its earlier result
-    is the round's answer (a reviser may withdraw a fact and try the next one from there). The
-    loop stops early, with the reason as data, when retrying cannot help: the interpreter says
-    the task is infeasible as instructed; a revision changes nothing, or brings the same proposal
-    back a second time; or three attempts in a row fail at the same step for the same cause
-    (`no_progress`). `key` makes proposals comparable (None: never compared).
-    """
-    proposal = first
-    result = realise(proposal)
-    attempts = [record(0, proposal, result)]
-    tried: dict[Any, tuple[int, TampResult]] = {}
-    returns: dict[Any, int] = {}
-
-    def remember(index: int, candidate: Any, outcome: TampResult) -> None:
-        k = _key(key, candidate)
-        if k is not None:
-            tried.setdefault(k, (index, outcome))
-
-    remember(0, proposal, result)
-    stop: dict[str, Any] | None = None
-    if progress:
-        progress(attempts[-1])
-    while not result.success and len(attempts) - 1 < max_cp:
-        assert result.feedback is not None  # every failed TAMP call carries feedback
-        try:
-            revised = revise(result.feedback)
-        except ModelError as error:  # no revision can fix an endpoint: the episode ends here
-            stop = model_unavailable_stop(error, len(attempts) - 1)
-            attempts.append(_unavailable_attempt(len(attempts), error))
-            if progress:
-                progress(attempts[-1])
-            break
-        infeasible = getattr(revised, "infeasible", None)
-        k = _key(key, revised)
-        if infeasible:  # the interpreter says retrying cannot help
-            stop = {"kind": "infeasible", "message": infeasible, "after_attempt": len(attempts) - 1}
-        elif k is not None and k == _key(key, proposal):
-            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": "the revision changes nothing"}
-        elif k is not None and k in tried and returns.get(k, 0) >= 1:
-            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": f"the revision brings back the proposal of attempt {tried[k][0]} a second time"}
-        if stop is not None:
-            attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {stop['message']}"])
-            break
-        proposal = revised
-        if k is not None and k in tried:  # seen before: its answer is known, no need to plan it again
-            returns[k] = returns.get(k, 0) + 1
-            earlier, result = tried[k]
-            attempt = record(len(attempts), proposal, result)
-            attempt.notes.append(f"the same proposal as attempt {earlier}: its result is reused, not planned again")
-            attempt.stats = {**attempt.stats, "tp_attempts": 0, "mp_attempts": 0, "reused_attempt": earlier}
-            attempt.time = {**attempt.time, "task_planning_s": 0.0, "motion_planning_s": 0.0}
-        else:
-            result = realise(proposal)
-            attempt = record(len(attempts), proposal, result)
-            remember(len(attempts), proposal, result)
-        attempts.append(attempt)
+    def record(done: Round[TampResult]) -> None:
+        attempts.append(_attempt(done))
         if progress:
             progress(attempts[-1])
-        causes = [_cause(Feedback.from_dict(a.feedback)) if a.feedback else None for a in attempts[-3:]]
-        if not result.success and len(causes) == 3 and causes[0] is not None and len(set(causes)) == 1:
-            cause = causes[0]
-            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": f"three attempts in a row failed at '{cause[0]}' for the same reason "
-                               f"({cause[1]}{', ' + ' - '.join(cause[2]) if cause[2] else ''})"}
-            attempts[-1].notes.append(f"corrective planning stopped: {stop['message']}")
-            break
-    return attempts, result, proposal, stop
+
+    loop = corrective_loop(proposer, context, initial, lambda proposal: _realise(domain, proposal, spec, budget, cache),
+                           max_cp, policy=policy, key=proposal_key(domain), on_round=record)
+    attempts[-1].notes.extend(loop.closing_notes)
+    stop = loop.stop
+    if loop.error is not None:  # a failed model call: the attempt it ended holds its calls
+        stop = model_unavailable_stop(loop.error, len(attempts) - 1)
+        attempts.append(_unavailable_attempt(len(attempts), loop.error))
+        if progress:
+            progress(attempts[-1])
+    return _with_solution(_finish(proposer.name, method, spec, attempts, loop.result, max_cp, seed, began, domain,
+                                  final_problem_text=loop.proposal.problem_text, stop=stop), loop.result, spec, cache)
 
 
-def _key(key: Callable[[Any], Any] | None, proposal: Any) -> Any:
-    """The proposal's comparison key; None (never equal to another) for a proposal that carries
-    an error, since two failures to produce anything are not the same answer."""
-    if key is None or getattr(proposal, "error", None):
-        return None
-    return key(proposal)
+def run_baseline_episode(planner: Proposer, spec: EpisodeSpec, **options: Any) -> EpisodeRecord:
+    """The VLM-as-a-planner baseline: `run_episode` with a plan proposer, recorded as method "baseline"."""
+    return run_episode(planner, spec, method="baseline", **options)
 
 
-def _cause(feedback: Feedback | None) -> tuple[str, str, tuple[str, ...]] | None:
-    """What a motion failure is: the failed step, the reason and the pair (None for other feedback)."""
-    if feedback is None or feedback.source != "motion" or feedback.failed_action is None:
-        return None
-    robot = feedback.details.get("step_robot") or feedback.robot or ""
-    step = " ".join([feedback.failed_action, str(robot), *feedback.objects])
-    return step, str(feedback.reason), tuple(feedback.collision or ())
+def _context(proposer: Proposer, initial: Proposal, instruction: str, observation: Observation,
+             knowledge: DomainKnowledge) -> EpisodeContext:
+    """The episode's context from INITIAL (a proposer that sets none gets the default one)."""
+    if initial.context is not None:
+        return initial.context
+    if isinstance(proposer, Interpreter):
+        return proposer.resume(instruction, observation, knowledge, initial.problem_text or "")
+    return EpisodeContext(instruction, observation, knowledge, initial.problem_text or "")
 
 
-def _problem_key(domain: Domain) -> Callable[[Any], Any]:
-    """Proposals (interpretations) compared by their problem's objects, facts and goal."""
-    def key(interpretation: Any) -> Any:
-        parsed = parse_problem(interpretation.problem_text, domain)
+def _realise(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBudget,
+             cache: KitchenCache) -> TampResult:
+    """TAMP on a problem proposal; the motion level on a plan proposal."""
+    if proposal.plan is not None:
+        return _realise_plan(proposal, spec, budget, cache)
+    return _tamp(domain, proposal, spec, budget, cache)
+
+
+def _attempt(done: Round[TampResult]) -> Attempt:
+    """The record of one round: the proposal, what realising it gave, and what it cost."""
+    proposal, result = done.proposal, done.result
+    problem = proposal.problem_text is not None
+    attempt = Attempt(
+        index=done.index,
+        problem_text=proposal.problem_text or "",
+        plan=[str(s) for s in (result.plan if problem else proposal.plan or ())],
+        success=result.success,
+        feedback=result.feedback.to_dict() if result.feedback else None,
+        notes=list(proposal.notes),
+        interpreter_error=proposal.error,
+        model_calls=list(proposal.model_calls),
+        time={
+            "model_s": round(proposal.model_time_s, 6),
+            "task_planning_s": float(result.stats.get("task_planning_s", 0.0)) if problem else 0.0,
+            "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0)),
+        },
+        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
+    )
+    if done.reused is not None:  # seen before: its answer is known, it was not planned again
+        attempt.notes.append(f"the same proposal as attempt {done.reused}: its result is reused, not planned again")
+        attempt.stats = {**attempt.stats, "tp_attempts": 0, "mp_attempts": 0, "reused_attempt": done.reused}
+        attempt.time = {**attempt.time, "task_planning_s": 0.0, "motion_planning_s": 0.0}
+    return attempt
+
+
+def proposal_key(domain: Domain) -> Callable[[Proposal], Any]:
+    """Proposals compared by their problem's objects, facts and goal, or by their plan's steps."""
+    def key(proposal: Proposal) -> Any:
+        if proposal.plan is not None:
+            return tuple((s.action, tuple(s.args)) for s in proposal.plan)
+        text = proposal.problem_text or ""
+        parsed = parse_problem(text, domain)
         if parsed.problem is None:
-            return ("text", interpretation.problem_text)
+            return ("text", text)
         p = parsed.problem
         return (frozenset(p.objects.items()), frozenset(p.init), frozenset(map(str, p.goal)))
     return key
@@ -315,43 +263,6 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
     )
 
 
-def run_baseline_episode(
-    planner: Any,
-    spec: EpisodeSpec,
-    *,
-    max_cp: int = 3,
-    seed: int = 0,
-    budget: TampBudget | None = None,
-    domain: Domain | None = None,
-    knowledge: DomainKnowledge | None = None,
-    image_png: bytes | None = None,
-    progress: Progress | None = None,
-    cache: KitchenCache | None = None,
-) -> EpisodeRecord:
-    """The VLM-as-a-planner baseline in the same corrective loop: plans in, motion feedback out."""
-    domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
-    began = time.perf_counter()
-    observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
-    try:
-        initial = planner.initial(spec.instruction, observation, knowledge)
-    except ModelError as error:
-        return _unavailable_at_start(getattr(planner, "name", "baseline"), "baseline", spec, error, max_cp, seed, began,
-                                     domain, progress)
-    history = History()
-
-    def revise(feedback: Feedback) -> Any:
-        nonlocal history
-        revised = planner.revise(initial.context, feedback, history)
-        history = history.appended(revised, feedback)
-        return revised
-
-    attempts, result, _, stop = _corrective_loop(initial, revise, lambda p: _realise(p, spec, budget, cache),
-                                                 _plan_attempt, max_cp, progress,
-                                                 key=lambda p: tuple((s.action, tuple(s.args)) for s in p.plan))
-    return _with_solution(_finish(getattr(planner, "name", "baseline"), "baseline", spec, attempts, result, max_cp,
-                                  seed, began, domain, final_problem_text=None, stop=stop), result, spec, cache)
-
-
 def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec, cache: KitchenCache) -> EpisodeRecord:
     """The record holding its verified solution's trajectories (written beside it by `write`)."""
     if record.plan_found and result.trajectories:
@@ -362,12 +273,12 @@ def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec,
     return record
 
 
-def _realise(proposal: Any, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache) -> TampResult:
+def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache) -> TampResult:
     if proposal.error and not proposal.plan:
         fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
         return TampResult(False, [], [], fb, {"tp_attempts": 0, "mp_attempts": 0})
-    steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.plan]
+    steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.plan or ()]
     if spec.planning is None:
         return realise_plan(steps, spec.scene, budget, cache=cache)
     result = realise_plan(steps, spec.planning.scene, budget, cache=cache)
@@ -375,20 +286,4 @@ def _realise(proposal: Any, spec: EpisodeSpec, budget: TampBudget, cache: Kitche
     return result
 
 
-def _plan_attempt(index: int, proposal: Any, result: TampResult) -> Attempt:
-    return Attempt(
-        index=index,
-        problem_text="",
-        plan=[str(s) for s in proposal.plan],
-        success=result.success,
-        feedback=result.feedback.to_dict() if result.feedback else None,
-        notes=list(getattr(proposal, "notes", [])),
-        interpreter_error=getattr(proposal, "error", None),
-        model_calls=list(getattr(proposal, "model_calls", [])),
-        time={"model_s": round(getattr(proposal, "model_time_s", 0.0), 6), "task_planning_s": 0.0,
-              "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0))},
-        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
-    )
-
-
-__all__ = ["run_episode", "run_baseline_episode", "InputError"]
+__all__ = ["run_episode", "run_baseline_episode", "proposal_key", "InputError"]
