@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any, ClassVar, Sequence
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.environment_probe import current_environment
@@ -54,6 +54,17 @@ class Attempt:
     stats: dict[str, Any] = field(default_factory=dict)
 
 
+    @classmethod
+    def unplanned(cls, index: int, feedback: dict[str, Any], error: str, *,
+                  model_calls: Sequence[dict[str, Any]] = (), model_s: float = 0.0) -> "Attempt":
+        """An attempt that never reached the planner: no problem or plan, only why (`feedback`,
+        `error`) and what the proposer spent on the way."""
+        return cls(index=index, problem_text="", plan=[], success=False, feedback=feedback, interpreter_error=error,
+                   model_calls=list(model_calls),
+                   time={"model_s": round(model_s, 6), "task_planning_s": 0.0, "motion_planning_s": 0.0},
+                   stats={"tp_attempts": 0, "mp_attempts": 0})
+
+
 @dataclass
 class EpisodeRecord:
     """The whole episode."""
@@ -91,6 +102,49 @@ class EpisodeRecord:
     #: the verified solution's trajectories document (pipeline/solution.py), in memory only: `write`
     #: puts it in the sidecar file and names that file in `trajectories_file`
     solution: ClassVar[dict[str, Any] | None] = None
+
+    @classmethod
+    def from_attempts(cls, spec: EpisodeSpec, attempts: list[Attempt], *, interpreter: str, method: str, max_cp: int,
+                      seed: int, failure_mode: str | None, plan: Sequence[str] | None = None,
+                      goal_reached: bool | None = None, total_s: float = 0.0, scene: dict[str, Any] | None = None,
+                      ground_truth_check: dict[str, Any] | None = None, problem_quality: dict[str, Any] | None = None,
+                      error: str | None = None, stop: dict[str, Any] | None = None) -> "EpisodeRecord":
+        """The record of an episode from its inputs and its attempts: the one place a record is made.
+
+        `plan` is the verified plan (None: none was found); success is a verified plan that does not
+        miss the ground-truth goal (`goal_reached`, None when there is no ground truth to judge by).
+        #TP, #MP and the times are summed from the attempts; `total_s` is the episode's wall time."""
+        plan_found = plan is not None
+
+        def total(key: str) -> float:
+            return round(sum((a.time[key] for a in attempts), 0.0), 6)
+
+        return cls(
+            instruction=spec.instruction,
+            interpreter=interpreter,
+            method=method,
+            max_cp=max_cp,
+            seed=seed,
+            success=plan_found and (goal_reached is not False),
+            plan_found=plan_found,
+            goal_reached_on_ground_truth=goal_reached,
+            plan=list(plan) if plan is not None else [],
+            attempts=attempts,
+            tp_attempts=sum(int(a.stats.get("tp_attempts", 0)) for a in attempts),
+            mp_attempts=sum(int(a.stats.get("mp_attempts", 0)) for a in attempts),
+            time={"total_s": round(total_s, 6), "model_s": total("model_s"), "task_planning_s": total("task_planning_s"),
+                  "motion_planning_s": total("motion_planning_s")},
+            task=spec.task,
+            problem_id=spec.problem_id,
+            robots=list(spec.robots) if spec.robots else None,
+            scene_source=spec.scene_source,
+            scene=scene,
+            ground_truth_check=ground_truth_check,
+            problem_quality=problem_quality,
+            failure_mode=failure_mode,
+            error=error,
+            stop=stop,
+        )
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)

@@ -204,24 +204,11 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
     feedback = Feedback(source="interpreter", kind="error", summary="", trace="",
                         message=f"The interpreter could not read the instruction, so no problem was written: {message}",
                         reason="unread_instruction").to_dict()
-    attempt = Attempt(index=0, problem_text="", plan=[], success=False, feedback=feedback, interpreter_error=message,
-                      time={"model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
-                      stats={"tp_attempts": 0, "mp_attempts": 0})
-    return EpisodeRecord(
-        instruction=spec.instruction, interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
-        seed=seed, success=False, plan_found=False, goal_reached_on_ground_truth=None, plan=[], attempts=[attempt],
-        tp_attempts=0, mp_attempts=0, time={"total_s": 0.0, "model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
-        task=spec.task, problem_id=spec.problem_id, robots=list(spec.robots) if spec.robots else None,
-        scene_source=spec.scene_source, failure_mode="task_planning", error=message,
-    )
+    return EpisodeRecord.from_attempts(spec, [Attempt.unplanned(0, feedback, message)], interpreter=settings.interpreter, method=settings.method,
+                                       max_cp=max_cp, seed=seed, failure_mode="task_planning", error=message)
 
 
 def _errored(settings: MethodSettings, spec: EpisodeSpec, max_cp: int, seed: int, message: str) -> EpisodeRecord:
-    return EpisodeRecord(
-        instruction=spec.instruction, interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
-        seed=seed, success=False, plan_found=False, goal_reached_on_ground_truth=None, plan=[], attempts=[],
-        tp_attempts=0, mp_attempts=0, time={"total_s": 0.0, "model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
-        task=spec.task, problem_id=spec.problem_id, robots=list(spec.robots) if spec.robots else None,
-        scene_source=spec.scene_source, failure_mode=MODEL_UNAVAILABLE, error=message,
-        stop={"kind": MODEL_UNAVAILABLE, "message": message, "after_attempt": -1},
-    )
+    return EpisodeRecord.from_attempts(spec, [], interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
+                                       seed=seed, failure_mode=MODEL_UNAVAILABLE, error=message,
+                                       stop={"kind": MODEL_UNAVAILABLE, "message": message, "after_attempt": -1})

@@ -185,19 +185,9 @@ def proposal_key(domain: Domain) -> Callable[[Proposal], Any]:
 
 def _unavailable_attempt(index: int, error: ModelError) -> Attempt:
     """The attempt a failed model call ended: its calls and time, no problem, feedback from "model"."""
-    return Attempt(
-        index=index,
-        problem_text="",
-        plan=[],
-        success=False,
-        feedback=model_unavailable_feedback(error),
-        notes=[],  # the feedback says it
-        interpreter_error=str(error),
-        model_calls=list(getattr(error, "model_calls", None) or []),
-        time={"model_s": round(float(getattr(error, "model_time_s", 0.0) or 0.0), 6), "task_planning_s": 0.0,
-              "motion_planning_s": 0.0},
-        stats={"tp_attempts": 0, "mp_attempts": 0},
-    )
+    return Attempt.unplanned(index, model_unavailable_feedback(error), str(error),
+                             model_calls=getattr(error, "model_calls", None) or [],
+                             model_s=float(getattr(error, "model_time_s", 0.0) or 0.0))
 
 
 def _unavailable_at_start(interpreter_name: str, method: str, spec: EpisodeSpec, error: ModelError, max_cp: int,
@@ -226,41 +216,16 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
             if parsed.problem is not None:
                 steps = result.plan if plan_found else None
                 quality = compare_problems(parsed.problem, spec.ground_truth, steps, domain).to_dict()
-    success = plan_found and (goal_reached is not False)
-    times = {
-        "total_s": round(time.perf_counter() - began, 6),
-        "model_s": round(sum(a.time["model_s"] for a in attempts), 6),
-        "task_planning_s": round(sum(a.time["task_planning_s"] for a in attempts), 6),
-        "motion_planning_s": round(sum(a.time["motion_planning_s"] for a in attempts), 6),
-    }
-    last_feedback = attempts[-1].feedback
     unavailable = stop is not None and stop.get("kind") == MODEL_UNAVAILABLE
-    return EpisodeRecord(
-        instruction=spec.instruction,
-        interpreter=interpreter_name,
-        method=method,
-        max_cp=max_cp,
-        seed=seed,
-        success=success,
-        plan_found=plan_found,
-        goal_reached_on_ground_truth=goal_reached,
-        plan=[str(s) for s in result.plan] if plan_found else [],
-        attempts=attempts,
-        tp_attempts=sum(int(a.stats.get("tp_attempts", 0)) for a in attempts),
-        mp_attempts=sum(int(a.stats.get("mp_attempts", 0)) for a in attempts),
-        time=times,
-        task=spec.task,
-        problem_id=spec.problem_id,
-        robots=list(spec.robots) if spec.robots else None,
-        scene_source=spec.scene_source,
-        scene=scene_to_dict(spec.scene),
-        ground_truth_check=check,
-        problem_quality=quality,
-        failure_mode=MODEL_UNAVAILABLE if unavailable else classify_failure(success, plan_found, goal_reached,
-                                                                            last_feedback),
-        error=stop["message"] if unavailable else None,
-        stop=stop,
-    )
+    record = EpisodeRecord.from_attempts(
+        spec, attempts, interpreter=interpreter_name, method=method, max_cp=max_cp, seed=seed,
+        failure_mode=MODEL_UNAVAILABLE if unavailable else None,
+        plan=[str(s) for s in result.plan] if plan_found else None, goal_reached=goal_reached,
+        total_s=time.perf_counter() - began, scene=scene_to_dict(spec.scene), ground_truth_check=check,
+        problem_quality=quality, error=stop["message"] if unavailable else None, stop=stop)
+    if not unavailable:
+        record.failure_mode = classify_failure(record.success, plan_found, goal_reached, attempts[-1].feedback)
+    return record
 
 
 def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec, cache: KitchenCache) -> EpisodeRecord:
