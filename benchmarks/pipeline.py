@@ -12,7 +12,6 @@ from collections import defaultdict
 
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.contract.environment_probe import current_environment
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 
@@ -23,8 +22,7 @@ def main() -> None:
     times: list[float] = []
     needs_correction = []
     for problem in list_problems():
-        spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
-                           task=problem.task, problem_id=problem.number)
+        spec = problem.episode_spec()
         with_cp = run_with(MethodSettings(), spec, max_cp=3, seed=0)
         without = run_with(MethodSettings(), spec, max_cp=0, seed=0)
         results[(problem.task, 3)].append(with_cp.success)

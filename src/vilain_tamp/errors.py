@@ -9,8 +9,13 @@ from __future__ import annotations
 
 
 class InputError(Exception):
-    """Bad input: what was wrong, where, and what was expected, in one message."""
+    """Bad input: what was wrong, where, and what was expected, in one message.
 
-    def __init__(self, message: str, *, where: str | None = None) -> None:
+    `where` names a place in a file (a path, a JSON path); `argument` the parameter of the API
+    call that was wrong (the CLI names its flag instead: `message` is the text without it)."""
+
+    def __init__(self, message: str, *, where: str | None = None, argument: str | None = None) -> None:
         self.where = where
-        super().__init__(f"{where}: {message}" if where else message)
+        self.argument = argument
+        self.message = f"{where}: {message}" if where else message
+        super().__init__(f"{argument}: {self.message}" if argument else self.message)

@@ -4,7 +4,6 @@ import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.interpreter.rules import RulesInterpreter
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.run import run_episode
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge
@@ -15,8 +14,7 @@ KNOWLEDGE = load_knowledge()
 
 def _episode(task: str, number: int, max_cp: int):
     problem = load_problem(task, number)
-    spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(DOMAIN), problem.robots,
-                       task=task, problem_id=number)
+    spec = problem.episode_spec(domain=DOMAIN)
     return problem, run_episode(RulesInterpreter(DOMAIN, KNOWLEDGE), spec, max_cp=max_cp)
 
 

@@ -15,7 +15,6 @@ from pathlib import Path
 from tests.evaluation.conftest import run_eval
 from tests.support.openai_server import FakeOpenAIServer, RecordedRequest, Reply
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 PRICES = {"a": {"input": 1.0, "output": 2.0}, "b": {"input": 10.0, "output": 20.0}}
@@ -93,8 +92,7 @@ def test_two_models_three_samples_per_sample_cache_tokens_and_cost(tmp_path: Pat
                                   model_flags={"base_url": server.base_url, "model": "b", "temperature": 0.7,
                                                "top_p": 0.9})
         problem = load_problem("pick_and_place", 1)
-        spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
-                           task=problem.task, problem_id=problem.number, scene_source=problem.id)
+        spec = problem.episode_spec()
         again = run_with(settings, spec, max_cp=0, seed=2).to_dict()
         assert len(server.chat_requests) == len(sent)
     assert again["model_usage"]["cached_calls"] == again["model_usage"]["calls"] == recorded["model_usage"]["calls"]

@@ -45,8 +45,7 @@ def test_a_world_no_motion_plan_fits_is_an_execution_failure_in_three_levels(mov
 def test_the_observed_world_becomes_the_scene_of_a_corrective_round_whose_plan_executes(moved):
     planned, record = moved
     problem = load_problem("pick_and_place", 1)
-    spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
-                       task=problem.task, problem_id=problem.number, scene_source=problem.id)
+    spec = problem.episode_spec()
     first = run_with(MethodSettings(), spec, max_cp=3, seed=0)
     left = corrections_left(first, 3)
     assert left == 3 - (len(first.attempts) - 1)

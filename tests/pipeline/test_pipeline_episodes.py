@@ -8,13 +8,13 @@ import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.cli import main
-from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.episode import EpisodeRecord
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 
 def _spec(task, number):
     p = load_problem(task, number)
-    return EpisodeSpec(p.instruction, p.scene(), p.ground_truth(), p.robots, task=task, problem_id=number)
+    return p.episode_spec()
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.evaluation.result_line import ResultLine
 from vilain_tamp.evaluation.summary import summarize
-from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.episode import EpisodeRecord
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES, MODEL_UNAVAILABLE
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
@@ -35,7 +35,7 @@ def _offline(monkeypatch):
 @pytest.fixture(scope="module")
 def spec():
     p = load_problem("slice_and_serve", 1)
-    return EpisodeSpec(p.instruction, p.scene(), p.ground_truth(), p.robots, task=p.task, problem_id=p.number)
+    return p.episode_spec()
 
 
 def _line(record: EpisodeRecord, problem: int = 1) -> ResultLine:

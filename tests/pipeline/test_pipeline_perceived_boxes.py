@@ -11,7 +11,6 @@ import pytest
 
 from tests.support.openai_server import FakeOpenAIServer
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 INIT = "(:init (HandEmpty a_bot) (HandEmpty b_bot) (At apple tray) (isNotFree tray))"
@@ -28,7 +27,7 @@ def _offline(monkeypatch):
 def problem():
     p = load_problem("pick_and_place", 1)
     boxes = dict((label, box) for label, box in json.loads(p.boxes_path.read_text()))
-    spec = EpisodeSpec(p.instruction, p.scene(), p.ground_truth(), p.robots, task=p.task, problem_id=p.number)
+    spec = p.episode_spec()
     return spec, boxes
 
 

@@ -7,7 +7,6 @@ import pytest
 
 from tests.support.openai_server import FakeOpenAIServer
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 BOXES = json.dumps({"objects": [
@@ -32,7 +31,7 @@ REVISED = f"""(define (problem vilain_problem) (:domain cooking)
 @pytest.fixture
 def spec():
     p = load_problem("slice_and_serve", 1)
-    return EpisodeSpec(p.instruction, p.scene(), p.ground_truth(), p.robots, task=p.task, problem_id=p.number)
+    return p.episode_spec()
 
 
 @pytest.fixture(autouse=True)

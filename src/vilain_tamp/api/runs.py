@@ -103,13 +103,7 @@ def run_episode(
         spec = EpisodeSpec(instruction, the_scene, None, chosen, scene_source=source)
     else:
         bench = _benchmark_problem(problem, task, number, benchmark)
-        text = instruction or bench.instruction
-        if paraphrase is not None:
-            if not 1 <= paraphrase <= len(bench.paraphrases):
-                raise InputError(f"paraphrase: problem {bench.id} has paraphrases 1 to {len(bench.paraphrases)}")
-            text = bench.paraphrases[paraphrase - 1]
-        spec = EpisodeSpec(text, bench.scene(), bench.ground_truth(load_domain()), chosen or bench.robots,
-                           task=bench.task, problem_id=bench.number, scene_source=bench.id)
+        spec = bench.episode_spec(instruction, paraphrase=paraphrase, robots=chosen, domain=load_domain())
     settings = _method_settings(method, interpreter, icl, model, base_url, api_key_env, detector_model,
                                 detector_base_url, model_config, cache_dir, record, replay)
     settings.check()

@@ -12,7 +12,9 @@ import json
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Sequence
 
+from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.errors import InputError
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
@@ -111,6 +113,19 @@ class BenchmarkProblem:
         if parsed.problem is None:  # a broken benchmark file is our bug, not the user's input
             raise RuntimeError(f"ground truth of {self.id} does not parse: {parsed.issues[0].message}")
         return parsed.problem
+
+    def episode_spec(self, instruction: str | None = None, *, paraphrase: int | None = None,
+                     robots: Sequence[str] | None = None, domain=None) -> EpisodeSpec:
+        """The inputs of an episode on this problem: its scene, its ground truth (to judge by), its
+        arms unless `robots` names others, and its instruction, or `instruction`, or its
+        `paraphrase`-th paraphrase (from 1; InputError when it has no such paraphrase)."""
+        text = instruction or self.instruction
+        if paraphrase is not None:
+            if not 1 <= paraphrase <= len(self.paraphrases):
+                raise InputError(f"problem {self.id} has paraphrases 1 to {len(self.paraphrases)}", argument="paraphrase")
+            text = self.paraphrases[paraphrase - 1]
+        return EpisodeSpec(text, self.scene(), self.ground_truth(domain), tuple(robots) if robots else self.robots,
+                           task=self.task, problem_id=self.number, scene_source=self.id)
 
     def to_dict(self) -> dict:
         return {

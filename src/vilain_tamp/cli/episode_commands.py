@@ -128,14 +128,7 @@ def _spec(args: argparse.Namespace) -> tuple[EpisodeSpec, str]:
     if not args.task or args.problem is None:
         raise InputError("say what to solve: --task TASK --problem N, or --scene SCENE --instruction TEXT")
     problem = load_problem(args.task, args.problem, args.benchmark)
-    instruction = args.instruction or problem.instruction
-    if args.paraphrase is not None:
-        if not 1 <= args.paraphrase <= len(problem.paraphrases):
-            raise InputError(f"--paraphrase: problem {problem.id} has paraphrases 1 to {len(problem.paraphrases)}")
-        instruction = problem.paraphrases[args.paraphrase - 1]
-    spec = EpisodeSpec(instruction, problem.scene(), problem.ground_truth(), robots or problem.robots,
-                       task=problem.task, problem_id=problem.number, scene_source=problem.id)
-    return spec, problem.id
+    return problem.episode_spec(args.instruction, paraphrase=args.paraphrase, robots=robots), problem.id
 
 
 def _echo(instruction: str, limit: int = 200) -> str:
@@ -304,8 +297,7 @@ def run_demo(args: argparse.Namespace) -> int:
     from vilain_tamp.benchmark.dataset import load_problem
 
     problem = load_problem(DEMO_TASK, DEMO_PROBLEM)
-    spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
-                       task=problem.task, problem_id=problem.number, scene_source=problem.id)
+    spec = problem.episode_spec()
     print(f"vilain-tamp demo: {problem.id}: \"{problem.instruction}\" (rules interpreter, offline, N_CP,max = 3)")
     ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=WALL_CLOCK_LIMIT_S, motion_queries=MAX_QUERIES)
     record = _episode(ns, spec, MethodSettings(), args.out, verbose=True)

@@ -78,14 +78,11 @@ def _plan(args: argparse.Namespace):
     if not args.task or args.problem is None:
         raise InputError("say what to execute: EPISODE_DIR, or --task TASK --problem N")
     from vilain_tamp.benchmark.dataset import load_problem
-    from vilain_tamp.pipeline.episode import EpisodeSpec
     from vilain_tamp.pipeline.methods import MethodSettings, run_with
     from vilain_tamp.tamp.solve import TampBudget
 
     problem = load_problem(args.task, args.problem, args.benchmark)
-    spec = EpisodeSpec(problem.instruction, problem.scene(), problem.ground_truth(), problem.robots,
-                       task=problem.task, problem_id=problem.number, scene_source=problem.id)
-    record = run_with(MethodSettings(), spec, max_cp=3, seed=args.seed, budget=TampBudget(seed=args.seed))
+    record = run_with(MethodSettings(), problem.episode_spec(), max_cp=3, seed=args.seed, budget=TampBudget(seed=args.seed))
     return record if record.success else None, None, problem.id
 
 

@@ -1,6 +1,6 @@
 """The records every layer shares: failures, feedback and their kinds, as enums and dataclasses,
-and the environment fingerprint every record names (`environment_probe.current_environment()`
-collects this process's).
+the inputs of an episode (`EpisodeSpec`), and the environment fingerprint every record names
+(`environment_probe.current_environment()` collects this process's).
 
 `motion` writes failures and feedback, `tamp` adds the task planner's, `interpreter` reads them to
 revise a problem, `execution` adds its own, `pipeline` stores them. Keeping the vocabulary here,
@@ -9,12 +9,14 @@ nothing of vilain_tamp but `errors`.
 """
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
+from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.skills import ExecutionClass
 
 __all__ = [
     "EnvironmentFingerprint",
+    "EpisodeSpec",
     "ExecutionClass",
     "Failure",
     "FailureKind",

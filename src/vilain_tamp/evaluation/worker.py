@@ -22,7 +22,6 @@ from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.execution import executor as _executor  # noqa: F401  (warm import, for --execute)
 from vilain_tamp.interpreter import rules as _rules  # noqa: F401  (warm import)
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.interpreter.lexicon import InstructionError
 from vilain_tamp.pipeline.methods import run_with, unread_instruction
 from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
@@ -60,8 +59,7 @@ def run_job(job: EpisodeJob) -> JobOutcome:
     """Run one episode; an internal error comes back as data, so one bad episode stops nothing."""
     try:
         problem = load_problem(job.key.task, job.key.problem, job.benchmark)
-        spec = EpisodeSpec(job.instruction, problem.scene(), problem.ground_truth(), problem.robots,
-                           task=problem.task, problem_id=problem.number, scene_source=problem.id)
+        spec = problem.episode_spec(job.instruction)
         budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed, motion_queries=job.motion_queries)
         cache = KitchenCache()
         try:

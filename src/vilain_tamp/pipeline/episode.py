@@ -17,25 +17,12 @@ from pathlib import Path
 from typing import Any, ClassVar, Sequence
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
+from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.environment_probe import current_environment
 
 RECORD_VERSION = 1
 
-
-@dataclass(frozen=True)
-class EpisodeSpec:
-    """The inputs of one episode. `ground_truth` is only used to judge, never shown."""
-
-    instruction: str
-    scene: Any  # vilain_tamp.world.scene.Scene
-    ground_truth: Any | None = None  # vilain_tamp.symbolic.problem.Problem
-    robots: tuple[str, ...] | None = None
-    task: str | None = None
-    problem_id: int | None = None
-    scene_source: str | None = None  # where the scene came from (path or benchmark id)
-    #: the scene TAMP plans on when poses are perceived (a tamp.perceived_scene.PerceivedScene);
-    #: None: the true scene's poses. `scene` stays the truth, for the interpreter and judging
-    planning: Any | None = None
+__all__ = ["RECORD_VERSION", "Attempt", "EpisodeRecord", "EpisodeSpec"]
 
 
 @dataclass

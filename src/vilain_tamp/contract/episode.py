@@ -1,0 +1,28 @@
+"""The inputs of one episode: what who poses a problem (the benchmark, the API, the CLI) hands to
+who runs it (the pipeline). Plain data, typed loosely to keep the layers apart: the scene is a
+`world.scene.Scene`, the ground truth a `symbolic.problem.Problem`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["EpisodeSpec"]
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """The inputs of one episode. `ground_truth` is only used to judge, never shown.
+
+    A benchmark problem makes its own (`BenchmarkProblem.episode_spec`)."""
+
+    instruction: str
+    scene: Any  # vilain_tamp.world.scene.Scene
+    ground_truth: Any | None = None  # vilain_tamp.symbolic.problem.Problem
+    robots: tuple[str, ...] | None = None
+    task: str | None = None
+    problem_id: int | None = None
+    scene_source: str | None = None  # where the scene came from (path or benchmark id)
+    #: the scene TAMP plans on when poses are perceived (a tamp.perceived_scene.PerceivedScene);
+    #: None: the true scene's poses. `scene` stays the truth, for the interpreter and judging
+    planning: Any | None = None
