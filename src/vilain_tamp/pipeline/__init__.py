@@ -1,9 +1,11 @@
 """Algorithm 1 of the paper: interpret, plan, and correct from feedback, as an episode record.
 
-`run_episode(interpreter, spec, max_cp=...)` runs ViLaIn-TAMP (`run_baseline_episode` the
-VLM-as-a-planner baseline) on an `EpisodeSpec` and returns an `EpisodeRecord`; `run_with` builds
-the method from `MethodSettings` as the CLI does; `classify_failure` gives the paper's four
-failure modes. Names are imported on first use, so importing the package loads no MuJoCo.
+`run_episode(proposer, spec, max_cp=...)` runs a proposer (an interpreter for ViLaIn-TAMP, the
+baseline planner for VLM-as-a-planner: `run_baseline_episode`) through the corrective loop on an
+`EpisodeSpec` and returns an `EpisodeRecord`; `run_with` makes the method's proposer from
+`MethodSettings` (the `METHODS` and `INTERPRETERS` registries) as the CLI does; `classify_failure`
+gives the paper's four failure modes. Names are imported on first use, so importing the package
+loads no MuJoCo.
 """
 
 from vilain_tamp import _lazy_exports
@@ -12,7 +14,8 @@ _EXPORTS = {
     **{name: ".episode" for name in ("RECORD_VERSION", "Attempt", "EpisodeRecord", "EpisodeSpec")},
     "run_episode": ".run",
     "run_baseline_episode": ".run",
-    **{name: ".methods" for name in ("INTERPRETERS", "METHODS", "MethodSettings", "render_observation_png", "run_with")},
+    **{name: ".methods" for name in ("INTERPRETERS", "METHODS", "Method", "MethodSettings", "render_observation_png",
+                                     "run_with")},
     "FAILURE_MODES": ".failure_modes",
     "classify_failure": ".failure_modes",
 }

@@ -1,13 +1,16 @@
 """Building the method an episode runs: the rules interpreter, model-driven ViLaIn, or the baseline.
 
-`run`, `demo` and `eval` share this, so an episode means the same thing from every command.
+`METHODS` and `INTERPRETERS` are small registries: each entry knows whether it needs a model and
+how to make its proposer; `run_with` makes the settings' proposer and runs it through the one
+corrective loop. `run`, `demo` and `eval` share this, so an episode means the same thing from
+every command.
 """
 
 from __future__ import annotations
 
 import io
-from dataclasses import asdict, dataclass, field
-from typing import TYPE_CHECKING, Any
+from dataclasses import asdict, dataclass, field, replace
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
@@ -16,10 +19,8 @@ from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 
 if TYPE_CHECKING:  # the planner and MuJoCo are loaded by run_with, not by whoever reads the settings
+    from vilain_tamp.interpreter.base import Proposer
     from vilain_tamp.tamp.solve import KitchenCache, TampBudget
-
-METHODS = ("vilain-tamp", "baseline")
-INTERPRETERS = ("rules", "vilain")
 
 
 @dataclass(frozen=True)
@@ -41,16 +42,18 @@ class MethodSettings:
     box_noise: float = 0.0  # with perceived poses: std of the boxes' shift (normalised units, seeded)
 
     def needs_model(self) -> bool:
-        return self.method == "baseline" or self.interpreter == "vilain"
+        method, interpreter = METHODS.get(self.method), INTERPRETERS.get(self.interpreter)
+        return bool(method and method.needs_model) or bool(interpreter and interpreter.needs_model)
 
     def check(self) -> None:
         """Say in one line why this combination cannot run, before anything starts."""
-        if self.method not in METHODS:
+        method = METHODS.get(self.method)
+        if method is None:
             raise InputError(f"unknown method '{self.method}' (methods: {', '.join(METHODS)})")
         if self.interpreter not in INTERPRETERS:
             raise InputError(f"unknown interpreter '{self.interpreter}' (interpreters: {', '.join(INTERPRETERS)})")
-        if self.method == "baseline" and self.interpreter == "rules":
-            raise InputError("the baseline has a model write the plan: it needs --interpreter vilain and a model endpoint")
+        if self.interpreter not in method.interpreters:
+            raise InputError(method.refusal)
         if self.icl < 0:
             raise InputError(f"--icl must be 0 or more, got {self.icl}")
         from vilain_tamp.pipeline.perception import check_poses
@@ -73,16 +76,33 @@ def render_observation_png(scene: Any) -> bytes:
     return buffer.getvalue()
 
 
-def _models(settings: MethodSettings, log: Any):
+@dataclass(frozen=True)
+class Models:
+    """The models a method asks (the detector may be the same one), their names and sampling."""
+
+    model: Any  # a models.base.ChatModel
+    detector: Any
+    model_name: str
+    detector_name: str
+    temperature: float
+    top_p: float | None
+    vision: bool  # False: a text-only model, shown the detector's boxes but never the image
+
+    def sampling(self, sample: int) -> dict[str, Any]:
+        """How answers are sampled: what the proposer is given and every record says."""
+        return dict(temperature=self.temperature, top_p=self.top_p, sample=sample)
+
+
+def _models(settings: MethodSettings, log: Any) -> Models:
     from vilain_tamp.models import build_chat_model
     from vilain_tamp.models.config import resolve_model_settings
 
     if settings.replay:
         model = build_chat_model(None, replay_from=settings.replay, log=log)
-        names = (settings.model_flags.get("model") or "gpt-4o", settings.detector_flags.get("model") or settings.model_flags.get("model") or "gpt-4o")
         flags = settings.model_flags
-        return model, model, names, (float(flags.get("temperature") or 0.0), flags.get("top_p")), \
-            bool(flags.get("vision", True))
+        name = flags.get("model") or "gpt-4o"
+        return Models(model, model, name, settings.detector_flags.get("model") or name,
+                      float(flags.get("temperature") or 0.0), flags.get("top_p"), bool(flags.get("vision", True)))
     resolved = resolve_model_settings(settings.model_flags, detector_flags=settings.detector_flags,
                                       config_file=settings.config_file)
     from vilain_tamp.models import ModelTimeBudget
@@ -93,8 +113,81 @@ def _models(settings: MethodSettings, log: Any):
               "limits_dir": settings.limits_dir}
     model = build_chat_model(resolved.model, **kwargs)
     detector = build_chat_model(resolved.detector, **kwargs)
-    sampling = (resolved.model.temperature, resolved.model.top_p)
-    return model, detector, (resolved.model.model, resolved.detector.model), sampling, resolved.model.vision
+    return Models(model, detector, resolved.model.model, resolved.detector.model, resolved.model.temperature,
+                  resolved.model.top_p, resolved.model.vision)
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What a proposer is made from: the settings, the domain, and for a model method its models
+    and in-context examples."""
+
+    settings: MethodSettings
+    domain: Domain
+    knowledge: DomainKnowledge
+    seed: int
+    models: Models | None = None
+    examples: Sequence[tuple[str, str, Sequence[Any]]] = ()  # (instruction, problem text, plan steps)
+
+
+def _rules(setup: Setup) -> Proposer:
+    from vilain_tamp.interpreter.rules import RulesInterpreter
+
+    return RulesInterpreter(setup.domain, setup.knowledge)
+
+
+def _vilain(setup: Setup) -> Proposer:
+    from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+
+    m = setup.models
+    assert m is not None
+    return ViLaInInterpreter(m.model, m.detector, setup.domain, setup.knowledge,
+                             icl_examples=[(i, p) for i, p, _ in setup.examples], model_name=m.model_name,
+                             detector_model_name=m.detector_name, seed=setup.seed, vision=m.vision,
+                             **m.sampling(setup.settings.sample))
+
+
+def _baseline(setup: Setup) -> Proposer:
+    from vilain_tamp.interpreter.baseline import BaselinePlanner
+
+    m = setup.models
+    assert m is not None
+    return BaselinePlanner(m.model, m.detector, setup.domain, setup.knowledge, icl_examples=setup.examples,
+                           model_name=m.model_name, detector_model_name=m.detector_name, seed=setup.seed,
+                           **m.sampling(setup.settings.sample))
+
+
+@dataclass(frozen=True)
+class InterpreterChoice:
+    """An interpreter ViLaIn-TAMP may run: whether it needs a model, and how to make it."""
+
+    needs_model: bool
+    make: Callable[[Setup], Proposer]
+
+
+@dataclass(frozen=True)
+class Method:
+    """A method of the paper's comparison: how it makes its proposer, and with which interpreters it runs."""
+
+    name: str
+    make: Callable[[Setup], Proposer]
+    needs_model: bool = False  # whatever the interpreter
+    interpreters: tuple[str, ...] = ("rules", "vilain")
+    refusal: str = ""  # why it cannot run with another interpreter
+
+
+INTERPRETERS: dict[str, InterpreterChoice] = {
+    "rules": InterpreterChoice(needs_model=False, make=_rules),
+    "vilain": InterpreterChoice(needs_model=True, make=_vilain),
+}
+METHODS: dict[str, Method] = {
+    # the interpreter writes the problem, TAMP plans it
+    "vilain-tamp": Method("vilain-tamp", lambda setup: INTERPRETERS[setup.settings.interpreter].make(setup)),
+    # VLM-as-a-planner: the model writes the plan (and ViLaIn's object estimator finds the objects)
+    "baseline": Method("baseline", _baseline, needs_model=True, interpreters=("vilain",),
+                       refusal="the baseline has a model write the plan: it needs --interpreter vilain and a model "
+                               "endpoint"),
+}
 
 
 def icl_pairs(task: str | None, problem_id: int | None, n: int, domain: Domain) -> list[tuple[str, str, list]]:
@@ -129,50 +222,36 @@ def run_with(
 ) -> EpisodeRecord:
     """One episode of the chosen method. Model failures end the episode as a recorded error."""
     settings.check()
-    from vilain_tamp.pipeline.run import run_baseline_episode, run_episode
+    from vilain_tamp.pipeline.run import run_episode
     from vilain_tamp.tamp.solve import TampBudget
 
+    method = METHODS[settings.method]
     domain = domain or load_domain()
     knowledge = knowledge or load_knowledge()
     budget = budget or TampBudget(seed=seed)
     perceive = _perceiver(spec, settings, seed)
     if perceive is not None:
         spec = perceive(None)  # the scene's own boxes, until a model detects its own
-    common = dict(max_cp=max_cp, seed=seed, budget=budget, domain=domain, knowledge=knowledge,
-                  progress=progress, cache=cache)
+    common = dict(method=method.name, max_cp=max_cp, seed=seed, budget=budget, domain=domain, knowledge=knowledge,
+                  progress=progress, cache=cache, perceive=perceive)
+    setup = Setup(settings, domain, knowledge, seed)
     if not settings.needs_model():
-        from vilain_tamp.interpreter.rules import RulesInterpreter
-
-        return run_episode(RulesInterpreter(domain, knowledge), spec, image_png=image_png, **common)
+        return run_episode(method.make(setup), spec, image_png=image_png, **common)
 
     from vilain_tamp.models import CallLog, ModelError
 
     log = CallLog()
-    model, detector, (model_name, detector_name), (temperature, top_p), vision = _models(settings, log)
-    sampling = dict(temperature=temperature, top_p=top_p, sample=settings.sample)
+    models = _models(settings, log)
     if image_png is None:
         image_png = render_observation_png(spec.scene)
-    examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain)
+    setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain))
     try:
-        if settings.method == "baseline":
-            from vilain_tamp.interpreter.baseline import BaselinePlanner
-
-            planner = BaselinePlanner(model, detector, domain, knowledge, icl_examples=examples,
-                                      model_name=model_name, detector_model_name=detector_name, seed=seed,
-                                      **sampling)
-            record = run_baseline_episode(planner, spec, image_png=image_png, **common)
-        else:
-            from vilain_tamp.interpreter.vilain import ViLaInInterpreter
-
-            vilain = ViLaInInterpreter(model, detector, domain, knowledge, icl_examples=[(i, p) for i, p, _ in examples],
-                                       model_name=model_name, detector_model_name=detector_name, seed=seed,
-                                       vision=vision, **sampling)
-            record = run_episode(vilain, spec, image_png=image_png, perceive=perceive, **common)
+        record = run_episode(method.make(setup), spec, image_png=image_png, **common)
     except ModelError as error:
         record = _errored(settings, spec, max_cp, seed, str(error))
     # which model answered, and how it was sampled: every episode says so (sweeps group by it)
-    record.model_usage = {"model": model_name, "detector_model": detector_name, "sampling": sampling,
-                          **asdict(log.totals())}
+    record.model_usage = {"model": models.model_name, "detector_model": models.detector_name,
+                          "sampling": models.sampling(settings.sample), **asdict(log.totals())}
     return record
 
 
