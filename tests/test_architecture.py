@@ -52,8 +52,9 @@ MAY_IMPORT: dict[str, set[str]] = {
     # seeing what happened: the episode and sweep pages, failure snapshots; the live 3D viewer
     "pages": {"evaluation", "pipeline"} | _BELOW_PIPELINE,
     "viewer": {"pages", "pipeline"} | _BELOW_PIPELINE,
-    "cli": {"pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
     "api": {"pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
+    # the command is a shell over the API: it reads flags and calls the API (or the pipeline)
+    "cli": {"api", "pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
     "__main__": {"cli"},
 }
 BASE = {"<root>", "errors"}

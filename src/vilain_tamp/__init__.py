@@ -12,6 +12,8 @@ Algorithm 1). The Python API mirrors the `vilain-tamp` command:
     plan(problem, domain)             Fast Downward: a PlannerResult (status, steps, time)
     solve(problem, scene, ...)        task and motion planning: a SolveResult (plan, trajectories,
                                       feedback, stats)
+    episode_spec(problem, ...)        what one episode solves (a benchmark problem, or a scene and
+                                      an instruction): an EpisodeSpec
     run_episode(problem, ...)         one episode of Algorithm 1 (rules interpreter offline by
                                       default): an EpisodeRecord
     evaluate(out, ...)                a benchmark sweep with results.jsonl, summary.json, report.md
@@ -74,10 +76,10 @@ def _lazy_exports(package: str, exports: dict[str, str]) -> tuple:
 
 
 _EXPORTS = {
-    # the API (vilain_tamp/api/: inputs.py, runs.py)
+    # the API (vilain_tamp/api/: inputs.py, runs.py, sweeps.py, execution.py)
     **{name: ".api" for name in (
-        "Evaluation", "ProblemError", "SolveResult", "evaluate", "execute", "list_problems", "list_scenes",
-        "load_benchmark_problem", "load_domain", "load_scene", "parse_problem", "plan", "render",
+        "Evaluation", "ProblemError", "SolveResult", "episode_spec", "evaluate", "execute", "list_problems",
+        "list_scenes", "load_benchmark_problem", "load_domain", "load_scene", "parse_problem", "plan", "render",
         "run_episode", "solve",
     )},
     # the types its functions take and return
@@ -96,6 +98,7 @@ _EXPORTS = {
     "ExecutionClass": ".contract",
     **{name: ".motion.skills" for name in ("register_skill", "skill_for")},
     "EpisodeRecord": ".pipeline.episode",
+    "EpisodeSpec": ".contract.episode",
     "BenchmarkProblem": ".benchmark.dataset",
 }
 

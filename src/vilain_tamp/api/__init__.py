@@ -20,12 +20,14 @@ from __future__ import annotations
 from vilain_tamp.api.inputs import (ProblemError, SolveResult, list_problems, list_scenes, load_benchmark_problem,
                                     load_domain, load_scene, parse_problem, plan, render, solve)
 from vilain_tamp.api.execution import execute
-from vilain_tamp.api.runs import Evaluation, evaluate, run_episode
+from vilain_tamp.api.runs import episode_spec, run_episode
+from vilain_tamp.api.sweeps import Evaluation, evaluate
 
 __all__ = [
     "Evaluation",
     "ProblemError",
     "SolveResult",
+    "episode_spec",
     "evaluate",
     "execute",
     "list_problems",

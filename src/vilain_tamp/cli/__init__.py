@@ -5,8 +5,8 @@ Each subcommand lives in its own module of this package and exposes
 arguments and returning the exit code. Arguments are checked at the door by the types in
 `cli/arguments.py`; a bad one, like any argparse error, is one line on stderr and exit code 2
 (argparse leaves through `SystemExit(2)`; `--help` prints the usage as usual). Bad input found
-later surfaces as `InputError` and becomes one line with exit code 2; a file-system error on a
-path the user gave does too. Long or multi-line values are shortened in every message.
+later surfaces as `InputError` and becomes one line with exit code 2 (naming the flag when the
+API's error names its argument); a file-system error on a path the user gave does too. Long or multi-line values are shortened in every message.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import sys
 from typing import Sequence
 
 from vilain_tamp import __version__
-from vilain_tamp.cli.arguments import OneLineParser, one_line
+from vilain_tamp.cli.arguments import OneLineParser, flagged, one_line
 from vilain_tamp.errors import InputError
 from vilain_tamp.world.gl import RenderingUnavailable
 
@@ -77,8 +77,8 @@ def _run(argv: Sequence[str] | None) -> int:
 
     try:
         return int(args.func(args) or 0)
-    except InputError as error:
-        return fail(str(error), 2)
+    except InputError as error:  # the API's, about one of its arguments, names the flag
+        return fail(flagged(error), 2)
     except RenderingUnavailable as error:  # a missing system library, said in one line
         return fail(str(error), 3)
     except KeyboardInterrupt:

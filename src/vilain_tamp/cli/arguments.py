@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
+from vilain_tamp.errors import InputError
 
 MAX_SEED = 2**32 - 1  # numpy's and OMPL's seeds are 32-bit
 MAX_SECONDS = 86_400.0  # a day: any budget beyond is a typo, and larger values overflow timers
@@ -51,6 +52,17 @@ def one_line(message: str, values: Iterable[str] = ()) -> str:
     if len(message) > MAX_MESSAGE:
         message = message[: MAX_MESSAGE - 120] + " … " + message[-117:]
     return message
+
+
+#: the API arguments (InputError.argument) whose flag is not `--` and the name with hyphens
+FLAGS = {"number": "--problem", "interpreters": "--interpreter", "motion_time_s": "--motion-time"}
+
+
+def flagged(error: InputError) -> str:
+    """An input error as the command says it: the API argument it is about named by its flag."""
+    if not error.argument:
+        return str(error)
+    return f"{FLAGS.get(error.argument, '--' + error.argument.replace('_', '-'))}: {error.message}"
 
 
 def _fail(expected: str, text: str) -> argparse.ArgumentTypeError:

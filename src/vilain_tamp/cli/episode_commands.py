@@ -12,8 +12,7 @@ from vilain_tamp.cli.model_flags import add_sampling_arguments, sampling_flags
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
-from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings, render_observation_png, run_with
-from vilain_tamp.world.gl import RenderingUnavailable
+from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings
 
 DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 6
 
@@ -110,25 +109,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     demo.set_defaults(func=run_demo)
 
 
-def _spec(args: argparse.Namespace) -> tuple[EpisodeSpec, str]:
-    from vilain_tamp.benchmark.dataset import load_problem
-    from vilain_tamp.world.scene import resolve_scene
+def _spec(args: argparse.Namespace) -> EpisodeSpec:
+    """What to solve, as the API reads it from the flags (which checks them)."""
+    from vilain_tamp.api import episode_spec
 
-    robots = tuple(r.strip() for r in args.robots.split(",") if r.strip()) if args.robots else None
-    if args.scene:
-        if args.task or args.problem is not None or args.benchmark:
-            raise InputError("give either --scene or --task/--problem (with --benchmark), not both")
-        if not args.instruction:
-            raise InputError("--scene needs --instruction")
-        scene = resolve_scene(args.scene)
-        for robot in robots or ():
-            if robot not in scene.robot_names:
-                raise InputError(f"--robots: no robot '{robot}' in the scene (robots: {', '.join(scene.robot_names)})")
-        return EpisodeSpec(args.instruction, scene, None, robots, scene_source=str(args.scene)), str(args.scene)
-    if not args.task or args.problem is None:
-        raise InputError("say what to solve: --task TASK --problem N, or --scene SCENE --instruction TEXT")
-    problem = load_problem(args.task, args.problem, args.benchmark)
-    return problem.episode_spec(args.instruction, paraphrase=args.paraphrase, robots=robots), problem.id
+    robots = [r.strip() for r in args.robots.split(",") if r.strip()] if args.robots else None
+    return episode_spec(task=args.task, number=args.problem, scene=args.scene, instruction=args.instruction,
+                        paraphrase=args.paraphrase, robots=robots, benchmark=args.benchmark)
 
 
 def _echo(instruction: str, limit: int = 200) -> str:
@@ -176,32 +163,21 @@ def summary(record: EpisodeRecord) -> dict:
 
 def _episode(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettings, out: str | None,
              verbose: bool) -> EpisodeRecord:
-    if args.max_cp < 0:
-        raise InputError(f"--max-cp must be 0 or more, got {args.max_cp}")
-    settings.check()
-    image = None
-    if out:
-        try:
-            image = render_observation_png(spec.scene)
-        except RenderingUnavailable as error:  # the rules interpreter does without the image
-            if settings.needs_model():
-                raise
-            print(f"note: no observation image ({error})")
-    budget = _budget(args)
-    record = run_with(settings, spec, max_cp=args.max_cp, seed=args.seed, budget=budget, image_png=image,
-                      progress=_print_attempt if verbose else None)
-    if out:  # only now: input refused on the way (exit 2) leaves --out untouched
-        Path(out).mkdir(parents=True, exist_ok=True)
-        if image is not None:
-            (Path(out) / "observation.png").write_bytes(image)
-        record.write(Path(out) / "episode.json")
+    """The episode, run by the API (which writes episode.json and observation.png into `out`)."""
+    from vilain_tamp.api import run_episode
+
+    record = run_episode(spec, settings=settings, max_cp=args.max_cp, seed=args.seed, motion_time_s=args.motion_time,
+                         motion_queries=args.motion_queries, out=out, progress=_print_attempt if verbose else None)
+    if out and verbose and not (Path(out) / "observation.png").is_file():  # the rules interpreter did without
+        print("note: no observation image (offscreen rendering is not available here)")
     return record
 
 
 def run_run(args: argparse.Namespace) -> int:
     if args.report and not args.out:
         raise InputError("--report needs --out DIR: the page is written beside episode.json")
-    spec, shown = _spec(args)
+    spec = _spec(args)
+    shown = spec.scene_source or spec.scene.name
     settings = method_settings(args)
     if not args.json:
         print(f"{shown}: {_echo(spec.instruction)}")
@@ -294,11 +270,10 @@ def _print_verdict(record: EpisodeRecord) -> None:
 
 
 def run_demo(args: argparse.Namespace) -> int:
-    from vilain_tamp.benchmark.dataset import load_problem
+    from vilain_tamp.api import episode_spec
 
-    problem = load_problem(DEMO_TASK, DEMO_PROBLEM)
-    spec = problem.episode_spec()
-    print(f"vilain-tamp demo: {problem.id}: \"{problem.instruction}\" (rules interpreter, offline, N_CP,max = 3)")
+    spec = episode_spec(task=DEMO_TASK, number=DEMO_PROBLEM)
+    print(f"vilain-tamp demo: {spec.scene_source}: \"{spec.instruction}\" (rules interpreter, offline, N_CP,max = 3)")
     ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=WALL_CLOCK_LIMIT_S, motion_queries=MAX_QUERIES)
     record = _episode(ns, spec, MethodSettings(), args.out, verbose=True)
     _print_verdict(record)

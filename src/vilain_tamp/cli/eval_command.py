@@ -101,34 +101,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _grid(args: argparse.Namespace) -> "SweepGrid":
-    from vilain_tamp.benchmark.dataset import TASKS, resolve_root, tasks_in
+    from vilain_tamp.api.sweeps import sweep_methods, sweep_tasks
     from vilain_tamp.evaluation import SweepGrid, split_runnable
-    from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS
 
-    benchmark = str(resolve_root(args.benchmark)) if args.benchmark else None
-    if args.tasks.strip() == "all":
-        tasks = tasks_in(benchmark) if benchmark else list(TASKS)
-        if not tasks:
-            raise InputError(f"--benchmark: {benchmark} holds no problems of any task ({', '.join(TASKS)})")
-    else:
-        tasks = _names(args.tasks)
-    if not tasks:
-        raise InputError("--tasks: name at least one task, or all")
-    for task in tasks:
-        if task not in TASKS:
-            raise InputError(f"--tasks: no task '{task}' (tasks: {', '.join(TASKS)}, or all)")
-    methods, interpreters = _names(args.methods), _names(args.interpreter)
-    for flag, given, known in (("--methods", methods, METHODS), ("--interpreter", interpreters, INTERPRETERS)):
-        if not given:
-            raise InputError(f"{flag}: name at least one of {', '.join(known)}")
-        for name in given:
-            if name not in known:
-                raise InputError(f"{flag}: unknown value '{name}' (choose from {', '.join(known)})")
+    tasks, benchmark = sweep_tasks(args.tasks, args.benchmark)
+    pairs = sweep_methods(args.methods, args.interpreter)
     if args.seed + args.samples - 1 > MAX_SEED:
         raise InputError(f"--seed: sample k runs with seed {args.seed}+k, which passes {MAX_SEED} with --samples "
                          f"{args.samples}: choose a smaller --seed")
     base = argparse.Namespace(**{**vars(args), "icl": 0})
-    candidates = [method_settings(base, interpreter=i, method=m) for m in methods for i in interpreters]
+    candidates = [method_settings(base, interpreter=i, method=m) for m, i in pairs]
     candidates = _studied(args, candidates)
     runnable, refused = split_runnable(candidates)
     if not runnable:
@@ -139,7 +121,7 @@ def _grid(args: argparse.Namespace) -> "SweepGrid":
         raise InputError("none of the requested methods can run")
     for refusal in refused:
         print(f"vilain-tamp eval: {refusal.line()}; running the others", file=sys.stderr)
-    return SweepGrid(tasks=tuple(tasks), settings=tuple(runnable), max_cps=args.max_cp, icls=args.icl,
+    return SweepGrid(tasks=tasks, settings=tuple(runnable), max_cps=args.max_cp, icls=args.icl,
                      samples=args.samples, seed=args.seed, limit=args.limit, problems=args.problems,
                      motion_time_s=args.motion_time, motion_queries=args.motion_queries, benchmark=benchmark,
                      execution=_execution(args))

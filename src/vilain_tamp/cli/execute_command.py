@@ -77,13 +77,10 @@ def _plan(args: argparse.Namespace):
         return record, path, str(path)
     if not args.task or args.problem is None:
         raise InputError("say what to execute: EPISODE_DIR, or --task TASK --problem N")
-    from vilain_tamp.benchmark.dataset import load_problem
-    from vilain_tamp.pipeline.methods import MethodSettings, run_with
-    from vilain_tamp.tamp.solve import TampBudget
+    from vilain_tamp.api import run_episode
 
-    problem = load_problem(args.task, args.problem, args.benchmark)
-    record = run_with(MethodSettings(), problem.episode_spec(), max_cp=3, seed=args.seed, budget=TampBudget(seed=args.seed))
-    return record if record.success else None, None, problem.id
+    record = run_episode(task=args.task, number=args.problem, benchmark=args.benchmark, max_cp=3, seed=args.seed)
+    return record if record.success else None, None, record.scene_source
 
 
 def run(args: argparse.Namespace) -> int:
