@@ -72,7 +72,7 @@ def verify(domain, problem: Problem, scene: Scene, instruction: str, max_cp: int
     context = rules.resume(instruction, Observation(), None, text)  # motion feedback needs no scene names
     loop = corrective_loop(rules, context, Proposal(problem_text=text),
                            lambda proposal: solve(domain, proposal.problem_text or "", scene, budget), max_cp,
-                           policy=GROUND_TRUTH, key=lambda proposal: proposal.problem_text)
+                           policy=GROUND_TRUTH, key=lambda proposal: proposal.problem_text)  # written canonically
     corrections = [done.result.feedback.reason or done.result.feedback.kind
                    for done in loop.rounds[:-1] if done.result.feedback is not None]
     return loop.result, corrections
