@@ -30,7 +30,6 @@ from vilain_tamp.interpreter import rules as _rules  # noqa: F401  (warm import)
 from vilain_tamp.interpreter.lexicon import InstructionError
 from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: F401
 from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: F401
-from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.methods import run_with, unread_instruction
 from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: F401
 from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
@@ -61,9 +60,7 @@ def run_job(job: EpisodeJob) -> JobOutcome:
     """Run one episode; an internal error comes back as data, so one bad episode stops nothing."""
     try:
         problem = load_problem(job.key.task, job.key.problem, job.benchmark)
-        truth = problem.ground_truth()
-        spec = EpisodeSpec(job.instruction, problem.scene(), truth, problem.robots,
-                           task=problem.task, problem_id=problem.number, scene_source=problem.id)
+        spec = problem.episode_spec(job.instruction)
         budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed, motion_queries=job.motion_queries)
         cache = KitchenCache()
         try:
@@ -73,7 +70,7 @@ def run_job(job: EpisodeJob) -> JobOutcome:
         if job.execution is None:
             return JobOutcome(job.key, record.to_dict(), solution=record.solution)
         solution = record.solution if record.plan_found else None
-        runs, full = execute_verified(job.execution, solution, spec.scene, tuple(truth.goal), job.seed,
+        runs, full = execute_verified(job.execution, solution, spec.scene, tuple(spec.ground_truth.goal), job.seed,
                                       cache)
         return JobOutcome(job.key, record.to_dict(), solution=record.solution, executions=runs,
                           execution_records=full)
