@@ -19,6 +19,9 @@ MAX_LINES = 400
 #: Files allowed over MAX_LINES, each with the reason it cannot be split now. Keep it short; an
 #: entry whose file got short again (or is gone) makes `test_the_long_file_allow_list_is_current` fail.
 LONG_FILES_ALLOWED: dict[str, str] = {
+    "benchmark/importer.py": "the import's one top-level flow (discover, translate, lay out, "
+    "measure, attach, write); over the cap by its import block, one name a line since ruff sorts imports. "
+    "Issue 26 replaces the line cap with rules of cohesion and moves the importer into benchmark/importer/",
 }
 
 #: Which package may import which (DESIGN.md section 2: dependencies point downward only).

@@ -14,35 +14,16 @@ from the authors' ground truth, translated the same way.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 from vilain_tamp.benchmark.import_layout import FileRefused, read_text
 from vilain_tamp.benchmark.import_pddl import Translation, TranslationFailed, translate_problem
-from vilain_tamp.benchmark.import_report import Change, ImportIssue
+from vilain_tamp.benchmark.import_report import Change, ImportIssue, RecordedFailure
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
 
 FOLDER = "recorded_failures"
-
-
-@dataclass(frozen=True)
-class RecordedFailure:
-    """A failure file attached to its problem: where it goes, its text, how it differs."""
-
-    file: str  # relative to the imported problem's folder
-    source: str  # the authors' file, relative to the imported directory
-    text: str
-    lacks: tuple[str, ...]
-    adds: tuple[str, ...]
-    changes: tuple[Change, ...]
-
-    def meta(self) -> dict:
-        return {"problem": self.file, "source": self.source, "lacks": list(self.lacks), "adds": list(self.adds)}
-
-    def to_dict(self) -> dict:
-        return {**self.meta(), "changes": [vars(c) for c in self.changes]}
 
 
 def authored_problem(translation: Translation, name: str) -> tuple[Problem, list[Change]]:

@@ -14,7 +14,6 @@ from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from vilain_tamp.benchmark.import_failures import RecordedFailure
     from vilain_tamp.benchmark.import_sizes import CameraFit, SizeEstimate
 
 REPORT_NAME = "import_report.json"
@@ -34,6 +33,24 @@ class Change:
         before = self.before or "(nothing)"
         after = self.after or "(removed)"
         return f"{self.what}: {before} -> {after}" + (f"  [{self.why}]" if self.why else "")
+
+
+@dataclass(frozen=True)
+class RecordedFailure:
+    """A failure file attached to its problem: where it goes, its text, how it differs."""
+
+    file: str  # relative to the imported problem's folder
+    source: str  # the authors' file, relative to the imported directory
+    text: str
+    lacks: tuple[str, ...]
+    adds: tuple[str, ...]
+    changes: tuple[Change, ...]
+
+    def meta(self) -> dict:
+        return {"problem": self.file, "source": self.source, "lacks": list(self.lacks), "adds": list(self.adds)}
+
+    def to_dict(self) -> dict:
+        return {**self.meta(), "changes": [vars(c) for c in self.changes]}
 
 
 @dataclass(frozen=True)

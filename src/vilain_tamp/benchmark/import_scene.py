@@ -40,6 +40,7 @@ import numpy as np
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, FOODS, food_item, scene_dict
 from vilain_tamp.benchmark.import_pddl import Translation
 from vilain_tamp.benchmark.import_report import Change, ImportIssue
+from vilain_tamp.benchmark.import_shapes import Box
 from vilain_tamp.benchmark.spec import NEAR
 from vilain_tamp.world.scene import Location, Scene, SceneError, parse
 from vilain_tamp.world.scene_geometry import Prism, depth, fixture_prism, location_prism
@@ -48,19 +49,6 @@ HALF_PI = 1.570796
 CLEARANCE = 0.02  # between foods on one location, for the fingers
 GRID = 0.01
 _FOOD_NAME = re.compile(r"^([a-z]+?)_?[0-9]+$")
-
-
-@dataclass(frozen=True)
-class Box:
-    """A normalised image box (x to the right, y down, both in [0, 1])."""
-
-    xmin: float
-    ymin: float
-    xmax: float
-    ymax: float
-
-    def __str__(self) -> str:
-        return "[" + ", ".join(f"{v:.3f}" for v in (self.xmin, self.ymin, self.xmax, self.ymax)) + "]"
 
 
 class SceneRefused(Exception):

@@ -9,12 +9,26 @@ round shapes at the authors' resolution (400 points on a sphere, 72 on a rim).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from vilain_tamp.benchmark.catalogue import FOODS, LOCATION_SIZES
 from vilain_tamp.world.camera_geometry import CameraGeometry
 from vilain_tamp.world.scene_types import BOWL_FLOOR_FRACTION
+
+
+@dataclass(frozen=True)
+class Box:
+    """A normalised image box (x to the right, y down, both in [0, 1])."""
+
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+
+    def __str__(self) -> str:
+        return "[" + ", ".join(f"{v:.3f}" for v in (self.xmin, self.ymin, self.xmax, self.ymax)) + "]"
 
 TABLE_Z = 0.77
 

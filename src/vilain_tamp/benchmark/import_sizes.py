@@ -41,8 +41,7 @@ from typing import Callable
 import numpy as np
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, FOODS, location_kind, surface_of
-from vilain_tamp.benchmark.import_scene import Box
-from vilain_tamp.benchmark.import_shapes import TABLE_Z, box_of, disc_points, food_points, solid_points
+from vilain_tamp.benchmark.import_shapes import TABLE_Z, Box, box_of, disc_points, food_points, solid_points
 from vilain_tamp.world.camera_geometry import CameraGeometry
 from vilain_tamp.world.model_scenery import CAMERA_EYE, CAMERA_FOVY, CAMERA_TARGET
 from vilain_tamp.world.pose import look_at

@@ -32,7 +32,7 @@ from pathlib import Path
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, LOCATION_SIZES, location_kind
 from vilain_tamp.benchmark.dataset import ALL_TASKS
-from vilain_tamp.benchmark.import_failures import RecordedFailure, attach_failures
+from vilain_tamp.benchmark.import_failures import attach_failures
 from vilain_tamp.benchmark.import_layout import (
     FileRefused,
     SourceProblem,
@@ -49,6 +49,7 @@ from vilain_tamp.benchmark.import_report import (
     ImportedProblem,
     ImportIssue,
     ImportReport,
+    RecordedFailure,
     SkippedProblem,
 )
 from vilain_tamp.benchmark.import_scene import (
