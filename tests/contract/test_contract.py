@@ -37,7 +37,7 @@ def test_records_round_trip_through_json_as_plain_strings():
     data = json.loads(text)
     assert data["source"] == "motion" and data["failures"][0]["kind"] == "collision"
     again = Feedback.from_dict(data)
-    assert again.to_dict() == feedback.to_dict() and again.failures == [failure]
+    assert again.to_dict() == feedback.to_dict() and again.failures == (failure,)
 
 
 def test_a_stored_record_with_an_unknown_kind_is_refused_not_guessed():

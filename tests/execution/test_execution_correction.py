@@ -33,13 +33,13 @@ def test_a_world_no_motion_plan_fits_is_an_execution_failure_in_three_levels(mov
     assert not record.success and record.stopped_at == 1 and needs_task_correction(record)
     (replan,) = record.replans
     assert not replan.success and replan.deviations[0].name == "apple"
-    feedback = Feedback.from_dict(record.feedback)
+    feedback = record.feedback
     assert (feedback.source, feedback.kind, feedback.reason) == ("execution", "execution_failure", "replan_failed")
     assert feedback.failed_step == 1 and feedback.failed_action == "pick" and feedback.robot == "a_bot"
     assert "pick_1 (Pick)" in feedback.summary and "the apple is on cutting_board, not on tray" in feedback.summary
     assert " 1) pick a_bot apple tray [FAILURE]" in feedback.trace
     assert "a_bot failed to pick the apple from the tray" in feedback.message
-    assert record.to_dict()["feedback"] == record.feedback and "final_belief" not in record.to_dict()
+    assert Feedback.from_dict(record.to_dict()["feedback"]) == feedback and "final_belief" not in record.to_dict()
 
 
 def test_the_observed_world_becomes_the_scene_of_a_corrective_round_whose_plan_executes(moved):

@@ -16,7 +16,7 @@ from vilain_tamp.interpreter.base import History, Observation
 from vilain_tamp.interpreter.revise_rules.wording import location_words
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.interpreter.rules_reviser import revise_problem
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, Part, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic import Atom, load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.scene import Item, Location, Pose, Robot, Scene
@@ -47,10 +47,11 @@ def goal_of(text: str, domain) -> list[str]:
 
 
 def motion(action: str, robot: str, *objects: str, reason: str, failures=(), step: int = 1,
-           collision=None, kind: str = "motion_failure") -> Feedback:
+           collision=None, parts=None, kind: str = "motion_failure") -> Feedback:
+    """Motion feedback as the motion level writes it (`parts`: what the bodies of `collision` are)."""
     return Feedback(source="motion", kind=kind, summary="", trace="", message=f"{robot} failed {action}",
                     failures=list(failures), failed_step=step, failed_action=action, robot=robot,
-                    objects=tuple(objects), reason=reason, collision=collision)
+                    objects=tuple(objects), reason=reason, collision=collision, parts=parts)
 
 
 def mismatch(action: str, robot: str, *objects: str, obj: str, expected: str, actual: str, step: int = 1) -> Feedback:
@@ -189,7 +190,8 @@ def test_an_object_the_other_arm_holds_down_sends_the_planner_to_that_arm(domain
 
 def test_the_slices_of_a_food_held_by_the_other_arm_blame_the_source(domain):
     initial = benchmark_problem("slice_and_serve", 1)
-    feedback = mismatch("serve_food", "b_bot", "cucumber", "cutting_board", "bowl", obj="cucumber_slices",
+    # the world's body is the cucumber's slices; the motion level names it as the problem does, the cucumber
+    feedback = mismatch("serve_food", "b_bot", "cucumber", "cutting_board", "bowl", obj="cucumber",
                         expected="on cutting_board", actual="held by a_bot", step=7)
     revision = revise_problem(initial, feedback, History(), domain)
     assert init_of(revision.problem_text, domain) - init_of(initial, domain) == {
@@ -330,9 +332,11 @@ def test_which_locations_an_instruction_names(instruction, named, families):
 def test_an_arm_arm_collision_adds_the_reach_fact_and_says_so(domain):
     initial = benchmark_problem("slice_food", 1)
     pair = ("a_bot_wrist_3_link", "b_bot_forearm_link")
+    parts = (Part(robot="a_bot"), Part(robot="b_bot"))
     failure = Failure(("plan", "pick_1", "grasp", "compute ik"), "collision", "Collision", robot="a_bot",
-                      collisions=(pair,))
-    feedback = motion("pick", "a_bot", "cucumber", "tray", reason="collision", failures=[failure], collision=pair)
+                      collisions=(pair,), phase=Phase.GRASP, parts=parts)
+    feedback = motion("pick", "a_bot", "cucumber", "tray", reason="collision", failures=[failure], collision=pair,
+                      parts=parts)
     revision = revise_problem(initial, feedback, History(), domain)
     assert init_of(revision.problem_text, domain) - init_of(initial, domain) == {"(CanNotReach a_bot cucumber tray)"}
     note = next(note for note in revision.notes if note.startswith("added (CanNotReach a_bot cucumber tray)"))
@@ -344,7 +348,7 @@ def test_a_wall_collision_blames_the_wall_s_location(domain):
     initial = benchmark_problem("slice_and_serve", 1)
     pair = ("b_bot_robotiq_85_left_finger_tip_link", "cutting_board_wall")
     feedback = motion("serve_food", "b_bot", "cucumber", "cutting_board", "bowl", reason="collision",
-                      collision=pair, step=7)
+                      collision=pair, parts=(Part(robot="b_bot"), Part(location="cutting_board", wall=True)), step=7)
     revision = revise_problem(initial, feedback, History(), domain)
     assert init_of(revision.problem_text, domain) - init_of(initial, domain) == {
         "(CanNotReach b_bot cucumber cutting_board)"
@@ -357,7 +361,8 @@ def test_a_wall_collision_blames_the_wall_s_location(domain):
 def test_a_wall_elsewhere_is_named_but_the_step_s_location_is_blamed(domain):
     initial = benchmark_problem("slice_food", 1)
     pair = ("cucumber", "bowl_wall")
-    feedback = motion("place", "a_bot", "cucumber", "cutting_board", reason="collision", collision=pair, step=2)
+    feedback = motion("place", "a_bot", "cucumber", "cutting_board", reason="collision", collision=pair,
+                      parts=(Part(item="cucumber"), Part(location="bowl", wall=True)), step=2)
     revision = revise_problem(initial, feedback, History(), domain)
     assert init_of(revision.problem_text, domain) - init_of(initial, domain) == {
         "(CanNotReach a_bot cucumber cutting_board)"

@@ -18,7 +18,7 @@ import pytest
 
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.rules_reviser import revise_problem
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, Part, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic import validate_problem
 from vilain_tamp.symbolic.planner import plan
@@ -90,10 +90,11 @@ def test_a_cut_that_meets_the_holding_arm_changes_nothing_when_the_arms_cannot_s
 
 def test_the_knife_meeting_the_holding_arm_is_a_collision_of_the_two_arms(domain):
     data, feedback = record("slice_hits_holder")
-    pair = next(tuple(f.collisions[0]) for f in feedback.failures if f.collisions and "knife" in f.collisions[0])
+    hit = next(f for f in feedback.failures if f.collisions and "knife" in f.collisions[0])
+    pair = hit.collisions[0]
     assert pair == ("a_bot_gripper_base_link", "knife")
     problem = data["problem"].replace(A_BOT_TAKES_THE_KNIFE, "")
-    revision = revise_problem(problem, replace(feedback, collision=pair), History(), domain)
+    revision = revise_problem(problem, replace(feedback, collision=pair, parts=hit.parts), History(), domain)
     assert [str(atom) for atom in revision.added] == ["(CanNotReach b_bot knife knife_holder)"]
     assert any("a_bot_gripper_base_link of a_bot hit knife held by b_bot" in note for note in revision.notes)
 
@@ -101,21 +102,24 @@ def test_the_knife_meeting_the_holding_arm_is_a_collision_of_the_two_arms(domain
 def test_a_cut_that_meets_something_else_still_blames_the_cut(domain):
     """Only the other arm makes it a matter of roles; the block beside the board is the slice's own reach."""
     data, feedback = record("slice_hits_holder")
-    pair = next(tuple(f.collisions[0]) for f in feedback.failures if f.collisions and "block" in f.collisions[0])
-    revision = revise_problem(data["problem"], replace(feedback, collision=pair), History(), domain)
+    hit = next(f for f in feedback.failures if f.collisions and "block" in f.collisions[0])
+    revision = revise_problem(data["problem"], replace(feedback, collision=hit.collisions[0], parts=hit.parts),
+                              History(), domain)
     assert [str(atom) for atom in revision.added] == ["(CanNotReach b_bot apple cutting_board)"]
 
 
 def _hold_hits(other_link: str) -> Feedback:
     """A fixture whose approach runs into the other arm, as a MoveCartesian stage records it."""
     pair = ("a_bot_gripper_base_link", other_link)
+    parts = (Part(robot="a_bot"), Part(robot=other_link[:5]))  # what the motion level says the two bodies are
     failure = Failure(("plan", "fixture_1", "approach object"), "cartesian_incomplete",
                       "straight-line motion stopped at 40% (3.2 of 8.0 cm): Collision between "
                       f"'a_bot_gripper_base_link' and '{other_link}'", robot="a_bot", objects=("apple", "cutting_board"),
-                      collisions=(pair,), stage_type="MoveRelative", details={"fraction": 0.4})
+                      collisions=(pair,), stage_type="MoveRelative", details={"fraction": 0.4}, phase=Phase.APPROACH,
+                      parts=parts)
     return Feedback("motion", "motion_failure", "", "", "a_bot failed to fixture the apple on the cutting_board.",
                     failures=[failure], failed_step=1, failed_action="fixture", robot="a_bot",
-                    objects=("apple", "cutting_board"), reason="cartesian_incomplete", collision=pair)
+                    objects=("apple", "cutting_board"), reason="cartesian_incomplete", collision=pair, parts=parts)
 
 
 def test_a_hold_that_meets_the_other_arm_gives_the_hold_to_that_arm(domain):

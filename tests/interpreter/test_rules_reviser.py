@@ -7,7 +7,7 @@ import pytest
 from vilain_tamp.interpreter.base import History, Observation
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.interpreter.rules_reviser import revise_problem
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic import Atom, load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.scene import Item, Location, Pose, Robot, Scene
@@ -103,7 +103,10 @@ def test_motion_failure_adds_the_reach_fact(interpreter, initial, rules_domain, 
 
 
 def serve_failure(stage: str, kind: str = "no_ik") -> Failure:
-    return Failure(("plan", "serve_food_7", stage, "compute ik"), kind, "no IK solution", robot="b_bot", stage_type="ComputeIK")
+    """A failure inside `stage` of serve_food, in the phase the motion level gives that stage."""
+    phase = Phase.GRASP if stage.startswith("grasp_") else Phase.PLACE
+    return Failure(("plan", "serve_food_7", stage, "compute ik"), kind, "no IK solution", robot="b_bot",
+                   stage_type="ComputeIK", phase=phase)
 
 
 def test_serve_food_blames_the_source_when_grasping_failed(interpreter, initial, rules_domain):
@@ -111,7 +114,7 @@ def test_serve_food_blames_the_source_when_grasping_failed(interpreter, initial,
                       failures=[serve_failure("grasp_serve_food_7")], step=7)
     result = interpreter.revise(episode(interpreter, initial), feedback, History())
     assert reach_facts(result.problem_text, rules_domain) == {"(CanNotReach b_bot cucumber cutting_board)"}
-    assert any("grasping phase (stage 'grasp_serve_food_7')" in note for note in result.notes)
+    assert any("grasping phase (stage 'plan/serve_food_7/grasp_serve_food_7/compute ik')" in note for note in result.notes)
 
 
 def test_serve_food_blames_the_destination_when_placing_failed(interpreter, initial, rules_domain):

@@ -12,7 +12,7 @@ import json
 
 import pytest
 
-from vilain_tamp.contract.failures import FAILURE_KINDS, Failure
+from vilain_tamp.contract.failures import STAGE_FAILURE_KINDS as FAILURE_KINDS, Failure
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.containers import ActionContainer, StepRef, Task
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome

@@ -222,4 +222,4 @@ def test_failure_records_carry_the_target_pose_of_the_moment(episode: tuple[Path
     no_ik = [f for f in failures if f["kind"] == "no_ik"]
     collisions = [f for f in failures if f["kind"] == "collision"]
     assert no_ik and all(np.asarray(f["details"]["target_tcp"]).shape == (4, 4) for f in no_ik)
-    assert collisions and all(len(f["details"]["q"]) == 6 for f in collisions)
+    assert collisions and all(len(f["config"]) == 6 for f in collisions)

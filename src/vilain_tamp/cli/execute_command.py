@@ -137,9 +137,7 @@ def print_execution(record, source: str) -> None:
     for failure in record.failures:
         print(f"  execution_failure ({failure.reason}) at step {failure.position} {failure.action}")
     if record.feedback:  # the first failure in the three feedback levels
-        from vilain_tamp.contract.feedback import Feedback
-
-        print("    " + Feedback.from_dict(record.feedback).render().replace("\n", "\n    "))
+        print("    " + record.feedback.render().replace("\n", "\n    "))
     for goal in record.goal:
         verdict = {True: "holds", False: "does not hold", None: "not observable"}[goal["holds"]]
         print(f"  goal {goal['goal']} {verdict} on the physical end state: {goal['observed']}")

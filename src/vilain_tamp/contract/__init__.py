@@ -9,7 +9,7 @@ nothing of vilain_tamp but `errors`.
 """
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
-from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment
+from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase, collision_comment
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.skills import ExecutionClass
 
@@ -21,5 +21,7 @@ __all__ = [
     "Feedback",
     "FeedbackKind",
     "FeedbackSource",
+    "Part",
+    "Phase",
     "collision_comment",
 ]

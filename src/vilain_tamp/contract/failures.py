@@ -1,7 +1,11 @@
-"""Failures of the motion level, stored as data.
+"""Failures, stored as data, in the problem's symbols.
 
 Every stage records each failed attempt as a `Failure`; feedback text (for people and for the
-language model) is rendered from these records and never parsed back.
+language model) is rendered from these records and never parsed back. A failure says, besides
+the stage and its kind, which part of its action failed (`phase`), what its colliding bodies are
+in symbols (`parts`) and which location it concerns (`location`): the motion level, which knows
+the stage tree and the world's bodies, writes them, so that no reader has to decode a stage or a
+body name.
 """
 
 from __future__ import annotations
@@ -10,11 +14,16 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
-__all__ = ["FAILURE_KINDS", "Failure", "FailureKind", "collision_comment"]
+__all__ = ["FAILURE_KINDS", "STAGE_FAILURE_KINDS", "Failure", "FailureKind", "Part", "Parts", "Phase", "collision_comment",
+           "wall_hit"]
 
 
 class FailureKind(StrEnum):
-    """What went wrong in one attempt of one stage. A `str`, so records stay plain JSON."""
+    """What went wrong. A `str`, so records stay plain JSON.
+
+    The first group are the kinds a motion stage records (`STAGE_FAILURE_KINDS`); the others are
+    the reasons of feedback from elsewhere: execution in physics, grounding, the interpreter, the
+    model endpoint."""
 
     NO_GRASP = "no_grasp"  # no grasp candidate could be generated for the object
     NO_PLACE_POSE = "no_place_pose"  # no free, stable pose inside the target location's region
@@ -29,15 +38,96 @@ class FailureKind(StrEnum):
     DOES_NOT_FIT = "does_not_fit"  # the object fits the location in no orientation, or no room is left (`details`)
     VALIDATION = "validation"  # the dense replay of a finished solution found a violation (a planner bug)
     BUDGET = "budget"  # time or attempt budget ran out
+    # -- the reasons of feedback that no stage records
+    UNDECLARED_SKILL = "undeclared_skill"  # the plan uses a domain action no skill realises
+    EFFECT_VIOLATED = "effect_violated"  # execution: an effect of the action does not hold in the observed world
+    SKILL_END_NOT_REACHED = "skill_end_not_reached"  # execution: a learned skill halted before its end pose
+    REPLAN_FAILED = "replan_failed"  # execution: the world deviated and no motion plan exists from what is observed
+    UNREAD_INSTRUCTION = "unread_instruction"  # the interpreter could not read the instruction at all
+    MODEL_UNAVAILABLE = "model_unavailable"  # the model endpoint could not be used
 
 
 #: The kinds' values, in declaration order (for schemas and documentation).
 FAILURE_KINDS: tuple[str, ...] = tuple(kind.value for kind in FailureKind)
+#: The kinds a motion stage records (the others are reasons of feedback from other layers).
+STAGE_FAILURE_KINDS: tuple[str, ...] = FAILURE_KINDS[:FAILURE_KINDS.index(FailureKind.BUDGET) + 1]
+
+
+class Phase(StrEnum):
+    """The part of an action a stage belongs to; the motion level sets it where it builds the stage
+    tree (motion/action_phases.py), and every failure of the stage carries it."""
+
+    CHECK = "check"  # the step's arguments, or whether the held object fits its target, before any motion
+    GRASP = "grasp"  # choosing a grasp pose and its IK
+    APPROACH = "approach"  # the transit to the pre-grasp pose and the straight approach of the object
+    GRIP = "grip"  # closing the fingers on the object (taking it, or holding it down)
+    LIFT = "lift"  # lifting the object off its support
+    PLACE = "place"  # choosing a place pose and its IK
+    LOWER = "lower"  # the transit to the pose above the place and the straight descent
+    RELEASE = "release"  # letting go of the object
+    RETREAT = "retreat"  # moving the hand away afterwards and opening it fully
+    SKILL = "skill"  # a learned skill: its start and end poses, the transit to its start, its motion, its effect
+    HOME = "home"  # returning the arm home
+
+    @property
+    def half(self) -> "Phase | None":
+        """The half of a take-and-put-down this phase lies in: GRASP while taking the object (the
+        grasp, the approach, the lift), PLACE while putting it down (the place pose, the descent,
+        the release); None for the phases of neither (checks, gripping, retreat, skills, going home)."""
+        return _HALVES.get(self)
+
+
+_HALVES = {Phase.GRASP: Phase.GRASP, Phase.APPROACH: Phase.GRASP, Phase.LIFT: Phase.GRASP,
+           Phase.PLACE: Phase.PLACE, Phase.LOWER: Phase.PLACE, Phase.RELEASE: Phase.PLACE}
+
+
+@dataclass(frozen=True)
+class Part:
+    """What one body of a colliding pair is, in the problem's symbols (the world reads it off its model).
+
+    A link of an arm has `robot`; an item (or a food's slices) has `item`, the item's own name; a
+    location's support surface has `location`, and its walls or rim `location` with `wall`. A body
+    that is none of these (the table, a fixture) has none."""
+
+    robot: str | None = None
+    item: str | None = None
+    location: str | None = None
+    wall: bool = False
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"robot": self.robot, "item": self.item, "location": self.location, "wall": self.wall}
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> "Part":
+        return Part(data.get("robot"), data.get("item"), data.get("location"), bool(data.get("wall", False)))
+
+
+Parts = tuple[Part, Part]
+
+
+def wall_hit(parts: Parts | None) -> str | None:
+    """The location whose wall or rim one of the pair's bodies is, if one is."""
+    return next((part.location for part in parts or () if part.wall), None)
+
+
+def parts_to_json(parts: Parts | None) -> list[dict[str, Any]] | None:
+    return [part.to_dict() for part in parts] if parts is not None else None
+
+
+def parts_from_json(data: Any) -> Parts | None:
+    if not isinstance(data, (list, tuple)) or len(data) != 2:
+        return None
+    return Part.from_dict(data[0]), Part.from_dict(data[1])
 
 
 @dataclass(frozen=True)
 class Failure:
-    """One failed attempt of one stage. `kind` is checked: an unknown kind is a ValueError."""
+    """One failed attempt of one stage. `kind` is checked: an unknown kind is a ValueError.
+
+    `objects` are the symbols the stage acts on (a food's slices are the food); `parts` what the
+    bodies of the first colliding pair are; `location` the location the failure concerns (the
+    target that the object does not fit, the location whose wall a collision hit); `config` the
+    arm's joint configuration of the moment (where it collided, where a straight move stopped)."""
 
     stage_path: tuple[str, ...]
     kind: FailureKind
@@ -47,9 +137,17 @@ class Failure:
     collisions: tuple[tuple[str, str], ...] = ()
     stage_type: str = ""
     details: dict[str, Any] = field(default_factory=dict, compare=False, hash=False)
+    phase: Phase | None = None
+    parts: Parts | None = None
+    location: str | None = None
+    config: tuple[float, ...] | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", FailureKind(self.kind))
+        if self.phase is not None:
+            object.__setattr__(self, "phase", Phase(self.phase))
+        if self.config is not None:
+            object.__setattr__(self, "config", tuple(float(v) for v in self.config))
 
     def to_dict(self) -> dict[str, Any]:
         """The record as plain JSON (the kind as its string value)."""
@@ -62,20 +160,36 @@ class Failure:
             "collisions": [list(pair) for pair in self.collisions],
             "comment": self.comment,
             "details": dict(self.details),
+            "phase": self.phase.value if self.phase is not None else None,
+            "parts": parts_to_json(self.parts),
+            "location": self.location,
+            "config": list(self.config) if self.config is not None else None,
         }
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> "Failure":
-        """The record `to_dict` wrote (ValueError for a kind that is not a FailureKind)."""
+        """The record `to_dict` wrote (ValueError for a kind that is not a FailureKind).
+
+        A record written before failures had `config` kept the configuration in `details`, as
+        `q` (the stages) or `config` (the replay); it is read into `config`."""
+        details = dict(data.get("details", {}))
+        config = data.get("config")
+        if config is None:
+            config = details.pop("q", None)
+            config = details.pop("config", None) if config is None else config
         return Failure(
             stage_path=tuple(data["stage_path"]),
             kind=FailureKind(data["kind"]),
             comment=data.get("comment", ""),
             robot=data.get("robot"),
             objects=tuple(data.get("objects", ())),
-            collisions=tuple(tuple(pair) for pair in data.get("collisions", ())),  # type: ignore[misc]
+            collisions=tuple((str(pair[0]), str(pair[1])) for pair in data.get("collisions", ())),
             stage_type=data.get("stage_type", ""),
-            details=dict(data.get("details", {})),
+            details=details,
+            phase=Phase(data["phase"]) if data.get("phase") else None,
+            parts=parts_from_json(data.get("parts")),
+            location=data.get("location"),
+            config=tuple(config) if isinstance(config, (list, tuple)) else None,
         )
 
 

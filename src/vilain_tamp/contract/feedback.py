@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, FailureKind, Parts, parts_from_json, parts_to_json
 
 __all__ = ["Feedback", "FeedbackKind", "FeedbackSource"]
 
@@ -47,12 +47,15 @@ class FeedbackKind(StrEnum):
     EXECUTION_FAILURE = "execution_failure"
 
 
-@dataclass
+@dataclass(frozen=True)
 class Feedback:
     """Why a plan could not be realised, as data plus the three rendered levels.
 
-    `source` and `kind` are checked against their enums when the record is made, so a typo is an
-    error where it is written, not a silently unmatched branch where it is read.
+    `source`, `kind` and `reason` are checked against their enums when the record is made, so a
+    typo is an error where it is written, not a silently unmatched branch where it is read. The
+    record is frozen: whoever adds to it (`motion.feedback.with_perceived`) makes a new one.
+    `collision` is the colliding pair of bodies (for people) and `parts` what those bodies are in
+    the problem's symbols (for the reviser).
     """
 
     source: FeedbackSource
@@ -60,18 +63,25 @@ class Feedback:
     summary: str
     trace: str
     message: str
-    failures: list[Failure] = field(default_factory=list)
+    failures: tuple[Failure, ...] = ()
     failed_step: int | None = None
     failed_action: str | None = None
     robot: str | None = None
     objects: tuple[str, ...] = ()
-    reason: str | None = None  # the failure kind chosen as the reason (no_ik, collision, ...)
+    reason: FailureKind | None = None  # the failure kind chosen as the reason (no_ik, collision, ...)
     collision: tuple[str, str] | None = None
     details: dict[str, Any] = field(default_factory=dict)
+    parts: Parts | None = None
 
     def __post_init__(self) -> None:
-        self.source = FeedbackSource(self.source)
-        self.kind = FeedbackKind(self.kind)
+        object.__setattr__(self, "source", FeedbackSource(self.source))
+        object.__setattr__(self, "kind", FeedbackKind(self.kind))
+        object.__setattr__(self, "failures", tuple(self.failures))
+        object.__setattr__(self, "objects", tuple(self.objects))
+        if self.reason is not None:
+            object.__setattr__(self, "reason", FailureKind(self.reason))
+        if self.collision is not None:
+            object.__setattr__(self, "collision", (str(self.collision[0]), str(self.collision[1])))
 
     def render(self) -> str:
         """The whole feedback as one text, section by section, as a model will read it."""
@@ -96,26 +106,28 @@ class Feedback:
             "failed_action": self.failed_action,
             "robot": self.robot,
             "objects": list(self.objects),
-            "reason": self.reason,
+            "reason": self.reason.value if self.reason is not None else None,
             "collision": list(self.collision) if self.collision else None,
             "details": dict(self.details),
+            "parts": parts_to_json(self.parts),
         }
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> "Feedback":
-        """The record `to_dict` wrote (ValueError for a source or kind the enums do not have)."""
+        """The record `to_dict` wrote (ValueError for a source, kind or reason the enums do not have)."""
         return Feedback(
             source=FeedbackSource(data["source"]),
             kind=FeedbackKind(data["kind"]),
             summary=data.get("summary", ""),
             trace=data.get("trace", ""),
             message=data.get("message", ""),
-            failures=[Failure.from_dict(f) for f in data.get("failures", [])],
+            failures=tuple(Failure.from_dict(f) for f in data.get("failures", [])),
             failed_step=data.get("failed_step"),
             failed_action=data.get("failed_action"),
             robot=data.get("robot"),
             objects=tuple(data.get("objects", ())),
-            reason=data.get("reason"),
-            collision=tuple(data["collision"]) if data.get("collision") else None,  # type: ignore[arg-type]
+            reason=FailureKind(data["reason"]) if data.get("reason") else None,
+            collision=(str(data["collision"][0]), str(data["collision"][1])) if data.get("collision") else None,
             details=dict(data.get("details", {})),
+            parts=parts_from_json(data.get("parts")),
         )

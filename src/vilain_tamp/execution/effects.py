@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.execution.belief import holder_by_touch
 from vilain_tamp.execution.simulator import Simulator
 from vilain_tamp.symbolic.domain import Domain
@@ -37,9 +38,12 @@ class ExecutionFailure:
     position: int  # 1-based position in the plan
     expected: str
     observed: str
-    reason: str = "effect_violated"  # or "skill_end_not_reached", "replan_failed", ...
+    reason: FailureKind = FailureKind.EFFECT_VIOLATED  # or SKILL_END_NOT_REACHED, REPLAN_FAILED
     kind: str = "execution_failure"
     details: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.reason = FailureKind(self.reason)
 
     def message(self) -> str:
         return f"step {self.position} {self.action}: expected {self.expected}, observed {self.observed}"

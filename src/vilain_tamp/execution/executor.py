@@ -20,6 +20,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.execution.belief import observed_state, physical_state
 from vilain_tamp.execution.disturb import NO_DISTURBANCES, DisturbanceEvent, Disturbances, gaussian_offset, horizontal
 from vilain_tamp.execution.effects import ExecutionFailure, effect_violations, goal_judgements
@@ -36,6 +37,7 @@ from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan
+from vilain_tamp.world.model_names import slices_name
 from vilain_tamp.world.scene import Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
@@ -151,7 +153,7 @@ class _Run:
         truth = physical_state(self.belief, self.sim)
         self.rec.goal = goal_judgements(goal, truth, self.sim)
         if self.rec.failures:
-            self.rec.feedback = execution_feedback(self.rec.failures[0], self.steps).to_dict()
+            self.rec.feedback = execution_feedback(self.rec.failures[0], self.steps)
         reached = all(g["holds"] is not False for g in self.rec.goal)
         self.rec.success = reached and not self.rec.failures and self.rec.stopped_at is None
         self.rec.sim_time_s = round(self.sim.time, 4)
@@ -256,13 +258,13 @@ class _Run:
         spent = time.perf_counter() - began
         self.times["replan_s"] += spent
         replan = ReplanRecord(position, rest, deviations, result.success, round(spent, 4), len(result.trajectories),
-                              result.feedback.to_dict() if result.feedback else None)
+                              result.feedback)
         self.rec.replans.append(replan)
         if not result.success:
             summary = result.feedback.summary if result.feedback else "no motion plan"
             return self._halt(ExecutionFailure(str(self.steps[position - 1]), position,
-                                               "a motion plan from the observed state", summary, reason="replan_failed",
-                                               details={"feedback": replan.feedback}))
+                                               "a motion plan from the observed state", summary, reason=FailureKind.REPLAN_FAILED,
+                                               details={"feedback": replan.feedback.to_dict() if replan.feedback else None}))
         new = action_programs(sub_steps, result.trajectories, start, first_position=position)
         for p, prog in zip(rest, new):
             self.programs[p - 1] = prog
@@ -278,8 +280,8 @@ def _manipulated(step: PlanStep, present: set[str]) -> str | None:
     for arg in step.args[1:]:
         if arg in present:
             return arg
-        if f"{arg}_slices" in present:
-            return f"{arg}_slices"
+        if slices_name(arg) in present:
+            return slices_name(arg)
     return None
 
 

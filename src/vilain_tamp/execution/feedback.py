@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.execution.effects import ExecutionFailure
 from vilain_tamp.motion.containers import StepRef
@@ -19,9 +20,9 @@ from vilain_tamp.symbolic.plans import PlanStep
 __all__ = ["execution_feedback"]
 
 _REASONS = {
-    "effect_violated": "an effect of the action does not hold in the world the camera shows",
-    "replan_failed": "the world deviated from the plan and no motion plan exists from the observed state",
-    "skill_end_not_reached": "the learned skill halted before its end pose",
+    FailureKind.EFFECT_VIOLATED: "an effect of the action does not hold in the world the camera shows",
+    FailureKind.REPLAN_FAILED: "the world deviated from the plan and no motion plan exists from the observed state",
+    FailureKind.SKILL_END_NOT_REACHED: "the learned skill halted before its end pose",
 }
 
 

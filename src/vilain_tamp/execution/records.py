@@ -8,6 +8,7 @@ from typing import Any
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.environment_probe import current_environment
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.execution.disturb import DisturbanceEvent
 from vilain_tamp.execution.effects import ExecutionFailure
 from vilain_tamp.execution.observe import ObservationRecord
@@ -67,7 +68,7 @@ class ReplanRecord:
     success: bool
     time_s: float
     segments: int = 0
-    feedback: dict[str, Any] | None = None
+    feedback: Feedback | None = None
 
 
 @dataclass
@@ -94,7 +95,7 @@ class ExecutionRecord:
     wall_time_s: float = 0.0
     time: dict[str, float] = field(default_factory=dict)  # where the wall time went
     video: str | None = None
-    feedback: dict[str, Any] | None = None  # the first failure in the three feedback levels (feedback.py)
+    feedback: Feedback | None = None  # the first failure in the three feedback levels (feedback.py)
     environment: EnvironmentFingerprint = field(default_factory=current_environment)
     #: the world as last observed (a WorldState), for a task-level correction; not part of the JSON
     final_belief: Any = field(default=None, repr=False, compare=False)
@@ -106,6 +107,9 @@ class ExecutionRecord:
         finally:
             self.final_belief = belief
         data.pop("final_belief")
+        data["feedback"] = self.feedback.to_dict() if self.feedback is not None else None
+        for replan, written in zip(self.replans, data["replans"]):
+            written["feedback"] = replan.feedback.to_dict() if replan.feedback is not None else None
         data["observations"] = [o.to_dict() for o in self.observations]
         data["environment"] = self.environment.to_dict()
         return data

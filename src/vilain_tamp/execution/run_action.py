@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.execution.disturb import SLIP_FRICTION, DisturbanceEvent, horizontal
 from vilain_tamp.execution.effects import ExecutionFailure
 from vilain_tamp.execution.records import GraspRecord, StageRecord
@@ -107,7 +108,7 @@ class ActionRunner:
             return None
         return ExecutionFailure(str(program.step), program.position, "the skill's end pose reached",
                                 f"the TCP stopped {100 * distance:.1f} cm and {math.degrees(angle):.0f} deg from it",
-                                reason="skill_end_not_reached",
+                                reason=FailureKind.SKILL_END_NOT_REACHED,
                                 details={"distance_m": round(distance, 5), "angle_rad": round(angle, 4)})
 
     def _gripper(self, program: ActionProgram, stage: ExecStage, record: StageRecord, out: ActionRun) -> None:

@@ -4,7 +4,9 @@ between them (paper IV-B: grasp generation, IK, trajectory planning and collisio
 The cooking skills (motion/cooking_skills.py) are built from these, and so can a skill a user
 declares: each function returns stages, named as MoveIt Task Constructor names them
 (`grasp_<action>_<i>` is a SimpleGrasp, `place_<action>_<i>` a SimplePlace) so the feedback tree
-reads like the paper's.
+reads like the paper's. Names are for people: each stage is also given its `Phase` here
+(`in_phase`), and that is what every failure carries and what the search rules and the reviser
+read.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from typing import Callable
 
 import numpy as np
 
+from vilain_tamp.contract.failures import Phase
 from vilain_tamp.motion.containers import Fallbacks, Serial
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
 from vilain_tamp.motion.grasps import is_elongated
@@ -25,8 +28,8 @@ from vilain_tamp.world.state import WorldState
 
 __all__ = [
     "APPROACH", "LIFT", "RELEASE_GAP", "RETREAT", "allow_fingers", "chain", "close_and_attach", "finger_links",
-    "forbid_fingers", "grasp_phase", "grip_width", "lift", "move_from_here", "open_by", "place_phase", "return_home", "stay",
-    "to_target", "up_from_here",
+    "forbid_fingers", "grasp_phase", "grip_width", "in_phase", "lift", "move_from_here", "open_by", "place_phase",
+    "return_home", "stay", "to_target", "up_from_here",
 ]
 
 APPROACH = 0.08  # m, pre-grasp distance along the approach axis
@@ -83,6 +86,13 @@ def chain(*edits: Callable[[WorldState], WorldState]) -> Callable[[WorldState], 
 
 
 # ------------------------------------------------------------------ building blocks
+def in_phase(phase: Phase, *stages: Stage) -> list[Stage]:
+    """The stages, each set to belong to `phase` of its action (with everything inside it)."""
+    for stage in stages:
+        stage.phase = phase
+    return list(stages)
+
+
 def stay(name: str = "stay") -> Stage:
     """A stage that passes the state on unchanged (the fallback of `return_home`)."""
     return FunctionStage(name, lambda stage, state, ctx: iter([Outcome(state)]), type_name="CurrentState")
@@ -90,7 +100,8 @@ def stay(name: str = "stay") -> Stage:
 
 def return_home(world: MotionWorld, robot: str) -> Stage:
     """Move `robot` home if a path exists, else stay: an arm parked at home blocks the least."""
-    return Fallbacks("return home", [transit("move home", world, robot, "home"), stay("stay where it is")])
+    return in_phase(Phase.HOME, Fallbacks("return home", [transit("move home", world, robot, "home"),
+                                                           stay("stay where it is")]))[0]
 
 
 def move_from_here(world: MotionWorld, robot: str, offset: tuple[float, float, float]):
@@ -120,14 +131,14 @@ def grasp_phase(name: str, world: MotionWorld, robot: str, obj: str, objects: tu
     # a fixture (near_side) holds a round food on a chord off its middle; a pick takes it across the middle
     source = grasp_source(obj, offsets, near=robot if near_side else None,
                           chords=tuple(abs(o) for o in offsets if o) if near_side else (0.0,))
-    return [
-        Serial(f"grasp_{name}", [
-            GeneratePoses("generate grasp pose", world, robot, source, objects, type_name="GenerateGraspPose"),
-            ComputeIK("compute ik", world, robot, objects, approach=APPROACH, edit=touch),
-        ], type_name="SimpleGrasp"),
+    return in_phase(Phase.GRASP, Serial(f"grasp_{name}", [
+        GeneratePoses("generate grasp pose", world, robot, source, objects, type_name="GenerateGraspPose"),
+        ComputeIK("compute ik", world, robot, objects, approach=APPROACH, edit=touch),
+    ], type_name="SimpleGrasp")) + in_phase(
+        Phase.APPROACH,
         transit("move to pre-grasp", world, robot, "pre_q"),
         MoveCartesian("approach object", world, robot, to_target, objects, edit=touch),
-    ]
+    )
 
 
 def place_phase(name: str, world: MotionWorld, robot: str, obj: str, location: str, objects: tuple[str, ...],
@@ -137,20 +148,21 @@ def place_phase(name: str, world: MotionWorld, robot: str, obj: str, location: s
     # the fingers open only RELEASE_GAP wider than the grip (inside a bowl a full opening would
     # sweep them into its wall), and open fully once the retreat has lifted them clear
     release = chain(lambda s: s.detach(obj, on=location), open_by(robot, RELEASE_GAP), allow_fingers(world, robot, obj))
-    fits: list[Stage] = [] if exact_pose is not None else [fit_check(world, obj, location)]
-    return fits + [
-        Serial(f"place_{name}", [
-            GeneratePoses("generate place pose", world, robot, place_source(obj, location, exact_pose), objects,
-                          empty_kind="no_place_pose", type_name="GeneratePlacePose"),
-            ComputeIK("compute ik", world, robot, objects, approach=APPROACH, edit=touch_support, approach_world_z=True),
-        ], type_name="SimplePlace"),
+    fits = [] if exact_pose is not None else in_phase(Phase.CHECK, fit_check(world, obj, location))
+    return fits + in_phase(Phase.PLACE, Serial(f"place_{name}", [
+        GeneratePoses("generate place pose", world, robot, place_source(obj, location, exact_pose), objects,
+                      empty_kind="no_place_pose", type_name="GeneratePlacePose"),
+        ComputeIK("compute ik", world, robot, objects, approach=APPROACH, edit=touch_support, approach_world_z=True),
+    ], type_name="SimplePlace")) + in_phase(
+        Phase.LOWER,
         transit("move to pre-place", world, robot, "pre_q"),
         MoveCartesian("lower object", world, robot, to_target, objects, edit=touch_support),
-        ModifyScene("release object", release, world, robot, kind="gripper"),
+    ) + in_phase(Phase.RELEASE, ModifyScene("release object", release, world, robot, kind="gripper")) + in_phase(
+        Phase.RETREAT,
         MoveCartesian("retreat", world, robot, up_from_here(world, robot, RETREAT), objects),
         ModifyScene("open gripper", lambda s: s.with_gripper(robot, GRIPPER_OPEN), world, robot, kind="gripper"),
         ModifyScene("forget contact", chain(forbid_fingers(world, robot, obj), lambda s: s.without_allowed(obj, location)), world, robot),
-    ]
+    )
 
 
 def open_by(robot: str, gap: float) -> Callable[[WorldState], WorldState]:
@@ -164,13 +176,14 @@ def close_and_attach(world: MotionWorld, robot: str, obj: str) -> Stage:
     """Close the fingers on `obj` and carry it from now on."""
     def edit(state: WorldState) -> WorldState:
         return forbid_fingers(world, robot, obj)(state.with_gripper(robot, grip_width(world, state, obj, robot)).attach(obj, robot))
-    return ModifyScene("close gripper and attach", edit, world, robot, kind="gripper")
+    return in_phase(Phase.GRIP, ModifyScene("close gripper and attach", edit, world, robot, kind="gripper"))[0]
 
 
 def lift(world: MotionWorld, robot: str, obj: str, support: str, objects) -> list[Stage]:
     """Lift what was just grasped straight up off its support."""
-    return [
+    return in_phase(
+        Phase.LIFT,
         ModifyScene("allow support contact", lambda s: s.with_allowed(obj, support), world, robot),
         MoveCartesian("lift object", world, robot, up_from_here(world, robot, LIFT), objects),
         ModifyScene("forget support contact", lambda s: s.without_allowed(obj, support), world, robot),
-    ]
+    )

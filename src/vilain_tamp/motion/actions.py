@@ -45,7 +45,7 @@ def build_action(step: StepRef, world: MotionWorld, start: WorldState | None = N
     action.signature = state_signature
     geometric = None
     if spec.places_after_grasp:
-        geometric = destination_unreachable(action.name)
+        geometric = destination_unreachable()
     elif start is not None and len(step.args) > 1:
         geometric = unreachable_where_it_stood(start, step.args[1])
     action.hopeless = unfixable_or(geometric)

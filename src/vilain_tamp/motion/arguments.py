@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Iterator
 
+from vilain_tamp.contract.failures import Phase
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.world.state import WorldState
@@ -131,6 +132,7 @@ class CheckArguments(Stage):
     """First stage of every action: the step's arguments must agree with the planning scene."""
 
     type_name = "CheckArguments"
+    phase = Phase.CHECK
 
     def __init__(self, step: StepRef, check: Callable[[StepRef, WorldState], Mismatch | None] | None = None) -> None:
         super().__init__("check arguments")
@@ -140,8 +142,9 @@ class CheckArguments(Stage):
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         mismatch = self.check(self.step, state.world) if self.check is not None else None
         if mismatch is not None:
+            obj = state.world.model.item_of(mismatch.obj)  # a food's slices are the food in the problem
             self.fail("state_mismatch", f"the step '{self.step.text()}' contradicts the world: {mismatch.sentence}",
-                      robot=self.step.args[0] if self.step.args else None, objects=(mismatch.obj,),
-                      details=mismatch.details())
+                      robot=self.step.args[0] if self.step.args else None, objects=(obj,),
+                      details={**mismatch.details(), "object": obj})
             return
         yield Outcome(state)

@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from vilain_tamp.contract.failures import Phase
 from vilain_tamp.contract.skills import ExecutionClass
 from vilain_tamp.motion.action_phases import (
     RETREAT,
@@ -22,6 +23,7 @@ from vilain_tamp.motion.action_phases import (
     forbid_fingers,
     grasp_phase,
     grip_width,
+    in_phase,
     lift,
     place_phase,
     return_home,
@@ -92,7 +94,7 @@ def _fixture(step: StepRef, world: MotionWorld) -> list[Stage]:
         state = allow_fingers(world, robot, food)(state.with_gripper(robot, grip_width(world, state, food, robot)))
         return state.hold_down(food, robot)
 
-    return stages + [ModifyScene("close gripper (hold down)", hold, world, robot, kind="gripper")]
+    return stages + in_phase(Phase.GRIP, ModifyScene("close gripper (hold down)", hold, world, robot, kind="gripper"))
 
 
 def _slice(step: StepRef, world: MotionWorld) -> list[Stage]:
@@ -120,15 +122,17 @@ def _slice(step: StepRef, world: MotionWorld) -> list[Stage]:
 
     forget = chain(lambda s: s.without_allowed(tool, food), lambda s: s.without_allowed(tool, ws),
                    lambda s: s.without_allowed(tool, slices_name(food)))
-    return [
+    return in_phase(
+        Phase.SKILL,
         SkillPoses(f"slice poses {_label(step)}", world, robot, slice_source(robot, tool, food), objects, edit=cutting),
         transit("move to skill start", world, robot, "goal_q"),
         ExecuteSkill("slice (learned skill)", world, robot, edit=cutting),
         ModifyScene("food becomes slices", into_slices, world, robot),
+    ) + in_phase(
+        Phase.RETREAT,
         MoveCartesian("retreat", world, robot, up_from_here(world, robot, RETREAT), objects),
         ModifyScene("forget cutting contact", forget, world, robot),
-        return_home(world, robot),
-    ]
+    ) + [return_home(world, robot)]
 
 
 def _clean_up(step: StepRef, world: MotionWorld) -> list[Stage]:
@@ -141,12 +145,11 @@ def _clean_up(step: StepRef, world: MotionWorld) -> list[Stage]:
     def forget(state: WorldState) -> WorldState:
         return forbid_fingers(world, robot, held if state.is_present(held) else food)(state)
 
-    return [
-        ModifyScene("open gripper", release, world, robot, kind="gripper"),
+    return in_phase(Phase.RELEASE, ModifyScene("open gripper", release, world, robot, kind="gripper")) + in_phase(
+        Phase.RETREAT,
         MoveCartesian("retreat", world, robot, up_from_here(world, robot, RETREAT), (food,)),
         ModifyScene("forget contact", forget, world, robot),
-        return_home(world, robot),
-    ]
+    ) + [return_home(world, robot)]
 
 
 def _slice_check(step: StepRef, state: WorldState) -> Mismatch | None:

@@ -21,7 +21,7 @@ from typing import Any, Callable, Iterator, Mapping
 import numpy as np
 
 from vilain_tamp.contract.budgets import COLLISION_QUERIES, STAGE_ATTEMPTS, WALL_CLOCK_LIMIT
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, Phase, wall_hit
 
 
 class BudgetExceeded(Exception):
@@ -196,10 +196,16 @@ class Stage:
     """Base class: `expand(state, ctx)` yields outcomes and records failures.
 
     Subclasses implement `_expand`. Bookkeeping (attempt counting, solution and failure
-    records) lives here so every stage is inspectable the same way.
+    records) lives here so every stage is inspectable the same way. `phase` is the part of its
+    action the stage belongs to (set where the action's stages are built, motion/action_phases.py;
+    a stage without one is in its parent's), and every failure it records carries it; a stage
+    with a `world` (a motion/world_view.py MotionWorld) also names its failures' colliding bodies
+    in symbols.
     """
 
     type_name = "Stage"
+    phase: Phase | None = None
+    world: Any = None
 
     def __init__(self, name: str) -> None:
         self.name = name
@@ -238,8 +244,24 @@ class Stage:
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         raise NotImplementedError
 
+    @property
+    def action_phase(self) -> Phase | None:
+        """The phase of this stage: its own, else its nearest ancestor's."""
+        stage: Stage | None = self
+        while stage is not None:
+            if stage.phase is not None:
+                return stage.phase
+            stage = stage.parent
+        return None
+
     def fail(self, kind: str, comment: str, **fields: Any) -> None:
-        """Record one failed attempt of this stage."""
+        """Record one failed attempt of this stage (with its phase, and its first colliding pair
+        and the location whose wall that pair touches in symbols, when the stage has a world)."""
+        fields.setdefault("phase", self.action_phase)
+        pairs = fields.get("collisions") or ()
+        if pairs and "parts" not in fields and self.world is not None:
+            fields["parts"] = self.world.parts(pairs[0])
+            fields.setdefault("location", wall_hit(fields["parts"]))
         self.failures.append(
             Failure(stage_path=self.path, kind=kind, comment=comment, stage_type=self.type_name, **fields)
         )

@@ -10,9 +10,10 @@ type, `Feedback`, lives in `vilain_tamp.contract` with the task planner's and ex
 from __future__ import annotations
 
 from collections import Counter
+from dataclasses import replace
 from typing import Mapping, Sequence
 
-from vilain_tamp.contract.failures import Failure, FailureKind
+from vilain_tamp.contract.failures import Failure, FailureKind, Parts
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.motion.containers import ActionContainer, StepRef
 from vilain_tamp.motion.core import Stage
@@ -96,6 +97,11 @@ def top_collision(failures: Sequence[Failure]) -> tuple[str, str] | None:
     """The most frequent first colliding pair among the failures, if any collided."""
     pairs = Counter(f.collisions[0] for f in failures if f.collisions)
     return pairs.most_common(1)[0][0] if pairs else None
+
+
+def _parts_of(pair: tuple[str, str] | None, failures: Sequence[Failure]) -> Parts | None:
+    """What the bodies of a failure's first colliding pair are, in symbols (`Failure.parts`)."""
+    return next((f.parts for f in failures if f.collisions and f.collisions[0] == pair), None) if pair else None
 
 
 def reason_sentence(reason: Failure, step: StepRef, collision: tuple[str, str] | None = None) -> str:
@@ -186,6 +192,7 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         objects=tuple(step.args[1:]),
         reason=reason.kind if reason else None,
         collision=collision,
+        parts=_parts_of(collision, [reason, *failures] if reason else failures),
         details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {}),
                  **({"stop_reason": stop_reason} if stop_reason else {})},
     )
@@ -206,8 +213,8 @@ def validation_feedback(violations: Sequence[Failure], steps: Sequence[StepRef])
     return Feedback(
         source=FeedbackSource.MOTION, kind=FeedbackKind.VALIDATION, summary="", trace=render_trace(steps, index), message="\n".join(lines),
         failures=list(violations), failed_step=index, failed_action=step.action if step else None,
-        robot=first.robot, objects=tuple(step.args[1:]) if step else (), reason=FailureKind.VALIDATION.value,
-        collision=first.collisions[0] if first.collisions else None,
+        robot=first.robot, objects=tuple(step.args[1:]) if step else (), reason=FailureKind.VALIDATION,
+        collision=first.collisions[0] if first.collisions else None, parts=first.parts,
     )
 
 
@@ -215,11 +222,11 @@ def with_perceived(feedback: Feedback | None, perceived: Mapping[str, str]) -> F
     """Motion feedback that says where its perceived objects were thought to be.
 
     The sentences of the objects the feedback names (all perceived ones when it names none) go
-    in `details["perceived"]` and after the message; other feedback is returned unchanged."""
-    if feedback is None or not perceived or feedback.source != FeedbackSource.MOTION:
+    in `details["perceived"]` and after the message, in a new record; other feedback is returned
+    as it is."""
+    if feedback is None or not perceived or feedback.source is not FeedbackSource.MOTION:
         return feedback
     named = [name for name in feedback.objects if name in perceived] or sorted(perceived)
     sentences = {name: perceived[name] for name in named}
-    feedback.details = {**feedback.details, "perceived": sentences}
-    feedback.message = feedback.message.rstrip() + " Perceived poses: " + "; ".join(sentences.values()) + "."
-    return feedback
+    return replace(feedback, details={**feedback.details, "perceived": sentences},
+                   message=feedback.message.rstrip() + " Perceived poses: " + "; ".join(sentences.values()) + ".")

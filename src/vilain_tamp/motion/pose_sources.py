@@ -116,7 +116,7 @@ def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
         room = f"{ux:.3f} m across" if loc.round else f"{ux:.3f} x {uy:.3f} m"
         stage.fail("does_not_fit",
                    f"the {obj} ({max(extent):.3f} x {min(extent):.3f} m) does not fit in the {location} (usable {room})",
-                   robot=ws.attached_to(obj), objects=(obj, location),
+                   robot=ws.attached_to(obj), objects=(world.model.item_of(obj), location), location=location,
                    details={"object_extent": [round(v, 4) for v in sorted(extent, reverse=True)],
                             "usable_extent": [round(ux, 4), round(uy, 4)], "location": location})
     return FunctionStage("check fit", check, type_name="CheckFit")
@@ -135,7 +135,7 @@ def _room_left(stage: Stage, state: InterfaceState, world: MotionWorld, item: It
     names = sorted(other.name for other in others)
     stage.fail("does_not_fit",
                f"there is no room left for the {item.name} in the {loc.name}: it already holds the {', the '.join(names)}",
-               robot=ws.attached_to(item.name), objects=(item.name, loc.name),
+               robot=ws.attached_to(item.name), objects=(world.model.item_of(item.name), loc.name), location=loc.name,
                details={"location": loc.name, "occupied_by": names, "no_room": True})
 
 

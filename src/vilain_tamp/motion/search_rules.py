@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from vilain_tamp.contract.failures import Phase
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState
 from vilain_tamp.motion.skills import known_skill
@@ -132,21 +133,19 @@ def unfixable_or(other):
     return hopeless
 
 
-def destination_unreachable(name: str):
+def destination_unreachable():
     """`hopeless` test for actions that grasp and place in one go (serve_food).
 
     If only the placing phase failed, and only for lack of IK, the destination is out of reach
     for every grasp this action itself chose; nothing an earlier action does changes that.
     """
-    phase = f"place_{name}"
-
     def hopeless(state: InterfaceState, failures) -> bool:
-        placing = [f for f in failures if phase in f.stage_path]
-        later = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] in _AFTER_PLACE]
+        placing = [f for f in failures if f.phase is Phase.PLACE]
+        later = [f for f in failures if f.phase in _AFTER_PLACE]
         return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later
 
     return hopeless
 
 
-# the stages that follow the choice of a place pose in `_place_phase`
-_AFTER_PLACE = ("move to pre-place", "lower object", "release object", "retreat", "forget contact", "return home")
+#: the phases that follow the choice of a place pose (motion/action_phases.py `place_phase`)
+_AFTER_PLACE = frozenset({Phase.LOWER, Phase.RELEASE, Phase.RETREAT, Phase.HOME})

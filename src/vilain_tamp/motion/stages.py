@@ -33,6 +33,11 @@ SceneEdit = Callable[[WorldState], WorldState]
 PoseSource = Callable[[InterfaceState, MotionWorld], Iterable[tuple[np.ndarray, str, float]]]
 
 
+def _rounded(q: np.ndarray) -> tuple[float, ...]:
+    """A failure's joint configuration as it is recorded (4 decimals, radians)."""
+    return tuple(float(v) for v in np.round(q, 4))
+
+
 def _cost(q0: np.ndarray, q1: np.ndarray) -> float:
     return float(np.sum(np.abs(np.asarray(q1) - np.asarray(q0))))
 
@@ -106,18 +111,18 @@ class ComputeIK(Stage):
             pairs = self.world.colliding_pairs(goal_world.with_joints(self.robot, q))
             if pairs:
                 self.fail("collision", collision_comment(pairs), robot=self.robot, objects=self.objects, collisions=pairs,
-                          details={"q": np.round(q, 4).tolist()})
+                          config=_rounded(q))
                 continue
             pre = _nearest_ik(kin, pre_target, q)
             if pre is None:
                 self.fail("no_ik", f"no IK solution for the approach pose of {self.robot} ({label})",
                           robot=self.robot, objects=self.objects,
-                          details={"target_tcp": np.round(pre_target, 4).tolist(), "q": np.round(q, 4).tolist()})
+                          details={"target_tcp": np.round(pre_target, 4).tolist()}, config=_rounded(q))
                 continue
             pre_pairs = self.world.colliding_pairs(world.with_joints(self.robot, pre))
             if pre_pairs:
                 self.fail("collision", collision_comment(pre_pairs) + " (at the approach pose)", robot=self.robot,
-                          objects=self.objects, collisions=pre_pairs, details={"q": np.round(pre, 4).tolist()})
+                          objects=self.objects, collisions=pre_pairs, config=_rounded(pre))
                 continue
             found += 1
             yield Outcome(state.with_properties(goal_q=np.array(q), pre_q=np.array(pre)), cost=0.01 * _cost(q_now, pre))
@@ -160,7 +165,7 @@ class JointInterpolation(Stage):
         hit = self.world.first_collision(state.world, self.robot, path)
         if hit is not None:
             self.fail("collision", collision_comment(hit[1]) + " (on the straight joint path)", robot=self.robot,
-                      collisions=hit[1], details={"q": np.round(hit[0], 4).tolist()})
+                      collisions=hit[1], config=_rounded(hit[0]))
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -185,7 +190,7 @@ class ViaHome(Stage):
         hit = self.world.first_collision(state.world, self.robot, path)
         if hit is not None:
             self.fail("collision", collision_comment(hit[1]) + " (on the path through home)", robot=self.robot,
-                      collisions=hit[1], details={"q": np.round(hit[0], 4).tolist()})
+                      collisions=hit[1], config=_rounded(hit[0]))
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -212,7 +217,7 @@ class RRTConnect(Stage):
             if not is_valid(q):
                 pairs = self.world.colliding_pairs(state.world.with_joints(self.robot, q))
                 self.fail("collision", collision_comment(pairs) + f" (at the {where} of the transit)", robot=self.robot,
-                          collisions=pairs, details={"q": np.round(q, 4).tolist()})
+                          collisions=pairs, config=_rounded(q))
                 return
         limits = self.world.kinematics(self.robot).limits
         lower = np.maximum(limits[:, 0], np.minimum(q0, q1) - np.pi)
@@ -230,7 +235,7 @@ class RRTConnect(Stage):
                                      "(during an RRT-Connect search)", COLLISION_QUERIES)
             self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} within {budget} "
                       f"validity check{'s' if budget != 1 else ''}", robot=self.robot,
-                      details={"q": np.round(q0, 4).tolist(), "goal_q": np.round(q1, 4).tolist()})
+                      details={"goal_q": np.round(q1, 4).tolist()}, config=_rounded(q0))
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -303,8 +308,8 @@ class MoveCartesian(Stage):
             self.fail("cartesian_incomplete",
                       f"straight-line motion stopped at {100 * (i - 1) / steps:.0f}% ({100 * done:.1f} of {100 * distance:.1f} cm): {reason}",
                       robot=self.robot, objects=self.objects, collisions=pairs,
-                      details={"fraction": (i - 1) / steps, "q": np.round(path[i - 1], 4).tolist(),
-                               "target_tcp": np.round(goal, 4).tolist()})
+                      details={"fraction": (i - 1) / steps, "target_tcp": np.round(goal, 4).tolist()},
+                      config=_rounded(path[i - 1]))
             return
         seg = segment(self.path, self.kind, self.robot, path, world)
         yield Outcome(state.with_world(world.with_joints(self.robot, path[-1])), (seg,),
@@ -351,7 +356,7 @@ class ModifyScene(Stage):
         pairs = self.world.colliding_pairs(world)
         if pairs:
             self.fail("collision", collision_comment(pairs) + f" (after {self.name})", robot=self.robot,
-                      collisions=pairs, details={"q": np.round(world.joint_values(self.robot), 4).tolist()} if self.robot else {})
+                      collisions=pairs, config=_rounded(world.joint_values(self.robot)) if self.robot else None)
             return
         seg = segment(self.path, self.kind, self.robot, (), world, self.name, events=diff_states(state.world, world))
         yield Outcome(state.with_world(world), (seg,))

@@ -24,7 +24,7 @@ import numpy as np
 
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
-from vilain_tamp.contract.failures import Failure, collision_comment
+from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment, wall_hit
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.planners import first_blocked, first_invalid
 from vilain_tamp.motion.world_view import MotionWorld
@@ -138,9 +138,13 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
     checks = covered = 0
     violations: list[Failure] = []
 
-    def violation(seg: Segment, comment: str, pairs: tuple = (), **details) -> None:
-        violations.append(Failure(stage_path=seg.stage_path, kind="validation", comment=comment, robot=seg.robot,
-                                  collisions=pairs, stage_type="Replay", details=details))
+    def violation(seg: Segment, comment: str, pairs: tuple = (), config: Sequence[float] | None = None,
+                  **details) -> None:
+        parts = world.parts(pairs[0]) if pairs else None
+        violations.append(Failure(stage_path=seg.stage_path, kind=FailureKind.VALIDATION, comment=comment,
+                                  robot=seg.robot, collisions=pairs, stage_type="Replay", details=details,
+                                  parts=parts, config=tuple(config) if config is not None else None,
+                                  location=wall_hit(parts)))
 
     for index, seg in enumerate(segments):
         step = by_name.get(seg.stage_path[1]) if len(seg.stage_path) > 1 else None

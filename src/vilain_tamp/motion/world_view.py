@@ -10,6 +10,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
+from vilain_tamp.contract.failures import Part, Parts
 from vilain_tamp.motion.planners import Clearance, Resolution, Travel, first_blocked_step
 from vilain_tamp.world.collision import CollisionChecker
 from vilain_tamp.world.sweep import lever_arms_by_link, travel_bound
@@ -65,6 +66,26 @@ class MotionWorld:
 
     def colliding_pairs(self, state: WorldState) -> tuple[tuple[str, str], ...]:
         return tuple((c.body_a, c.body_b) for c in self.checker.collisions(state))
+
+    def part(self, body: str) -> Part:
+        """What a body is in the problem's symbols: an arm's link, an item (a food's slices: the
+        food), a location's surface or its wall; nothing (the table, a fixture)."""
+        model = self.model
+        wall_of = model.part_of.get(body)
+        if wall_of is not None:
+            return Part(location=wall_of, wall=True)
+        owner = model.owner(body)
+        if owner in model.robots:
+            return Part(robot=owner)
+        if body in model.objects:
+            return Part(item=model.item_of(body))
+        if any(loc.name == body for loc in self.scene.locations):
+            return Part(location=body)
+        return Part()
+
+    def parts(self, pair: tuple[str, str]) -> Parts:
+        """`part` of both bodies of a colliding pair, in its order."""
+        return self.part(pair[0]), self.part(pair[1])
 
     def validity(self, state: WorldState, robot: str) -> Callable[[np.ndarray], bool]:
         """`q -> collision free?` for `robot` moving in `state` (the other arm is an obstacle).

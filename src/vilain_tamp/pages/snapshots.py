@@ -22,7 +22,7 @@ from PIL import Image
 
 from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT_S
 from vilain_tamp.contract.failures import Failure
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.feedback import Feedback, FeedbackSource
 from vilain_tamp.motion.core import Stage
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.pages.html import image_bytes
@@ -30,6 +30,7 @@ from vilain_tamp.pages.moment import Replanned, decisive_stages, replan_to_failu
 from vilain_tamp.pages.render import GHOST_RGBA, HIT_RGBA, OTHER_HIT_RGBA, Ghost, crop_box, draw_labels, renderer_for
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text
 from vilain_tamp.world.pose import inverse
+from vilain_tamp.world.model_names import slices_name
 from vilain_tamp.world.scene import Scene
 from vilain_tamp.world.state import WorldState
 
@@ -98,7 +99,7 @@ def failure_snapshots(scene: Scene, plan: Sequence[PlanStep | str], feedback: Fe
     `world` (a MotionWorld of `scene`) may be shared by the calls of one page."""
     if isinstance(feedback, dict):
         feedback = Feedback.from_dict(feedback)
-    if feedback is None or feedback.source.value != "motion" or feedback.failed_step is None or not feedback.failures:
+    if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_step is None or not feedback.failures:
         return Snapshots([])
     if not any(f.kind.value in GEOMETRIC_KINDS for f in feedback.failures):
         return Snapshots([])
@@ -202,7 +203,7 @@ def _present_name(state: WorldState, name: str) -> str | None:
     if name in model.objects:
         if state.is_present(name):
             return name
-        slices = f"{name}_slices"
+        slices = slices_name(name)
         return slices if slices in model.objects and state.is_present(slices) else None
     return name if model.has_body(name) else None
 
@@ -280,7 +281,7 @@ def _picture(again: Replanned, stage: Stage, kind: str, failures: list[Failure],
     failure = _chosen(failures)
     robot = failure.robot or (action.split()[1] if len(action.split()) > 1 else None)
     state = stage_input(stage, again.start)
-    q = failure.details.get("q")
+    q = failure.config
     if robot and q is not None and len(q) == 6:
         state = state.with_joints(robot, q)
     renderer = renderer_for(state.model, RENDER_SIZE, shadows=True)

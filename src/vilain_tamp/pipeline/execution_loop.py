@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any, Callable
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.execution.observed_scene import NoSceneForm, observed_scene
 from vilain_tamp.execution.records import ExecutionRecord
 from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
@@ -25,7 +26,7 @@ __all__ = ["Correction", "ExecutionRound", "corrections_left", "needs_task_corre
 
 #: the execution failures the task level may answer: the motion level found no plan from the
 #: world as observed (an effect the world contradicts after the fact is reported, not corrected)
-CORRECTABLE = frozenset({"replan_failed"})
+CORRECTABLE = frozenset({FailureKind.REPLAN_FAILED})
 
 
 @dataclass

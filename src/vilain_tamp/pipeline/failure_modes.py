@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 
 FAILURE_MODES = ("nonexistent_object", "manipulation_planning", "task_planning", "wrong_goal")
@@ -58,7 +59,7 @@ def model_unavailable_feedback(error: Any) -> dict[str, Any]:
         summary="",
         trace="",
         message=f"The model could not be used, so the episode ends here: {error}",
-        reason=MODEL_UNAVAILABLE,
+        reason=FailureKind.MODEL_UNAVAILABLE,
         details={"error_" + name if name == "kind" else name: value for name, value in details.items()},
     ).to_dict()
 

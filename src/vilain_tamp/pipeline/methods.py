@@ -198,12 +198,13 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
     problem was written), and the sweep must record it like any other failure instead of leaving
     it unrun for every resume to retry. `vilain-tamp run` still answers a user's unreadable
     instruction with exit 2."""
+    from vilain_tamp.contract.failures import FailureKind
     from vilain_tamp.contract.feedback import Feedback
 
     message = " ".join(str(error).split())
     feedback = Feedback(source="interpreter", kind="error", summary="", trace="",
                         message=f"The interpreter could not read the instruction, so no problem was written: {message}",
-                        reason="unread_instruction").to_dict()
+                        reason=FailureKind.UNREAD_INSTRUCTION).to_dict()
     attempt = Attempt(index=0, problem_text="", plan=[], success=False, feedback=feedback, interpreter_error=message,
                       time={"model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
                       stats={"tp_attempts": 0, "mp_attempts": 0})

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.symbolic.issues import render_issues
 from vilain_tamp.symbolic.planner import PlannerResult
@@ -72,7 +73,7 @@ def unknown_objects_feedback(missing: list[tuple[int, str, str]], steps_text: li
         ),
         failed_step=missing[0][0],
         objects=tuple(names),
-        reason="unknown_object",
+        reason=FailureKind.UNKNOWN_OBJECT,
         details={"unknown_objects": names},
     )
 
@@ -101,6 +102,6 @@ def undeclared_skill_feedback(steps: list[tuple[Any, Any]], steps_text: list[str
                  "docs/adding-a-skill.md)."),
         failed_step=first,
         failed_action=steps[0][0].action,
-        reason=FeedbackKind.UNDECLARED_SKILL.value,
+        reason=FailureKind.UNDECLARED_SKILL,
         details={"undeclared": lines},
     )

@@ -57,8 +57,9 @@ def _numbers(value: Any) -> tuple[float, ...] | None:
 
 
 def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
-    """The arm configuration a failure stored: `details.joints` ({arm: six angles}), or `details.q`
-    / `details.config` (six angles of the failure's arm); empty when it stored none."""
+    """The arm configuration a failure stored: `details.joints` ({arm: six angles}), or `config`
+    (six angles of the failure's arm; `details.q` or `details.config` in records written before
+    failures had `config`); empty when it stored none."""
     details = failure.get("details") if isinstance(failure.get("details"), dict) else {}
     out: dict[str, tuple[float, ...]] = {}
     joints = details.get("joints")
@@ -67,7 +68,7 @@ def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
             q = _numbers(value)
             if isinstance(robot, str) and q is not None:
                 out[robot] = q
-    config = _numbers(details.get("q")) or _numbers(details.get("config"))
+    config = _numbers(failure.get("config")) or _numbers(details.get("q")) or _numbers(details.get("config"))
     robot = failure.get("robot")
     if config is not None and isinstance(robot, str):
         out.setdefault(robot, config)

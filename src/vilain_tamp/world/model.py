@@ -190,6 +190,11 @@ class KitchenModel:
                 return robot
         return body
 
+    def item_of(self, name: str) -> str:
+        """The scene's item a movable body shows: the food, for its slices; any other name itself."""
+        found = self.objects.get(name)
+        return found.source if found is not None and found.source else name
+
     def expand(self, name: str) -> tuple[str, ...]:
         """Body names meant by `name`: all links for a robot name, the gripper for '<robot>_gripper'."""
         if name in self._kinematics:

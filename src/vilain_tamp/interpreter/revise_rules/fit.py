@@ -20,6 +20,7 @@ from typing import Sequence
 from vilain_tamp.interpreter.revise_rules.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
 from vilain_tamp.interpreter.revise_rules.reach import add_first_reach_fact
 from vilain_tamp.interpreter.revise_rules.wording import family_of, location_words
+from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -28,7 +29,6 @@ from vilain_tamp.symbolic.problem import Problem
 __all__ = ["Fit", "read_fit", "revise_for_fit"]
 
 AT, SERVED, NOT_FREE, TOOL_HOLDER, WORKSPACE = "At", "Served", "isNotFree", "ToolHolder", "isWorkspace"
-SLICES_SUFFIX = "_slices"  # world/model.py `slices_name`
 
 
 @dataclass(frozen=True)
@@ -60,12 +60,13 @@ def _floats(value: object) -> tuple[float, ...]:
 
 
 def read_fit(feedback: Feedback) -> Fit | None:
-    """The first does_not_fit failure: its objects are (object, location); sizes from its details."""
+    """The first does_not_fit failure: its object (a serving is its food, as the problem names it)
+    and its location; sizes from its details."""
     for failure in feedback.failures:
-        if failure.kind != "does_not_fit":
+        if failure.kind is not FailureKind.DOES_NOT_FIT:
             continue
         details = failure.details or {}
-        location = details.get("location") or (failure.objects[1] if len(failure.objects) > 1 else None)
+        location = failure.location or details.get("location") or (failure.objects[1] if len(failure.objects) > 1 else None)
         if failure.objects and location:
             return Fit(failure.objects[0], str(location), _floats(details.get("object_extent")),
                        _floats(details.get("usable_extent")), failure.comment)
@@ -83,9 +84,7 @@ def revise_for_fit(draft: Draft, feedback: Feedback, earlier: Sequence[Feedback]
         draft.notes.append("the motion level reports an object that does not fit, but names no object and location; "
                            "nothing is changed")
         return
-    # a serving is the food's slices in the world and the food in the problem
-    food = fit.obj[: -len(SLICES_SUFFIX)] if fit.obj.endswith(SLICES_SUFFIX) else fit.obj
-    obj, loc = problem.object_name(food), problem.object_name(fit.location)
+    obj, loc = problem.object_name(fit.obj), problem.object_name(fit.location)
     if obj is None or loc is None:
         draft.notes.append(f"{fit.sizes()}, but the problem declares no {fit.obj if obj is None else fit.location}; "
                            "nothing is changed")

@@ -2,9 +2,11 @@
 
 A fact that is already there (the same failure again) or was withdrawn as making the problem
 unsolvable is skipped for the next candidate. A collision is described in the note by what was
-hit: the other arm (an arm–arm collision, both links named) or the wall of a location (the
-`<location>_wall` body: a reach or placement failure at that location, which for serve_food
-decides whether the source or the destination is blamed).
+hit: the other arm (an arm–arm collision, both links named) or the wall of a location (a reach
+or placement failure at that location, which for serve_food decides whether the source or the
+destination is blamed). What the colliding bodies are comes with the feedback in symbols
+(`Feedback.parts`, `Failure.parts`), and which part of the action failed as each failure's
+`phase`: the reviser reads neither a body's nor a stage's name.
 
 Two failures get a rule of their own:
 
@@ -22,7 +24,6 @@ Two failures get a rule of their own:
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
@@ -33,7 +34,7 @@ from vilain_tamp.interpreter.revise_rules.draft import (
     replace_problem,
     withdrawn_reach_facts,
 )
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.symbolic.domain import Domain
@@ -44,25 +45,25 @@ __all__ = ["REACH_REASONS", "Collision", "add_first_reach_fact", "add_reach_fact
            "robot_of"]
 
 #: Motion failure kinds that mean "this arm cannot act on that object there".
-REACH_REASONS = frozenset({"no_ik", "collision", "cartesian_incomplete", "no_path", "skill_pose_infeasible"})
-_GRASP_WORDS = frozenset({"grasp", "pick", "pregrasp", "approach", "lift", "grip", "grab"})
-_PLACE_WORDS = frozenset({"place", "release", "lower", "put", "drop", "deposit"})
-_WALL_SUFFIX = "_wall"
+REACH_REASONS = frozenset({FailureKind.NO_IK, FailureKind.COLLISION, FailureKind.CARTESIAN_INCOMPLETE,
+                           FailureKind.NO_PATH, FailureKind.SKILL_POSE_INFEASIBLE})
 #: Failure kinds whose collision pairs say what was hit (a no_path's pairs are its straight tries').
-_HIT_REASONS = frozenset({"collision", "skill_pose_infeasible", "cartesian_incomplete"})
+_HIT_REASONS = frozenset({FailureKind.COLLISION, FailureKind.SKILL_POSE_INFEASIBLE, FailureKind.CARTESIAN_INCOMPLETE})
 AT, TOOL_HOLDER = "At", "ToolHolder"
 
 Pairs = tuple[tuple[int, int], ...]
 
 
-def reach_pairs(action: str | None, phase: str | None = None) -> Pairs | None:
+def reach_pairs(action: str | None, phase: Phase | None = None) -> Pairs | None:
     """The (object, location) argument pairs (indices after the robot) a reach failure of `action`
     implicates, most plausible first, as its skill declares them (`SkillSpec.implicated`, or
-    `implicated_by_phase` for the phase that failed); None for an action no skill declares."""
+    `implicated_by_phase` for the half of the action that failed, `Phase.half`); None for an action
+    no skill declares."""
     spec = known_skill(action or "")
     if spec is None:
         return None
-    return spec.implicated_by_phase.get(phase, spec.implicated) if phase else spec.implicated
+    half = phase.half if phase is not None else None
+    return spec.implicated_by_phase.get(half, spec.implicated) if half else spec.implicated
 
 
 def _role(action: str | None) -> str | None:
@@ -85,7 +86,7 @@ class Collision:
 
     pair: tuple[str, str]
     arms: tuple[str, str] | None = None  # the robots owning the two bodies, when two arms collide
-    wall_of: str | None = None  # the location whose wall (`<location>_wall`) was hit
+    wall_of: str | None = None  # the location whose wall was hit
     wall: str | None = None  # that wall's body name
     held: frozenset[str] = frozenset()  # bodies of the pair that are objects an arm holds (the knife)
 
@@ -114,29 +115,33 @@ def read_collision(feedback: Feedback, problem: Problem, domain: Domain,
     `held` maps objects an arm holds during the failed step (the slicing arm's knife) to that
     arm, so that the knife hitting the other arm reads as the two arms colliding.
     """
-    pair = feedback.collision
+    pair, parts = feedback.collision, feedback.parts
     if pair is None:
-        pair = next((f.collisions[0] for f in feedback.failures if f.kind == "collision" and f.collisions), None)
+        first = next((f for f in feedback.failures if f.kind is FailureKind.COLLISION and f.collisions), None)
+        pair, parts = (first.collisions[0], first.parts) if first is not None else (None, None)
     if pair is None or len(pair) != 2:
         return None
     a, b = str(pair[0]), str(pair[1])
-    robots = sorted(problem.objects_of_type(domain, "robot"), key=len, reverse=True)
-    holding = {body.lower(): robot for body, robot in (held or {}).items()}
+    if parts is None:  # a record from before feedback named its bodies in symbols: nothing is known of them
+        return Collision((a, b))
+    holding = dict(held or {})
 
-    def owner(body: str) -> str | None:
-        if body.lower() in holding:
-            return holding[body.lower()]
-        return next((robot for robot in robots if body.lower().startswith(robot.lower() + "_")), None)
+    def declared(name: str | None, kind: str) -> str | None:
+        found = problem.object_name(name) if name else None
+        return found if found is not None and domain.is_subtype(problem.objects[found], kind) else None
 
-    owner_a, owner_b = owner(a), owner(b)
-    if owner_a and owner_b and owner_a != owner_b:
-        return Collision((a, b), arms=(owner_a, owner_b),
-                         held=frozenset(body for body in (a, b) if body.lower() in holding))
-    for body in (a, b):
-        if body.lower().endswith(_WALL_SUFFIX):
-            location = problem.object_name(body[: -len(_WALL_SUFFIX)])
-            if location is not None and domain.is_subtype(problem.objects[location], "location"):
-                return Collision((a, b), wall_of=location, wall=body)
+    def held_item(part: Part) -> str | None:
+        item = problem.object_name(part.item) if part.item else None
+        return item if item in holding else None
+
+    owners = [holding[item] if (item := held_item(part)) else declared(part.robot, "robot") for part in parts]
+    if owners[0] and owners[1] and owners[0] != owners[1]:
+        return Collision((a, b), arms=(owners[0], owners[1]),
+                         held=frozenset(body for body, part in zip((a, b), parts) if held_item(part)))
+    for body, part in zip((a, b), parts):
+        location = declared(part.location, "location") if part.wall else None
+        if location is not None:
+            return Collision((a, b), wall_of=location, wall=body)
     return Collision((a, b))
 
 
@@ -200,7 +205,7 @@ def add_reach_fact(draft: Draft, feedback: Feedback, chain: Sequence[str], domai
         return
     args = tuple(problem.object_name(arg) or arg for arg in feedback.objects)
     held = _held_tool(action, args, robot)  # the slicing arm holds the tool
-    hit = feedback.reason in _HIT_REASONS and (feedback.reason == "collision" or feedback.collision is not None)
+    hit = feedback.reason in _HIT_REASONS and (feedback.reason is FailureKind.COLLISION or feedback.collision is not None)
     collision = read_collision(feedback, problem, domain, held) if hit else None
     other = collision.other_arm(robot) if collision is not None else None
     if _role(action) is not None and other is not None:
@@ -240,7 +245,7 @@ def add_reach_fact(draft: Draft, feedback: Feedback, chain: Sequence[str], domai
             continue
         named.append((obj, loc))
     detail = f": {collision.sentence()}" if collision is not None else ""
-    if feedback.reason == "no_path":
+    if feedback.reason is FailureKind.NO_PATH:
         blocked = f"; its straight paths hit {feedback.collision[1]}" if feedback.collision and len(feedback.collision) == 2 else ""
         detail = f": no collision-free transit of {robot} was found{blocked}"
     for obj, loc in named:
@@ -327,48 +332,27 @@ def _candidate_pairs(action: str | None, feedback: Feedback, args: Sequence[str]
         if hit:
             rest = tuple(pair for pair in default if pair not in hit)
             return hit + rest, f"{action} hit the wall of the {wall_of}: blaming the {wall_of} first"
-    phase, stage = _failed_phase(feedback.failures, action, feedback.failed_step)
-    if phase == "grasp":
-        return spec.implicated_by_phase.get("grasp", default), \
-            f"{action} failed in its grasping phase (stage '{stage}'): blaming the source first"
-    if phase == "place":
-        return spec.implicated_by_phase.get("place", default), \
-            f"{action} failed in its placing phase (stage '{stage}'): blaming the destination first"
+    half, failure = _failed_half(feedback.failures)
+    where = f" (stage '{'/'.join(failure.stage_path)}')" if failure is not None else ""
+    if half is Phase.GRASP:
+        return spec.implicated_by_phase.get(Phase.GRASP, default), \
+            f"{action} failed in its grasping phase{where}: blaming the source first"
+    if half is Phase.PLACE:
+        return spec.implicated_by_phase.get(Phase.PLACE, default), \
+            f"{action} failed in its placing phase{where}: blaming the destination first"
     return default, f"the failures do not show which phase of {action} failed; blaming the destination first"
 
 
-def _words(name: str) -> list[str]:
-    """Lower-case words of a stage name or type: 'grasp_serve_food_7' and 'SimpleGrasp' alike."""
-    spaced = re.sub(r"([a-z0-9])([A-Z])", r"\1 \2", name)
-    return [word for word in re.split(r"[^A-Za-z0-9]+", spaced.lower()) if word]
-
-
-def _stage_phase(name: str) -> str | None:
-    for word in _words(name):
-        if word in _GRASP_WORDS:
-            return "grasp"
-        if word in _PLACE_WORDS:
-            return "place"
-    return None
-
-
-def _failed_phase(failures: Iterable[Failure], action: str, step: int | None) -> tuple[str | None, str | None]:
-    """'place' if any failure lies in a placing sub-stage (the search got past grasping), else 'grasp' if one lies
-    in a grasping sub-stage, else None; with the stage name that showed it."""
-    container = f"{action}_{step}" if step is not None else None
-    seen: dict[str, str] = {}
+def _failed_half(failures: Iterable[Failure]) -> tuple[Phase | None, Failure | None]:
+    """PLACE if any failure lies in the placing half of the action (the search got past grasping),
+    else GRASP if one lies in the grasping half, else None (`Phase.half`); with the first failure
+    that showed it."""
+    seen: dict[Phase, Failure] = {}
     for failure in failures:
-        phase = None
-        for name in failure.stage_path:
-            if name == container or name == action:
-                continue
-            phase = _stage_phase(name)
-            if phase:
-                seen.setdefault(phase, name)
-                break
-        if phase is None and failure.stage_type and _stage_phase(failure.stage_type):
-            seen.setdefault(_stage_phase(failure.stage_type), failure.stage_type)  # type: ignore[arg-type]
-    for phase in ("place", "grasp"):
-        if phase in seen:
-            return phase, seen[phase]
+        half = failure.phase.half if failure.phase is not None else None
+        if half is not None:
+            seen.setdefault(half, failure)
+    for half in (Phase.PLACE, Phase.GRASP):
+        if half in seen:
+            return half, seen[half]
     return None, None

@@ -21,6 +21,7 @@ from vilain_tamp.interpreter.revise_rules.reach import (
     reach_pairs,
     robot_of,
 )
+from vilain_tamp.contract.failures import FailureKind, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
@@ -29,7 +30,6 @@ from vilain_tamp.symbolic.problem import Problem
 __all__ = ["Mismatch", "correct_state", "read_mismatch"]
 
 AT, NOT_FREE = "At", "isNotFree"
-_SLICES = "_slices"  # the world's body for a food's slices
 
 
 @dataclass(frozen=True)
@@ -64,7 +64,7 @@ def read_mismatch(feedback: Feedback) -> Mismatch | None:
     """The first state_mismatch failure with details, else the feedback's own details."""
     for failure in feedback.failures:
         details = failure.details or {}
-        if failure.kind == "state_mismatch" and isinstance(details.get("actual"), str):
+        if failure.kind is FailureKind.STATE_MISMATCH and isinstance(details.get("actual"), str):
             obj = details.get("object") or (failure.objects[0] if failure.objects else "")
             return Mismatch(str(obj), str(details.get("expected", "")), details["actual"], failure.comment, dict(details))
     details = feedback.details or {}
@@ -86,7 +86,7 @@ def correct_state(draft: Draft, feedback: Feedback, chain: Sequence[str], domain
         draft.notes.append(f"the motion level reports that {where} contradicts the world but not how (no details); "
                            "nothing is changed")
         return
-    obj = _declared(problem, mismatch.obj)
+    obj = problem.object_name(mismatch.obj)  # the motion level names objects as the problem does
     said = f"the motion level reports the {mismatch.obj} is {mismatch.actual}, not {mismatch.expected} ({where}: {step})"
     if obj is None:
         draft.notes.append(f"{said}; the problem declares no {mismatch.obj}, so nothing is changed")
@@ -114,14 +114,6 @@ def correct_state(draft: Draft, feedback: Feedback, chain: Sequence[str], domain
                            + (f" ({earlier})" if earlier else "") + ", so no initial fact is wrong; nothing is changed")
         return
     draft.notes.append(f"{said}; the rules reviser has no rule for this contradiction; nothing is changed")
-
-
-def _declared(problem: Problem, name: str) -> str | None:
-    """The problem's name for a world body: the object itself, or the food whose slices it is."""
-    found = problem.object_name(name)
-    if found is None and name.lower().endswith(_SLICES):
-        found = problem.object_name(name[: -len(_SLICES)])
-    return found
 
 
 def _at_facts(problem: Problem, domain: Domain, obj: str) -> list[Atom]:
@@ -224,7 +216,7 @@ def _other_arm(draft: Draft, problem: Problem, chain: Sequence[str], domain: Dom
         return
     action = domain.action_name(feedback.failed_action or "") or feedback.failed_action or ""
     args = [problem.object_name(arg) or arg for arg in feedback.objects]
-    orders = reach_pairs(action, "grasp") or ()  # the other arm holds it: taking it is what failed
+    orders = reach_pairs(action, Phase.GRASP) or ()  # the other arm holds it: taking it is what failed
     pairs = [(args[i], args[j]) for i, j in orders
              if max(i, j) < len(args) and args[i] == obj and args[j] in problem.objects
              and domain.is_subtype(problem.objects[args[j]], "location")]
