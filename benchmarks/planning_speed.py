@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         times = []
         for _ in range(args.repeat):
             result = realise_plan(steps, scene, TampBudget(seed=0), cache=cache)
-            times.append(result.stats["motion_planning_s"])
+            times.append(result.stats.motion_planning_s)
         per_problem[problem.id] = statistics.median(times)
         per_task[problem.task].append(per_problem[problem.id])
         print(f"  {problem.id:24s} {per_problem[problem.id]:7.3f} s  success={result.success}", flush=True)

@@ -98,10 +98,10 @@ def measure(foods: int, repeat: int, shared: bool = False) -> dict[str, float | 
     why = "" if last.success else (" ".join(last.feedback.message.split())[:160] if last.feedback else "failed")
     return {
         "foods": foods,
-        "plan_length": int(last.stats.get("plan_length", 0)),
-        "total_s": statistics.median(r.stats.get("total_s", 0.0) for r in runs),
-        "task_s": statistics.median(r.stats.get("task_planning_s", 0.0) for r in runs),
-        "motion_s": statistics.median(r.stats.get("motion_planning_s", 0.0) for r in runs),
+        "plan_length": int(last.stats.plan_length or 0),
+        "total_s": statistics.median(r.stats.total_s or 0.0 for r in runs),
+        "task_s": statistics.median(r.stats.task_planning_s for r in runs),
+        "motion_s": statistics.median(r.stats.motion_planning_s for r in runs),
         "success": all(r.success for r in runs),
         "why": why,
     }

@@ -42,10 +42,10 @@ def main() -> None:
             if not result.success:
                 print(f"{problem.id}: not realised: {result.feedback.message if result.feedback else ''}")
                 continue
-            per_task[problem.task].append(result.stats["motion_planning_s"])
-            replay[problem.task].append(result.stats.get("replay_s", 0.0))
-            for action in result.stats["actions"]:
-                per_action[action["action"]].append(action["time_s"])
+            per_task[problem.task].append(result.stats.motion_planning_s)
+            replay[problem.task].append(result.stats.replay_s or 0.0)
+            for action in result.stats.actions or ():
+                per_action[action.action].append(action.time_s)
     print(f"{'action':14s} {'median ms':>10s} {'n':>5s}")
     for name, times in sorted(per_action.items()):
         print(f"{name:14s} {1000 * statistics.median(times):10.1f} {len(times):5d}")

@@ -51,9 +51,9 @@ def reference_of(result: TampResult) -> dict[str, Any]:
         "plan": [str(step) for step in result.plan],
         "feedback": None if feedback is None else {"kind": str(feedback.kind), "reason": feedback.reason,
                                                    "failed_step": feedback.failed_step},
-        "stage_attempts": result.stats.get("stage_attempts"),
+        "stage_attempts": result.stats.stage_attempts,
         # the configurations the dense replay covers (each one queried, before the clearance walk)
-        "replay_checks": result.stats.get("replay_covered", result.stats.get("replay_checks")),
+        "replay_checks": result.stats.replay_covered,
         "segments": len(result.trajectories),
         "waypoints": sum(len(s.waypoints) for s in result.trajectories),
         "trajectory_sha256": trajectory_digest(result),
@@ -82,7 +82,7 @@ def main(argv: list[str] | None = None) -> int:
         began = time.perf_counter()
         result = solve_problem(problem, domain, KitchenCache())
         record = reference_of(result)
-        if result.stats.get("stop_reason") == WALL_CLOCK_LIMIT:  # the clock decided: not a reference
+        if result.stats.stop_reason == WALL_CLOCK_LIMIT:  # the clock decided: not a reference
             print(f"{problem.id}: the motion search hit its wall-clock safety limit, so what it found depends "
                   "on the machine; nothing written", file=sys.stderr)
             return 1

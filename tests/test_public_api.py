@@ -132,7 +132,7 @@ def test_solve_returns_a_typed_result() -> None:
     assert all(isinstance(step, vt.PlanStep) for step in result.plan)
     assert result.trajectories and all(segment.stage_path for segment in result.trajectories)
     assert isinstance(result.scene, vt.Scene) and isinstance(result.problem, vt.Problem)
-    assert result.stats["total_s"] > 0 and result.stats["tp_attempts"] == 1
+    assert result.stats.total_s > 0 and result.stats.tp_attempts == 1
     data = result.to_dict(with_trajectories=True)
     assert data["success"] and len(data["trajectories"]) == len(result.trajectories)
     json.dumps(data)

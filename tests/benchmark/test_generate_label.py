@@ -96,13 +96,14 @@ def test_a_verdict_the_wall_clock_decided_says_so() -> None:
     from vilain_tamp.benchmark.generate_label import _why
     from vilain_tamp.symbolic import fd_exit_codes as fd
     from vilain_tamp.symbolic.planner import PlannerResult
+    from vilain_tamp.contract.stats import Stats
     from vilain_tamp.tamp.solve import TampResult
     from vilain_tamp.tamp.task_feedback import task_planner_feedback
 
     feedback = task_planner_feedback(PlannerResult(fd.TIMEOUT, exit_meaning="stopped", limit=fd.WALL_CLOCK_LIMIT))
-    clocked = TampResult(False, [], [], feedback, {"planner_limit": fd.WALL_CLOCK_LIMIT})
+    clocked = TampResult(False, [], [], feedback, Stats(planner_status=fd.TIMEOUT, planner_limit=fd.WALL_CLOCK_LIMIT))
     assert _why(clocked).endswith("(stopped by the wall-clock safety limit: this verdict depends on the machine)")
-    motion = TampResult(False, [], [], feedback, {"stop_reason": "wall_clock_limit"})
+    motion = TampResult(False, [], [], feedback, Stats(stage_attempts=1, stop_reason="wall_clock_limit"))
     assert "wall-clock safety limit" in _why(motion)
-    counted = TampResult(False, [], [], feedback, {"stop_reason": "collision_queries", "planner_limit": None})
+    counted = TampResult(False, [], [], feedback, Stats(stage_attempts=1, stop_reason="collision_queries", planner_limit=None))
     assert "wall-clock" not in _why(counted)

@@ -105,14 +105,14 @@ def test_a_collision_query_budget_stops_the_search_after_counted_work():
     # 15 checks of 7 queries pass the 100; the 16th check's attempt finds the budget gone (the
     # plan and the generator are one attempt each)
     assert runs[0] == ("collision_queries", 2 + 16, 105, 15) and runs[1] == runs[0]
-    assert "collision query limit of 100" in result.budget_exhausted and result.stats()["collision_queries"] == 105
+    assert "collision query limit of 100" in result.budget_exhausted and result.queries == 105
 
 
 def test_the_wall_clock_limit_is_a_stop_reason_of_its_own():
     endless = Serial("plan", [choices("g", range(10**6)), require(lambda p: False, "no")])
     result = plan_stages(endless, InterfaceState(None), wall_clock_limit_s=-1.0)  # already past
     assert not result.success and result.stop_reason == "wall_clock_limit"
-    assert "wall-clock safety limit" in result.budget_exhausted and result.stats()["stop_reason"] == "wall_clock_limit"
+    assert "wall-clock safety limit" in result.budget_exhausted and result.stop_reason == "wall_clock_limit"
 
 
 def _ctx():

@@ -61,13 +61,13 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
 
     def realise(interpretation):
         if "(CanNotReach a_bot cucumber bowl)" in facts(interpretation):
-            return TampResult(False, [], [], Feedback("task_planner", "unsolvable", "", "", "no plan"), {})
+            return TampResult(False, [], [], Feedback("task_planner", "unsolvable", "", "", "no plan"))
         if "(CanNotReach a_bot cucumber cutting_board)" in facts(interpretation):
-            return TampResult(True, [], [], None, {})
+            return TampResult(True, [], [], None)
         serve = Feedback("motion", "motion_failure", "", "", "serving failed", failed_step=7, failed_action="serve_food",
                          robot="a_bot", objects=("cucumber", "cutting_board", "bowl"), reason="no_ik",
                          details={"step_robot": "a_bot"})
-        return TampResult(False, [], [], serve, {})
+        return TampResult(False, [], [], serve)
 
     attempts, result, _, stop = _corrective_loop(initial, revise, realise, _attempt, 4, None, key=_problem_key(DOMAIN))
     assert result.success and stop is None

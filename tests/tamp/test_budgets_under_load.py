@@ -48,7 +48,7 @@ def test_a_loaded_machine_gives_the_reference_plan(busy_machine, problem_id: str
     problem = next(p for p in list_problems() if p.id == problem_id)
     result = script.solve_problem(problem, load_domain())
     assert all(loop.poll() is None for loop in busy_machine)  # the load was there throughout
-    assert result.stats["stop_reason"] != WALL_CLOCK_LIMIT
+    assert result.stats.stop_reason != WALL_CLOCK_LIMIT
     assert script.reference_of(result) == REFERENCE[problem_id]
 
 

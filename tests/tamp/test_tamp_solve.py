@@ -37,7 +37,7 @@ def test_slice_and_serve_solves_with_both_arms(slice_serve):
     movers = {seg.robot for seg in slice_serve.trajectories if seg.waypoints}
     assert movers == {"a_bot", "b_bot"}
     assert any(seg.kind == "skill" for seg in slice_serve.trajectories)
-    assert slice_serve.stats["tp_attempts"] == 1 and slice_serve.stats["mp_attempts"] == 1
+    assert slice_serve.stats.tp_attempts == 1 and slice_serve.stats.mp_attempts == 1
 
 
 def test_trajectories_are_collision_free_when_densely_interpolated(slice_serve, scene):
@@ -103,7 +103,7 @@ def test_task_planner_failures_come_back_as_feedback(scene):
     assert result.feedback.kind == "invalid_problem"
     assert any(i.get("suggestion") == "HandEmpty" for i in result.feedback.details["issues"])
     unsolvable = solve(DOMAIN, example_problem_path("unsolvable").read_text(), scene)
-    assert unsolvable.feedback.kind == "unsolvable" and unsolvable.stats["mp_attempts"] == 0
+    assert unsolvable.feedback.kind == "unsolvable" and unsolvable.stats.mp_attempts == 0
 
 
 def test_plan_naming_an_object_the_scene_lacks_fails_in_grounding(scene):

@@ -15,6 +15,7 @@ if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.benchmark.dataset import BenchmarkProblem
     from vilain_tamp.motion.core import Segment
     from vilain_tamp.contract.feedback import Feedback
+    from vilain_tamp.contract.stats import Stats
     from vilain_tamp.symbolic.domain import Domain
     from vilain_tamp.symbolic.issues import Issue
     from vilain_tamp.symbolic.planner import PlannerResult
@@ -149,15 +150,16 @@ class SolveResult:
 
     `plan` is the symbolic plan (also on failure at the motion level, where it is the skeleton
     that could not be realised); `trajectories` are the verified motion segments (empty unless
-    `success`); `feedback` explains a failure at three levels (`feedback.render()`); `stats` holds
-    times (`task_planning_s`, `motion_planning_s`, `total_s`) and counts.
+    `success`); `feedback` explains a failure at three levels (`feedback.render()`); `stats` (a
+    `vilain_tamp.contract.Stats`) holds times (`task_planning_s`, `motion_planning_s`, `total_s`) and
+    counts.
     """
 
     success: bool
     plan: tuple[PlanStep, ...]
     trajectories: tuple[Segment, ...]
     feedback: Feedback | None
-    stats: Mapping[str, Any]
+    stats: Stats
     scene: Scene
     problem: Problem | None  # None when the problem text did not validate
 
@@ -174,10 +176,9 @@ class SolveResult:
 
     def to_dict(self, with_trajectories: bool = False) -> dict[str, Any]:
         """The JSON form of `vilain-tamp tamp --json` (trajectories only if asked): the TAMP result's."""
-        from vilain_tamp.tamp.solve import TampResult
+        from vilain_tamp.tamp.solve import result_dict
 
-        result = TampResult(self.success, list(self.plan), list(self.trajectories), self.feedback, dict(self.stats))
-        return result.to_dict(with_trajectories)
+        return result_dict(self.success, self.plan, self.trajectories, self.feedback, self.stats, with_trajectories)
 
 
 def solve(
@@ -209,8 +210,8 @@ def solve(
                                   motion_queries=motion_queries)
     result = tamp_solve(the_domain, value, the_scene, budget)
     parsed = value if isinstance(value, Problem) else read_problem(value, the_domain).problem
-    return SolveResult(result.success, tuple(result.plan), tuple(result.trajectories), result.feedback,
-                       dict(result.stats), the_scene, parsed)
+    return SolveResult(result.success, result.plan, result.trajectories, result.feedback, result.stats, the_scene,
+                       parsed)
 
 
 # --------------------------------------------------------------------------- the benchmark

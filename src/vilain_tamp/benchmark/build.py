@@ -108,7 +108,7 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
         model = build_model(scene)
         observation = render_scene(model, initial_state(model, scene))
         save_boxes(observation.boxes, directory / "boxes.json")
-    report.update(plan_length=len(result.plan), robots=robots, tamp_s=result.stats.get("total_s"), corrections=corrections,
+    report.update(plan_length=len(result.plan), robots=robots, tamp_s=result.stats.total_s, corrections=corrections,
                   **({"infeasible": spec.infeasible} if spec.infeasible else {}))
     return report
 

@@ -82,7 +82,7 @@ def _clock_note(result: TampResult) -> str:
     """Said after a failure that the wall-clock safety limit, not a counted budget, decided (the
     motion search's or Fast Downward's): then, and only then, the label depends on the machine."""
     stats = result.stats
-    if WALL_CLOCK_LIMIT in (stats.get("stop_reason"), stats.get("planner_limit")):
+    if WALL_CLOCK_LIMIT in (stats.stop_reason, stats.planner_limit):
         return " (stopped by the wall-clock safety limit: this verdict depends on the machine)"
     return ""
 

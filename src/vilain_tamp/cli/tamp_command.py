@@ -60,5 +60,5 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(result.feedback.render() if result.feedback else "planning failed")
     s = result.stats
-    print(f"; task planning {s.get('task_planning_s', 0):.2f} s, motion planning {s.get('motion_planning_s', 0):.2f} s")
+    print(f"; task planning {s.task_planning_s:.2f} s, motion planning {s.motion_planning_s:.2f} s")
     return 0 if result.success else 1

@@ -12,8 +12,10 @@ from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase, collision_comment
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.skills import ExecutionClass
+from vilain_tamp.contract.stats import ActionStats, Stats
 
 __all__ = [
+    "ActionStats",
     "EnvironmentFingerprint",
     "ExecutionClass",
     "Failure",
@@ -23,5 +25,6 @@ __all__ = [
     "FeedbackSource",
     "Part",
     "Phase",
+    "Stats",
     "collision_comment",
 ]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Callable
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
@@ -23,15 +23,6 @@ class MotionResult:
     #: the same as data: one of contract/budgets.py STOP_REASONS
     stop_reason: str | None = None
     queries: int = 0  # collision queries the search made (0 without a meter)
-
-    def stats(self) -> dict[str, Any]:
-        return {
-            "motion_planning_s": round(self.time_s, 6),
-            "stage_attempts": self.attempts,
-            "collision_queries": self.queries,
-            "budget_exhausted": self.budget_exhausted,
-            "stop_reason": self.stop_reason,
-        }
 
 
 def plan_stages(

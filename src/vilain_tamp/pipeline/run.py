@@ -9,12 +9,14 @@ time and feedback from the source "model", and `stop` says which request failed 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Any, Callable
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
 from vilain_tamp.models.base import ModelError
 from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.stats import Stats
 from vilain_tamp.motion.feedback import with_perceived
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import (
@@ -49,13 +51,12 @@ def _interpreter_feedback(interpretation: Interpretation) -> Feedback:
 def _tamp(domain: Domain, text: str, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
           interpretation: Interpretation) -> TampResult:
     if interpretation.error and not text.strip():
-        fb = _interpreter_feedback(interpretation)
-        return TampResult(False, [], [], fb, {"task_planning_s": 0.0, "motion_planning_s": 0.0, "tp_attempts": 1, "mp_attempts": 0})
+        return TampResult(False, (), (), _interpreter_feedback(interpretation), Stats(tp_attempts=1))
     if spec.planning is None:
         return solve(domain, text, spec.scene, budget, cache=cache)
     result = solve(domain, text, spec.planning.scene, budget, cache=cache, perceived=spec.planning.sentences())
-    result.stats["perceived_poses"] = [pose.to_dict() for pose in spec.planning.poses.values()]
-    return result
+    poses = tuple(pose.to_dict() for pose in spec.planning.poses.values())
+    return replace(result, stats=replace(result.stats, perceived_poses=poses))
 
 
 def _attempt(index: int, interpretation: Interpretation, result: TampResult) -> Attempt:
@@ -70,10 +71,10 @@ def _attempt(index: int, interpretation: Interpretation, result: TampResult) -> 
         model_calls=list(interpretation.model_calls),
         time={
             "model_s": round(interpretation.model_time_s, 6),
-            "task_planning_s": float(result.stats.get("task_planning_s", 0.0)),
-            "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0)),
+            "task_planning_s": float(result.stats.task_planning_s),
+            "motion_planning_s": float(result.stats.motion_planning_s),
         },
-        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
+        stats=result.stats.to_dict(times=False),
     )
 
 
@@ -257,7 +258,7 @@ def _unavailable_at_start(interpreter_name: str, method: str, spec: EpisodeSpec,
     attempts = [_unavailable_attempt(0, error)]
     if progress:
         progress(attempts[0])
-    return _finish(interpreter_name, method, spec, attempts, TampResult(False, [], [], None, {}), max_cp, seed, began,
+    return _finish(interpreter_name, method, spec, attempts, TampResult(False, (), (), None), max_cp, seed, began,
                    domain, final_problem_text=None, stop=model_unavailable_stop(error, -1))
 
 
@@ -368,13 +369,12 @@ def _realise(proposal: Any, spec: EpisodeSpec, budget: TampBudget, cache: Kitche
     if proposal.error and not proposal.steps:
         fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
-        return TampResult(False, [], [], fb, {"tp_attempts": 0, "mp_attempts": 0})
+        return TampResult(False, (), (), fb)
     steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.steps]
     if spec.planning is None:
         return realise_plan(steps, spec.scene, budget, cache=cache)
     result = realise_plan(steps, spec.planning.scene, budget, cache=cache)
-    result.feedback = with_perceived(result.feedback, spec.planning.sentences())
-    return result
+    return replace(result, feedback=with_perceived(result.feedback, spec.planning.sentences()))
 
 
 def _plan_attempt(index: int, proposal: Any, result: TampResult) -> Attempt:
@@ -388,8 +388,8 @@ def _plan_attempt(index: int, proposal: Any, result: TampResult) -> Attempt:
         interpreter_error=getattr(proposal, "error", None),
         model_calls=list(getattr(proposal, "model_calls", [])),
         time={"model_s": round(getattr(proposal, "model_time_s", 0.0), 6), "task_planning_s": 0.0,
-              "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0))},
-        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
+              "motion_planning_s": float(result.stats.motion_planning_s)},
+        stats=result.stats.to_dict(times=False),
     )
 
 

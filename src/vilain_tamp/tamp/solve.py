@@ -8,10 +8,11 @@ feedback. `realise_plan` is the motion half alone (the VLM-as-a-planner baseline
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Mapping, Sequence
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
+from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.motion.actions import build_plan
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.containers import StepRef
@@ -54,26 +55,36 @@ class TampBudget:
     motion_queries: int = MAX_QUERIES
 
 
-@dataclass
+@dataclass(frozen=True)
 class TampResult:
     """A verified plan with its trajectories, or the feedback explaining why there is none."""
 
     success: bool
-    plan: list[PlanStep]
-    trajectories: list[Segment]
+    plan: tuple[PlanStep, ...]
+    trajectories: tuple[Segment, ...]
     feedback: Feedback | None
-    stats: dict[str, Any] = field(default_factory=dict)
+    stats: Stats = field(default_factory=Stats)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "plan", tuple(self.plan))
+        object.__setattr__(self, "trajectories", tuple(self.trajectories))
 
     def to_dict(self, with_trajectories: bool = False) -> dict[str, Any]:
-        data: dict[str, Any] = {
-            "success": self.success,
-            "plan": [str(step) for step in self.plan],
-            "feedback": self.feedback.to_dict() if self.feedback else None,
-            "stats": dict(self.stats),
-        }
-        if with_trajectories:
-            data["trajectories"] = [segment.to_dict() for segment in self.trajectories]
-        return data
+        return result_dict(self.success, self.plan, self.trajectories, self.feedback, self.stats, with_trajectories)
+
+
+def result_dict(success: bool, plan: Sequence[PlanStep], trajectories: Sequence[Segment], feedback: Feedback | None,
+                stats: Stats, with_trajectories: bool = False) -> dict[str, Any]:
+    """A TAMP result's JSON form (`vilain-tamp tamp --json`; trajectories only if asked)."""
+    data: dict[str, Any] = {
+        "success": success,
+        "plan": [str(step) for step in plan],
+        "feedback": feedback.to_dict() if feedback else None,
+        "stats": stats.to_dict(),
+    }
+    if with_trajectories:
+        data["trajectories"] = [segment.to_dict() for segment in trajectories]
+    return data
 
 
 class KitchenCache:
@@ -115,25 +126,15 @@ def solve(
     began = time.perf_counter()
     planned = plan_symbolically(domain, problem, time_limit_s=budget.task_time_limit_s,
                                 memory_limit_mb=budget.task_memory_limit_mb, search=budget.search)
-    stats: dict[str, Any] = {
-        "task_planning_s": round(planned.time_s, 6),
-        "motion_planning_s": 0.0,
-        "tp_attempts": 1,
-        "mp_attempts": 0,
-        "planner_status": planned.status,
-        "planner_exit_code": planned.exit_code,
-        "planner_limit": planned.limit,
-        "plan_length": len(planned.steps),
-    }
+    task = dict(task_planning_s=round(planned.time_s, 6), tp_attempts=1, planner_status=planned.status,
+                planner_exit_code=planned.exit_code, planner_limit=planned.limit, plan_length=len(planned.steps))
     if not planned.solved:
-        stats["total_s"] = round(time.perf_counter() - began, 6)
-        return TampResult(False, [], [], task_planner_feedback(planned), stats)
+        stats = Stats(**task, total_s=round(time.perf_counter() - began, 6))
+        return TampResult(False, (), (), task_planner_feedback(planned), stats)
     goal = _goal_of(domain, problem)
     result = realise_plan(planned.steps, scene, budget, start=start, cache=cache, goal=goal)
-    result.feedback = with_perceived(result.feedback, perceived or {})
-    result.stats = {**stats, **{k: v for k, v in result.stats.items() if k not in ("task_planning_s", "tp_attempts")}}
-    result.stats["total_s"] = round(time.perf_counter() - began, 6)
-    return result
+    return replace(result, feedback=with_perceived(result.feedback, perceived or {}),
+                   stats=replace(result.stats, **task, total_s=round(time.perf_counter() - began, 6)))
 
 
 def _goal_of(domain: Domain, problem: Problem | str) -> tuple[Literal, ...]:
@@ -157,40 +158,35 @@ def realise_plan(
     began = time.perf_counter()
     steps = [PlanStep(s.action.lower(), tuple(a.lower() for a in s.args)) for s in steps]
     refs = [StepRef(i + 1, s.action, s.args) for i, s in enumerate(steps)]
-    stats: dict[str, Any] = {"task_planning_s": 0.0, "tp_attempts": 0, "mp_attempts": 0, "motion_planning_s": 0.0}
     missing = [(r.index, r.text(), name) for r in refs for name in r.args if not scene.has(name)]
     undeclared = [(r, known_skill(r.action)) for r in refs]
     undeclared = [(r, spec) for r, spec in undeclared if spec is None or len(spec.parameters) != len(r.args)]
     if undeclared:  # a domain action no skill realises (or one declared with other parameters)
-        return TampResult(False, list(steps), [], undeclared_skill_feedback(undeclared, [r.text() for r in refs]), stats)
+        return TampResult(False, tuple(steps), (), undeclared_skill_feedback(undeclared, [r.text() for r in refs]))
     if missing:
-        return TampResult(False, list(steps), [], unknown_objects_feedback(missing, [r.text() for r in refs]), stats)
+        return TampResult(False, tuple(steps), (), unknown_objects_feedback(missing, [r.text() for r in refs]))
     world = (cache or _DEFAULT_CACHE).world(scene)
     state = start if start is not None else initial_state(world.model, scene)
     root = build_plan(refs, world, state)
     motion = plan_stages(root, InterfaceState(state), wall_clock_limit_s=budget.motion_time_s,
                          max_attempts=budget.max_stage_attempts, max_queries=budget.motion_queries,
                          meter=world.queries, seed=budget.seed)
-    stats.update(motion.stats())
-    stats["mp_attempts"] = 1
-    stats["motion_planning_s"] = round(time.perf_counter() - began, 6)
-    stats["actions"] = [
-        {"name": a.name, "action": a.step.action, "calls": a.calls, "solutions": len(a.solutions), "time_s": round(a.time_s, 6)}
-        for a in root.children
-    ]
+    stats = Stats(
+        mp_attempts=1, motion_planning_s=round(time.perf_counter() - began, 6), stage_attempts=motion.attempts,
+        collision_queries=motion.queries, budget_exhausted=motion.budget_exhausted, stop_reason=motion.stop_reason,
+        actions=tuple(ActionStats(a.name, a.step.action, a.calls, len(a.solutions), round(a.time_s, 6))
+                      for a in root.children))
     if motion.success and motion.solution is not None:
-        segments = list(motion.solution.segments)
+        segments = tuple(motion.solution.segments)
         replayed = time.perf_counter()
         report = replay_solution(world, state, segments, steps=refs)
-        stats["replay_s"] = round(time.perf_counter() - replayed, 6)
-        stats["replay_checks"] = report.checks
-        stats["replay_covered"] = report.covered
-        stats["motion_planning_s"] = round(time.perf_counter() - began, 6)
+        stats = replace(stats, replay_s=round(time.perf_counter() - replayed, 6), replay_checks=report.checks,
+                        replay_covered=report.covered, motion_planning_s=round(time.perf_counter() - began, 6))
         violations = list(report.violations)
         if not violations and report.end is not None:
             violations = goal_violations(goal, report.end, root.children[-1].name if root.children else "")
         if violations:
-            return TampResult(False, list(steps), [], validation_feedback(violations, refs), stats)
-        return TampResult(True, list(steps), segments, None, stats)
+            return TampResult(False, tuple(steps), (), validation_feedback(violations, refs), stats)
+        return TampResult(True, tuple(steps), segments, None, stats)
     feedback = motion_feedback(root, refs, motion.budget_exhausted, motion.stop_reason)
-    return TampResult(False, list(steps), [], feedback, stats)
+    return TampResult(False, tuple(steps), (), feedback, stats)
