@@ -61,7 +61,7 @@ def main() -> None:
                     outcomes.append(record.success)
                     if not record.success:
                         modes[record.failure_mode or "none"] += 1
-                    first = record.attempts[0].stats.get("perceived_poses", []) if record.attempts else []
+                    first = (record.attempts[0].stats.perceived_poses or ()) if record.attempts else ()
                     errors += [p["error_m"] for p in first]
             rate = sum(outcomes) / max(len(outcomes), 1)
             err = statistics.median(errors) if errors else float("nan")

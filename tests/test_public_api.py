@@ -195,8 +195,8 @@ def test_run_episode_returns_a_record_that_validates() -> None:
     solved = vt.run_episode("pick_and_place/01", max_cp=0)
     refused = vt.run_episode("pick_and_place/07", max_cp=1)  # does_not_fit, then stopped as infeasible
     assert isinstance(solved, vt.EpisodeRecord) and solved.success and solved.goal_reached_on_ground_truth
-    assert not refused.success and refused.stop["kind"] == "infeasible"
-    assert refused.attempts[0].feedback["reason"] == "does_not_fit"
+    assert not refused.success and refused.stop.kind == "infeasible"
+    assert refused.attempts[0].feedback.reason == "does_not_fit"
     for record in (solved, refused):
         data = json.loads(json.dumps(record.to_dict()))  # as written to episode.json
         errors = [f"{error.json_path}: {error.message}" for error in validator.iter_errors(data)]
@@ -208,7 +208,7 @@ def test_run_episode_returns_a_record_that_validates() -> None:
 
 def test_the_episode_schema_has_the_records_top_level_fields() -> None:
     schema, _ = _episode_validator()
-    fields = dataclasses.fields(vt.EpisodeRecord)
+    fields = [f for f in dataclasses.fields(vt.EpisodeRecord) if f.metadata.get("json", True)]  # what JSON holds
     assert set(schema["properties"]) == {f.name for f in fields}
     without_default = {f.name for f in fields
                        if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING}

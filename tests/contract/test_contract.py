@@ -50,3 +50,56 @@ def test_a_stored_record_with_an_unknown_kind_is_refused_not_guessed():
 def test_the_execution_classes_are_the_papers_a_and_b():
     assert (ExecutionClass.TRACKABLE.value, ExecutionClass.SKILL.value) == ("A", "B")
     assert ExecutionClass("B") is ExecutionClass.SKILL
+
+
+# ------------------------------------------------------------------------ the typed, symbolic records
+def test_feedback_is_frozen_and_its_reason_a_failure_kind():
+    import dataclasses
+
+    from vilain_tamp.contract import Phase
+
+    feedback = Feedback("execution", "execution_failure", "", "", "m", reason="replan_failed")
+    assert feedback.reason is FailureKind.REPLAN_FAILED
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        feedback.message = "changed"  # type: ignore[misc]
+    with pytest.raises(ValueError, match="replan_fail"):
+        Feedback("execution", "execution_failure", "", "", "m", reason="replan_fail")
+    assert Phase.APPROACH.half is Phase.GRASP and Phase.RELEASE.half is Phase.PLACE and Phase.HOME.half is None
+
+
+def test_a_failure_written_before_config_existed_reads_its_configuration():
+    stored = {"stage_path": ["plan", "pick_1", "compute ik"], "kind": "collision", "comment": "c",
+              "collisions": [["a_bot_forearm_link", "table"]], "details": {"q": [0.1] * 6, "fraction": 0.5}}
+    failure = Failure.from_dict(stored)
+    assert failure.config == (0.1,) * 6 and failure.details == {"fraction": 0.5}
+    assert failure.phase is None and failure.parts is None and failure.location is None
+    assert Failure.from_dict(failure.to_dict()) == failure and Failure.from_dict(failure.to_dict()).config == failure.config
+
+
+def test_stats_write_the_keys_episode_json_always_had():
+    from vilain_tamp.contract import ActionStats, Stats
+
+    task_only = Stats(task_planning_s=0.5, tp_attempts=1, planner_status="unsolvable", plan_length=0, total_s=0.6)
+    assert task_only.to_dict() == {"task_planning_s": 0.5, "motion_planning_s": 0.0, "tp_attempts": 1, "mp_attempts": 0,
+                                   "planner_status": "unsolvable", "planner_exit_code": None, "planner_limit": None,
+                                   "plan_length": 0, "total_s": 0.6}
+    motion = Stats(mp_attempts=1, stage_attempts=9, collision_queries=40, actions=(ActionStats("pick_1", "pick", 2, 1, 0.1),))
+    assert motion.to_dict(times=False) == {"tp_attempts": 0, "mp_attempts": 1, "stage_attempts": 9, "collision_queries": 40,
+                                           "budget_exhausted": None, "stop_reason": None,
+                                           "actions": [{"name": "pick_1", "action": "pick", "calls": 2, "solutions": 1,
+                                                        "time_s": 0.1}]}
+    old = {"tp_attempts": 1, "mp_attempts": 0, "some_future_count": 3}  # a key this version does not know is kept
+    assert Stats.from_dict(old).to_dict(times=False) == old
+    assert Stats.from_dict(json.loads(json.dumps(motion.to_dict()))) == motion
+
+
+def test_a_stop_writes_the_request_only_for_an_unavailable_model():
+    from vilain_tamp.contract import Stop, StopKind
+
+    stop = Stop("no_progress", "the revision changes nothing", 1)
+    assert stop.kind is StopKind.NO_PROGRESS
+    assert stop.to_dict() == {"kind": "no_progress", "message": "the revision changes nothing", "after_attempt": 1}
+    model = Stop(StopKind.MODEL_UNAVAILABLE, "refused", -1, error_kind="auth", status=401, purpose="goal_estimator")
+    assert set(model.to_dict()) == {"kind", "message", "error_kind", "status", "purpose", "after_attempt"}
+    assert Stop.from_dict(model.to_dict()) == model and Stop.from_dict(stop.to_dict()) == stop
+

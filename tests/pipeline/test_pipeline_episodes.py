@@ -26,7 +26,7 @@ def test_corrective_planning_learns_the_reachability_it_lacked(corrected):
     assert corrected.success and corrected.goal_reached_on_ground_truth
     assert len(corrected.attempts) >= 2 and corrected.tp_attempts == len(corrected.attempts)
     first = corrected.attempts[0]
-    assert not first.success and first.feedback["source"] == "motion"
+    assert not first.success and first.feedback.source == "motion"
     assert "CanNotReach" not in first.problem_text
     revised = corrected.attempts[1]
     assert "(CanNotReach" in revised.problem_text and any("added (CanNotReach" in n for n in revised.notes)
@@ -48,8 +48,8 @@ def test_record_round_trips_and_replays_to_the_same_plan(corrected, tmp_path):
     replay = run_with(MethodSettings(), _spec("slice_and_serve", 6), max_cp=again.max_cp, seed=again.seed)
     assert replay.plan == again.plan
     assert [a.problem_text for a in replay.attempts] == [a.problem_text for a in again.attempts]
-    assert [a.feedback["message"] if a.feedback else None for a in replay.attempts] == \
-        [a.feedback["message"] if a.feedback else None for a in again.attempts]
+    assert [a.feedback.message if a.feedback else None for a in replay.attempts] == \
+        [a.feedback.message if a.feedback else None for a in again.attempts]
 
 
 def test_run_on_a_hand_written_scene(tmp_path, capsys):

@@ -51,14 +51,14 @@ def test_the_models_box_on_the_plate_is_where_the_planner_thinks_the_apple_is(pr
     record = _episode(spec, wrong, tmp_path)
     assert not record.success
     (attempt,) = record.attempts
-    assert attempt.feedback["source"] == "motion"
-    assert "the apple was perceived at (" in attempt.feedback["message"] and "on plate" in attempt.feedback["message"]
-    perceived = {p["name"]: p for p in attempt.stats["perceived_poses"]}
+    assert attempt.feedback.source == "motion"
+    assert "the apple was perceived at (" in attempt.feedback.message and "on plate" in attempt.feedback.message
+    perceived = {p["name"]: p for p in attempt.stats.perceived_poses}
     assert perceived["apple"]["support"] == "plate"  # the scene's own boxes would have put it on the tray
 
 
 def test_the_models_right_box_plans(problem, tmp_path):
     spec, boxes = problem
     record = _episode(spec, boxes["apple"], tmp_path)
-    assert record.success, record.attempts[-1].feedback and record.attempts[-1].feedback["message"]
+    assert record.success, record.attempts[-1].feedback and record.attempts[-1].feedback.message
     assert record.plan == ["(pick a_bot apple tray)", "(place a_bot apple plate)"]

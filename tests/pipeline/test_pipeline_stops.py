@@ -22,14 +22,14 @@ def test_a_revision_that_changes_nothing_stops_with_no_progress():
     # CanNotReach, the planner finds no plan, the fact is withdrawn, and the problem is back
     record = _run("pick_and_place", 8, robots=("a_bot",))
     assert not record.success
-    assert record.stop is not None and record.stop["kind"] == "no_progress"
+    assert record.stop is not None and record.stop.kind == "no_progress"
     # attempt 2 is the initial problem again: its result is reused, not planned again, and the
     # reviser, having withdrawn its only candidate fact, then changes nothing
     assert len(record.attempts) == 3
     assert record.attempts[2].problem_text == record.attempts[0].problem_text
-    assert record.attempts[2].stats["reused_attempt"] == 0 and record.attempts[2].stats["tp_attempts"] == 0
+    assert record.attempts[2].stats.reused_attempt == 0 and record.attempts[2].stats.tp_attempts == 0
     assert record.tp_attempts == 2
-    assert record.stop["message"] == "the revision changes nothing"
+    assert record.stop.message == "the revision changes nothing"
     assert any(note.startswith("corrective planning stopped") for note in record.attempts[-1].notes)
     # bounded effort, not a timed assertion: one motion-planning call in all (the repeat is reused)
     assert record.mp_attempts == 1
@@ -72,13 +72,13 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
     attempts, result, _, stop = _corrective_loop(initial, revise, realise, _attempt, 4, None, key=_problem_key(DOMAIN))
     assert result.success and stop is None
     assert attempts[2].problem_text == attempts[0].problem_text  # back at the start, not planned again
-    assert attempts[2].stats["reused_attempt"] == 0
+    assert attempts[2].stats.reused_attempt == 0
 
 
 def test_an_infeasible_instruction_stops_after_the_first_failure():
     record = _run("slice_food", 2, instruction="Put the carrot in the bowl.")
-    assert not record.success and record.stop["kind"] == "infeasible"
-    assert "does not fit the bowl" in record.stop["message"]
+    assert not record.success and record.stop.kind == "infeasible"
+    assert "does not fit the bowl" in record.stop.message
     assert len(record.attempts) == 1
 
 

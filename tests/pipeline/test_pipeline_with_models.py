@@ -53,8 +53,8 @@ def test_a_corrective_round_adds_the_missing_reachability_fact_and_replays_offli
     assert record.success and record.goal_reached_on_ground_truth
     assert len(record.attempts) == 2
     first, second = record.attempts
-    assert first.feedback["source"] == "motion" and first.feedback["robot"] == "a_bot"
-    assert "knife" in first.feedback["objects"]
+    assert first.feedback.source == "motion" and first.feedback.robot == "a_bot"
+    assert "knife" in first.feedback.objects
     assert "a_bot failed to equip the knife" in reviser_prompt  # the rendered feedback reached the model
     assert "(CanNotReach a_bot knife knife_holder)" in second.problem_text
     assert any(s.startswith("(equip_tool b_bot") for s in record.plan)
@@ -97,6 +97,6 @@ def test_the_baseline_runs_the_same_corrective_loop_on_plans(spec, tmp_path):
     assert record.method == "baseline" and record.success and record.goal_reached_on_ground_truth
     assert [a.plan for a in record.attempts] == [WRONG_PLAN, RIGHT_PLAN]
     first = record.attempts[0].feedback
-    assert first["failed_action"] == "equip_tool" and first["robot"] == "a_bot" and first["reason"] == "no_ik"
+    assert first.failed_action == "equip_tool" and first.robot == "a_bot" and first.reason == "no_ik"
     assert "a_bot failed to equip the knife" in reviser_prompt
     assert record.tp_attempts == 0 and record.mp_attempts == 2

@@ -151,14 +151,8 @@ def _print_attempt(attempt) -> None:
     for note in attempt.notes:
         print(f"   note: {note}")
     if attempt.feedback:
-        text = "\n".join("   " + line for line in _render(attempt.feedback).splitlines())
+        text = "\n".join("   " + line for line in attempt.feedback.render().splitlines())
         print(text)
-
-
-def _render(feedback: dict) -> str:
-    from vilain_tamp.contract.feedback import Feedback
-
-    return Feedback.from_dict(feedback).render()
 
 
 def summary(record: EpisodeRecord) -> dict:
@@ -170,13 +164,13 @@ def summary(record: EpisodeRecord) -> dict:
         "time": record.time,
         "attempts": [
             {"index": a.index, "success": a.success, "plan": a.plan, "notes": a.notes,
-             "feedback": a.feedback, "problem": a.problem_text, "time": a.time}
+             "feedback": a.feedback.to_dict() if a.feedback else None, "problem": a.problem_text, "time": a.time}
             for a in record.attempts
         ],
         "goal_reached_on_ground_truth": record.goal_reached_on_ground_truth,
         "failure_mode": record.failure_mode,
         "error": record.error,
-        "stop": record.stop,
+        "stop": record.stop.to_dict() if record.stop else None,
         "environment": record.environment.to_dict() if record.environment is not None else None,
     }
 
@@ -279,7 +273,7 @@ def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settin
 
 
 def _print_verdict(record: EpisodeRecord) -> None:
-    perceived = record.attempts[0].stats.get("perceived_poses") if record.attempts else None
+    perceived = record.attempts[0].stats.perceived_poses if record.attempts else None
     for pose in perceived or ():  # planned on perceived poses: where each object was thought to be
         x, y = pose["xyz"][:2]
         print(f"perceived: {pose['name']} at ({x:.3f}, {y:.3f}) on {pose['support']} "
@@ -287,7 +281,7 @@ def _print_verdict(record: EpisodeRecord) -> None:
     if record.error:
         print(f"episode ended early: {record.error}")
     if record.stop:
-        print(f"corrective planning stopped early ({record.stop['kind']}): {record.stop['message']}")
+        print(f"corrective planning stopped early ({record.stop.kind}): {record.stop.message}")
     if record.plan_found:
         print("final plan:")
         for i, step in enumerate(record.plan, 1):

@@ -1,5 +1,6 @@
-"""The records every layer shares: failures, feedback and their kinds, as enums and dataclasses,
-and the environment fingerprint every record names (`environment_probe.current_environment()`
+"""The records every layer shares: failures, feedback and their kinds, the phases of an action,
+a TAMP call's statistics, why corrective planning stopped, as enums and dataclasses with symbolic
+fields, and the environment fingerprint every record names (`environment_probe.current_environment()`
 collects this process's).
 
 `motion` writes failures and feedback, `tamp` adds the task planner's, `interpreter` reads them to
@@ -13,6 +14,7 @@ from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase, col
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.skills import ExecutionClass
 from vilain_tamp.contract.stats import ActionStats, Stats
+from vilain_tamp.contract.stop import Stop, StopKind
 
 __all__ = [
     "ActionStats",
@@ -26,5 +28,7 @@ __all__ = [
     "Part",
     "Phase",
     "Stats",
+    "Stop",
+    "StopKind",
     "collision_comment",
 ]

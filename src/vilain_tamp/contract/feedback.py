@@ -114,7 +114,10 @@ class Feedback:
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> "Feedback":
-        """The record `to_dict` wrote (ValueError for a source, kind or reason the enums do not have)."""
+        """The record `to_dict` wrote (ValueError for a source, kind or reason the enums do not have).
+
+        Only the readers of records from files call this (pipeline/episode.py, for an episode
+        record's attempts); everything in between passes the `Feedback` itself."""
         return Feedback(
             source=FeedbackSource(data["source"]),
             kind=FeedbackKind(data["kind"]),

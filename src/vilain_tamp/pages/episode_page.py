@@ -83,7 +83,7 @@ def _header(record: EpisodeRecord) -> str:
                 record.goal_reached_on_ground_truth]),
             ("attempts", f"{len(record.attempts)} (#TP {record.tp_attempts}, #MP {record.mp_attempts})")]
     rows += [("failure mode", record.failure_mode)] if record.failure_mode else []
-    rows += [("stopped early", f"{record.stop.get('kind')}: {record.stop.get('message')}")] if record.stop else []
+    rows += [("stopped early", f"{record.stop.kind}: {record.stop.message}")] if record.stop else []
     rows += [("error", record.error)] if record.error else []
     links = " · ".join(f'<a href="#attempt-{a.index + 1}">attempt {a.index + 1} '
                        f'({"ok" if a.success else "failed"})</a>' for a in record.attempts)
@@ -158,10 +158,10 @@ def _realised(record: EpisodeRecord, scene: Any, world: Any) -> tuple[list, list
 def _times(record: EpisodeRecord) -> str:
     rows = []
     for a in record.attempts:
-        t, s = a.time or {}, a.stats or {}
+        t, s = a.time or {}, a.stats
         rows.append((f"{a.index + 1} ({attempt_label(a)})", "ok" if a.success else "failed",
                      *(f"{float(t.get(k, 0.0)):.2f}" for k in ("model_s", "task_planning_s", "motion_planning_s")),
-                     s.get("tp_attempts", ""), s.get("mp_attempts", ""), s.get("stage_attempts", "")))
+                     s.tp_attempts, s.mp_attempts, "" if s.stage_attempts is None else s.stage_attempts))
     t = record.time
     rows.append(("all", "success" if record.success else "no success",
                  *(f"{float(t.get(k, 0.0)):.2f}" for k in ("model_s", "task_planning_s", "motion_planning_s")),

@@ -152,7 +152,7 @@ def attempt_section(attempt: Any, diff: ProblemDiff | None, previous_index: int 
         left.append("<h3>Problem</h3>" + diff_html(diff, previous_index))
         left.append(f"<details><summary>the whole problem ({len(attempt.problem_text.splitlines())} lines)</summary>"
                     f"{pre(attempt.problem_text, 'pddl')}</details>")
-    feedback = attempt.feedback or {}
+    feedback = attempt.feedback.to_dict() if attempt.feedback else {}  # the page shows what the record holds
     if feedback.get("trace"):
         left.append("<h3>Plan and execution trace</h3>" + trace_html(feedback["trace"]))
     else:

@@ -91,14 +91,12 @@ def _steps(plan: Sequence[PlanStep | str]) -> list[PlanStep]:
     return parse_plan_text("\n".join(str(s) for s in plan)).steps
 
 
-def failure_snapshots(scene: Scene, plan: Sequence[PlanStep | str], feedback: Feedback | dict | None, seed: int, *,
+def failure_snapshots(scene: Scene, plan: Sequence[PlanStep | str], feedback: Feedback | None, seed: int, *,
                       size: Sequence[int] = (640, 360), limit: int = 6, motion_time_s: float = WALL_CLOCK_LIMIT_S,
                       world: MotionWorld | None = None) -> Snapshots:
     """Pictures of the geometric failures behind a motion feedback (empty for any other feedback).
 
     `world` (a MotionWorld of `scene`) may be shared by the calls of one page."""
-    if isinstance(feedback, dict):
-        feedback = Feedback.from_dict(feedback)
     if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_step is None or not feedback.failures:
         return Snapshots([])
     if not any(f.kind.value in GEOMETRIC_KINDS for f in feedback.failures):

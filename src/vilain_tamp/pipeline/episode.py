@@ -7,17 +7,25 @@ go to a sidecar file the record names (`trajectories_file`, pipeline/solution.py
 episode can be executed without planning its motions again. Every record names the environment
 it was made in (`environment`, contract/environment.py); one read from a file written before
 records did has None there: unknown.
+
+In memory an attempt's feedback is a `Feedback`, its statistics a `Stats` and the record's stop a
+`Stop` (contract/): `to_dict` and `from_dict` (with `write` and `read`) are the only places where
+they are dicts, the file's JSON.
 """
 
 from __future__ import annotations
 
+import copy
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.environment_probe import current_environment
+from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.stats import Stats
+from vilain_tamp.contract.stop import Stop
 
 RECORD_VERSION = 1
 
@@ -40,18 +48,45 @@ class EpisodeSpec:
 
 @dataclass
 class Attempt:
-    """One TAMP call: the problem it was given (or the plan, for the baseline) and what came back."""
+    """One TAMP call: the problem it was given (or the plan, for the baseline) and what came back.
+
+    `time` holds the attempt's model, task-planning and motion-planning seconds; `stats` the TAMP
+    call's counts (its planning times are the ones in `time`, and the JSON writes them there)."""
 
     index: int  # 0 = the initial interpretation, k = the k-th corrective revision
     problem_text: str
     plan: list[str]
     success: bool
-    feedback: dict[str, Any] | None
+    feedback: Feedback | None
     notes: list[str] = field(default_factory=list)
     interpreter_error: str | None = None
     model_calls: list[dict[str, Any]] = field(default_factory=list)
     time: dict[str, float] = field(default_factory=dict)
-    stats: dict[str, Any] = field(default_factory=dict)
+    stats: Stats = field(default_factory=Stats)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "index": self.index,
+            "problem_text": self.problem_text,
+            "plan": list(self.plan),
+            "success": self.success,
+            "feedback": self.feedback.to_dict() if self.feedback is not None else None,
+            "notes": list(self.notes),
+            "interpreter_error": self.interpreter_error,
+            "model_calls": copy.deepcopy(self.model_calls),
+            "time": dict(self.time),
+            "stats": self.stats.to_dict(times=False),
+        }
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> "Attempt":
+        """An attempt from its JSON form (its stats get the planning times of its `time`)."""
+        fields_ = dict(data)
+        feedback = data.get("feedback")
+        fields_["feedback"] = Feedback.from_dict(feedback) if feedback is not None else None
+        times = {k: v for k, v in (data.get("time") or {}).items() if k in ("task_planning_s", "motion_planning_s")}
+        fields_["stats"] = Stats.from_dict({**(data.get("stats") or {}), **times})
+        return Attempt(**fields_)
 
 
 @dataclass
@@ -81,30 +116,33 @@ class EpisodeRecord:
     failure_mode: str | None = None
     error: str | None = None  # an input or model error that ended the episode early
     model_usage: dict[str, Any] | None = None  # calls, tokens and latency totals of model calls
-    #: why corrective planning stopped before its budget: {"kind": "no_progress" | "infeasible", "message", ...}
-    stop: dict[str, Any] | None = None
+    #: why corrective planning stopped before its budget (None: it did not stop early)
+    stop: Stop | None = None
     #: the sidecar file (beside this record) holding the verified solution's trajectories, or null
     trajectories_file: str | None = None
     #: the environment of the process that made the record (None: read from a record without one)
     environment: EnvironmentFingerprint | None = field(default_factory=current_environment)
     version: int = RECORD_VERSION
-    #: the verified solution's trajectories document (pipeline/solution.py), in memory only: `write`
-    #: puts it in the sidecar file and names that file in `trajectories_file`
-    solution: ClassVar[dict[str, Any] | None] = None
+    #: the verified solution's trajectories document (pipeline/solution.py), in memory only (not
+    #: part of the JSON): `write` puts it in the sidecar file and names that file in `trajectories_file`
+    solution: dict[str, Any] | None = field(default=None, repr=False, compare=False, metadata={"json": False})
 
     def to_dict(self) -> dict[str, Any]:
-        data = asdict(self)
-        data["environment"] = self.environment.to_dict() if self.environment is not None else None
-        return data
+        records = {"attempts": lambda: [attempt.to_dict() for attempt in self.attempts],
+                   "stop": lambda: self.stop.to_dict() if self.stop is not None else None,
+                   "environment": lambda: self.environment.to_dict() if self.environment is not None else None}
+        return {f.name: records[f.name]() if f.name in records else copy.deepcopy(getattr(self, f.name))
+                for f in fields(self) if f.metadata.get("json", True)}
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> "EpisodeRecord":
         """A record from its JSON form; a malformed `environment` is a ValueError naming the field."""
-        fields = dict(data)
-        fields["attempts"] = [Attempt(**a) for a in data.get("attempts", [])]
+        fields_ = dict(data)
+        fields_["attempts"] = [Attempt.from_dict(a) for a in data.get("attempts", [])]
+        fields_["stop"] = Stop.from_dict(data["stop"]) if data.get("stop") is not None else None
         environment = data.get("environment")  # absent in records written before it existed: unknown
-        fields["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None
-        return EpisodeRecord(**fields)
+        fields_["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None
+        return EpisodeRecord(**fields_)
 
     def write(self, path: str | Path) -> Path:
         """Write the record as JSON, and first its trajectories beside it when it holds a solution."""

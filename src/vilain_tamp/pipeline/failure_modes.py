@@ -20,57 +20,54 @@ from typing import Any
 
 from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
+from vilain_tamp.contract.stop import Stop, StopKind
 
 FAILURE_MODES = ("nonexistent_object", "manipulation_planning", "task_planning", "wrong_goal")
 MODEL_UNAVAILABLE = FeedbackKind.MODEL_UNAVAILABLE.value
-MODEL_SOURCE = FeedbackSource.MODEL.value
-
-
-def is_model_unavailable(last_feedback: dict[str, Any] | None) -> bool:
-    """Whether an attempt's feedback says the model could not be used."""
-    return isinstance(last_feedback, dict) and last_feedback.get("source") == MODEL_SOURCE
 
 
 def classify_failure(success: bool, plan_found: bool, goal_reached: bool | None,
-                     last_feedback: dict[str, Any] | None) -> str | None:
+                     last_feedback: Feedback | None) -> str | None:
     """The failure mode of an episode, judged on its last attempt (None: success, or model_unavailable)."""
+    if last_feedback is None:
+        return failure_mode(success, plan_found, goal_reached, None, None)
+    return failure_mode(success, plan_found, goal_reached, last_feedback.source.value, last_feedback.kind.value)
+
+
+def failure_mode(success: bool, plan_found: bool, goal_reached: bool | None, source: str | None,
+                 kind: str | None) -> str | None:
+    """`classify_failure` from the last feedback's source and kind (None, None: no feedback), as a
+    record's JSON has them: the evaluation judges records of any version with it."""
     if success:
         return None
     if plan_found:
         return "wrong_goal" if goal_reached is False else None
-    if last_feedback is None:
+    if source is None:
         return "task_planning"
-    if is_model_unavailable(last_feedback):
+    if source == FeedbackSource.MODEL:
         return None
-    source = last_feedback.get("source")
-    if source == FeedbackSource.GROUNDING or last_feedback.get("kind") == FeedbackKind.UNKNOWN_OBJECT:
+    if source == FeedbackSource.GROUNDING or kind == FeedbackKind.UNKNOWN_OBJECT:
         return "nonexistent_object"
     if source == FeedbackSource.MOTION:
         return "manipulation_planning"
     return "task_planning"
 
 
-def model_unavailable_feedback(error: Any) -> dict[str, Any]:
-    """The feedback of the attempt a `ModelError` ended (as `Feedback.to_dict()` writes it)."""
+def model_unavailable_feedback(error: Any) -> Feedback:
+    """The feedback of the attempt a `ModelError` ended."""
     details = {name: getattr(error, name, None) for name in ("kind", "status", "attempts", "purpose")}
     return Feedback(
-        source=MODEL_SOURCE,
-        kind=MODEL_UNAVAILABLE,
+        source=FeedbackSource.MODEL,
+        kind=FeedbackKind.MODEL_UNAVAILABLE,
         summary="",
         trace="",
         message=f"The model could not be used, so the episode ends here: {error}",
         reason=FailureKind.MODEL_UNAVAILABLE,
         details={"error_" + name if name == "kind" else name: value for name, value in details.items()},
-    ).to_dict()
+    )
 
 
-def model_unavailable_stop(error: Any, after_attempt: int) -> dict[str, Any]:
+def model_unavailable_stop(error: Any, after_attempt: int) -> Stop:
     """The record's `stop` for an episode a `ModelError` ended (`after_attempt` -1: before any)."""
-    return {
-        "kind": MODEL_UNAVAILABLE,
-        "message": str(error),
-        "error_kind": getattr(error, "kind", None),
-        "status": getattr(error, "status", None),
-        "purpose": getattr(error, "purpose", None),
-        "after_attempt": after_attempt,
-    }
+    return Stop(StopKind.MODEL_UNAVAILABLE, str(error), after_attempt, error_kind=getattr(error, "kind", None),
+                status=getattr(error, "status", None), purpose=getattr(error, "purpose", None))

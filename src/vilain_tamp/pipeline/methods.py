@@ -204,10 +204,9 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
     message = " ".join(str(error).split())
     feedback = Feedback(source="interpreter", kind="error", summary="", trace="",
                         message=f"The interpreter could not read the instruction, so no problem was written: {message}",
-                        reason=FailureKind.UNREAD_INSTRUCTION).to_dict()
+                        reason=FailureKind.UNREAD_INSTRUCTION)
     attempt = Attempt(index=0, problem_text="", plan=[], success=False, feedback=feedback, interpreter_error=message,
-                      time={"model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0},
-                      stats={"tp_attempts": 0, "mp_attempts": 0})
+                      time={"model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0})
     return EpisodeRecord(
         instruction=spec.instruction, interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
         seed=seed, success=False, plan_found=False, goal_reached_on_ground_truth=None, plan=[], attempts=[attempt],

@@ -15,8 +15,9 @@ from typing import Any, Callable
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import History, Interpretation, Interpreter, Observation
 from vilain_tamp.models.base import ModelError
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.feedback import Feedback, FeedbackSource
 from vilain_tamp.contract.stats import Stats
+from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.motion.feedback import with_perceived
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import (
@@ -65,7 +66,7 @@ def _attempt(index: int, interpretation: Interpretation, result: TampResult) -> 
         problem_text=interpretation.problem_text,
         plan=[str(s) for s in result.plan],
         success=result.success,
-        feedback=result.feedback.to_dict() if result.feedback else None,
+        feedback=result.feedback,
         notes=list(interpretation.notes),
         interpreter_error=interpretation.error,
         model_calls=list(interpretation.model_calls),
@@ -74,7 +75,7 @@ def _attempt(index: int, interpretation: Interpretation, result: TampResult) -> 
             "task_planning_s": float(result.stats.task_planning_s),
             "motion_planning_s": float(result.stats.motion_planning_s),
         },
-        stats=result.stats.to_dict(times=False),
+        stats=result.stats,
     )
 
 
@@ -133,7 +134,7 @@ def run_episode(
 def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Callable[[Any], TampResult],
                      record: Callable[[int, Any, TampResult], Attempt], max_cp: int,
                      progress: Progress | None, key: Callable[[Any], Any] | None = None,
-                     ) -> tuple[list[Attempt], TampResult, Any, dict[str, Any] | None]:
+                     ) -> tuple[list[Attempt], TampResult, Any, Stop | None]:
     """Algorithm 1's loop: realise a proposal; while it fails and rounds remain, revise and retry.
 
     A proposal is a problem (ViLaIn-TAMP) or a plan (the baseline); the loop does not care. A
@@ -156,7 +157,7 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
             tried.setdefault(k, (index, outcome))
 
     remember(0, proposal, result)
-    stop: dict[str, Any] | None = None
+    stop: Stop | None = None
     if progress:
         progress(attempts[-1])
     while not result.success and len(attempts) - 1 < max_cp:
@@ -172,15 +173,14 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
         infeasible = getattr(revised, "infeasible", None)
         k = _key(key, revised)
         if infeasible:  # the interpreter says retrying cannot help
-            stop = {"kind": "infeasible", "message": infeasible, "after_attempt": len(attempts) - 1}
+            stop = Stop(StopKind.INFEASIBLE, infeasible, len(attempts) - 1)
         elif k is not None and k == _key(key, proposal):
-            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": "the revision changes nothing"}
+            stop = Stop(StopKind.NO_PROGRESS, "the revision changes nothing", len(attempts) - 1)
         elif k is not None and k in tried and returns.get(k, 0) >= 1:
-            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": f"the revision brings back the proposal of attempt {tried[k][0]} a second time"}
+            stop = Stop(StopKind.NO_PROGRESS,
+                        f"the revision brings back the proposal of attempt {tried[k][0]} a second time", len(attempts) - 1)
         if stop is not None:
-            attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {stop['message']}"])
+            attempts[-1].notes.extend(list(getattr(revised, "notes", [])) + [f"corrective planning stopped: {stop.message}"])
             break
         proposal = revised
         if k is not None and k in tried:  # seen before: its answer is known, no need to plan it again
@@ -188,7 +188,8 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
             earlier, result = tried[k]
             attempt = record(len(attempts), proposal, result)
             attempt.notes.append(f"the same proposal as attempt {earlier}: its result is reused, not planned again")
-            attempt.stats = {**attempt.stats, "tp_attempts": 0, "mp_attempts": 0, "reused_attempt": earlier}
+            attempt.stats = replace(attempt.stats, tp_attempts=0, mp_attempts=0, task_planning_s=0.0,
+                                    motion_planning_s=0.0, reused_attempt=earlier)
             attempt.time = {**attempt.time, "task_planning_s": 0.0, "motion_planning_s": 0.0}
         else:
             result = realise(proposal)
@@ -197,13 +198,13 @@ def _corrective_loop(first: Any, revise: Callable[[Feedback], Any], realise: Cal
         attempts.append(attempt)
         if progress:
             progress(attempts[-1])
-        causes = [_cause(Feedback.from_dict(a.feedback)) if a.feedback else None for a in attempts[-3:]]
+        causes = [_cause(a.feedback) for a in attempts[-3:]]
         if not result.success and len(causes) == 3 and causes[0] is not None and len(set(causes)) == 1:
             cause = causes[0]
-            stop = {"kind": "no_progress", "after_attempt": len(attempts) - 1,
-                    "message": f"three attempts in a row failed at '{cause[0]}' for the same reason "
-                               f"({cause[1]}{', ' + ' - '.join(cause[2]) if cause[2] else ''})"}
-            attempts[-1].notes.append(f"corrective planning stopped: {stop['message']}")
+            stop = Stop(StopKind.NO_PROGRESS, f"three attempts in a row failed at '{cause[0]}' for the same reason "
+                                              f"({cause[1]}{', ' + ' - '.join(cause[2]) if cause[2] else ''})",
+                        len(attempts) - 1)
+            attempts[-1].notes.append(f"corrective planning stopped: {stop.message}")
             break
     return attempts, result, proposal, stop
 
@@ -218,7 +219,7 @@ def _key(key: Callable[[Any], Any] | None, proposal: Any) -> Any:
 
 def _cause(feedback: Feedback | None) -> tuple[str, str, tuple[str, ...]] | None:
     """What a motion failure is: the failed step, the reason and the pair (None for other feedback)."""
-    if feedback is None or feedback.source != "motion" or feedback.failed_action is None:
+    if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_action is None:
         return None
     robot = feedback.details.get("step_robot") or feedback.robot or ""
     step = " ".join([feedback.failed_action, str(robot), *feedback.objects])
@@ -249,7 +250,7 @@ def _unavailable_attempt(index: int, error: ModelError) -> Attempt:
         model_calls=list(getattr(error, "model_calls", None) or []),
         time={"model_s": round(float(getattr(error, "model_time_s", 0.0) or 0.0), 6), "task_planning_s": 0.0,
               "motion_planning_s": 0.0},
-        stats={"tp_attempts": 0, "mp_attempts": 0},
+        stats=Stats(),
     )
 
 
@@ -264,7 +265,7 @@ def _unavailable_at_start(interpreter_name: str, method: str, spec: EpisodeSpec,
 
 def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: list[Attempt], result: TampResult,
             max_cp: int, seed: int, began: float, domain: Domain, final_problem_text: str | None,
-            stop: dict[str, Any] | None = None) -> EpisodeRecord:
+            stop: Stop | None = None) -> EpisodeRecord:
     plan_found = result.success
     goal_reached: bool | None = None
     check: dict[str, Any] | None = None
@@ -287,7 +288,7 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
         "motion_planning_s": round(sum(a.time["motion_planning_s"] for a in attempts), 6),
     }
     last_feedback = attempts[-1].feedback
-    unavailable = stop is not None and stop.get("kind") == MODEL_UNAVAILABLE
+    unavailable = stop is not None and stop.kind is StopKind.MODEL_UNAVAILABLE
     return EpisodeRecord(
         instruction=spec.instruction,
         interpreter=interpreter_name,
@@ -299,8 +300,8 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
         goal_reached_on_ground_truth=goal_reached,
         plan=[str(s) for s in result.plan] if plan_found else [],
         attempts=attempts,
-        tp_attempts=sum(int(a.stats.get("tp_attempts", 0)) for a in attempts),
-        mp_attempts=sum(int(a.stats.get("mp_attempts", 0)) for a in attempts),
+        tp_attempts=sum(a.stats.tp_attempts for a in attempts),
+        mp_attempts=sum(a.stats.mp_attempts for a in attempts),
         time=times,
         task=spec.task,
         problem_id=spec.problem_id,
@@ -311,7 +312,7 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
         problem_quality=quality,
         failure_mode=MODEL_UNAVAILABLE if unavailable else classify_failure(success, plan_found, goal_reached,
                                                                             last_feedback),
-        error=stop["message"] if unavailable else None,
+        error=stop.message if stop is not None and unavailable else None,
         stop=stop,
     )
 
@@ -383,13 +384,13 @@ def _plan_attempt(index: int, proposal: Any, result: TampResult) -> Attempt:
         problem_text="",
         plan=[str(s) for s in proposal.steps],
         success=result.success,
-        feedback=result.feedback.to_dict() if result.feedback else None,
+        feedback=result.feedback,
         notes=list(getattr(proposal, "notes", [])),
         interpreter_error=getattr(proposal, "error", None),
         model_calls=list(getattr(proposal, "model_calls", [])),
         time={"model_s": round(getattr(proposal, "model_time_s", 0.0), 6), "task_planning_s": 0.0,
               "motion_planning_s": float(result.stats.motion_planning_s)},
-        stats=result.stats.to_dict(times=False),
+        stats=result.stats,
     )
 
 

@@ -120,7 +120,7 @@ def failed_stages(attempts: Iterable[Any]) -> tuple[list[FailedStage], int]:
     at most MAX_LISTED; and how many distinct ones were left out."""
     merged: dict[tuple, FailedStage] = {}
     for attempt in attempts:
-        data = attempt if isinstance(attempt, dict) else vars(attempt)
+        data = attempt if isinstance(attempt, dict) else attempt.to_dict()
         feedback = data.get("feedback")
         if not isinstance(feedback, dict):
             continue
