@@ -103,3 +103,16 @@ def test_a_stop_writes_the_request_only_for_an_unavailable_model():
     assert set(model.to_dict()) == {"kind", "message", "error_kind", "status", "purpose", "after_attempt"}
     assert Stop.from_dict(model.to_dict()) == model and Stop.from_dict(stop.to_dict()) == stop
 
+
+def test_a_skill_declaration_counts_every_index_with_the_robot_at_zero():
+    from vilain_tamp.contract import Phase, Role, SkillDeclaration
+
+    serve = SkillDeclaration("serve_food", ("robot", "food", "from", "to"), "serve the {1} from the {2} to the {3}",
+                             implicated=((1, 3), (1, 2)), implicated_by_phase={"grasp": ((1, 2),)})
+    assert serve.implicated_in(Phase.LIFT) == ((1, 2),) and serve.implicated_in(Phase.LOWER) == ((1, 3), (1, 2))
+    step = ("b_bot", "carrot", "cutting_board", "bowl")  # the phrase counts from the robot too
+    assert serve.sentence(step) == "serve the carrot from the cutting_board to the bowl"
+    assert serve.sentence(step[:2]) is None
+    with pytest.raises(ValueError, match="implicated index 0"):
+        SkillDeclaration("pick", ("robot", "object", "location"), "pick the {1}", implicated=((0, 1),))
+    assert SkillDeclaration("fixture", ("robot", "food", "ws"), "fixture the {1}", role="hold").role is Role.HOLD

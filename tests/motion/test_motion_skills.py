@@ -70,7 +70,7 @@ def test_a_spec_is_checked_when_it_is_declared():
     with pytest.raises(ValueError, match="cuts index 0"):
         SkillSpec("carve", ("robot", "tool", "food"), _nothing, "carve", cuts=(0, 2))
     with pytest.raises(ValueError, match="implicated index 5"):
-        SkillSpec("carry", ("robot", "object", "location"), _nothing, "carry", implicated_by_phase={"grasp": ((0, 5),)})
+        SkillSpec("carry", ("robot", "object", "location"), _nothing, "carry", implicated_by_phase={"grasp": ((1, 5),)})
     spec = SkillSpec("wipe_down", ("robot", "location"), _nothing, "wipe the {1}")
     assert spec.type_name == "WipeDown" and spec.execution is ExecutionClass.TRACKABLE
 

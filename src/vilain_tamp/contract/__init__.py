@@ -12,7 +12,7 @@ nothing of vilain_tamp but `errors`.
 from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase, collision_comment
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-from vilain_tamp.contract.skills import ExecutionClass
+from vilain_tamp.contract.skills import ExecutionClass, Role, SkillDeclaration
 from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.contract.stop import Stop, StopKind
 
@@ -27,6 +27,8 @@ __all__ = [
     "FeedbackSource",
     "Part",
     "Phase",
+    "Role",
+    "SkillDeclaration",
     "Stats",
     "Stop",
     "StopKind",

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from vilain_tamp.contract.failures import Phase
-from vilain_tamp.contract.skills import ExecutionClass
+from vilain_tamp.contract.skills import ExecutionClass, Role
 from vilain_tamp.motion.action_phases import (
     RETREAT,
     allow_fingers,
@@ -183,27 +183,28 @@ def _serve_check(step: StepRef, state: WorldState) -> Mismatch | None:
 
 
 #: serve_food grasps at its source and places at its destination: which to blame first depends
-#: on the phase that failed (interpreter/revise_rules/reach.py)
-_SERVE_GRASP_FIRST = ((0, 1), (0, 2))
-_SERVE_PLACE_FIRST = ((0, 2), (0, 1))
+#: on the half of the action that failed (interpreter/revise_rules/reach.py)
+_SERVE_GRASP_FIRST = ((1, 2), (1, 3))
+_SERVE_PLACE_FIRST = ((1, 3), (1, 2))
 
 COOKING_SKILLS: tuple[SkillSpec, ...] = (
     SkillSpec("pick", ("robot", "object", "location"), _pick, "pick the {1} from the {2}", type_name="Pick",
-              implicated=((0, 1),), check_arguments=_take_check, grasps=1),
+              implicated=((1, 2),), check_arguments=_take_check, grasps=1),
     SkillSpec("place", ("robot", "object", "location"), _place, "place the {1} at the {2}", type_name="Place",
-              implicated=((0, 1),), check_arguments=_holds_check),
+              implicated=((1, 2),), check_arguments=_holds_check),
     SkillSpec("equip_tool", ("robot", "tool", "holder", "food"), _equip_tool, "equip the {1} from the {2}",
-              type_name="Pick", implicated=((0, 1),), check_arguments=_take_check, grasps=1),
+              type_name="Pick", implicated=((1, 2),), check_arguments=_take_check, grasps=1),
     SkillSpec("unequip_tool", ("robot", "tool", "holder"), _unequip_tool, "return the {1} to the {2}",
-              type_name="Place", implicated=((0, 1),), check_arguments=_holds_check),
+              type_name="Place", implicated=((1, 2),), check_arguments=_holds_check),
     SkillSpec("fixture", ("robot", "food", "workspace"), _fixture, "fixture the {1} on the {2}", type_name="Fixture",
-              implicated=((0, 1),), check_arguments=_take_check, role="hold"),
+              implicated=((1, 2),), check_arguments=_take_check, role=Role.HOLD),
     SkillSpec("slice", ("robot", "tool", "food", "workspace"), _slice, "slice the {2} on the {3} with the {1}",
-              execution=ExecutionClass.SKILL, type_name="Slice", implicated=((1, 2),), check_arguments=_slice_check,
-              cuts=(1, 2), cut_on=3, role="cut"),
+              execution=ExecutionClass.SKILL, type_name="Slice", implicated=((2, 3),), check_arguments=_slice_check,
+              cuts=(1, 2), cut_on=3, role=Role.CUT),
     SkillSpec("clean_up", ("robot", "food"), _clean_up, "release the {1}", type_name="CleanUp",
               check_arguments=_clean_up_check),
     SkillSpec("serve_food", ("robot", "food", "from", "to"), _serve_food, "serve the {1} from the {2} to the {3}",
               type_name="ServeFood", implicated=_SERVE_PLACE_FIRST, check_arguments=_serve_check,
-              implicated_by_phase={"grasp": _SERVE_GRASP_FIRST, "place": _SERVE_PLACE_FIRST}, places_after_grasp=True),
+              implicated_by_phase={Phase.GRASP: _SERVE_GRASP_FIRST, Phase.PLACE: _SERVE_PLACE_FIRST},
+              places_after_grasp=True),
 )

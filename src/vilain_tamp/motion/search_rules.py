@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from vilain_tamp.contract.failures import Phase
+from vilain_tamp.contract.skills import Role
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState
 from vilain_tamp.motion.skills import known_skill
@@ -53,7 +54,7 @@ def grasp_culprit(steps: list[StepRef], position: int):
     so the search jumps straight back to it instead of trying every choice of the actions in
     between. A cut is asked about the hold instead (`hold_culprit`).
     """
-    if _role(steps[position]) == "cut":
+    if _role(steps[position]) is Role.CUT:
         return hold_culprit(steps, position)
     obj = steps[position].args[1] if len(steps[position].args) > 1 else None
     grabbers = [i for i in range(position) if _grasped(steps[i]) == obj and obj is not None]
@@ -77,7 +78,7 @@ def _grasped(step: StepRef) -> str | None:
     return step.args[spec.grasps]
 
 
-def _role(step: StepRef) -> str | None:
+def _role(step: StepRef) -> Role | None:
     spec = known_skill(step.action)
     return spec.role if spec is not None else None
 
@@ -100,7 +101,7 @@ def hold_culprit(steps: list[StepRef], position: int):
     spec = known_skill(step.action)
     cut = spec.cuts[1] if spec is not None and spec.cuts else 2
     food = step.args[cut] if len(step.args) > cut else None
-    holds = [i for i in range(position) if _role(steps[i]) == "hold" and steps[i].args[1:2] == (food,)]
+    holds = [i for i in range(position) if _role(steps[i]) is Role.HOLD and steps[i].args[1:2] == (food,)]
 
     def culprit(state: InterfaceState, failures) -> int | None:
         if food is None or not holds or not failures:

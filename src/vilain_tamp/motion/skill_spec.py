@@ -1,19 +1,21 @@
 """One declaration per skill: everything the system knows about a PDDL action, in one record.
 
-A `SkillSpec` says how the action's motion container is built, what its arguments must agree
-with in the world, which (object, location) argument pairs a failure implicates for the
-reviser, how the feedback phrases it, and whether execution tracks it as a motion or runs it
-as a learned skill. The tables the motion planner, the feedback, the reviser and the executor
-used to keep apart are all read from these records (`motion/skills.py` holds the registry).
+A `SkillSpec` is a `contract.SkillDeclaration` (the action's parameters, feedback phrase,
+implicated argument pairs, grasp, cut, role and execution class: what the reviser, the feedback
+and the executor read) plus what only the motion level uses: how the action's container is built
+and what its arguments must agree with in the world. The tables the motion planner, the feedback,
+the reviser and the executor used to keep apart are all read from these records
+(`motion/skills.py` holds the registry).
 """
 
 from __future__ import annotations
 
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Callable, Iterable, Iterator, Mapping
 
-from vilain_tamp.contract.skills import ExecutionClass
+from vilain_tamp.contract.failures import Phase
+from vilain_tamp.contract.skills import ExecutionClass, Pairs, Role, SkillDeclaration
 
 if TYPE_CHECKING:
     from vilain_tamp.motion.arguments import Mismatch
@@ -28,8 +30,6 @@ __all__ = ["ArgumentCheck", "ContainerBuilder", "SkillRegistry", "SkillSpec", "U
 ContainerBuilder = Callable[["StepRef", "MotionWorld"], "list[Stage]"]
 #: The first argument the world contradicts, or None (see motion/arguments.py).
 ArgumentCheck = Callable[["StepRef", "WorldState"], "Mismatch | None"]
-#: (object, location) indices into the step's arguments after the robot, most plausible first.
-Pairs = tuple[tuple[int, int], ...]
 
 
 class UnknownSkill(KeyError):
@@ -39,64 +39,28 @@ class UnknownSkill(KeyError):
         return str(self.args[0]) if self.args else "unknown skill"
 
 
-@dataclass(frozen=True)
-class SkillSpec:
-    """Everything about one domain action, declared once.
+@dataclass(frozen=True, init=False)
+class SkillSpec(SkillDeclaration):
+    """Everything about one domain action, declared once: its `SkillDeclaration` (every index
+    counts the step's arguments, the robot being 0; see contract/skills.py) and `build`, the
+    stages of its container, `type_name`, the container's type in feedback (the action's name in
+    CamelCase by default), and `check_arguments`, what the step's arguments must agree with in the
+    world before any motion."""
 
-    `parameters` names the arguments (the first is always the acting robot). Arguments are
-    counted as in the step, the robot being 0, everywhere but in `implicated`: `phrase` completes
-    "<robot> failed to ..." with the arguments in braces (`{1}` is the first after the robot);
-    `grasps` is the argument it takes into the hand (for backjumps); `cuts` the (tool, food) a
-    tool may touch only during this step and `cut_on` the surface it cuts on; `role` its part in a
-    two-arm skill ("hold" or "cut") that the reviser may swap between arms. `implicated` lists the
-    (object, location) pairs a reach failure can be blamed on, counted after the robot as the
-    feedback's `objects` are (`(0, 1)`: the step's arguments 1 and 2), and `implicated_by_phase`
-    overrides it by the phase that failed ("grasp" or "place") for an action that does both.
-    """
-
-    action: str
-    parameters: tuple[str, ...]
     build: ContainerBuilder
-    phrase: str
-    execution: ExecutionClass = ExecutionClass.TRACKABLE
-    type_name: str = ""
-    implicated: Pairs = ()
-    implicated_by_phase: Mapping[str, Pairs] = field(default_factory=dict)
-    check_arguments: ArgumentCheck | None = None
-    grasps: int | None = None
-    cuts: tuple[int, int] | None = None
-    cut_on: int | None = None
-    role: str | None = None
-    #: the action places what it holds in one go with a grasp: an IK-only failure of its place
-    #: phase is unfixable by earlier choices (motion/search_rules.py `destination_unreachable`)
-    places_after_grasp: bool = False
+    type_name: str
+    check_arguments: ArgumentCheck | None
 
-    def __post_init__(self) -> None:
-        if not self.action or self.action != self.action.lower() or not self.action.replace("_", "").isalnum():
-            raise ValueError(f"a skill's action must be a lower-case PDDL name, got {self.action!r}")
-        if not self.parameters or self.parameters[0] != "robot":
-            raise ValueError(f"skill {self.action!r}: the first parameter must be the acting robot, got {self.parameters}")
-        object.__setattr__(self, "execution", ExecutionClass(self.execution))
-        if not self.type_name:
-            object.__setattr__(self, "type_name", "".join(part.title() for part in self.action.split("_")))
-        after_robot = range(len(self.parameters) - 1)
-        for pairs in (self.implicated, *self.implicated_by_phase.values()):
-            for index in (i for pair in pairs for i in pair):
-                if index not in after_robot:
-                    raise ValueError(f"skill {self.action!r}: implicated index {index} is not an argument after the robot")
-        arguments = range(1, len(self.parameters))
-        for name, index in (("grasps", self.grasps), ("cut_on", self.cut_on), *(("cuts", i) for i in self.cuts or ())):
-            if index is not None and index not in arguments:
-                raise ValueError(f"skill {self.action!r}: {name} index {index} is not one of its arguments 1..{len(arguments)}")
-        if self.role not in (None, "hold", "cut"):
-            raise ValueError(f"skill {self.action!r}: role must be 'hold', 'cut' or None, got {self.role!r}")
-
-    def sentence(self, args: tuple[str, ...]) -> str | None:
-        """`phrase` filled with the step's arguments, or None if the step has too few of them."""
-        try:
-            return self.phrase.format(*args)
-        except (IndexError, KeyError):
-            return None
+    def __init__(self, action: str, parameters: tuple[str, ...], build: ContainerBuilder, phrase: str,
+                 execution: ExecutionClass = ExecutionClass.TRACKABLE, type_name: str = "", implicated: Pairs = (),
+                 implicated_by_phase: Mapping[Phase, Pairs] | None = None, check_arguments: ArgumentCheck | None = None,
+                 grasps: int | None = None, cuts: tuple[int, int] | None = None, cut_on: int | None = None,
+                 role: Role | None = None, places_after_grasp: bool = False) -> None:
+        super().__init__(action, parameters, phrase, execution, implicated, dict(implicated_by_phase or {}), grasps,
+                         cuts, cut_on, role, places_after_grasp)
+        object.__setattr__(self, "build", build)
+        object.__setattr__(self, "type_name", type_name or "".join(part.title() for part in action.split("_")))
+        object.__setattr__(self, "check_arguments", check_arguments)
 
 
 class SkillRegistry:

@@ -36,6 +36,7 @@ from vilain_tamp.interpreter.revise_rules.draft import (
 )
 from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase
 from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.skills import Pairs, Role
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
@@ -51,33 +52,29 @@ REACH_REASONS = frozenset({FailureKind.NO_IK, FailureKind.COLLISION, FailureKind
 _HIT_REASONS = frozenset({FailureKind.COLLISION, FailureKind.SKILL_POSE_INFEASIBLE, FailureKind.CARTESIAN_INCOMPLETE})
 AT, TOOL_HOLDER = "At", "ToolHolder"
 
-Pairs = tuple[tuple[int, int], ...]
 
 
 def reach_pairs(action: str | None, phase: Phase | None = None) -> Pairs | None:
-    """The (object, location) argument pairs (indices after the robot) a reach failure of `action`
-    implicates, most plausible first, as its skill declares them (`SkillSpec.implicated`, or
-    `implicated_by_phase` for the half of the action that failed, `Phase.half`); None for an action
-    no skill declares."""
+    """The (object, location) argument pairs (indices into the step's arguments, the robot being 0)
+    a reach failure of `action` in `phase` implicates, most plausible first, as its skill declares
+    them (`SkillDeclaration.implicated_in`); None for an action no skill declares."""
     spec = known_skill(action or "")
-    if spec is None:
-        return None
-    half = phase.half if phase is not None else None
-    return spec.implicated_by_phase.get(half, spec.implicated) if half else spec.implicated
+    return spec.implicated_in(phase) if spec is not None else None
 
 
-def _role(action: str | None) -> str | None:
-    """The action's part in a two-arm skill ("hold" or "cut"; motion/cooking_skills.py)."""
+def _role(action: str | None) -> Role | None:
+    """The action's part in a two-arm skill (`Role`; motion/cooking_skills.py)."""
     spec = known_skill(action or "")
     return spec.role if spec is not None else None
 
 
-def _held_tool(action: str | None, args: Sequence[str], robot: str) -> dict[str, str] | None:
-    """The tool the acting arm holds during the step (a cut's tool), as {tool: robot}."""
+def _held_tool(action: str | None, step: Sequence[str]) -> dict[str, str] | None:
+    """The tool the acting arm holds during the step (a cut's tool), as {tool: robot}; `step` is
+    the step's arguments, the robot first."""
     spec = known_skill(action or "")
-    if spec is None or spec.cuts is None or not 0 < spec.cuts[0] <= len(args):
+    if spec is None or spec.cuts is None or spec.cuts[0] >= len(step):
         return None
-    return {args[spec.cuts[0] - 1]: robot}
+    return {step[spec.cuts[0]]: step[0]}
 
 
 @dataclass(frozen=True)
@@ -204,14 +201,15 @@ def add_reach_fact(draft: Draft, feedback: Feedback, chain: Sequence[str], domai
         )
         return
     args = tuple(problem.object_name(arg) or arg for arg in feedback.objects)
-    held = _held_tool(action, args, robot)  # the slicing arm holds the tool
+    step = (robot, *args)  # the step's arguments as the skill's indices count them
+    held = _held_tool(action, step)  # the slicing arm holds the tool
     hit = feedback.reason in _HIT_REASONS and (feedback.reason is FailureKind.COLLISION or feedback.collision is not None)
     collision = read_collision(feedback, problem, domain, held) if hit else None
     other = collision.other_arm(robot) if collision is not None else None
     if _role(action) is not None and other is not None:
         _swap_roles(draft, feedback, problem, chain, domain, action, robot, other, args, collision, where)
         return
-    pairs, why = _candidate_pairs(action, feedback, args, collision.wall_of if collision else None)
+    pairs, why = _candidate_pairs(action, feedback, step, collision.wall_of if collision else None)
     if why:
         draft.notes.append(why)
     if not pairs:
@@ -224,7 +222,7 @@ def add_reach_fact(draft: Draft, feedback: Feedback, chain: Sequence[str], domai
             draft.notes.append(f"the rules reviser knows no reach fact for action '{action}'; nothing is added")
         return
     if collision is not None and collision.wall_of is not None:
-        locations = {args[loc] for _, loc in pairs if loc < len(args)}
+        locations = {step[loc] for _, loc in pairs if loc < len(step)}
         if collision.wall_of not in locations:
             draft.notes.append(
                 f"the wall hit belongs to the {collision.wall_of}, where {action} does not act; the step's own "
@@ -232,13 +230,13 @@ def add_reach_fact(draft: Draft, feedback: Feedback, chain: Sequence[str], domai
             )
     named: list[tuple[str, str]] = []
     for obj_index, loc_index in pairs:
-        if max(obj_index, loc_index) >= len(args):
+        if max(obj_index, loc_index) >= len(step):
             draft.notes.append(
                 f"the feedback gives {len(args)} argument(s) after the robot for {action} ({', '.join(args) or 'none'}); "
                 "too few to name the object and location"
             )
             continue
-        obj, loc = args[obj_index], args[loc_index]
+        obj, loc = step[obj_index], step[loc_index]
         if obj not in problem.objects or loc not in problem.objects:
             draft.notes.append(f"({CAN_NOT_REACH} {robot} {obj} {loc}) names an object the problem does not declare; "
                                "skipped")
@@ -284,7 +282,7 @@ def _swap_roles(draft: Draft, feedback: Feedback, problem: Problem, chain: Seque
     """
     predicate = domain.predicate_name(CAN_NOT_REACH) or CAN_NOT_REACH
     hit = f"{action} by {robot} failed at {where} ({feedback.reason}: {collision.sentence()})"
-    cutting = _role(action) == "cut"
+    cutting = _role(action) is Role.CUT
     need = 3 if cutting else 2
     if len(args) < need:
         draft.notes.append(f"{hit}; the feedback gives too few arguments for {action} to name the food and the "
@@ -321,24 +319,25 @@ def _swap_roles(draft: Draft, feedback: Feedback, problem: Problem, chain: Seque
         )
 
 
-def _candidate_pairs(action: str | None, feedback: Feedback, args: Sequence[str],
-                     wall_of: str | None) -> tuple[tuple[tuple[int, int], ...], str | None]:
+def _candidate_pairs(action: str | None, feedback: Feedback, step: Sequence[str],
+                     wall_of: str | None) -> tuple[Pairs, str | None]:
+    """The pairs to blame, most plausible first, and a note why (`step`: the robot, then the args)."""
     spec = known_skill(action or "")
     if spec is None or not spec.implicated_by_phase:  # an action that grasps or places, not both
         return reach_pairs(action) or (), None
     default = spec.implicated
     if wall_of is not None:
-        hit = tuple(pair for pair in default if pair[1] < len(args) and args[pair[1]] == wall_of)
+        hit = tuple(pair for pair in default if pair[1] < len(step) and step[pair[1]] == wall_of)
         if hit:
             rest = tuple(pair for pair in default if pair not in hit)
             return hit + rest, f"{action} hit the wall of the {wall_of}: blaming the {wall_of} first"
     half, failure = _failed_half(feedback.failures)
     where = f" (stage '{'/'.join(failure.stage_path)}')" if failure is not None else ""
     if half is Phase.GRASP:
-        return spec.implicated_by_phase.get(Phase.GRASP, default), \
+        return spec.implicated_in(Phase.GRASP), \
             f"{action} failed in its grasping phase{where}: blaming the source first"
     if half is Phase.PLACE:
-        return spec.implicated_by_phase.get(Phase.PLACE, default), \
+        return spec.implicated_in(Phase.PLACE), \
             f"{action} failed in its placing phase{where}: blaming the destination first"
     return default, f"the failures do not show which phase of {action} failed; blaming the destination first"
 

@@ -215,11 +215,11 @@ def _other_arm(draft: Draft, problem: Problem, chain: Sequence[str], domain: Dom
         )
         return
     action = domain.action_name(feedback.failed_action or "") or feedback.failed_action or ""
-    args = [problem.object_name(arg) or arg for arg in feedback.objects]
+    step = [robot, *(problem.object_name(arg) or arg for arg in feedback.objects)]  # indexed as the skill's pairs
     orders = reach_pairs(action, Phase.GRASP) or ()  # the other arm holds it: taking it is what failed
-    pairs = [(args[i], args[j]) for i, j in orders
-             if max(i, j) < len(args) and args[i] == obj and args[j] in problem.objects
-             and domain.is_subtype(problem.objects[args[j]], "location")]
+    pairs = [(step[i], step[j]) for i, j in orders
+             if max(i, j) < len(step) and step[i] == obj and step[j] in problem.objects
+             and domain.is_subtype(problem.objects[step[j]], "location")]
     if not pairs:
         draft.notes.append(f"{said}; the step names no location of the {obj}, so no CanNotReach fact can express it; "
                            "nothing is changed")
