@@ -13,6 +13,9 @@ this holds:
   phases' own names (`Phase`, "retreat") are symbols, not stage names;
 - no module outside `world` spells the suffixes of the bodies the world adds (`_wall`,
   `_slices`): `world/model_names.py` names them;
+- no module outside `motion` and `world` finds a segment's or a failure's action by the name of
+  its container (`stage_path[1]`, `<action>_<index>`; `Segment.step` says it), nor tells an arm's
+  link by its name's prefix (`body.startswith(robot + "_")`; `Part.robot` says it);
 - records are dicts only at the file boundary: `Feedback.from_dict` (and `Failure`'s, `Stats`'s,
   `Stop`'s) is called only by the contract itself and by FILE_READERS.
 """
@@ -32,6 +35,10 @@ FILE_READERS = {"pipeline/episode.py"}
 #: The typed records of the contract that only the contract and the file readers build from dicts.
 RECORDS = {"Feedback", "Failure", "Stats", "Stop", "ActionStats", "Part"}
 
+#: Modules outside motion/ and world/ that may decode a name, each with why: they build the MuJoCo
+#: model whose names they read back, in the same module.
+OWN_NAMES = {"execution/physics_model.py": "builds the physics model's assist welds (`assist_<robot>_...`) and "
+                                           "reads them back"}
 #: Calls in motion/ whose first argument is a stage's display name.
 STAGE_BUILDERS = {"FunctionStage", "GeneratePoses", "ComputeIK", "JointInterpolation", "ViaHome", "RRTConnect",
                   "MoveCartesian", "ModifyScene", "SkillPoses", "ExecuteSkill", "Serial", "Fallbacks",
@@ -130,6 +137,34 @@ def test_no_module_outside_world_spells_a_body_suffix() -> None:
              for line, text in _texts(tree) if any(suffix in text for suffix in BODY_SUFFIXES)]
     assert not found, ("body-name suffixes outside world/ (use world/model_names.py, or the symbols the "
                        "feedback carries):\n" + "\n".join(found))
+
+
+def _prefix_test(node: ast.AST) -> bool:
+    """`x.startswith(name + "_")` or `x.startswith(f"{name}_")`: a name's prefix decoded."""
+    if not (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+            and node.func.attr in ("startswith", "endswith") and node.args):
+        return False
+    arg = node.args[0]
+    if isinstance(arg, ast.BinOp) and isinstance(arg.op, ast.Add):
+        return isinstance(arg.right, ast.Constant) and arg.right.value == "_"
+    return (isinstance(arg, ast.JoinedStr) and isinstance(arg.values[-1], ast.Constant)
+            and str(arg.values[-1].value).endswith("_") and any(isinstance(v, ast.FormattedValue) for v in arg.values))
+
+
+def test_no_module_outside_motion_and_world_decodes_a_container_or_a_link_name() -> None:
+    found = []
+    for relative, tree in MODULES.items():
+        if _package(relative) in ("motion", "world") or relative in OWN_NAMES:
+            continue
+        for node in ast.walk(tree):
+            container = (isinstance(node, ast.Subscript) and isinstance(node.value, ast.Attribute)
+                         and node.value.attr == "stage_path" and isinstance(node.slice, ast.Constant)
+                         and node.slice.value == 1)
+            if container:
+                found.append(f"{relative}:{node.lineno}: stage_path[1] (use Segment.step)")
+            elif _prefix_test(node):
+                found.append(f"{relative}:{node.lineno}: a name's prefix tested (use the record's symbols)")
+    assert not found, "names decoded outside motion/ and world/:\n" + "\n".join(found)
 
 
 def test_records_are_read_from_dicts_only_by_the_file_readers() -> None:

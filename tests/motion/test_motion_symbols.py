@@ -78,3 +78,21 @@ def _above(world: MotionWorld, location: str) -> np.ndarray:
     tcp = np.diag([1.0, -1.0, -1.0, 1.0])
     tcp[:3, 3] = (loc.centre[0] + loc.size[0] / 2, loc.centre[1], loc.surface_z + 0.02)
     return tcp
+
+
+def test_every_segment_says_which_plan_step_it_realises() -> None:
+    """`Segment.step`, set by the action container, and kept when a solution is read back."""
+    from vilain_tamp.pipeline.solution import read_solution, solution_document
+    from vilain_tamp.symbolic.plans import PlanStep
+    from vilain_tamp.tamp.solve import KitchenCache, realise_plan
+    from vilain_tamp.world.scene import resolve_scene
+
+    scene, cache = resolve_scene("pick_place_apple"), KitchenCache()
+    plan = [PlanStep("pick", ("a_bot", "apple", "tray")), PlanStep("place", ("a_bot", "apple", "plate"))]
+    result = realise_plan(plan, scene, cache=cache)
+    assert result.success
+    steps = [segment.step for segment in result.trajectories]
+    assert steps == sorted(steps) and set(steps) == {1, 2}
+    document = solution_document(result.plan, result.trajectories, cache.world(scene).model)
+    again = read_solution(document)
+    assert [segment.step for segment in again.segments] == steps

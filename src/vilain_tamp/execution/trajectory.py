@@ -1,8 +1,8 @@
 """A verified solution as an executable programme: per plan action, its stages in order.
 
-`TampResult.trajectories` is one flat list of `motion.core.Segment`s; each names its action
-container in `stage_path[1]` (`<action>_<index>`). Here they are grouped per action and turned
-into stages an executor can run:
+`TampResult.trajectories` is one flat list of `motion.core.Segment`s; each says the plan position
+of its action (`Segment.step`). Here they are grouped per action and turned into stages an
+executor can run:
 
 - `move`: an arm's joint path (transit or Cartesian), to be timed and tracked;
 - `skill`: a learned skill as a black box: its start and end configurations and TCP poses;
@@ -125,24 +125,21 @@ def action_programs(steps: Sequence[PlanStep], segments: Sequence[Segment], star
     """Group `segments` per plan action (in plan order) and make each an `ActionProgram`.
 
     `first_position` numbers the actions when `steps` is the tail of a longer plan (a replan).
-    A segment whose container does not follow the plan's order is a ValueError.
+    A segment whose action does not follow the plan's order is a ValueError.
     """
     kinematics = start.model.kinematics
 
     def fk(robot: str, q: np.ndarray) -> np.ndarray:
         return kinematics(robot).fk(q)
 
-    names = [f"{s.action.lower()}_{i + 1}" for i, s in enumerate(steps)]
     grouped: list[list[Segment]] = [[] for _ in steps]
     after: list[WorldState | None] = [None for _ in steps]
     states = expected_states(start, segments)
     position = 0
     for seg, state in zip(segments, states):
-        container = seg.stage_path[1] if len(seg.stage_path) > 1 else ""
-        while position < len(names) and container != names[position]:
-            position += 1
-        if position == len(names):
+        if seg.step is None or not position < seg.step <= len(steps):
             raise ValueError(f"segment {'/'.join(seg.stage_path)} belongs to no remaining plan action")
+        position = seg.step - 1
         grouped[position].append(seg)
         after[position] = state
     programs = []

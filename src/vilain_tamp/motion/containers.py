@@ -9,7 +9,7 @@ action containers) therefore backtrack across action boundaries for free.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterator, Sequence
 
 from vilain_tamp.contract.budgets import HOPELESS
@@ -171,7 +171,7 @@ class ActionContainer(Serial):
         produced = False
         for outcome in super()._expand(state, ctx):
             produced = True
-            yield outcome
+            yield replace(outcome, segments=tuple(replace(s, step=self.step.index) for s in outcome.segments))
         if produced:
             return
         if key is not None:

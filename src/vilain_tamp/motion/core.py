@@ -132,7 +132,9 @@ class Segment:
     `waypoints` are joint vectors of `robot`; the other arm stands still meanwhile. `allowed`
     is the contact set the stage checked them with, beyond what supports and grasps imply
     (scoped to the stage, as in MTC); `events` the physical changes of a scene-change stage
-    (world/events.py). Both are recorded so the solution can be replayed and re-checked.
+    (world/events.py). Both are recorded so the solution can be replayed and re-checked. `step`
+    is the plan position (from 1) of the action the segment realises, set by its action container
+    (motion/containers.py), so that no reader has to find the action in the stage path's names.
     """
 
     stage_path: tuple[str, ...]
@@ -145,6 +147,7 @@ class Segment:
     context: Any = field(default=None, compare=False, repr=False)
     allowed: tuple[tuple[str, str], ...] = ()
     events: tuple[Any, ...] = ()
+    step: int | None = field(default=None, compare=False)
 
     def to_dict(self) -> dict[str, Any]:
         return {

@@ -50,10 +50,8 @@ class Frame:
 
 
 def _action_index(segment: Segment) -> int:
-    """The plan position of a segment from its container's name (`pick_1` -> 1); 0 if none."""
-    name = segment.stage_path[1] if len(segment.stage_path) > 1 else ""
-    found = re.search(r"_(\d+)$", name)
-    return int(found.group(1)) if found else 0
+    """The plan position of a segment's action (`Segment.step`); 0 if it has none."""
+    return segment.step or 0
 
 
 def plan_states(start: WorldState, segments: Sequence[Segment], transit_samples: int = 1,

@@ -12,7 +12,7 @@ document back into plan steps and segments an executor runs.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -41,10 +41,6 @@ def sidecar_name(record_path: str | Path) -> str:
     return "trajectories.json" if stem == "episode" else f"{stem}.trajectories.json"
 
 
-def _container(segment: Segment) -> str:
-    return segment.stage_path[1] if len(segment.stage_path) > 1 else ""
-
-
 def _matrix(T: np.ndarray) -> list[list[float]]:
     return [[round(float(v), 6) for v in row] for row in np.asarray(T, float)]
 
@@ -58,7 +54,6 @@ def solution_document(plan: Sequence[PlanStep], segments: Sequence[Segment], mod
     """The document of a verified solution. `model` (a `world.model.KitchenModel`) gives the skills'
     TCP poses and, without `start_joints`, the arms' home joints the plan starts from. A segment
     whose action does not follow the plan's order is a ValueError."""
-    names = [f"{step.action.lower()}_{i + 1}" for i, step in enumerate(plan)]
     robots = list(model.robots) if model is not None else sorted({s.robot for s in segments if s.robot})
     joints: dict[str, list[float]] = {}
     for robot in robots:
@@ -69,13 +64,13 @@ def solution_document(plan: Sequence[PlanStep], segments: Sequence[Segment], mod
     actions: list[dict[str, Any]] = []
     position = -1
     for segment in segments:
-        while position < len(names) and (position < 0 or _container(segment) != names[position]):
-            position += 1
-            if position < len(names):
-                actions.append({"position": position + 1, "action": str(plan[position]),
-                                "joints_before": {r: list(q) for r, q in joints.items()}, "stages": []})
-        if position == len(names):
+        target = segment.step - 1 if segment.step is not None else -1
+        if not max(position, 0) <= target < len(plan):
             raise ValueError(f"segment {'/'.join(segment.stage_path)} belongs to no plan action in order")
+        while position < target:
+            position += 1
+            actions.append({"position": position + 1, "action": str(plan[position]),
+                            "joints_before": {r: list(q) for r, q in joints.items()}, "stages": []})
         stage = segment.to_dict()
         if segment.kind == "skill" and segment.waypoints and segment.robot and model is not None:
             fk = model.kinematics(segment.robot).fk
@@ -107,7 +102,7 @@ def read_solution(data: Any, source: str = "trajectories") -> Solution:
             raise ValueError(f"{source}: action {index + 1} needs a list of 'stages'")
         for stage in action["stages"]:
             try:
-                segments.append(Segment.from_dict(stage))
+                segments.append(replace(Segment.from_dict(stage), step=index + 1))
             except ValueError as error:
                 raise ValueError(f"{source}: action {index + 1}: {error}") from None
     return Solution(plan, segments)

@@ -125,14 +125,13 @@ def build_timeline(model: KitchenModel, start: WorldState, plan: Sequence[PlanSt
     writer, data = StateWriter(model), mujoco.MjData(model.mj)
     frames: list[Poses] = [poses_of(model, writer, data, start, bodies)]
     frame_stage = [-1]
-    names = {f"{step.action.lower()}_{i + 1}": i for i, step in enumerate(plan)}
     actions: list[ActionSpan] = []
     stages: list[StageSpan] = []
     action_states: list[WorldState] = []
     state = start
     for segment in segments:
-        container = segment.stage_path[1] if len(segment.stage_path) > 1 else ""
-        index = names.get(container, max(len(actions) - 1, 0))
+        in_plan = segment.step is not None and 0 < segment.step <= len(plan)
+        index = segment.step - 1 if in_plan else max(len(actions) - 1, 0)
         while len(actions) <= index and len(actions) < len(plan):  # an action without stages starts and ends here
             action_states.append(state)
             actions.append(ActionSpan(len(actions) + 1, str(plan[len(actions)]), len(frames), len(frames)))
