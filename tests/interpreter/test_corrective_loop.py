@@ -51,9 +51,9 @@ def test_three_failures_at_the_same_step_stop_with_no_progress_unless_the_policy
     proposer = Counting()
     loop = corrective_loop(proposer, CONTEXT, proposer.initial("", None, None), lambda p: Outcome(False, stuck()), 5,
                            key=text)
-    assert [r.index for r in loop.rounds] == [0, 1, 2] and loop.stop["kind"] == "no_progress"
-    assert loop.stop["message"].startswith("three attempts in a row failed at 'pick a_bot apple tray'")
-    assert loop.closing_notes == (f"corrective planning stopped: {loop.stop['message']}",)
+    assert [r.index for r in loop.rounds] == [0, 1, 2] and loop.stop.kind == "no_progress"
+    assert loop.stop.message.startswith("three attempts in a row failed at 'pick a_bot apple tray'")
+    assert loop.closing_notes == (f"corrective planning stopped: {loop.stop.message}",)
     patient = Policy("patient", same_failure_limit=None)
     loop = corrective_loop(Counting(), CONTEXT, Proposal(problem_text="p0"), lambda p: Outcome(False, stuck()), 5,
                            policy=patient, key=text)
@@ -84,7 +84,7 @@ def test_a_tried_proposal_is_reused_once_and_refused_the_second_time() -> None:
     loop = corrective_loop(proposer, CONTEXT, Proposal(problem_text="p0"), realise, 5, key=text)
     assert realised == ["p0", "p1"]  # p0's second coming is not planned again
     assert [r.reused for r in loop.rounds] == [None, None, 0, 1] and loop.rounds[2].result is loop.rounds[0].result
-    assert loop.stop["message"] == "the revision brings back the proposal of attempt 0 a second time"
+    assert loop.stop.message == "the revision brings back the proposal of attempt 0 a second time"
     assert loop.closing_notes[0] == "back to the start"
 
 
@@ -96,7 +96,7 @@ def test_a_revision_that_cannot_help_is_not_realised(answer: Proposal, kind: str
     calls: list[Proposal] = []
     loop = corrective_loop(Counting(answers=[answer]), CONTEXT, Proposal(problem_text="p0"),
                            lambda p: calls.append(p) or Outcome(False, stuck()), 3, key=text)
-    assert loop.stop["kind"] == kind and len(calls) == 1 and len(loop.rounds) == 1
+    assert loop.stop.kind == kind and len(calls) == 1 and len(loop.rounds) == 1
     # the paper's loop would go on: a policy without early stops realises the revision
     paper_like = Policy("no_early_stop", stop_if_infeasible=False, stop_if_unchanged=False, reuse_results=False,
                         max_returns=None, same_failure_limit=None)
@@ -110,7 +110,7 @@ def test_a_policy_may_revise_only_some_feedback_and_a_model_error_ends_the_loop(
     motion_only = Policy("motion_only", revises=lambda feedback: feedback.source == "motion")
     loop = corrective_loop(Counting(), CONTEXT, Proposal(problem_text="p0"), lambda p: Outcome(False, planner), 3,
                            policy=motion_only)
-    assert len(loop.rounds) == 1 and loop.stop["kind"] == "not_revised"
+    assert len(loop.rounds) == 1 and loop.stop.kind == "not_revised"
 
     class Down(Counting):
         def revise(self, context, feedback, history):

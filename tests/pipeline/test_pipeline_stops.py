@@ -22,14 +22,14 @@ def test_a_revision_that_changes_nothing_stops_with_no_progress():
     # CanNotReach, the planner finds no plan, the fact is withdrawn, and the problem is back
     record = _run("pick_and_place", 8, robots=("a_bot",))
     assert not record.success
-    assert record.stop is not None and record.stop["kind"] == "no_progress"
+    assert record.stop is not None and record.stop.kind == "no_progress"
     # attempt 2 is the initial problem again: its result is reused, not planned again, and the
     # reviser, having withdrawn its only candidate fact, then changes nothing
     assert len(record.attempts) == 3
     assert record.attempts[2].problem_text == record.attempts[0].problem_text
-    assert record.attempts[2].stats["reused_attempt"] == 0 and record.attempts[2].stats["tp_attempts"] == 0
+    assert record.attempts[2].stats.reused_attempt == 0 and record.attempts[2].stats.tp_attempts == 0
     assert record.tp_attempts == 2
-    assert record.stop["message"] == "the revision changes nothing"
+    assert record.stop.message == "the revision changes nothing"
     assert any(note.startswith("corrective planning stopped") for note in record.attempts[-1].notes)
     # bounded effort, not a timed assertion: one motion-planning call in all (the repeat is reused)
     assert record.mp_attempts == 1
@@ -55,13 +55,13 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
 
     def realise(proposal):
         if "(CanNotReach a_bot cucumber bowl)" in facts(proposal):
-            return TampResult(False, [], [], Feedback("task_planner", "unsolvable", "", "", "no plan"), {})
+            return TampResult(False, [], [], Feedback("task_planner", "unsolvable", "", "", "no plan"))
         if "(CanNotReach a_bot cucumber cutting_board)" in facts(proposal):
-            return TampResult(True, [], [], None, {})
+            return TampResult(True, [], [], None)
         serve = Feedback("motion", "motion_failure", "", "", "serving failed", failed_step=7, failed_action="serve_food",
                          robot="a_bot", objects=("cucumber", "cutting_board", "bowl"), reason="no_ik",
                          details={"step_robot": "a_bot"})
-        return TampResult(False, [], [], serve, {})
+        return TampResult(False, [], [], serve)
 
     loop = corrective_loop(interpreter, initial.context, initial, realise, 4, key=proposal_key(DOMAIN))
     assert loop.result.success and loop.stop is None
@@ -72,8 +72,8 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
 
 def test_an_infeasible_instruction_stops_after_the_first_failure():
     record = _run("slice_food", 2, instruction="Put the carrot in the bowl.")
-    assert not record.success and record.stop["kind"] == "infeasible"
-    assert "does not fit the bowl" in record.stop["message"]
+    assert not record.success and record.stop.kind == "infeasible"
+    assert "does not fit the bowl" in record.stop.message
     assert len(record.attempts) == 1
 
 

@@ -1,6 +1,7 @@
-"""The records every layer shares: failures, feedback and their kinds, as enums and dataclasses,
-the inputs of an episode (`EpisodeSpec`), and the environment fingerprint every record names
-(`environment_probe.current_environment()` collects this process's).
+"""The records every layer shares: failures, feedback and their kinds, the phases of an action,
+a TAMP call's statistics, why corrective planning stopped, the inputs of an episode
+(`EpisodeSpec`), as enums and dataclasses with symbolic fields, and the environment fingerprint
+every record names (`environment_probe.current_environment()` collects this process's).
 
 `motion` writes failures and feedback, `tamp` adds the task planner's, `interpreter` reads them to
 revise a problem, `execution` adds its own, `pipeline` stores them. Keeping the vocabulary here,
@@ -10,11 +11,14 @@ nothing of vilain_tamp but `errors`.
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.episode import EpisodeSpec
-from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment
+from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase, collision_comment
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-from vilain_tamp.contract.skills import ExecutionClass
+from vilain_tamp.contract.skills import ExecutionClass, Role, SkillDeclaration
+from vilain_tamp.contract.stats import ActionStats, Stats
+from vilain_tamp.contract.stop import Stop, StopKind
 
 __all__ = [
+    "ActionStats",
     "EnvironmentFingerprint",
     "EpisodeSpec",
     "ExecutionClass",
@@ -23,5 +27,12 @@ __all__ = [
     "Feedback",
     "FeedbackKind",
     "FeedbackSource",
+    "Part",
+    "Phase",
+    "Role",
+    "SkillDeclaration",
+    "Stats",
+    "Stop",
+    "StopKind",
     "collision_comment",
 ]

@@ -15,7 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Callable, Generic, Hashable, Protocol, TypeVar
 
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.feedback import Feedback, FeedbackSource
+from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.interpreter.base import EpisodeContext, History, Proposal, Proposer
 from vilain_tamp.models.base import ModelError
 
@@ -71,7 +72,7 @@ class Correction(Generic[R]):
     """The rounds of one run of the loop and why it ended early (`stop`, None: success or budget)."""
 
     rounds: tuple[Round[R], ...]
-    stop: dict[str, Any] | None = None
+    stop: Stop | None = None
     #: notes for the last round when the loop stopped early: the refused revision's, then the stop's
     closing_notes: tuple[str, ...] = ()
     #: the failed model call that ended the loop (no revision can fix an endpoint); `stop` is then None
@@ -113,7 +114,7 @@ def corrective_loop(proposer: Proposer, context: EpisodeContext, first: Proposal
         if on_round is not None:
             on_round(done)
 
-    def ended(stop: dict[str, Any] | None = None, notes: tuple[str, ...] = (),
+    def ended(stop: Stop | None = None, notes: tuple[str, ...] = (),
               error: ModelError | None = None) -> Correction[R]:
         return Correction(tuple(rounds), stop, notes, error)
 
@@ -124,8 +125,8 @@ def corrective_loop(proposer: Proposer, context: EpisodeContext, first: Proposal
         feedback = latest.result.feedback
         if policy.revises is not None and (feedback is None or not policy.revises(feedback)):
             source = feedback.source if feedback is not None else "no"
-            return ended({"kind": "not_revised", "after_attempt": latest.index,
-                          "message": f"the {policy.name} policy does not revise {source} feedback"})
+            return ended(Stop(StopKind.NOT_REVISED, f"the {policy.name} policy does not revise {source} feedback",
+                              latest.index))
         assert feedback is not None  # every failed realisation carries feedback
         try:
             revised = proposer.revise(context, feedback, history)
@@ -135,7 +136,7 @@ def corrective_loop(proposer: Proposer, context: EpisodeContext, first: Proposal
         k = _key(key, revised)
         stop = _refusal(policy, revised, k, _key(key, latest.proposal), tried, returns, latest.index)
         if stop is not None:
-            return ended(stop, (*revised.notes, f"corrective planning stopped: {stop['message']}"))
+            return ended(stop, (*revised.notes, f"corrective planning stopped: {stop.message}"))
         index = len(rounds)
         if k is not None and k in tried:
             returns[k] = returns.get(k, 0) + 1
@@ -145,7 +146,7 @@ def corrective_loop(proposer: Proposer, context: EpisodeContext, first: Proposal
             add(Round(index, revised, realise(revised)))
         stop = _same_failure(policy, rounds)
         if stop is not None:
-            return ended(stop, (f"corrective planning stopped: {stop['message']}",))
+            return ended(stop, (f"corrective planning stopped: {stop.message}",))
     return ended()
 
 
@@ -158,22 +159,22 @@ def _key(key: Callable[[Proposal], Hashable] | None, proposal: Proposal) -> Hash
 
 
 def _refusal(policy: Policy, revised: Proposal, k: Hashable | None, previous: Hashable | None,
-             tried: dict[Hashable, Round[Any]], returns: dict[Hashable, int], after: int) -> dict[str, Any] | None:
+             tried: dict[Hashable, Round[Any]], returns: dict[Hashable, int], after: int) -> Stop | None:
     """Why the revision is not realised (the loop stops), or None."""
     if policy.stop_if_infeasible and revised.infeasible:  # the proposer says retrying cannot help
-        return {"kind": "infeasible", "message": revised.infeasible, "after_attempt": after}
+        return Stop(StopKind.INFEASIBLE, revised.infeasible, after)
     if policy.stop_if_unchanged and k is not None and k == previous:
-        return {"kind": "no_progress", "after_attempt": after, "message": "the revision changes nothing"}
+        return Stop(StopKind.NO_PROGRESS, "the revision changes nothing", after)
     if policy.max_returns is not None and k is not None and k in tried and returns.get(k, 0) >= policy.max_returns:
-        return {"kind": "no_progress", "after_attempt": after,
-                "message": f"the revision brings back the proposal of attempt {tried[k].index} a second time"}
+        return Stop(StopKind.NO_PROGRESS,
+                    f"the revision brings back the proposal of attempt {tried[k].index} a second time", after)
     return None
 
 
 _IN_WORDS = {2: "two", 3: "three", 4: "four", 5: "five"}
 
 
-def _same_failure(policy: Policy, rounds: list[Round[Any]]) -> dict[str, Any] | None:
+def _same_failure(policy: Policy, rounds: list[Round[Any]]) -> Stop | None:
     """`no_progress` when the last `policy.same_failure_limit` rounds failed at the same motion step
     for the same reason, else None."""
     n = policy.same_failure_limit
@@ -183,14 +184,13 @@ def _same_failure(policy: Policy, rounds: list[Round[Any]]) -> dict[str, Any] | 
     if len(causes) < n or causes[0] is None or len(set(causes)) != 1:
         return None
     step, reason, pair = causes[0]
-    return {"kind": "no_progress", "after_attempt": rounds[-1].index,
-            "message": f"{_IN_WORDS.get(n, str(n))} attempts in a row failed at '{step}' for the same reason "
-                       f"({reason}{', ' + ' - '.join(pair) if pair else ''})"}
+    return Stop(StopKind.NO_PROGRESS, f"{_IN_WORDS.get(n, str(n))} attempts in a row failed at '{step}' for the same "
+                                      f"reason ({reason}{', ' + ' - '.join(pair) if pair else ''})", rounds[-1].index)
 
 
 def _cause(feedback: Feedback | None) -> tuple[str, str, tuple[str, ...]] | None:
     """What a motion failure is: the failed step, the reason and the pair (None for other feedback)."""
-    if feedback is None or feedback.source != "motion" or feedback.failed_action is None:
+    if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_action is None:
         return None
     robot = feedback.details.get("step_robot") or feedback.robot or ""
     step = " ".join([feedback.failed_action, str(robot), *feedback.objects])

@@ -13,7 +13,8 @@ import math
 
 import numpy as np
 
-from vilain_tamp.contract.skills import ExecutionClass
+from vilain_tamp.contract.failures import Phase
+from vilain_tamp.contract.skills import ExecutionClass, Role
 from vilain_tamp.motion.action_phases import (
     RETREAT,
     allow_fingers,
@@ -22,6 +23,7 @@ from vilain_tamp.motion.action_phases import (
     forbid_fingers,
     grasp_phase,
     grip_width,
+    in_phase,
     lift,
     place_phase,
     return_home,
@@ -92,7 +94,7 @@ def _fixture(step: StepRef, world: MotionWorld) -> list[Stage]:
         state = allow_fingers(world, robot, food)(state.with_gripper(robot, grip_width(world, state, food, robot)))
         return state.hold_down(food, robot)
 
-    return stages + [ModifyScene("close gripper (hold down)", hold, world, robot, kind="gripper")]
+    return stages + in_phase(Phase.GRIP, ModifyScene("close gripper (hold down)", hold, world, robot, kind="gripper"))
 
 
 def _slice(step: StepRef, world: MotionWorld) -> list[Stage]:
@@ -120,15 +122,17 @@ def _slice(step: StepRef, world: MotionWorld) -> list[Stage]:
 
     forget = chain(lambda s: s.without_allowed(tool, food), lambda s: s.without_allowed(tool, ws),
                    lambda s: s.without_allowed(tool, slices_name(food)))
-    return [
+    return in_phase(
+        Phase.SKILL,
         SkillPoses(f"slice poses {_label(step)}", world, robot, slice_source(robot, tool, food), objects, edit=cutting),
         transit("move to skill start", world, robot, "goal_q"),
         ExecuteSkill("slice (learned skill)", world, robot, edit=cutting),
         ModifyScene("food becomes slices", into_slices, world, robot),
+    ) + in_phase(
+        Phase.RETREAT,
         MoveCartesian("retreat", world, robot, up_from_here(world, robot, RETREAT), objects),
         ModifyScene("forget cutting contact", forget, world, robot),
-        return_home(world, robot),
-    ]
+    ) + [return_home(world, robot)]
 
 
 def _clean_up(step: StepRef, world: MotionWorld) -> list[Stage]:
@@ -141,12 +145,11 @@ def _clean_up(step: StepRef, world: MotionWorld) -> list[Stage]:
     def forget(state: WorldState) -> WorldState:
         return forbid_fingers(world, robot, held if state.is_present(held) else food)(state)
 
-    return [
-        ModifyScene("open gripper", release, world, robot, kind="gripper"),
+    return in_phase(Phase.RELEASE, ModifyScene("open gripper", release, world, robot, kind="gripper")) + in_phase(
+        Phase.RETREAT,
         MoveCartesian("retreat", world, robot, up_from_here(world, robot, RETREAT), (food,)),
         ModifyScene("forget contact", forget, world, robot),
-        return_home(world, robot),
-    ]
+    ) + [return_home(world, robot)]
 
 
 def _slice_check(step: StepRef, state: WorldState) -> Mismatch | None:
@@ -180,27 +183,28 @@ def _serve_check(step: StepRef, state: WorldState) -> Mismatch | None:
 
 
 #: serve_food grasps at its source and places at its destination: which to blame first depends
-#: on the phase that failed (interpreter/revise_rules/reach.py)
-_SERVE_GRASP_FIRST = ((0, 1), (0, 2))
-_SERVE_PLACE_FIRST = ((0, 2), (0, 1))
+#: on the half of the action that failed (interpreter/revise_rules/reach.py)
+_SERVE_GRASP_FIRST = ((1, 2), (1, 3))
+_SERVE_PLACE_FIRST = ((1, 3), (1, 2))
 
 COOKING_SKILLS: tuple[SkillSpec, ...] = (
     SkillSpec("pick", ("robot", "object", "location"), _pick, "pick the {1} from the {2}", type_name="Pick",
-              implicated=((0, 1),), check_arguments=_take_check, grasps=1),
+              implicated=((1, 2),), check_arguments=_take_check, grasps=1),
     SkillSpec("place", ("robot", "object", "location"), _place, "place the {1} at the {2}", type_name="Place",
-              implicated=((0, 1),), check_arguments=_holds_check),
+              implicated=((1, 2),), check_arguments=_holds_check),
     SkillSpec("equip_tool", ("robot", "tool", "holder", "food"), _equip_tool, "equip the {1} from the {2}",
-              type_name="Pick", implicated=((0, 1),), check_arguments=_take_check, grasps=1),
+              type_name="Pick", implicated=((1, 2),), check_arguments=_take_check, grasps=1),
     SkillSpec("unequip_tool", ("robot", "tool", "holder"), _unequip_tool, "return the {1} to the {2}",
-              type_name="Place", implicated=((0, 1),), check_arguments=_holds_check),
+              type_name="Place", implicated=((1, 2),), check_arguments=_holds_check),
     SkillSpec("fixture", ("robot", "food", "workspace"), _fixture, "fixture the {1} on the {2}", type_name="Fixture",
-              implicated=((0, 1),), check_arguments=_take_check, role="hold"),
+              implicated=((1, 2),), check_arguments=_take_check, role=Role.HOLD),
     SkillSpec("slice", ("robot", "tool", "food", "workspace"), _slice, "slice the {2} on the {3} with the {1}",
-              execution=ExecutionClass.SKILL, type_name="Slice", implicated=((1, 2),), check_arguments=_slice_check,
-              cuts=(1, 2), cut_on=3, role="cut"),
+              execution=ExecutionClass.SKILL, type_name="Slice", implicated=((2, 3),), check_arguments=_slice_check,
+              cuts=(1, 2), cut_on=3, role=Role.CUT),
     SkillSpec("clean_up", ("robot", "food"), _clean_up, "release the {1}", type_name="CleanUp",
               check_arguments=_clean_up_check),
     SkillSpec("serve_food", ("robot", "food", "from", "to"), _serve_food, "serve the {1} from the {2} to the {3}",
               type_name="ServeFood", implicated=_SERVE_PLACE_FIRST, check_arguments=_serve_check,
-              implicated_by_phase={"grasp": _SERVE_GRASP_FIRST, "place": _SERVE_PLACE_FIRST}, places_after_grasp=True),
+              implicated_by_phase={Phase.GRASP: _SERVE_GRASP_FIRST, Phase.PLACE: _SERVE_PLACE_FIRST},
+              places_after_grasp=True),
 )

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vilain_tamp.contract.failures import Phase
+from vilain_tamp.contract.skills import Role
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState
 from vilain_tamp.motion.skills import known_skill
@@ -52,7 +54,7 @@ def grasp_culprit(steps: list[StepRef], position: int):
     so the search jumps straight back to it instead of trying every choice of the actions in
     between. A cut is asked about the hold instead (`hold_culprit`).
     """
-    if _role(steps[position]) == "cut":
+    if _role(steps[position]) is Role.CUT:
         return hold_culprit(steps, position)
     obj = steps[position].args[1] if len(steps[position].args) > 1 else None
     grabbers = [i for i in range(position) if _grasped(steps[i]) == obj and obj is not None]
@@ -76,7 +78,7 @@ def _grasped(step: StepRef) -> str | None:
     return step.args[spec.grasps]
 
 
-def _role(step: StepRef) -> str | None:
+def _role(step: StepRef) -> Role | None:
     spec = known_skill(step.action)
     return spec.role if spec is not None else None
 
@@ -99,7 +101,7 @@ def hold_culprit(steps: list[StepRef], position: int):
     spec = known_skill(step.action)
     cut = spec.cuts[1] if spec is not None and spec.cuts else 2
     food = step.args[cut] if len(step.args) > cut else None
-    holds = [i for i in range(position) if _role(steps[i]) == "hold" and steps[i].args[1:2] == (food,)]
+    holds = [i for i in range(position) if _role(steps[i]) is Role.HOLD and steps[i].args[1:2] == (food,)]
 
     def culprit(state: InterfaceState, failures) -> int | None:
         if food is None or not holds or not failures:
@@ -132,21 +134,19 @@ def unfixable_or(other):
     return hopeless
 
 
-def destination_unreachable(name: str):
+def destination_unreachable():
     """`hopeless` test for actions that grasp and place in one go (serve_food).
 
     If only the placing phase failed, and only for lack of IK, the destination is out of reach
     for every grasp this action itself chose; nothing an earlier action does changes that.
     """
-    phase = f"place_{name}"
-
     def hopeless(state: InterfaceState, failures) -> bool:
-        placing = [f for f in failures if phase in f.stage_path]
-        later = [f for f in failures if len(f.stage_path) > 2 and f.stage_path[2] in _AFTER_PLACE]
+        placing = [f for f in failures if f.phase is Phase.PLACE]
+        later = [f for f in failures if f.phase in _AFTER_PLACE]
         return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later
 
     return hopeless
 
 
-# the stages that follow the choice of a place pose in `_place_phase`
-_AFTER_PLACE = ("move to pre-place", "lower object", "release object", "retreat", "forget contact", "return home")
+#: the phases that follow the choice of a place pose (motion/action_phases.py `place_phase`)
+_AFTER_PLACE = frozenset({Phase.LOWER, Phase.RELEASE, Phase.RETREAT, Phase.HOME})

@@ -12,6 +12,7 @@ import io
 from dataclasses import asdict, dataclass, field, replace
 from typing import TYPE_CHECKING, Any, Callable, Sequence
 
+from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import MODEL_UNAVAILABLE
@@ -278,12 +279,13 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
     problem was written), and the sweep must record it like any other failure instead of leaving
     it unrun for every resume to retry. `vilain-tamp run` still answers a user's unreadable
     instruction with exit 2."""
+    from vilain_tamp.contract.failures import FailureKind
     from vilain_tamp.contract.feedback import Feedback
 
     message = " ".join(str(error).split())
     feedback = Feedback(source="interpreter", kind="error", summary="", trace="",
                         message=f"The interpreter could not read the instruction, so no problem was written: {message}",
-                        reason="unread_instruction").to_dict()
+                        reason=FailureKind.UNREAD_INSTRUCTION)
     return EpisodeRecord.from_attempts(spec, [Attempt.unplanned(0, feedback, message)], interpreter=settings.interpreter,
                                        method=settings.method, max_cp=max_cp, seed=seed, failure_mode="task_planning",
                                        error=message, instruction_read=REFUSED if spec.ground_truth is not None else None)
@@ -292,4 +294,4 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
 def _errored(settings: MethodSettings, spec: EpisodeSpec, max_cp: int, seed: int, message: str) -> EpisodeRecord:
     return EpisodeRecord.from_attempts(spec, [], interpreter=settings.interpreter, method=settings.method, max_cp=max_cp,
                                        seed=seed, failure_mode=MODEL_UNAVAILABLE, error=message,
-                                       stop={"kind": MODEL_UNAVAILABLE, "message": message, "after_attempt": -1})
+                                       stop=Stop(StopKind.MODEL_UNAVAILABLE, message, -1))

@@ -10,13 +10,16 @@ time and feedback from the source "model", and `stop` says which request failed 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from typing import Any, Callable
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Observation, Proposal, Proposer
 from vilain_tamp.interpreter.corrective import STOP_EARLY, Policy, Round, corrective_loop
 from vilain_tamp.models.base import ModelError
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.feedback import Feedback, FeedbackSource
+from vilain_tamp.contract.stats import Stats
+from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.motion.feedback import with_perceived
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.reading import instruction_read
@@ -54,12 +57,12 @@ def _tamp(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBud
     text = proposal.problem_text or ""
     if proposal.error and not text.strip():
         fb = _interpreter_feedback(proposal)
-        return TampResult(False, [], [], fb, {"task_planning_s": 0.0, "motion_planning_s": 0.0, "tp_attempts": 1, "mp_attempts": 0})
+        return TampResult(False, (), (), fb, Stats(tp_attempts=1))
     if spec.planning is None:
         return solve(domain, text, spec.scene, budget, cache=cache)
     result = solve(domain, text, spec.planning.scene, budget, cache=cache, perceived=spec.planning.sentences())
-    result.stats["perceived_poses"] = [pose.to_dict() for pose in spec.planning.poses.values()]
-    return result
+    poses = tuple(pose.to_dict() for pose in spec.planning.poses.values())
+    return replace(result, stats=replace(result.stats, perceived_poses=poses))
 
 
 def _defaults(domain, knowledge, budget, cache, seed):
@@ -152,20 +155,21 @@ def _attempt(done: Round[TampResult]) -> Attempt:
         problem_text=proposal.problem_text or "",
         plan=[str(s) for s in (result.plan if problem else proposal.plan or ())],
         success=result.success,
-        feedback=result.feedback.to_dict() if result.feedback else None,
+        feedback=result.feedback,
         notes=list(proposal.notes),
         interpreter_error=proposal.error,
         model_calls=list(proposal.model_calls),
         time={
             "model_s": round(proposal.model_time_s, 6),
-            "task_planning_s": float(result.stats.get("task_planning_s", 0.0)) if problem else 0.0,
-            "motion_planning_s": float(result.stats.get("motion_planning_s", 0.0)),
+            "task_planning_s": float(result.stats.task_planning_s) if problem else 0.0,
+            "motion_planning_s": float(result.stats.motion_planning_s),
         },
-        stats={k: v for k, v in result.stats.items() if k not in ("task_planning_s", "motion_planning_s")},
+        stats=result.stats if problem else replace(result.stats, task_planning_s=0.0),
     )
     if done.reused is not None:  # seen before: its answer is known, it was not planned again
         attempt.notes.append(f"the same proposal as attempt {done.reused}: its result is reused, not planned again")
-        attempt.stats = {**attempt.stats, "tp_attempts": 0, "mp_attempts": 0, "reused_attempt": done.reused}
+        attempt.stats = replace(attempt.stats, tp_attempts=0, mp_attempts=0, task_planning_s=0.0, motion_planning_s=0.0,
+                                reused_attempt=done.reused)
         attempt.time = {**attempt.time, "task_planning_s": 0.0, "motion_planning_s": 0.0}
     return attempt
 
@@ -196,13 +200,13 @@ def _unavailable_at_start(interpreter_name: str, method: str, spec: EpisodeSpec,
     attempts = [_unavailable_attempt(0, error)]
     if progress:
         progress(attempts[0])
-    return _finish(interpreter_name, method, spec, attempts, TampResult(False, [], [], None, {}), max_cp, seed, began,
+    return _finish(interpreter_name, method, spec, attempts, TampResult(False, (), (), None), max_cp, seed, began,
                    domain, final_problem_text=None, stop=model_unavailable_stop(error, -1))
 
 
 def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: list[Attempt], result: TampResult,
             max_cp: int, seed: int, began: float, domain: Domain, final_problem_text: str | None,
-            stop: dict[str, Any] | None = None) -> EpisodeRecord:
+            stop: Stop | None = None) -> EpisodeRecord:
     plan_found = result.success
     goal_reached: bool | None = None
     check: dict[str, Any] | None = None
@@ -217,13 +221,13 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
             if parsed.problem is not None:
                 steps = result.plan if plan_found else None
                 quality = compare_problems(parsed.problem, spec.ground_truth, steps, domain).to_dict()
-    unavailable = stop is not None and stop.get("kind") == MODEL_UNAVAILABLE
+    unavailable = stop is not None and stop.kind is StopKind.MODEL_UNAVAILABLE
     record = EpisodeRecord.from_attempts(
         spec, attempts, interpreter=interpreter_name, method=method, max_cp=max_cp, seed=seed,
         failure_mode=MODEL_UNAVAILABLE if unavailable else None,
         plan=[str(s) for s in result.plan] if plan_found else None, goal_reached=goal_reached,
         total_s=time.perf_counter() - began, scene=scene_to_dict(spec.scene), ground_truth_check=check,
-        problem_quality=quality, error=stop["message"] if unavailable else None, stop=stop,
+        problem_quality=quality, error=stop.message if stop is not None and unavailable else None, stop=stop,
         instruction_read=instruction_read(spec.ground_truth, attempts[0].problem_text if attempts else "", domain))
     if not unavailable:
         record.failure_mode = classify_failure(record.success, plan_found, goal_reached, attempts[-1].feedback)
@@ -244,13 +248,12 @@ def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cac
     if proposal.error and not proposal.plan:
         fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
-        return TampResult(False, [], [], fb, {"tp_attempts": 0, "mp_attempts": 0})
+        return TampResult(False, (), (), fb)
     steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.plan or ()]
     if spec.planning is None:
         return realise_plan(steps, spec.scene, budget, cache=cache)
     result = realise_plan(steps, spec.planning.scene, budget, cache=cache)
-    result.feedback = with_perceived(result.feedback, spec.planning.sentences())
-    return result
+    return replace(result, feedback=with_perceived(result.feedback, spec.planning.sentences()))
 
 
 __all__ = ["run_episode", "run_baseline_episode", "proposal_key", "InputError"]

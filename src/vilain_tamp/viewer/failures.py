@@ -62,8 +62,9 @@ def _details(failure: dict[str, Any]) -> dict[str, Any]:
 
 
 def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
-    """The arm configuration a failure stored: `details.joints` ({arm: six angles}), or `details.q`
-    / `details.config` (six angles of the failure's arm); empty when it stored none."""
+    """The arm configuration a failure stored: `details.joints` ({arm: six angles}), or `config`
+    (six angles of the failure's arm; `details.q` or `details.config` in records written before
+    failures had `config`); empty when it stored none."""
     details = _details(failure)
     out: dict[str, tuple[float, ...]] = {}
     joints = details.get("joints")
@@ -72,7 +73,7 @@ def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
             q = _numbers(value)
             if isinstance(robot, str) and q is not None:
                 out[robot] = q
-    config = _numbers(details.get("q")) or _numbers(details.get("config"))
+    config = _numbers(failure.get("config")) or _numbers(details.get("q")) or _numbers(details.get("config"))
     robot = failure.get("robot")
     if config is not None and isinstance(robot, str):
         out.setdefault(robot, config)
@@ -124,7 +125,7 @@ def failed_stages(attempts: Iterable[Any]) -> tuple[list[FailedStage], int]:
     at most MAX_LISTED; and how many distinct ones were left out."""
     merged: dict[tuple, FailedStage] = {}
     for attempt in attempts:
-        data = attempt if isinstance(attempt, dict) else vars(attempt)
+        data = attempt if isinstance(attempt, dict) else attempt.to_dict()
         feedback = data.get("feedback")
         if not isinstance(feedback, dict):
             continue
