@@ -30,7 +30,8 @@ from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem
 from vilain_tamp.tamp.grounding import ground_truth_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, solve
-from vilain_tamp.world.scene import Scene, parse
+from vilain_tamp.world.scene.reader import parse
+from vilain_tamp.world.scene.types import Scene
 
 TARGET_EIGHT_FOODS_S = 3.0
 # (food, where it starts, xy on the table); the first four share the tray, the rest get a plate each.

@@ -16,9 +16,9 @@ import numpy as np
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.world.collision import CollisionChecker
-from vilain_tamp.world.model import build_model
+from vilain_tamp.world.model.kitchen import build_model
 from vilain_tamp.world.pose import from_xyz_yaw, rot_x
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.scene.examples import resolve_scene
 from vilain_tamp.world.state import initial_state
 
 

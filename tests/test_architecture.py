@@ -19,26 +19,28 @@ MAX_LINES = 400
 #: Files allowed over MAX_LINES, each with the reason it cannot be split now. Keep it short; an
 #: entry whose file got short again (or is gone) makes `test_the_long_file_allow_list_is_current` fail.
 LONG_FILES_ALLOWED: dict[str, str] = {
-    "benchmark/importer.py": "the import's one top-level flow (discover, translate, lay out, "
+    "curation/importer/importer.py": "the import's one top-level flow (discover, translate, lay out, "
     "measure, attach, write); over the cap by its import block, one name a line since ruff sorts imports. "
     "Issue 26 replaces the line cap with rules of cohesion and moves the importer into benchmark/importer/",
 }
 
 #: Which package may import which (DESIGN.md section 2: dependencies point downward only).
 #: Every module may also import the package root (`vilain_tamp`) and `vilain_tamp.errors`.
-#: From the top: interface (cli, api) -> pipeline (evaluation over pipeline) -> benchmark (the
-#: packaged data, built with the rules reviser and TAMP; not in DESIGN.md, placed where its
-#: imports put it) -> interpretation (interpreter over models) -> execution -> tamp -> motion
-#: -> world, and symbolic beside world: the two foundations import neither each other nor
-#: anything above.
+#: From the top: interface (cli, api) -> curation (what writes and labels benchmarks: it runs
+#: the planner and the corrective loop) -> pipeline (evaluation over pipeline) -> interpretation
+#: (interpreter over models) -> execution -> tamp -> motion -> world, and symbolic beside world:
+#: the two foundations import neither each other nor anything above. The packaged benchmark
+#: (`benchmark`: data, and reading it) sits just above the foundations, below the algorithm.
 _FOUNDATIONS = {"symbolic", "world"}
 #: The shared records (failures, feedback, their kinds) sit below every layer that writes or reads
 #: them, and import nothing.
 _CONTRACT = {"contract"}
 #: Fresh-process pools (sweeps, the problem generator): the standard library only.
 _WORKERS = {"workers"}
-_BELOW_INTERPRETATION = {"execution", "tamp", "motion"} | _FOUNDATIONS | _CONTRACT | _WORKERS
-_BELOW_PIPELINE = {"benchmark", "interpreter", "models"} | _BELOW_INTERPRETATION
+#: The packaged data: problems, their scenes and ground truths, read from files.
+_DATA = {"benchmark"}
+_BELOW_INTERPRETATION = {"execution", "tamp", "motion"} | _FOUNDATIONS | _CONTRACT | _WORKERS | _DATA
+_BELOW_PIPELINE = {"interpreter", "models"} | _BELOW_INTERPRETATION
 MAY_IMPORT: dict[str, set[str]] = {
     "contract": set(),
     "workers": set(),
@@ -49,15 +51,16 @@ MAY_IMPORT: dict[str, set[str]] = {
     "execution": {"tamp", "motion", "symbolic", "world"} | _CONTRACT,
     "models": set(),
     "interpreter": {"models"} | _BELOW_INTERPRETATION,
-    "benchmark": {"interpreter", "models"} | _BELOW_INTERPRETATION,
+    "benchmark": _FOUNDATIONS | _CONTRACT,
     "pipeline": set(_BELOW_PIPELINE),
     "evaluation": {"pipeline"} | _BELOW_PIPELINE,
     # seeing what happened: the episode and sweep pages, failure snapshots; the live 3D viewer
     "pages": {"evaluation", "pipeline"} | _BELOW_PIPELINE,
     "viewer": {"pages", "pipeline"} | _BELOW_PIPELINE,
-    "api": {"pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
+    "curation": {"pipeline"} | _BELOW_PIPELINE,
+    "api": {"curation", "pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
     # the command is a shell over the API: it reads flags and calls the API (or the pipeline)
-    "cli": {"api", "pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
+    "cli": {"api", "curation", "pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
     "__main__": {"cli"},
 }
 BASE = {"<root>", "errors"}
@@ -232,7 +235,7 @@ def test_the_long_file_allow_list_is_current() -> None:
 def test_the_import_graph_is_read() -> None:
     """A guard for the other tests: they would pass vacuously on an empty graph."""
     assert f"{PACKAGE}.world.scene" in MODULES and f"{PACKAGE}.symbolic.problem" in MODULES
-    assert any(imp.source == f"{PACKAGE}.symbolic.validate" and imp.target == f"{PACKAGE}.symbolic.problem_reader" for imp in OWN_IMPORTS)
+    assert any(imp.source == f"{PACKAGE}.symbolic.validate" and imp.target == f"{PACKAGE}.symbolic.problem.reader" for imp in OWN_IMPORTS)
     assert any(imp.where == "function" for imp in OWN_IMPORTS)
     assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
 

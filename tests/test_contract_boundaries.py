@@ -12,7 +12,7 @@ this holds:
   heads of the MTC-style serial names, ...) or a stage type name ("SimpleGrasp", ...); the
   phases' own names (`Phase`, "retreat") are symbols, not stage names;
 - no module outside `world` spells the suffixes of the bodies the world adds (`_wall`,
-  `_slices`): `world/model_names.py` names them;
+  `_slices`): `world/model/names.py` names them;
 - no module outside `motion` and `world` finds a segment's or a failure's action by the name of
   its container (`stage_path[1]`, `<action>_<index>`; `Segment.step` says it), nor tells an arm's
   link by its name's prefix (`body.startswith(robot + "_")`; `Part.robot` says it);
@@ -43,7 +43,7 @@ OWN_NAMES = {"execution/physics_model.py": "builds the physics model's assist we
 STAGE_BUILDERS = {"FunctionStage", "GeneratePoses", "ComputeIK", "JointInterpolation", "ViaHome", "RRTConnect",
                   "MoveCartesian", "ModifyScene", "SkillPoses", "ExecuteSkill", "Serial", "Fallbacks",
                   "Alternatives", "Limit", "transit", "stay"}
-#: Suffixes of the bodies the world adds to a scene (world/model_names.py).
+#: Suffixes of the bodies the world adds to a scene (world/model/names.py).
 BODY_SUFFIXES = ("_wall", "_slices")
 
 
@@ -135,7 +135,7 @@ def test_no_module_outside_motion_and_world_holds_a_stage_name() -> None:
 def test_no_module_outside_world_spells_a_body_suffix() -> None:
     found = [f"{relative}:{line}: {text!r}" for relative, tree in MODULES.items() if _package(relative) != "world"
              for line, text in _texts(tree) if any(suffix in text for suffix in BODY_SUFFIXES)]
-    assert not found, ("body-name suffixes outside world/ (use world/model_names.py, or the symbols the "
+    assert not found, ("body-name suffixes outside world/ (use world/model/names.py, or the symbols the "
                        "feedback carries):\n" + "\n".join(found))
 
 

@@ -57,7 +57,7 @@ def test_python_example_runs(where: str, code: str, tmp_path: Path, monkeypatch:
 def test_scene_example_is_a_valid_scene(where: str, text: str) -> None:
     from jsonschema import Draft202012Validator
 
-    from vilain_tamp.world.scene import parse
+    from vilain_tamp.world.scene.reader import parse
 
     data = json.loads(text)
     parse(data, where)

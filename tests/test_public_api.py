@@ -139,7 +139,7 @@ def test_solve_returns_a_typed_result() -> None:
 
 
 def test_solve_takes_a_problem_and_a_scene_dict_and_explains_a_failure() -> None:
-    from vilain_tamp.world.scene import to_dict
+    from vilain_tamp.world.scene.io import to_dict
 
     # the problem has the apple on the plate; the scene has it on the tray
     wrong = vt.parse_problem("""

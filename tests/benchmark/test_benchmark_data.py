@@ -4,13 +4,13 @@ import json
 
 import pytest
 
-from vilain_tamp.benchmark.build import ground_truth, scene_for, verify
 from vilain_tamp.benchmark.dataset import TASKS, list_problems, load_problem
 from vilain_tamp.benchmark.spec import all_specs
+from vilain_tamp.curation.build import ground_truth, scene_for, verify
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.problem import write_problem
-from vilain_tamp.world.scene import to_dict
+from vilain_tamp.world.scene.io import to_dict
 
 DOMAIN = load_domain()
 PROBLEMS = list_problems()

@@ -14,7 +14,7 @@ import pytest
 from tests.execution.conftest import _planned, look
 from vilain_tamp.execution.disturb import Disturbances
 from vilain_tamp.execution.executor import ExecutionSettings
-from vilain_tamp.world.model import slices_size
+from vilain_tamp.world.model.items import slices_size
 from vilain_tamp.world.robots import FINGER_DEPTH, FINGER_THICKNESS, GRIPPER_OPEN
 
 

@@ -15,8 +15,7 @@ import functools
 import tempfile
 from pathlib import Path
 
-from hypothesis import given
-from hypothesis import strategies as st
+from hypothesis import given, strategies as st
 
 from tests.fuzz.contract import Case
 from tests.fuzz.mutations import NASTY_CHARS, mutated_text, nasty_text, pick, token_soup
@@ -29,7 +28,7 @@ from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge
 from vilain_tamp.symbolic.validate import validate_problem
-from vilain_tamp.world.scene import parse
+from vilain_tamp.world.scene.reader import parse
 
 DOMAIN = load_domain()
 KNOWLEDGE = load_knowledge()

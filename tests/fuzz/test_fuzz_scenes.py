@@ -22,7 +22,9 @@ from tests.fuzz.mutations import dumps_loose, json_text_mutation, json_values, m
 from tests.fuzz.seeds import problems, scene_names, scenes
 from tests.fuzz.tally import examples
 from vilain_tamp.errors import InputError
-from vilain_tamp.world.scene import Scene, SceneError, dumps, load, parse, to_dict
+from vilain_tamp.world.scene.io import dumps, load, to_dict
+from vilain_tamp.world.scene.reader import parse
+from vilain_tamp.world.scene.types import Scene, SceneError
 
 
 @st.composite
@@ -50,7 +52,7 @@ def scene_bytes(draw) -> bytes:
 def check_scene(case: Case, scene: Scene) -> None:
     """What an accepted scene must support: the model, the facts, and being written and read back."""
     from vilain_tamp.tamp.facts import scene_facts, scene_objects
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
 
     case.call(build_model, scene, allowed=(InputError,))
     case.call(scene_objects, scene, allowed=(InputError,))

@@ -20,7 +20,6 @@ if str(_ROOT) not in sys.path:
 
 from tests.support.images import tiny_png  # noqa: E402
 from tests.support.openai_server import openai_server_fixture  # noqa: E402
-
 from vilain_tamp.interpreter.base import Observation  # noqa: E402
 from vilain_tamp.models import ModelConfig, build_chat_model  # noqa: E402
 from vilain_tamp.symbolic import load_domain, load_knowledge  # noqa: E402

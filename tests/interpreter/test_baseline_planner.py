@@ -6,9 +6,9 @@ import json
 
 import pytest
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.baseline import BaselinePlanner
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic import PlanStep, load_example_problem
 from vilain_tamp.symbolic.problem import write_problem
 

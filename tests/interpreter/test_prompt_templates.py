@@ -3,10 +3,10 @@ descriptions, and every model call records the templates (name and hash) its pro
 
 from __future__ import annotations
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates, template_hash
 from vilain_tamp.interpreter.vilain import ViLaInInterpreter
-from vilain_tamp.contract.feedback import Feedback
 
 FEEDBACK = Feedback("motion", "motion_failure", "", " 4) equip_tool a_bot knife knife_holder carrot [FAILURE]",
                     "Motion planning has failed.\na_bot failed to equip the knife from the knife_holder.")

@@ -11,7 +11,7 @@ from vilain_tamp.interpreter.base import Interpreter, Observation
 from vilain_tamp.interpreter.instructions import InstructionError
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.symbolic import builtin_domain_path, load_domain, load_knowledge, validate_problem
-from vilain_tamp.world.scene import Item, Location, Pose, Robot, Scene
+from vilain_tamp.world.scene.types import Item, Location, Pose, Robot, Scene
 
 GREY = (0.5, 0.5, 0.5, 1.0)
 

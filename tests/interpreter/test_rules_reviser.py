@@ -10,7 +10,7 @@ from vilain_tamp.interpreter.base import History, Observation, Proposal
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.interpreter.rules_reviser import revise_problem
 from vilain_tamp.symbolic import Atom, load_domain, load_knowledge, validate_problem
-from vilain_tamp.world.scene import Item, Location, Pose, Robot, Scene
+from vilain_tamp.world.scene.types import Item, Location, Pose, Robot, Scene
 
 GREY = (0.5, 0.5, 0.5, 1.0)
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from vilain_tamp.interpreter.base import Observation
 from vilain_tamp.interpreter.vilain import ViLaInInterpreter
 from vilain_tamp.symbolic import Atom, load_example_problem, validate_problem

@@ -8,8 +8,8 @@ endpoint), carrying the calls made so far so the pipeline can record the episode
 from __future__ import annotations
 
 import pytest
-from tests.support.openai_server import Hang, rate_limited, server_error
 
+from tests.support.openai_server import Hang, rate_limited, server_error
 from vilain_tamp.interpreter.vilain import ViLaInInterpreter
 from vilain_tamp.models import ModelError
 

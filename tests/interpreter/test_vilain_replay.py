@@ -5,12 +5,12 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from tests.support.openai_server import FakeOpenAIServer
 
+from tests.support.openai_server import FakeOpenAIServer
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.vilain import ViLaInInterpreter
 from vilain_tamp.models import ReplayMiss, build_chat_model
-from vilain_tamp.contract.feedback import Feedback
 
 
 def without_cached(interpretation):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.examples import resolve_scene
 from vilain_tamp.world.state import initial_state
 
 

@@ -22,10 +22,11 @@ from vilain_tamp.motion.planning import plan_stages
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.domain import load_domain
-from vilain_tamp.world.model import build_model, slices_name
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.pose import from_xyz_yaw, rot_x
 from vilain_tamp.world.robots import GRIPPER_OPEN
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.scene.examples import resolve_scene
 from vilain_tamp.world.state import initial_state
 
 DOWN = rot_x(math.pi)

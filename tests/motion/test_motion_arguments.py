@@ -8,14 +8,13 @@ import numpy as np
 import pytest
 
 import vilain_tamp
-
 from vilain_tamp.motion.arguments import Mismatch, where
-from vilain_tamp.motion.skills import check_step
 from vilain_tamp.motion.containers import StepRef
+from vilain_tamp.motion.skills import check_step
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan
-from vilain_tamp.world.model import slices_name
-from vilain_tamp.world.scene import load
+from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.scene.io import load
 from vilain_tamp.world.state import initial_state
 
 SLICE_SCENE = Path(vilain_tamp.__file__).parent / "data" / "benchmark" / "slice_food" / "01" / "scene.json"

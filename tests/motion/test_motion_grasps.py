@@ -6,10 +6,17 @@ kept 12 mm above the board).
 """
 
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.motion.grasps import (FINGERTIP_CLEARANCE, MIN_PAD_OVERLAP, SCOOP_CLEARANCE, TCP_TO_TIP,
-                                       pads_reach, top_grasps)
-from vilain_tamp.world.model import build_model, slices_size
-from vilain_tamp.world.scene import Item, Pose
+from vilain_tamp.motion.grasps import (
+    FINGERTIP_CLEARANCE,
+    MIN_PAD_OVERLAP,
+    SCOOP_CLEARANCE,
+    TCP_TO_TIP,
+    pads_reach,
+    top_grasps,
+)
+from vilain_tamp.world.model.items import slices_size
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.types import Item, Pose
 
 
 def test_the_knife_is_held_by_its_handle_not_above_it():

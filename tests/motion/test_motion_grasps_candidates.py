@@ -23,7 +23,8 @@ from vilain_tamp.motion.grasps import (
     top_grasps,
 )
 from vilain_tamp.world.robots import FINGER_DEPTH, GRIPPER_OPEN
-from vilain_tamp.world.scene import Item, Pose, resolve_scene
+from vilain_tamp.world.scene.examples import resolve_scene
+from vilain_tamp.world.scene.types import Item, Pose
 
 
 @pytest.fixture(scope="module")

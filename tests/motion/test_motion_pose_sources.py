@@ -13,11 +13,9 @@ import pytest
 from vilain_tamp.motion.core import InterfaceState, SearchContext
 from vilain_tamp.motion.pose_sources import fit_check, grasp_source, place_source
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.examples import resolve_scene
 from vilain_tamp.world.state import initial_state
-
-
 
 
 def ctx() -> SearchContext:

@@ -4,9 +4,15 @@ import math
 
 import numpy as np
 
-from vilain_tamp.motion.room import (CLEARANCE, candidate_positions, convex_hull, footprint_at, free_spots,
-                                     outlines_overlap)
-from vilain_tamp.world.scene import Item, Location, Pose
+from vilain_tamp.motion.room import (
+    CLEARANCE,
+    candidate_positions,
+    convex_hull,
+    footprint_at,
+    free_spots,
+    outlines_overlap,
+)
+from vilain_tamp.world.scene.types import Item, Location, Pose
 
 BOWL = Location("bowl", "bowl", (0.44, 0.0), (0.26, 0.26, 0.07), (1, 1, 1, 1))
 SMALL_BOWL = Location("bowl", "bowl", (0.44, 0.0), (0.16, 0.16, 0.06), (1, 1, 1, 1))

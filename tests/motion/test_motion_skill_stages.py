@@ -20,9 +20,9 @@ from vilain_tamp.motion.planning import plan_stages
 from vilain_tamp.motion.pose_sources import slice_source
 from vilain_tamp.motion.skill_stages import ExecuteSkill, SkillPoses
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.model import build_model
+from vilain_tamp.world.model.kitchen import build_model
 from vilain_tamp.world.pose import from_xyz_yaw, rot_x
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.scene.examples import resolve_scene
 from vilain_tamp.world.state import initial_state
 
 ROBOT, HOLDER = "b_bot", "a_bot"

@@ -16,7 +16,7 @@ from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState
 from vilain_tamp.motion.stages import JointInterpolation
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.model import build_model
+from vilain_tamp.world.model.kitchen import build_model
 from vilain_tamp.world.state import initial_state
 
 SERVE = StepRef(1, "serve_food", ("b_bot", "cucumber", "cutting_board", "bowl"))
@@ -85,7 +85,7 @@ def test_every_segment_says_which_plan_step_it_realises() -> None:
     from vilain_tamp.pipeline.solution import read_solution, solution_document
     from vilain_tamp.symbolic.plans import PlanStep
     from vilain_tamp.tamp.solve import KitchenCache, realise_plan
-    from vilain_tamp.world.scene import resolve_scene
+    from vilain_tamp.world.scene.examples import resolve_scene
 
     scene, cache = resolve_scene("pick_place_apple"), KitchenCache()
     plan = [PlanStep("pick", ("a_bot", "apple", "tray")), PlanStep("place", ("a_bot", "apple", "plate"))]

@@ -17,9 +17,13 @@ from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan
 from vilain_tamp.world.collision import CollisionChecker
 from vilain_tamp.world.events import SceneEvent
-from vilain_tamp.world.model import build_model, wall_name
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.model.names import wall_name
 from vilain_tamp.world.pose import from_xyz_yaw, rot_x
-from vilain_tamp.world.scene import SceneError, example_scene_path, load, parse, resolve_scene
+from vilain_tamp.world.scene.examples import example_scene_path, resolve_scene
+from vilain_tamp.world.scene.io import load
+from vilain_tamp.world.scene.reader import parse
+from vilain_tamp.world.scene.types import SceneError
 from vilain_tamp.world.state import initial_state
 
 DOWN = rot_x(math.pi)

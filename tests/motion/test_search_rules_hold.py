@@ -5,9 +5,9 @@ Plain callables stand in for the geometry, as in test_containers.py; the contain
 its backjumps are the real ones.
 """
 
+from vilain_tamp.contract.failures import Failure
 from vilain_tamp.motion.containers import ActionContainer, StepRef, Task
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome
-from vilain_tamp.contract.failures import Failure
 from vilain_tamp.motion.planning import plan_stages
 from vilain_tamp.motion.search_rules import grasp_culprit
 

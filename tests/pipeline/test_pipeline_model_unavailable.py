@@ -11,10 +11,10 @@ from __future__ import annotations
 from dataclasses import asdict
 
 import pytest
+
 from tests.pipeline.test_pipeline_with_models import BOXES, GOAL, INIT
 from tests.support.openai_server import Drop, FakeOpenAIServer, closed_port
 from tests.test_public_api import _episode_validator
-
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.evaluation.result_line import ResultLine

@@ -8,7 +8,6 @@ temporary directory and everything printed is then searched for the key and long
 from __future__ import annotations
 
 from tests.support.openai_server import FakeOpenAIServer, Reply
-
 from vilain_tamp.cli import main
 
 SENTINEL_KEY = "sk-test-SENTINEL-echoed-0b9d4c7e21a6f3"

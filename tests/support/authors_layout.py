@@ -1,7 +1,7 @@
 """Boxes and photos in the authors' layout, made from this kitchen (never from their data).
 
 `kitchen_boxes` projects this kitchen's fixed objects, plates and bowls and foods of known sizes
-through our front camera (world/model_scenery.py, world/camera_geometry.py) into boxes normalised
+through our front camera (world/model/scenery.py, world/camera_geometry.py) into boxes normalised
 to a photo, as `bboxes/*.json` holds them; `write_photo` writes a plain PNG of the photo's size.
 The fixture `tests/fixtures/vilain_dataset/` was made with them (its README says how).
 """
@@ -13,8 +13,8 @@ from pathlib import Path
 from typing import Sequence
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, LOCATION_SIZES, location_kind, surface_of
-from vilain_tamp.benchmark.import_shapes import TABLE_Z, box_of, disc_points, food_points, solid_points
-from vilain_tamp.benchmark.import_sizes import our_camera
+from vilain_tamp.curation.importer.shapes import TABLE_Z, box_of, disc_points, food_points, solid_points
+from vilain_tamp.curation.importer.sizes import our_camera
 
 PHOTO = (1280, 720)
 #: a food to project: name, catalogue food, scale factor, location, (x, y), yaw

@@ -16,8 +16,8 @@ from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.tamp.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceive
 from vilain_tamp.tamp.solve import TampBudget, solve
 from vilain_tamp.world.camera_geometry import CameraGeometry
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import load
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.io import load
 
 DOMAIN = load_domain()
 

@@ -17,8 +17,8 @@ from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import write_problem
 from vilain_tamp.tamp.grounding import ground_truth_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, solve
-from vilain_tamp.world.model import slices_name
-from vilain_tamp.world.scene import parse
+from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.scene.reader import parse
 from vilain_tamp.world.state import initial_state
 
 DOMAIN = load_domain()

@@ -17,7 +17,8 @@ from vilain_tamp.symbolic.plans import PlanStep, validate_plan
 from vilain_tamp.symbolic.problem import write_problem
 from vilain_tamp.tamp.end_state import goal_violations
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, solve
-from vilain_tamp.world.model import build_model, slices_name
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.state import initial_state
 
 DOMAIN = load_domain()

@@ -11,8 +11,9 @@ from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.symbolic.problem import parse_problem, write_problem
 from vilain_tamp.tamp.solve import TampBudget, realise_plan, solve
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import example_scene_path, load
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.examples import example_scene_path
+from vilain_tamp.world.scene.io import load
 
 DOMAIN = load_domain()
 

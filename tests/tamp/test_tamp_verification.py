@@ -4,8 +4,8 @@ Each test rebuilds one case from the verification issue on real MuJoCo, OMPL and
 and checks that it now fails with the right failure kind and a message that says why.
 """
 
-from dataclasses import replace
 import itertools
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -22,9 +22,9 @@ from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.symbolic.problem import write_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan, solve
 from vilain_tamp.world.events import apply_events
-from vilain_tamp.world.model import build_model
+from vilain_tamp.world.model.kitchen import build_model
 from vilain_tamp.world.pose import from_rotation
-from vilain_tamp.world.scene import Fixture, Pose
+from vilain_tamp.world.scene.types import Fixture, Pose
 from vilain_tamp.world.state import initial_state
 
 DOMAIN = load_domain()

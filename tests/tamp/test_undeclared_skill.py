@@ -9,7 +9,7 @@ from vilain_tamp.motion.skill_spec import SkillSpec
 from vilain_tamp.motion.skills import SKILLS
 from vilain_tamp.symbolic.domain import builtin_domain_path, load_domain
 from vilain_tamp.tamp.solve import TampBudget, solve
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.scene.examples import resolve_scene
 
 PROBLEM = """
 (define (problem wipe_the_board)

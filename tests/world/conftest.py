@@ -6,8 +6,8 @@ import pytest
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.world.collision import CollisionChecker
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import resolve_scene
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.examples import resolve_scene
 from vilain_tamp.world.state import initial_state
 
 

@@ -7,8 +7,8 @@ import pytest
 
 from vilain_tamp.world.camera_geometry import CameraGeometry
 from vilain_tamp.world.camera_view import image_place, image_places
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import list_example_scenes, resolve_scene
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.examples import list_example_scenes, resolve_scene
 
 
 @pytest.mark.parametrize("point", [(0.42, -0.22, 0.77), (0.42, 0.22, 0.77), (0.44, 0.0, 0.8), (-0.3, 0.35, 0.8),

@@ -20,7 +20,10 @@ import pytest
 from jsonschema import Draft202012Validator
 
 from vilain_tamp.benchmark.dataset import TASKS, list_problems
-from vilain_tamp.world.scene import SceneError, example_scene_path, list_example_scenes, parse, to_dict
+from vilain_tamp.world.scene.examples import example_scene_path, list_example_scenes
+from vilain_tamp.world.scene.io import to_dict
+from vilain_tamp.world.scene.reader import parse
+from vilain_tamp.world.scene.types import SceneError
 
 SCHEMA = json.loads(resources.files("vilain_tamp").joinpath("data", "schemas", "scene.schema.json").read_text())
 VALIDATOR = Draft202012Validator(SCHEMA)

@@ -19,9 +19,8 @@ import pytest
 from jsonschema import Draft202012Validator
 
 from vilain_tamp.cli import main
-from vilain_tamp.world import scene_checks
-from vilain_tamp.world.scene import SceneError, load, parse
-from vilain_tamp.world.scene_fields import MIN_EXTENT
+from vilain_tamp.world.scene import SceneError, checks as scene_checks, load, parse
+from vilain_tamp.world.scene.fields import MIN_EXTENT
 
 SCENE = resources.files("vilain_tamp").joinpath("data", "benchmark", "slice_food", "03", "scene.json")
 PROBLEM = resources.files("vilain_tamp").joinpath("data", "benchmark", "slice_food", "03", "problem.pddl")
@@ -143,8 +142,7 @@ def test_sizes_every_part_of_the_model_needs_are_checked_by_reader_and_schema(wh
 
 
 def test_the_model_constants_the_reader_mirrors_are_the_models():
-    from vilain_tamp.world import model_locations
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model import build_model, locations as model_locations
 
     assert (scene_checks.HOLDER_SLOT, scene_checks.HOLDER_FLOOR) == (model_locations.HOLDER_SLOT, model_locations.HOLDER_FLOOR)
     scene = parse(_scene())

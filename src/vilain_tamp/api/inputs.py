@@ -13,9 +13,9 @@ from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.benchmark.dataset import BenchmarkProblem
-    from vilain_tamp.motion.core import Segment
     from vilain_tamp.contract.feedback import Feedback
     from vilain_tamp.contract.stats import Stats
+    from vilain_tamp.motion.core import Segment
     from vilain_tamp.symbolic.domain import Domain
     from vilain_tamp.symbolic.issues import Issue
     from vilain_tamp.symbolic.planner import PlannerResult
@@ -23,7 +23,7 @@ if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.symbolic.problem import Problem
     from vilain_tamp.tamp.solve import TampBudget
     from vilain_tamp.world.camera import Observation
-    from vilain_tamp.world.scene import Scene
+    from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["ProblemError", "SolveResult", "list_problems", "list_scenes", "load_benchmark_problem", "load_domain", "load_scene", "parse_problem", "plan", "render", "solve"]
 
@@ -60,7 +60,7 @@ def load_domain(path: str | Path | None = None) -> Domain:
 
 def list_scenes() -> list[str]:
     """Names of the example scenes shipped with the package (usable wherever a scene is asked for)."""
-    from vilain_tamp.world.scene import list_example_scenes
+    from vilain_tamp.world.scene.examples import list_example_scenes
 
     return list_example_scenes()
 
@@ -71,7 +71,9 @@ def load_scene(scene: SceneLike) -> Scene:
     Every field is checked (see docs/scene-format.md); a bad one raises `SceneError` naming its
     JSON path.
     """
-    from vilain_tamp.world.scene import Scene, parse, resolve_scene
+    from vilain_tamp.world.scene.examples import resolve_scene
+    from vilain_tamp.world.scene.reader import parse
+    from vilain_tamp.world.scene.types import Scene
 
     if isinstance(scene, Scene):
         return scene
@@ -245,7 +247,7 @@ def render(scene: SceneLike, *, size: Sequence[int] = (1280, 720), annotate: boo
     """
     # importing vilain_tamp.world (the camera's package) first sets MUJOCO_GL before MuJoCo loads
     from vilain_tamp.world.camera import render as camera_render, save_png
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.state import initial_state
 
     the_scene = load_scene(scene)

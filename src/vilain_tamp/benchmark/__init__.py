@@ -1,8 +1,10 @@
 """The five-task cooking benchmark of the paper (Section V): scenes, instructions, ground truth.
 
 `list_problems` and `load_problem` read the packaged benchmark (or another directory in its
-layout); `spec` and `build` are where the packaged problems come from; `import_dataset` reads
-the authors' published layout (`vilain-tamp dataset import`). Names are imported on first use.
+layout, such as an imported or generated one); `spec` is what the packaged problems are made
+from. What writes and labels benchmarks runs the planner, so it lives above the algorithm, in
+`vilain_tamp.curation`. This package is data: it imports only the contract, the symbolic layer
+and the world. Names are imported on first use.
 """
 
 from vilain_tamp import _lazy_exports
@@ -13,8 +15,6 @@ _EXPORTS = {
     )},
     "ProblemSpec": ".spec",
     "all_specs": ".spec",
-    "import_dataset": ".importer",
-    "ImportReport": ".import_report",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -24,7 +24,7 @@ FOODS: dict[str, tuple[str, tuple[float, float, float]]] = {
 # Placement locations that vary between problems: name -> (kind, size). Centres are chosen per problem.
 LOCATION_SIZES = {"plate": ((0.2, 0.2, 0.015)), "bowl": ((0.16, 0.16, 0.06))}
 
-# Surfaces items stand on (z of the surface), matching world/scene.py's conventions.
+# Surfaces items stand on (z of the surface), matching world/scene/__init__.py's conventions.
 _SURFACE = {"tray": 0.78, "cutting_board": 0.79, "plate": 0.785, "bowl": 0.78}
 
 ROBOTS: list[dict[str, Any]] = [  # scene-file fragments (docs/scene-format.md), as JSON reads them

@@ -27,7 +27,7 @@ from vilain_tamp.errors import InputError
 if TYPE_CHECKING:
     from vilain_tamp.symbolic.domain import Domain
     from vilain_tamp.symbolic.problem import Problem
-    from vilain_tamp.world.scene import Scene
+    from vilain_tamp.world.scene.types import Scene
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
 #: tasks a benchmark directory may hold beyond the paper's five (the packaged benchmark has none of them)
@@ -138,7 +138,7 @@ class BenchmarkProblem:
         return f"{self.task}/{self.number:02d}"
 
     def scene(self) -> Scene:
-        from vilain_tamp.world.scene import load
+        from vilain_tamp.world.scene.io import load
 
         return load(self.scene_path)
 

@@ -94,7 +94,7 @@ def run_show(args: argparse.Namespace) -> int:
 
 
 def run_import(args: argparse.Namespace) -> int:
-    from vilain_tamp.benchmark.importer import import_dataset
+    from vilain_tamp.curation.importer.importer import import_dataset
 
     report = import_dataset(args.source, args.out, force=args.force)
     if args.json:
@@ -102,7 +102,7 @@ def run_import(args: argparse.Namespace) -> int:
     else:
         print(report.render(details=not args.brief))
         if report.imported:
-            from vilain_tamp.benchmark.import_report import REPORT_NAME
+            from vilain_tamp.curation.importer.report import REPORT_NAME
 
             print(f"wrote {args.out} (the report is {Path(args.out) / REPORT_NAME}); try: vilain-tamp dataset list "
                   f"--benchmark {args.out}")
@@ -127,7 +127,7 @@ def _foods_range(text: str) -> tuple[int, int]:
 
 
 def _register_generate(sub: argparse._SubParsersAction) -> None:
-    from vilain_tamp.benchmark.generate_params import GENERATED_TASKS, LABEL_QUERIES, LABEL_WALL_CLOCK_S, SHAPES, TRAPS
+    from vilain_tamp.curation.generate.params import GENERATED_TASKS, LABEL_QUERIES, LABEL_WALL_CLOCK_S, SHAPES, TRAPS
 
     gen = sub.add_parser(
         "generate", help="sample new problems in the benchmark layout, each labelled by planning it",
@@ -158,8 +158,8 @@ def _register_generate(sub: argparse._SubParsersAction) -> None:
 
 
 def run_generate(args: argparse.Namespace) -> int:
-    from vilain_tamp.benchmark.generate import generate
-    from vilain_tamp.benchmark.generate_params import SHAPES, TRAPS, Params, names_list
+    from vilain_tamp.curation.generate.generator import generate
+    from vilain_tamp.curation.generate.params import SHAPES, TRAPS, Params, names_list
 
     shapes = names_list(args.shapes, SHAPES, "--shapes")
     traps = names_list(args.traps, TRAPS, "--traps") if args.traps.strip() else ()

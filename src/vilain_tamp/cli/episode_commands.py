@@ -7,8 +7,18 @@ import json
 import sys
 from pathlib import Path
 
-from vilain_tamp.cli.arguments import (MAX_ROUNDS, add_motion_budget, count, input_file, output_dir, output_file,
-                                      path_text, positive, seconds, seed)
+from vilain_tamp.cli.arguments import (
+    MAX_ROUNDS,
+    add_motion_budget,
+    count,
+    input_file,
+    output_dir,
+    output_file,
+    path_text,
+    positive,
+    seconds,
+    seed,
+)
 from vilain_tamp.cli.model_flags import add_sampling_arguments, sampling_flags
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError

@@ -7,8 +7,17 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from vilain_tamp.cli.arguments import (MAX_ROUNDS, MAX_SEED, add_motion_budget, count, counts, input_file, output_dir,
-                                      path_text, seed)
+from vilain_tamp.cli.arguments import (
+    MAX_ROUNDS,
+    MAX_SEED,
+    add_motion_budget,
+    count,
+    counts,
+    input_file,
+    output_dir,
+    path_text,
+    seed,
+)
 from vilain_tamp.cli.episode_commands import add_model_arguments, add_pose_arguments, method_settings
 from vilain_tamp.errors import InputError
 

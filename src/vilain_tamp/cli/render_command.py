@@ -48,7 +48,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_render(args: argparse.Namespace) -> int:
     """Load, build, render, write."""
     import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
-    from vilain_tamp.world.scene import list_example_scenes, resolve_scene
+    from vilain_tamp.world.scene.examples import list_example_scenes, resolve_scene
 
     if args.list:
         for name in list_example_scenes():
@@ -68,7 +68,7 @@ def run_render(args: argparse.Namespace) -> int:
     scene = resolve_scene(args.scene)
 
     from vilain_tamp.world.camera import RenderingUnavailable, render, save_boxes, save_png
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.state import initial_state
 
     model = build_model(scene)

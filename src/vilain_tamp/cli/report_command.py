@@ -87,7 +87,7 @@ def write_run_key_frames(out: str | Path, record: Any, quiet: bool = False) -> l
     """`run --out`: one PNG per action of the verified plan in OUT/keyframes/ (none without one)."""
     from vilain_tamp.pages.frames import key_frames, write_key_frames
     from vilain_tamp.pipeline.solution import load_solution
-    from vilain_tamp.world.scene import parse as parse_scene
+    from vilain_tamp.world.scene.reader import parse as parse_scene
 
     if not record.plan_found or not record.scene or not record.trajectories_file:
         return []

@@ -10,7 +10,7 @@ import json
 
 from vilain_tamp.cli.arguments import add_motion_budget, output_dir, path_text, problem_source, seed
 from vilain_tamp.cli.symbolic_commands import domain_argument, read_problem
-from vilain_tamp.world.scene_examples import list_example_scenes, resolve_scene
+from vilain_tamp.world.scene.examples import list_example_scenes, resolve_scene
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

@@ -22,7 +22,7 @@ import numpy as np
 from vilain_tamp.execution.observe import ObservationRecord
 from vilain_tamp.execution.simulator import Simulator
 from vilain_tamp.world.pose import inverse
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["observed_state", "physical_state", "support_by_geometry", "support_by_contact", "holder_by_touch",

@@ -22,7 +22,7 @@ from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.tamp.end_state import goal_violations
-from vilain_tamp.world.model import slices_name
+from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["ExecutionFailure", "effect_literals", "effect_violations", "goal_judgements", "judge"]

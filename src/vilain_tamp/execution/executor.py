@@ -37,8 +37,8 @@ from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan
-from vilain_tamp.world.model_names import slices_name
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
 __all__ = ["ExecutionSettings", "Executor", "execute_plan"]

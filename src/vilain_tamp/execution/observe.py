@@ -21,7 +21,7 @@ import numpy as np
 from vilain_tamp.execution.physics_model import PhysicsModel
 from vilain_tamp.execution.simulator import Simulator
 from vilain_tamp.world.camera import Camera
-from vilain_tamp.world.model_scenery import CAMERA_NAME
+from vilain_tamp.world.model.scenery import CAMERA_NAME
 from vilain_tamp.world.pose import from_xyz_yaw
 
 __all__ = ["ObjectEstimate", "ObservationRecord", "Perception", "yaw_of", "yaw_period", "OBSERVE_SIZE"]

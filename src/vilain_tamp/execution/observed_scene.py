@@ -12,8 +12,9 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from vilain_tamp.world.scene import Scene, SceneError, parse, to_dict
-from vilain_tamp.world.scene_types import Pose
+from vilain_tamp.world.scene.io import to_dict
+from vilain_tamp.world.scene.reader import parse
+from vilain_tamp.world.scene.types import Pose, Scene, SceneError
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["NoSceneForm", "observed_scene"]

@@ -25,9 +25,11 @@ import mujoco
 import numpy as np
 
 from vilain_tamp.world import robots as rb
-from vilain_tamp.world.model import KitchenModel, MovableObject, compose_spec, slices_name, slices_shape, slices_size
-from vilain_tamp.world.model_geoms import lighter
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.model.geoms import lighter
+from vilain_tamp.world.model.items import slices_shape, slices_size
+from vilain_tamp.world.model.kitchen import KitchenModel, MovableObject, compose_spec
+from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["ArmGains", "PhysicsModel", "build_physics_model", "ARM_GAINS", "FINGER_KP", "FINGER_FORCE", "FRICTION",
            "CUT_BIT", "DENSITY"]

@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import Callable, Sequence
 
 from vilain_tamp.symbolic.logic import Literal
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["reach_chooser"]
 
@@ -50,7 +50,7 @@ def reach_chooser(scene: Scene) -> Callable[[Sequence[str], Sequence[Literal]], 
     def choose(allowed: Sequence[str], goal: Sequence[Literal]) -> tuple[str, str]:
         from vilain_tamp.motion.world_view import MotionWorld
         from vilain_tamp.tamp.reachability import check_reach
-        from vilain_tamp.world.model import build_model
+        from vilain_tamp.world.model.kitchen import build_model
         from vilain_tamp.world.state import initial_state
 
         pairs = _involved(scene, goal)

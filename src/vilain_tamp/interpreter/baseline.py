@@ -16,6 +16,7 @@ import json
 from dataclasses import dataclass, replace
 from typing import Any, Sequence
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answer_plans import PLAN_FORM, PLAN_SCHEMA, parse_plan
 from vilain_tamp.interpreter.base import EpisodeContext, History, Observation, Proposal
@@ -30,7 +31,6 @@ from vilain_tamp.interpreter.estimators.prompting import (
     render,
 )
 from vilain_tamp.models.base import ChatMessage, ChatModel, ImagePart
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.plans import PlanStep

@@ -6,7 +6,7 @@ checker: the proposer (its first answer is given; ViLaIn-REVISE is called), `rea
 problem, the motion level on a plan: anything whose outcome has `success` and `feedback`), a
 `key` that makes proposals comparable, and the `Policy` that says when to stop before the budget.
 The pipeline runs episodes with it (`pipeline/run.py`), the benchmark builder checks ground
-truths with it (`benchmark/build.py`). It keeps no records: `on_round` sees every round as it ends,
+truths with it (`curation/build.py`). It keeps no records: `on_round` sees every round as it ends,
 and the answer is the rounds, why the loop stopped and the notes that close the last round.
 """
 

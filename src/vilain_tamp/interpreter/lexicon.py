@@ -19,8 +19,21 @@ from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.reading import words as _words
 from vilain_tamp.interpreter.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, pieces
 from vilain_tamp.interpreter.reading.words import (  # noqa: F401  (re-exported vocabulary)
-    DEFINITE, FREE_WORDS, GERUND, IGNORED_MODIFIERS, INDEFINITE, NUMBER_WORDS, ORDINALS, OTHER_WORDS, POSITIONS,
-    PRONOUNS, SIDE_TAILS, SLICE_NOUNS, SLICE_SIZES, SLICED_WORDS, VERBS,
+    DEFINITE,
+    FREE_WORDS,
+    GERUND,
+    IGNORED_MODIFIERS,
+    INDEFINITE,
+    NUMBER_WORDS,
+    ORDINALS,
+    OTHER_WORDS,
+    POSITIONS,
+    PRONOUNS,
+    SIDE_TAILS,
+    SLICE_NOUNS,
+    SLICE_SIZES,
+    SLICED_WORDS,
+    VERBS,
 )
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Sequence
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answer_pddl import goal_text, init_text, problem_text
 from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Observation, Proposal
@@ -33,7 +34,6 @@ from vilain_tamp.interpreter.estimators.initial_state import InitialStateEstimat
 from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS, ObjectEstimator
 from vilain_tamp.interpreter.reviser import Reviser
 from vilain_tamp.models.base import ChatModel
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.names import is_name

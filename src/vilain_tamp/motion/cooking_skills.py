@@ -37,7 +37,7 @@ from vilain_tamp.motion.skill_spec import SkillSpec
 from vilain_tamp.motion.skill_stages import ExecuteSkill, SkillPoses
 from vilain_tamp.motion.stages import ModifyScene, MoveCartesian, transit
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.model import slices_name
+from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.pose import rot_z
 from vilain_tamp.world.robots import GRIPPER_OPEN
 from vilain_tamp.world.state import WorldState

@@ -19,6 +19,7 @@ from vilain_tamp.motion.containers import ActionContainer, StepRef
 from vilain_tamp.motion.core import Stage
 from vilain_tamp.motion.skills import known_skill
 
+
 def render_trace(steps: Sequence[StepRef], failed_step: int | None) -> str:
     """Level (b): the symbolic plan, numbered, with `[FAILURE]` on the failed step."""
     lines = []

@@ -15,7 +15,7 @@ import numpy as np
 
 from vilain_tamp.world.pose import from_rotation, rot_z, translation
 from vilain_tamp.world.robots import FINGER_DEPTH, GRIPPER_OPEN
-from vilain_tamp.world.scene import Item, Location
+from vilain_tamp.world.scene.types import Item, Location
 
 #: Clearance kept between the fingertips and the surface an item stands on (m).
 FINGERTIP_CLEARANCE = 0.012

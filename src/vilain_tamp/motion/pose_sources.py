@@ -17,7 +17,7 @@ from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, is_e
 from vilain_tamp.motion.room import footprint_at, free_spots, outline_height
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.pose import inverse, rot_z
-from vilain_tamp.world.scene import Item
+from vilain_tamp.world.scene.types import Item
 
 SLICE_CLEARANCE = 0.02  # m, blade above the food at the skill's start
 #: m, least distance along an elongated food between the holding TCP and the cut: the 2F-85's
@@ -182,7 +182,7 @@ def slice_source(robot: str, tool: str, food: str):
       width off the middle, on the holding arm's side; cut through the other half, the blade's
       plane facing the holder, so the knife's path stays clear of the fingers.
     The blade starts SLICE_CLEARANCE above the food and ends 3 mm above its support; the slices
-    (discs the food's width, world/model.py) appear where the food stood.
+    (discs the food's width, world/model/__init__.py) appear where the food stood.
     """
     def source(state: InterfaceState, world: MotionWorld):
         ws = state.world

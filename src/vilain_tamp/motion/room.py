@@ -17,7 +17,7 @@ import numpy as np
 
 from vilain_tamp.motion.grasps import place_positions
 from vilain_tamp.world.robots import FINGER_THICKNESS
-from vilain_tamp.world.scene import Item, Location, Pose
+from vilain_tamp.world.scene.types import Item, Location, Pose
 
 #: gap kept between a new item's outline and the outlines already on the location (m)
 CLEARANCE = 0.004

@@ -9,8 +9,8 @@ from typing import Callable, Iterator
 
 import numpy as np
 
-from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.contract.failures import collision_comment
+from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.motion.stages import SceneEdit, _cost, _nearest_ik, segment
 from vilain_tamp.motion.world_view import MotionWorld
 

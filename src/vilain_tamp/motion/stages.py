@@ -15,9 +15,9 @@ from typing import Callable, Iterable, Iterator
 import numpy as np
 
 from vilain_tamp.contract.budgets import COLLISION_QUERIES, RRT_MAX_CHECKS
+from vilain_tamp.contract.failures import collision_comment
 from vilain_tamp.motion.containers import Fallbacks, Limit
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Segment, Stage
-from vilain_tamp.contract.failures import collision_comment
 from vilain_tamp.motion.grasps import approach_offset
 from vilain_tamp.motion.planners import plan_rrt_connect
 from vilain_tamp.motion.world_view import MotionWorld

@@ -22,11 +22,11 @@ from typing import Sequence
 
 import numpy as np
 
+from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment, wall_hit
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
-from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment, wall_hit
-from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.planners import first_blocked, first_invalid
+from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.events import apply_events
 from vilain_tamp.world.state import WorldState

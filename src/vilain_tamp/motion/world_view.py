@@ -13,12 +13,12 @@ import numpy as np
 from vilain_tamp.contract.failures import Part, Parts
 from vilain_tamp.motion.planners import Clearance, Resolution, Travel, first_blocked_step
 from vilain_tamp.world.collision import CollisionChecker
-from vilain_tamp.world.sweep import lever_arms_by_link, travel_bound
 from vilain_tamp.world.kinematics import UR5eKinematics
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.pose import yaw_of
-from vilain_tamp.world.scene import Item, Pose
+from vilain_tamp.world.scene.types import Item, Pose
 from vilain_tamp.world.state import WorldState
+from vilain_tamp.world.sweep import lever_arms_by_link, travel_bound
 
 
 class PathCollision(NamedTuple):

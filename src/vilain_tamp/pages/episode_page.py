@@ -69,7 +69,7 @@ SCRIPT = r"""
 
 
 def _scene(record: EpisodeRecord) -> Any:
-    from vilain_tamp.world.scene import parse as parse_scene
+    from vilain_tamp.world.scene.reader import parse as parse_scene
 
     return parse_scene(record.scene, "the episode's scene") if record.scene else None
 
@@ -192,7 +192,7 @@ def episode_page_html(record: EpisodeRecord, record_path: str | Path | None = No
     notes: list[str] = []
     if pictures and scene is not None:
         from vilain_tamp.motion.world_view import MotionWorld
-        from vilain_tamp.world.model import build_model
+        from vilain_tamp.world.model.kitchen import build_model
 
         world = MotionWorld(build_model(scene))
     observation = ""

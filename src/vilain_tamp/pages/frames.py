@@ -23,8 +23,8 @@ from vilain_tamp.pages.html import image_bytes
 from vilain_tamp.pages.render import draw_labels, renderer_for
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.world.events import apply_events
-from vilain_tamp.world.model import KitchenModel, build_model
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.model.kitchen import KitchenModel, build_model
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
 __all__ = ["Frame", "animation_frames", "key_frames", "plan_states", "write_key_frames"]

@@ -21,8 +21,8 @@ from vilain_tamp.motion.core import InterfaceState, Stage
 from vilain_tamp.motion.planning import plan_stages
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.plans import PlanStep
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
 __all__ = ["Replanned", "replan_to_failure", "stage_input", "decisive_stages"]

@@ -20,8 +20,9 @@ from PIL import Image, ImageDraw, ImageFont
 
 from vilain_tamp.world.gl import create_context
 from vilain_tamp.world.mjsync import StateWriter
-from vilain_tamp.world.model import CAMERA_NAME, KitchenModel
-from vilain_tamp.world.model_ref import HoldsModelWeakly
+from vilain_tamp.world.model.kitchen import KitchenModel
+from vilain_tamp.world.model.ref import HoldsModelWeakly
+from vilain_tamp.world.model.scenery import CAMERA_NAME
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["Ghost", "Picture", "SceneRenderer", "crop_box", "draw_labels", "renderer_for"]
@@ -55,7 +56,7 @@ class SceneRenderer(HoldsModelWeakly):
     """
 
     def __init__(self, model: KitchenModel, size: Sequence[int], shadows: bool = False) -> None:
-        self._hold_model(model)  # weakly: see world/model_ref.py
+        self._hold_model(model)  # weakly: see world/model/ref.py
         self.width, self.height = int(size[0]), int(size[1])
         self.shadows = shadows
         m = model.mj

@@ -29,9 +29,9 @@ from vilain_tamp.pages.html import image_bytes
 from vilain_tamp.pages.moment import Replanned, decisive_stages, replan_to_failure, stage_input
 from vilain_tamp.pages.render import GHOST_RGBA, HIT_RGBA, OTHER_HIT_RGBA, Ghost, crop_box, draw_labels, renderer_for
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text
+from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.pose import inverse
-from vilain_tamp.world.model_names import slices_name
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["GEOMETRIC_KINDS", "Snapshot", "Snapshots", "failure_snapshots", "write_snapshots"]

@@ -22,8 +22,8 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from vilain_tamp.contract.environment import EnvironmentFingerprint
-from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.environment_probe import current_environment
+from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.stats import Stats
 from vilain_tamp.contract.stop import Stop

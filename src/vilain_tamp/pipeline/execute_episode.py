@@ -22,7 +22,7 @@ def plan_from_record(record, source: str = "episode", benchmark: str | None = No
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.plans import parse_plan_text
     from vilain_tamp.symbolic.problem import parse_problem
-    from vilain_tamp.world.scene import parse as parse_scene
+    from vilain_tamp.world.scene.reader import parse as parse_scene
 
     if not record.plan_found or not record.scene:
         raise InputError(f"{source}: the episode found no verified plan to execute")

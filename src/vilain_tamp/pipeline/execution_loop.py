@@ -18,7 +18,7 @@ from vilain_tamp.execution.records import ExecutionRecord
 from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, render_observation_png, run_with
 from vilain_tamp.tamp.solve import TampBudget
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["Correction", "ExecutionRound", "corrections_left", "needs_task_correction", "correct_after_execution",
@@ -104,7 +104,7 @@ def execute_with_correction(spec: EpisodeSpec, settings: MethodSettings, record:
     plan, and so on. The disturbances and the video belong to the first execution (the world they
     act on); `on_round` sees each round as it ends. PlanNotRealised from the first execution passes."""
     from vilain_tamp.pipeline.execute_episode import execute_episode
-    from vilain_tamp.world.scene import parse as parse_scene
+    from vilain_tamp.world.scene.reader import parse as parse_scene
 
     rounds: list[ExecutionRound] = []
     used, current = 0, record

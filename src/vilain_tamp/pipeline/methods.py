@@ -68,7 +68,7 @@ def render_observation_png(scene: Any) -> bytes:
     from PIL import Image
 
     from vilain_tamp.world.camera import render
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.state import initial_state
 
     model = build_model(scene)

@@ -37,7 +37,7 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
     from vilain_tamp.tamp.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceived_scene
     from vilain_tamp.world.camera import render
     from vilain_tamp.world.camera_geometry import CameraGeometry
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.state import initial_state
 
     scene = spec.scene

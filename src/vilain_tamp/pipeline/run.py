@@ -13,29 +13,29 @@ import time
 from dataclasses import replace
 from typing import Any, Callable
 
+from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.stats import Stats
+from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Observation, Proposal, Proposer
 from vilain_tamp.interpreter.corrective import STOP_EARLY, Policy, Round, corrective_loop
 from vilain_tamp.models.base import ModelError
-from vilain_tamp.contract.feedback import Feedback, FeedbackSource
-from vilain_tamp.contract.stats import Stats
-from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.motion.feedback import with_perceived
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
-from vilain_tamp.pipeline.reading import instruction_read
 from vilain_tamp.pipeline.failure_modes import (
     MODEL_UNAVAILABLE,
     classify_failure,
     model_unavailable_feedback,
     model_unavailable_stop,
 )
+from vilain_tamp.pipeline.reading import instruction_read
 from vilain_tamp.symbolic.compare import compare_problems
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.plans import PlanStep, validate_plan
 from vilain_tamp.symbolic.problem import parse_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, realise_plan, solve
-from vilain_tamp.world.scene import to_dict as scene_to_dict
+from vilain_tamp.world.scene.io import to_dict as scene_to_dict
 
 Progress = Callable[[Attempt], None]
 

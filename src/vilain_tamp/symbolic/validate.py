@@ -16,8 +16,8 @@ from vilain_tamp.symbolic import issues as kinds
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, check_text
 from vilain_tamp.symbolic.issues import Issue, render_issues
-from vilain_tamp.symbolic.problem_reader import read_problem
-from vilain_tamp.symbolic.problem_value import Problem
+from vilain_tamp.symbolic.problem.reader import read_problem
+from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.symbolic.up_check import cross_check as up_cross_check
 
 __all__ = ["Issue", "ValidationReport", "validate_problem", "internal_error"]

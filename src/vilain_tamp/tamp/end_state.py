@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from vilain_tamp.motion.arguments import where
 from vilain_tamp.contract.failures import Failure
+from vilain_tamp.motion.arguments import where
 from vilain_tamp.symbolic.logic import Literal
-from vilain_tamp.world.model import slices_name
+from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["goal_violations"]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.world.camera_view import ImagePlace, image_place
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 
 #: Location kinds of the scene that carry a symbolic role.
 _WORKSPACE_KINDS = ("board",)

@@ -13,7 +13,7 @@ from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.problem import Problem
 from vilain_tamp.tamp.facts import scene_facts, scene_objects
 from vilain_tamp.tamp.reachability import cannot_reach_facts, reachability
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 
 
 def ground_truth_problem(

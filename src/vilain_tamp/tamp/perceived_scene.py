@@ -19,8 +19,8 @@ import numpy as np
 
 from vilain_tamp.world.camera import render
 from vilain_tamp.world.camera_geometry import CameraGeometry
-from vilain_tamp.world.model import KitchenModel, build_model
-from vilain_tamp.world.scene import Item, Location, Pose, Scene
+from vilain_tamp.world.model.kitchen import KitchenModel, build_model
+from vilain_tamp.world.scene.types import Item, Location, Pose, Scene
 from vilain_tamp.world.state import initial_state
 
 __all__ = ["PerceivedPose", "PerceivedScene", "perceived_scene", "perceive", "noisy_boxes", "PERCEIVE_SIZE"]

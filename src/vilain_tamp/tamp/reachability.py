@@ -14,13 +14,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from vilain_tamp.motion.action_phases import APPROACH, allow_fingers
+from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, approach_offset, top_grasps
 from vilain_tamp.motion.pose_sources import ROUND_TURNS
 from vilain_tamp.motion.room import footprint_at, outline_height
-from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, approach_offset, top_grasps
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.logic import Atom
-from vilain_tamp.world.model import slices_name
-from vilain_tamp.world.scene import Item, Location, Scene
+from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.scene.types import Item, Location, Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
 
@@ -103,7 +103,7 @@ def check_reach(world: MotionWorld, start: WorldState, robot: str, item: Item, l
 
 def reachability(scene: Scene, world: MotionWorld | None = None, robots: tuple[str, ...] | None = None) -> list[ReachCheck]:
     """Every (robot, item, location) check of the scene, in a fixed order."""
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
 
     world = world or MotionWorld(build_model(scene))
     start = initial_state(world.model, scene)

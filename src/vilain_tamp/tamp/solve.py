@@ -12,25 +12,25 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Mapping, Sequence
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.motion.actions import build_plan
-from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState, Segment
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.feedback import motion_feedback, validation_feedback, with_perceived
 from vilain_tamp.motion.planning import plan_stages
+from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.motion.world_view import MAX_TRAVEL, MotionWorld
 from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolically
 from vilain_tamp.symbolic.plans import PlanStep
-from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.problem import Problem, parse_problem
 from vilain_tamp.tamp.end_state import goal_violations
 from vilain_tamp.tamp.task_feedback import task_planner_feedback, undeclared_skill_feedback, unknown_objects_feedback
-from vilain_tamp.world.model import build_model
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.model.kitchen import build_model
+from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
 

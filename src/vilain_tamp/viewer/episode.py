@@ -23,8 +23,8 @@ from vilain_tamp.viewer.geometry import BodyShapes, body_shapes
 from vilain_tamp.viewer.snapshot import SnapshotFinder
 from vilain_tamp.viewer.timeline import Poses, Timeline, build_timeline, poses_of
 from vilain_tamp.world.mjsync import StateWriter
-from vilain_tamp.world.model import KitchenModel, build_model
-from vilain_tamp.world.scene import parse as parse_scene
+from vilain_tamp.world.model.kitchen import KitchenModel, build_model
+from vilain_tamp.world.scene.reader import parse as parse_scene
 from vilain_tamp.world.state import WorldState, initial_state
 
 __all__ = ["ViewerEpisode", "load_episode", "record_path"]

@@ -22,7 +22,7 @@ import numpy as np
 from vilain_tamp.viewer.controls import FPS, ViewerControls
 from vilain_tamp.viewer.episode import ViewerEpisode
 from vilain_tamp.viewer.scene import KitchenScene
-from vilain_tamp.world.model import CAMERA_EYE, CAMERA_TARGET
+from vilain_tamp.world.model.scenery import CAMERA_EYE, CAMERA_TARGET
 
 __all__ = ["DEFAULT_PORT", "LOOPBACK", "EpisodeServer", "is_loopback"]
 

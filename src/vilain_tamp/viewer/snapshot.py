@@ -21,7 +21,7 @@ from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.pages.moment import Replanned, replan_to_failure, stage_input
 from vilain_tamp.symbolic.plans import parse_plan_text
 from vilain_tamp.viewer.failures import FailedStage
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["MOTION_TIME_S", "SnapshotFinder", "SnapshotPose"]

@@ -21,7 +21,7 @@ from vilain_tamp.motion.core import Segment
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.world.events import apply_events
 from vilain_tamp.world.mjsync import StateWriter
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["ActionSpan", "Poses", "StageSpan", "STEP_RAD", "Timeline", "build_timeline", "poses_of"]

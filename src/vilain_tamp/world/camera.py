@@ -24,9 +24,9 @@ from PIL import Image
 from vilain_tamp.world.annotate import draw_boxes
 from vilain_tamp.world.gl import RenderingUnavailable, create_context
 from vilain_tamp.world.mjsync import StateWriter
-from vilain_tamp.world.model import KitchenModel
-from vilain_tamp.world.model_ref import HoldsModelWeakly
-from vilain_tamp.world.model_scenery import CAMERA_NAME
+from vilain_tamp.world.model.kitchen import KitchenModel
+from vilain_tamp.world.model.ref import HoldsModelWeakly
+from vilain_tamp.world.model.scenery import CAMERA_NAME
 from vilain_tamp.world.state import WorldState
 
 __all__ = [
@@ -105,7 +105,7 @@ class Camera(HoldsModelWeakly):
     """An offscreen renderer of one KitchenModel at one image size (reuse it: set-up costs ~0.1 s)."""
 
     def __init__(self, model: KitchenModel, size: Sequence[int] = DEFAULT_SIZE, camera: str = CAMERA_NAME) -> None:
-        self._hold_model(model)  # weakly: see world/model_ref.py
+        self._hold_model(model)  # weakly: see world/model/ref.py
         self.width, self.height = _check_size(size)
         m = model.mj
         self._camera_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera)

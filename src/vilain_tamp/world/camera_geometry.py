@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from vilain_tamp.world.model import KitchenModel
-from vilain_tamp.world.model_scenery import CAMERA_NAME
+from vilain_tamp.world.model.kitchen import KitchenModel
+from vilain_tamp.world.model.scenery import CAMERA_NAME
 
 __all__ = ["CameraGeometry"]
 

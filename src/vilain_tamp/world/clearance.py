@@ -31,7 +31,7 @@ import copy
 import mujoco
 import numpy as np
 
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.state import WorldState
 from vilain_tamp.world.sweep import link_of_bodies
 

@@ -33,8 +33,8 @@ from vilain_tamp.world.clearance import (
     unbounded_movers,
 )
 from vilain_tamp.world.mjsync import ArmMotion, StateWriter
-from vilain_tamp.world.model import KitchenModel
-from vilain_tamp.world.model_robots import default_allowed_link_pairs
+from vilain_tamp.world.model.kitchen import KitchenModel
+from vilain_tamp.world.model.robots import default_allowed_link_pairs
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["AllowedCollisionMatrix", "CollisionChecker", "CollisionPair"]

@@ -15,7 +15,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.pose import to_xyz_quat
 from vilain_tamp.world.state import Attachment, WorldState
 

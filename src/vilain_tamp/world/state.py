@@ -20,10 +20,10 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.pose import Floats, inverse, to_xyz_quat
 from vilain_tamp.world.robots import GRIPPER_CLOSED, GRIPPER_OPEN
-from vilain_tamp.world.scene_types import Scene
+from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["Attachment", "WorldState", "initial_state", "KEEP"]
 

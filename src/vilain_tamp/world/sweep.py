@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from vilain_tamp.world.mjsync import StateWriter
-from vilain_tamp.world.model import KitchenModel
+from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.robots import GRIPPER_OPEN
 from vilain_tamp.world.state import WorldState
 

@@ -14,7 +14,7 @@ from typing import Mapping, Sequence
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.tamp.facts import scene_image_places, scene_objects, scene_workspaces
 from vilain_tamp.world.camera_view import TABLE_Z, ImagePlace, image_place
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["Setting"]
 

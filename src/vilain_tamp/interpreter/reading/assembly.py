@@ -20,7 +20,13 @@ from vilain_tamp.interpreter.reading.frames import Clear, Evict, Frame, Move, Se
 from vilain_tamp.interpreter.reading.mentions import Mention
 from vilain_tamp.interpreter.reading.references import ANY, FOOD, ITEM, LOCATION, Memory, SceneView, resolve
 from vilain_tamp.interpreter.reading.requests import (
-    clear_frames, evict_frames, hold_frames, keep_frames, move_frames, serve_frames, slice_frames,
+    clear_frames,
+    evict_frames,
+    hold_frames,
+    keep_frames,
+    move_frames,
+    serve_frames,
+    slice_frames,
 )
 from vilain_tamp.interpreter.reading.shapes import Group, Shape, shape_of
 from vilain_tamp.interpreter.reading.statements import exist_frames, statement_frames

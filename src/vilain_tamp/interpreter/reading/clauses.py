@@ -15,7 +15,23 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from vilain_tamp.interpreter.reading.units import (
-    AND, BUT, BY, CLEFT, COMMA, DEST, EXIST, SOURCE, FILLER, GLUE_WORD, IN_WAY, MENTION, NOT, ORDER_WORD, STOP, SUB, VERB,
+    AND,
+    BUT,
+    BY,
+    CLEFT,
+    COMMA,
+    DEST,
+    EXIST,
+    FILLER,
+    GLUE_WORD,
+    IN_WAY,
+    MENTION,
+    NOT,
+    ORDER_WORD,
+    SOURCE,
+    STOP,
+    SUB,
+    VERB,
     Unit,
 )
 from vilain_tamp.interpreter.reading.words import BASE, GERUND, PARTICIPLE

@@ -15,8 +15,19 @@ from typing import Mapping
 
 from vilain_tamp.interpreter.lexicon import _Entry, _Lexicon
 from vilain_tamp.interpreter.reading.words import (
-    DEFINITE, IGNORED_MODIFIERS, INDEFINITE, NUMBER_WORDS, ORDINALS, OTHER_WORDS, POSITIONS, FREE_WORDS, SIDE_TAILS,
-    SLICE_NOUNS, SLICED_WORDS, VERBS, BASE,
+    BASE,
+    DEFINITE,
+    FREE_WORDS,
+    IGNORED_MODIFIERS,
+    INDEFINITE,
+    NUMBER_WORDS,
+    ORDINALS,
+    OTHER_WORDS,
+    POSITIONS,
+    SIDE_TAILS,
+    SLICE_NOUNS,
+    SLICED_WORDS,
+    VERBS,
 )
 
 __all__ = ["Determiners", "Mention", "read_mention"]

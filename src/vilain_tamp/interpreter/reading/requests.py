@@ -11,7 +11,15 @@ from typing import Callable
 
 from vilain_tamp.interpreter.lexicon import InstructionError
 from vilain_tamp.interpreter.reading.context import (
-    ClauseContext, check_sources, destination, items_of, names_of, one_place, sliced_of, text_of, theme,
+    ClauseContext,
+    check_sources,
+    destination,
+    items_of,
+    names_of,
+    one_place,
+    sliced_of,
+    text_of,
+    theme,
 )
 from vilain_tamp.interpreter.reading.errors import EXPECT_ACTION, EXPECT_DEST, EXPECT_GAP, Unplaced
 from vilain_tamp.interpreter.reading.frames import Clear, Evict, Frame, Keep, Move, Serve, Slice

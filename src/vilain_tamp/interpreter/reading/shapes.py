@@ -17,13 +17,43 @@ from dataclasses import dataclass, field
 
 from vilain_tamp.interpreter.lexicon import InstructionError
 from vilain_tamp.interpreter.reading.errors import (
-    EXPECT_ACTION, EXPECT_BY, EXPECT_DEST, EXPECT_GAP, EXPECT_GERUND, EXPECT_MODAL, EXPECT_STATE, Unplaced,
+    EXPECT_ACTION,
+    EXPECT_BY,
+    EXPECT_DEST,
+    EXPECT_GAP,
+    EXPECT_GERUND,
+    EXPECT_MODAL,
+    EXPECT_STATE,
+    Unplaced,
 )
 from vilain_tamp.interpreter.reading.mentions import Mention
 from vilain_tamp.interpreter.reading.references import ANY, FOOD, ITEM, LOCATION
 from vilain_tamp.interpreter.reading.units import (
-    AND, AWAY_WORD, BUT, BY, CLEFT, COMMA, COND, DEST, EXIST, FILLER, FOR, FREE, GLUE_WORD, HERE, IN_WAY, MENTION, NOT, OR,
-    PARTICLE, RESULT, SOURCE, UNKNOWN, VERB, WITH, Unit,
+    AND,
+    AWAY_WORD,
+    BUT,
+    BY,
+    CLEFT,
+    COMMA,
+    COND,
+    DEST,
+    EXIST,
+    FILLER,
+    FOR,
+    FREE,
+    GLUE_WORD,
+    HERE,
+    IN_WAY,
+    MENTION,
+    NOT,
+    OR,
+    PARTICLE,
+    RESULT,
+    SOURCE,
+    UNKNOWN,
+    VERB,
+    WITH,
+    Unit,
 )
 from vilain_tamp.interpreter.reading.words import COPULAS, GERUND, MOVE, PARTICIPLE, SERVE, SLICE, STATE_VERBS
 

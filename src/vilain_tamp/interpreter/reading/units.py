@@ -18,9 +18,29 @@ from vilain_tamp.interpreter.lexicon import _Lexicon
 from vilain_tamp.interpreter.reading.mentions import Mention, read_mention
 from vilain_tamp.interpreter.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, STOPS
 from vilain_tamp.interpreter.reading.words import (
-    AWAY, BASE, CLEAR, CONDITIONS, DEST_PREPS, EXISTENTIALS, FILLERS, FREE_WORDS, GLUE, IN_THE_WAY, KEEP_HERE,
-    NUMBER_WORDS, ORDER, PARTICIPLE, PARTICLES, ROOM_WORDS, SLICE_NOUNS, SLICE_SIZES, SOURCE_PREPS, SUBORDINATORS,
-    VERBS, WITH_PREPS, Verb,
+    AWAY,
+    BASE,
+    CLEAR,
+    CONDITIONS,
+    DEST_PREPS,
+    EXISTENTIALS,
+    FILLERS,
+    FREE_WORDS,
+    GLUE,
+    IN_THE_WAY,
+    KEEP_HERE,
+    NUMBER_WORDS,
+    ORDER,
+    PARTICIPLE,
+    PARTICLES,
+    ROOM_WORDS,
+    SLICE_NOUNS,
+    SLICE_SIZES,
+    SOURCE_PREPS,
+    SUBORDINATORS,
+    VERBS,
+    WITH_PREPS,
+    Verb,
 )
 
 __all__ = ["Unit", "chunk"]

@@ -27,6 +27,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
+from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase
+from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.skills import Pairs, Role
 from vilain_tamp.interpreter.revise_rules.draft import (
     CAN_NOT_REACH,
     Draft,
@@ -34,9 +37,6 @@ from vilain_tamp.interpreter.revise_rules.draft import (
     replace_problem,
     withdrawn_reach_facts,
 )
-from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase
-from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.contract.skills import Pairs, Role
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom

@@ -15,14 +15,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
+from vilain_tamp.contract.failures import FailureKind, Phase
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.revise_rules.draft import Draft, drop_objects, parse_latest, parsed, replace_problem
 from vilain_tamp.interpreter.revise_rules.reach import (
     add_first_reach_fact,
     reach_pairs,
     robot_of,
 )
-from vilain_tamp.contract.failures import FailureKind, Phase
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem import Problem
