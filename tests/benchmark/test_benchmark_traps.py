@@ -3,7 +3,7 @@
 import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.pipeline.run import run_episode
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge

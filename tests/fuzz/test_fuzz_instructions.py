@@ -24,7 +24,7 @@ from tests.fuzz.tally import examples
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter import lexicon
 from vilain_tamp.interpreter.base import Observation, Proposal
-from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge
 from vilain_tamp.symbolic.validate import validate_problem

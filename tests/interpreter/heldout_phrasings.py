@@ -2,7 +2,7 @@
 
 These families were written before the semantic reader was tuned, from how a person talks to a
 kitchen robot, not from the reader's vocabulary or the corpus templates
-(vilain_tamp.interpreter.phrasing). The reader's own tests and examples never use them; only
+(vilain_tamp.interpreter.rules.phrasing). The reader's own tests and examples never use them; only
 test_reading_heldout.py reads them, and reports the share read right, refused and misread.
 Do not edit a family to make it pass: a family that fails is a finding.
 

@@ -1,6 +1,6 @@
 """The phrasing corpus read against every benchmark scene: each instruction to its expected goal.
 
-The corpus (vilain_tamp.interpreter.phrasing) composes template families with references to the
+The corpus (vilain_tamp.interpreter.rules.phrasing) composes template families with references to the
 scene's objects (names, categories, ordinals, sides in the camera image, relations), politeness,
 order words, coreference and ellipsis; the expected goal comes from the task's frames, not from
 the reader. Every instruction must read to exactly that goal (and "one arm" to one robot).
@@ -15,8 +15,8 @@ import pytest
 
 from tests.interpreter.heldout_phrasings import HELD_OUT
 from vilain_tamp.benchmark.dataset import list_problems
-from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
-from vilain_tamp.interpreter.phrasing import Phrasing, Setting, Task, draw, phrasings
+from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
+from vilain_tamp.interpreter.rules.phrasing import Phrasing, Setting, Task, draw, phrasings
 from vilain_tamp.symbolic import load_knowledge
 
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
-from vilain_tamp.interpreter.phrasing import Setting
+from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
+from vilain_tamp.interpreter.rules.phrasing import Setting
 from vilain_tamp.symbolic import load_knowledge
 
 KNOWLEDGE = load_knowledge()

@@ -19,8 +19,8 @@ import pytest
 from tests.interpreter.heldout_phrasings import HELD_OUT
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.interpreter.base import Observation
-from vilain_tamp.interpreter.instructions import InstructionError
-from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.interpreter.rules.goal import InstructionError
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.symbolic import load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.camera_view import image_places
 

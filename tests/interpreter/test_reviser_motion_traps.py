@@ -19,7 +19,7 @@ import pytest
 from vilain_tamp.contract.failures import Failure, Part, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.interpreter.rules.reviser import revise_problem
 from vilain_tamp.symbolic import validate_problem
 from vilain_tamp.symbolic.planner import plan
 

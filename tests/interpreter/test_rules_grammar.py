@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.instructions import InstructionError, parse_goal, tokenize
+from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal, tokenize
 from vilain_tamp.symbolic import load_knowledge
 
 OBJECTS = {

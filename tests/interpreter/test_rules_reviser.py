@@ -7,8 +7,8 @@ import pytest
 from vilain_tamp.contract.failures import Failure, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History, Observation, Proposal
-from vilain_tamp.interpreter.rules import RulesInterpreter
-from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
+from vilain_tamp.interpreter.rules.reviser import revise_problem
 from vilain_tamp.symbolic import Atom, load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.scene.types import Item, Location, Pose, Robot, Scene
 
@@ -300,7 +300,7 @@ def test_unknown_object_of_a_step_is_told_apart_by_the_scene(interpreter, initia
 def test_a_place_picked_by_side_or_content_keeps_its_whole_family_named() -> None:
     """"the plate on the right" is plate2 to the reader; the word check cannot tell which, so no
     plate may be swapped for another when a food does not fit."""
-    from vilain_tamp.interpreter.revise_rules.wording import location_words
+    from vilain_tamp.interpreter.rules.revision.wording import location_words
 
     locations = ["tray", "plate", "plate2", "bowl"]
     for instruction in ("Put the apple on the plate on the right.", "Put the apple on the left plate.",

@@ -126,7 +126,7 @@ def test_a_broken_entry_point_is_named(tmp_path, monkeypatch):
 
 def test_reading_the_declarations_loads_no_physics():
     """The reviser reads skills' pairs; importing it (and the registry) must not import MuJoCo."""
-    code = ("import sys, vilain_tamp.motion.skills, vilain_tamp.interpreter.rules, vilain_tamp.interpreter.revise_rules.reach; "
+    code = ("import sys, vilain_tamp.motion.skills, vilain_tamp.interpreter.rules.interpreter, vilain_tamp.interpreter.rules.revision.reach; "
             "print('mujoco' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

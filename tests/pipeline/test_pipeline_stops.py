@@ -1,7 +1,7 @@
 """Corrective planning stops when retrying cannot help, with the reason as data."""
 
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.run import run_episode
 from vilain_tamp.symbolic.domain import load_domain

@@ -13,7 +13,7 @@ import math
 import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems
-from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.pipeline.episode import EpisodeSpec

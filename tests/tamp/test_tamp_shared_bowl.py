@@ -9,7 +9,7 @@ from dataclasses import replace
 
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.interpreter.rules.reviser import revise_problem
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal

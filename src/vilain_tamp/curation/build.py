@@ -18,7 +18,7 @@ from vilain_tamp.benchmark.spec import ProblemSpec, all_specs
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import Observation, Proposal
 from vilain_tamp.interpreter.corrective import Policy, corrective_loop
-from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem, write_problem

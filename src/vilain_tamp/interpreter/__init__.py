@@ -4,8 +4,8 @@ A `Proposer` (base.py) has Algorithm 1's two operations: `initial` (ViLaIn-INITI
 (ViLaIn-REVISE), each answering a `Proposal` (a problem text or a plan) given the `History` of
 earlier rounds; `corrective_loop` (corrective.py) is Algorithm 1's loop over a proposer, under a
 `Policy` that says when to stop early. The problem proposers are `Interpreter`s:
-`RulesInterpreter` does both without a model (an instruction reader and a rules reviser, for
-offline runs and tests); `ViLaInInterpreter` asks a vision-language model through the three
+`RulesInterpreter` (`rules/`) does both without a model (an instruction reader and a rules
+reviser, for offline runs and tests); `ViLaInInterpreter` asks a vision-language model through the three
 estimators (`estimators/`) and the `Reviser`. `BaselinePlanner` is the VLM-as-a-planner baseline,
 which proposes the action sequence itself. Names are imported on first use, so
 `import vilain_tamp.interpreter` loads no model client.
@@ -16,15 +16,15 @@ from vilain_tamp import _lazy_exports
 _EXPORTS = {
     **{name: ".base" for name in ("EpisodeContext", "History", "Interpreter", "Observation", "Proposal", "Proposer")},
     **{name: ".corrective" for name in ("STOP_EARLY", "Correction", "Policy", "Round", "corrective_loop")},
-    "RulesInterpreter": ".rules",
+    "RulesInterpreter": ".rules.interpreter",
     "ViLaInInterpreter": ".vilain",
     "Reviser": ".reviser",
     "BaselinePlanner": ".baseline",
-    "REACH_REASONS": ".rules_reviser",
-    "revise_problem": ".rules_reviser",
-    **{name: ".instructions" for name in ("GoalParse", "InstructionError", "parse_goal", "tokenize")},
-    "ArmConstraint": ".constraints",
-    "apply_arm_constraints": ".constraints",
+    "REACH_REASONS": ".rules.reviser",
+    "revise_problem": ".rules.reviser",
+    **{name: ".rules.goal" for name in ("GoalParse", "InstructionError", "parse_goal", "tokenize")},
+    "ArmConstraint": ".rules.constraints",
+    "apply_arm_constraints": ".rules.constraints",
     **{name: ".answers" for name in ("AnswerError", "LabelledBox", "parse_boxes", "parse_plan", "parse_problem_answer")},
 }
 

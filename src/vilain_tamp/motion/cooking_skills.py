@@ -183,7 +183,7 @@ def _serve_check(step: StepRef, state: WorldState) -> Mismatch | None:
 
 
 #: serve_food grasps at its source and places at its destination: which to blame first depends
-#: on the half of the action that failed (interpreter/revise_rules/reach.py)
+#: on the half of the action that failed (interpreter/rules/revision/reach.py)
 _SERVE_GRASP_FIRST = ((1, 2), (1, 3))
 _SERVE_PLACE_FIRST = ((1, 3), (1, 2))
 

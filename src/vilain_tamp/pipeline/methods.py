@@ -133,7 +133,7 @@ class Setup:
 
 
 def _rules(setup: Setup) -> Proposer:
-    from vilain_tamp.interpreter.rules import RulesInterpreter
+    from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 
     return RulesInterpreter(setup.domain, setup.knowledge)
 

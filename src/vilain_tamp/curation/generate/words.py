@@ -1,7 +1,7 @@
 """The words of a generated problem: an instruction and two paraphrases, from the phrasing corpus.
 
 The goal is turned back into frames (`Task.of_goal`) and three phrasings of different template
-families are drawn for it (vilain_tamp.interpreter.phrasing), against the problem's layout: the
+families are drawn for it (vilain_tamp.interpreter.rules.phrasing), against the problem's layout: the
 foods where they stand, the locations, the knife in its holder, so that sides in the camera
 image ("the plate on the right"), categories ("the fruit") and relations ("the other plate") are
 said only where they name the right object. Once the scene is built, `misread` reads each
@@ -15,8 +15,8 @@ import functools
 import numpy as np
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, KNIFE
-from vilain_tamp.interpreter.instructions import InstructionError, parse_goal
-from vilain_tamp.interpreter.phrasing import Setting, Task, draw
+from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
+from vilain_tamp.interpreter.rules.phrasing import Setting, Task, draw
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.world.scene.types import Scene
 

@@ -8,8 +8,8 @@ words as written (a contraction is one word), so a person can find it.
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.lexicon import InstructionError
-from vilain_tamp.interpreter.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, STOPS, Token
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, STOPS, Token
 
 __all__ = ["Unplaced", "refusal", "EXPECT_ACTION", "EXPECT_DEST", "EXPECT_GAP", "EXPECT_MODAL", "EXPECT_STATE",
            "EXPECT_BY", "EXPECT_GERUND"]

@@ -19,9 +19,9 @@ from typing import Sequence
 
 from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.revise_rules.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
-from vilain_tamp.interpreter.revise_rules.reach import add_first_reach_fact
-from vilain_tamp.interpreter.revise_rules.wording import family_of, location_words
+from vilain_tamp.interpreter.rules.revision.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
+from vilain_tamp.interpreter.rules.revision.reach import add_first_reach_fact
+from vilain_tamp.interpreter.rules.revision.wording import family_of, location_words
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem

@@ -23,10 +23,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Mapping, Sequence
 
-from vilain_tamp.interpreter.constraints import ArmChooser, apply_arm_constraints
-from vilain_tamp.interpreter.lexicon import *  # noqa: F401,F403  (the public vocabulary stays importable here)
-from vilain_tamp.interpreter.lexicon import PUNCTUATION, InstructionError, tokenize
-from vilain_tamp.interpreter.reading.reader import check_length, read
+from vilain_tamp.interpreter.rules.constraints import ArmChooser, apply_arm_constraints
+from vilain_tamp.interpreter.rules.lexicon import *  # noqa: F401,F403  (the public vocabulary stays importable here)
+from vilain_tamp.interpreter.rules.lexicon import PUNCTUATION, InstructionError, tokenize
+from vilain_tamp.interpreter.rules.reading.reader import check_length, read
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.world.camera_view import ImagePlace

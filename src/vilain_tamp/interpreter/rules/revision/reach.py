@@ -30,7 +30,7 @@ from typing import Iterable, Sequence
 from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.skills import Pairs, Role
-from vilain_tamp.interpreter.revise_rules.draft import (
+from vilain_tamp.interpreter.rules.revision.draft import (
     CAN_NOT_REACH,
     Draft,
     parse_latest,

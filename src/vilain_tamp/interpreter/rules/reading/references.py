@@ -16,10 +16,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
-from vilain_tamp.interpreter.lexicon import ITEM_TYPES, InstructionError, _Entry, _Lexicon, _split_number
-from vilain_tamp.interpreter.reading.mentions import Mention
-from vilain_tamp.interpreter.reading.positions import by_side
-from vilain_tamp.interpreter.reading.words import FREE_WORDS, ORDINALS, OTHER_WORDS
+from vilain_tamp.interpreter.rules.lexicon import ITEM_TYPES, InstructionError, _Entry, _Lexicon, _split_number
+from vilain_tamp.interpreter.rules.reading.mentions import Mention
+from vilain_tamp.interpreter.rules.reading.positions import by_side
+from vilain_tamp.interpreter.rules.reading.words import FREE_WORDS, ORDINALS, OTHER_WORDS
 from vilain_tamp.world.camera_view import ImagePlace
 
 __all__ = ["ITEM", "FOOD", "LOCATION", "ANY", "Memory", "Resolved", "SceneView", "resolve", "check_role"]

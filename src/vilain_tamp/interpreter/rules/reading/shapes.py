@@ -15,8 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from vilain_tamp.interpreter.lexicon import InstructionError
-from vilain_tamp.interpreter.reading.errors import (
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.reading.errors import (
     EXPECT_ACTION,
     EXPECT_BY,
     EXPECT_DEST,
@@ -26,9 +26,9 @@ from vilain_tamp.interpreter.reading.errors import (
     EXPECT_STATE,
     Unplaced,
 )
-from vilain_tamp.interpreter.reading.mentions import Mention
-from vilain_tamp.interpreter.reading.references import ANY, FOOD, ITEM, LOCATION
-from vilain_tamp.interpreter.reading.units import (
+from vilain_tamp.interpreter.rules.reading.mentions import Mention
+from vilain_tamp.interpreter.rules.reading.references import ANY, FOOD, ITEM, LOCATION
+from vilain_tamp.interpreter.rules.reading.units import (
     AND,
     AWAY_WORD,
     BUT,
@@ -55,7 +55,7 @@ from vilain_tamp.interpreter.reading.units import (
     WITH,
     Unit,
 )
-from vilain_tamp.interpreter.reading.words import COPULAS, GERUND, MOVE, PARTICIPLE, SERVE, SLICE, STATE_VERBS
+from vilain_tamp.interpreter.rules.reading.words import COPULAS, GERUND, MOVE, PARTICIPLE, SERVE, SLICE, STATE_VERBS
 
 __all__ = ["Group", "Place", "Shape", "shape_of"]
 

@@ -6,8 +6,8 @@ generate`). It sits in the interpretation layer so that both the tests and the b
 generator above it can use it.
 """
 
-from vilain_tamp.interpreter.phrasing.compose import Phrasing, draw, phrasings
-from vilain_tamp.interpreter.phrasing.setting import Setting
-from vilain_tamp.interpreter.phrasing.tasks import Task
+from vilain_tamp.interpreter.rules.phrasing.compose import Phrasing, draw, phrasings
+from vilain_tamp.interpreter.rules.phrasing.setting import Setting
+from vilain_tamp.interpreter.rules.phrasing.tasks import Task
 
 __all__ = ["Phrasing", "Setting", "Task", "draw", "phrasings"]

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from vilain_tamp.interpreter.lexicon import InstructionError, _split_number
-from vilain_tamp.interpreter.phrasing.setting import Setting
-from vilain_tamp.interpreter.reading.positions import by_side
+from vilain_tamp.interpreter.rules.lexicon import InstructionError, _split_number
+from vilain_tamp.interpreter.rules.phrasing.setting import Setting
+from vilain_tamp.interpreter.rules.reading.positions import by_side
 
 __all__ = ["Reference", "item_references", "place_references", "spoken"]
 

@@ -13,17 +13,17 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Mapping
 
-from vilain_tamp.interpreter.constraints import ArmConstraint
-from vilain_tamp.interpreter.lexicon import InstructionError, _build_lexicon
-from vilain_tamp.interpreter.reading.assembly import read_clause
-from vilain_tamp.interpreter.reading.clauses import split
-from vilain_tamp.interpreter.reading.errors import Unplaced, refusal
-from vilain_tamp.interpreter.reading.frames import Frame
-from vilain_tamp.interpreter.reading.goals import goal_literals
-from vilain_tamp.interpreter.reading.mentions import Mention
-from vilain_tamp.interpreter.reading.references import Memory, SceneView, expect_object
-from vilain_tamp.interpreter.reading.tokens import ASIDE_OPEN, DASH, words_of
-from vilain_tamp.interpreter.reading.units import ARMS, ASIDE, COND, FILLER, GLUE_WORD, MENTION, STOP, Unit, chunk
+from vilain_tamp.interpreter.rules.constraints import ArmConstraint
+from vilain_tamp.interpreter.rules.lexicon import InstructionError, _build_lexicon
+from vilain_tamp.interpreter.rules.reading.assembly import read_clause
+from vilain_tamp.interpreter.rules.reading.clauses import split
+from vilain_tamp.interpreter.rules.reading.errors import Unplaced, refusal
+from vilain_tamp.interpreter.rules.reading.frames import Frame
+from vilain_tamp.interpreter.rules.reading.goals import goal_literals
+from vilain_tamp.interpreter.rules.reading.mentions import Mention
+from vilain_tamp.interpreter.rules.reading.references import Memory, SceneView, expect_object
+from vilain_tamp.interpreter.rules.reading.tokens import ASIDE_OPEN, DASH, words_of
+from vilain_tamp.interpreter.rules.reading.units import ARMS, ASIDE, COND, FILLER, GLUE_WORD, MENTION, STOP, Unit, chunk
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.world.camera_view import ImagePlace

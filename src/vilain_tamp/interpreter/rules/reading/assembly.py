@@ -13,13 +13,13 @@ the reader cannot follow, "if needed" on a goal) is refused, never dropped.
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.lexicon import InstructionError
-from vilain_tamp.interpreter.reading.context import ClauseContext, one_place
-from vilain_tamp.interpreter.reading.errors import EXPECT_GAP, Unplaced
-from vilain_tamp.interpreter.reading.frames import Clear, Evict, Frame, Move, Serve, Slice
-from vilain_tamp.interpreter.reading.mentions import Mention
-from vilain_tamp.interpreter.reading.references import ANY, FOOD, ITEM, LOCATION, Memory, SceneView, resolve
-from vilain_tamp.interpreter.reading.requests import (
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.reading.context import ClauseContext, one_place
+from vilain_tamp.interpreter.rules.reading.errors import EXPECT_GAP, Unplaced
+from vilain_tamp.interpreter.rules.reading.frames import Clear, Evict, Frame, Move, Serve, Slice
+from vilain_tamp.interpreter.rules.reading.mentions import Mention
+from vilain_tamp.interpreter.rules.reading.references import ANY, FOOD, ITEM, LOCATION, Memory, SceneView, resolve
+from vilain_tamp.interpreter.rules.reading.requests import (
     clear_frames,
     evict_frames,
     hold_frames,
@@ -28,10 +28,20 @@ from vilain_tamp.interpreter.reading.requests import (
     serve_frames,
     slice_frames,
 )
-from vilain_tamp.interpreter.reading.shapes import Group, Shape, shape_of
-from vilain_tamp.interpreter.reading.statements import exist_frames, statement_frames
-from vilain_tamp.interpreter.reading.units import COND, RESULT, Unit
-from vilain_tamp.interpreter.reading.words import CLEAR, EVICT, HOLD, KEEP, KEEPING_LEMMAS, MOVE, PICK, SERVE, SLICE
+from vilain_tamp.interpreter.rules.reading.shapes import Group, Shape, shape_of
+from vilain_tamp.interpreter.rules.reading.statements import exist_frames, statement_frames
+from vilain_tamp.interpreter.rules.reading.units import COND, RESULT, Unit
+from vilain_tamp.interpreter.rules.reading.words import (
+    CLEAR,
+    EVICT,
+    HOLD,
+    KEEP,
+    KEEPING_LEMMAS,
+    MOVE,
+    PICK,
+    SERVE,
+    SLICE,
+)
 
 __all__ = ["read_clause"]
 

@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.reading import words as _words
-from vilain_tamp.interpreter.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, pieces
-from vilain_tamp.interpreter.reading.words import (  # noqa: F401  (re-exported vocabulary)
+from vilain_tamp.interpreter.rules.reading import words as _words
+from vilain_tamp.interpreter.rules.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, pieces
+from vilain_tamp.interpreter.rules.reading.words import (  # noqa: F401  (re-exported vocabulary)
     DEFINITE,
     FREE_WORDS,
     GERUND,

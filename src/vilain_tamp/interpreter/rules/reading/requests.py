@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from typing import Callable
 
-from vilain_tamp.interpreter.lexicon import InstructionError
-from vilain_tamp.interpreter.reading.context import (
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.reading.context import (
     ClauseContext,
     check_sources,
     destination,
@@ -21,12 +21,12 @@ from vilain_tamp.interpreter.reading.context import (
     text_of,
     theme,
 )
-from vilain_tamp.interpreter.reading.errors import EXPECT_ACTION, EXPECT_DEST, EXPECT_GAP, Unplaced
-from vilain_tamp.interpreter.reading.frames import Clear, Evict, Frame, Keep, Move, Serve, Slice
-from vilain_tamp.interpreter.reading.references import FOOD, ITEM
-from vilain_tamp.interpreter.reading.shapes import Group, Place, Shape
-from vilain_tamp.interpreter.reading.units import AWAY_WORD, HERE, IN_WAY
-from vilain_tamp.interpreter.reading.words import PARTICIPLE, PICK, SERVE
+from vilain_tamp.interpreter.rules.reading.errors import EXPECT_ACTION, EXPECT_DEST, EXPECT_GAP, Unplaced
+from vilain_tamp.interpreter.rules.reading.frames import Clear, Evict, Frame, Keep, Move, Serve, Slice
+from vilain_tamp.interpreter.rules.reading.references import FOOD, ITEM
+from vilain_tamp.interpreter.rules.reading.shapes import Group, Place, Shape
+from vilain_tamp.interpreter.rules.reading.units import AWAY_WORD, HERE, IN_WAY
+from vilain_tamp.interpreter.rules.reading.words import PARTICIPLE, PICK, SERVE
 
 __all__ = ["clear_frames", "evict_frames", "hold_frames", "keep_frames", "move_frames", "serve_frames", "slice_frames"]
 

@@ -7,12 +7,12 @@ they are), and which groups the clause acts on (its theme).
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.lexicon import InstructionError
-from vilain_tamp.interpreter.reading.mentions import Mention
-from vilain_tamp.interpreter.reading.references import Memory, Resolved, SceneView, check_role
-from vilain_tamp.interpreter.reading.shapes import Group, Place, Shape
-from vilain_tamp.interpreter.reading.units import SOURCE
-from vilain_tamp.interpreter.reading.words import GERUND, PARTICIPLE
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.reading.mentions import Mention
+from vilain_tamp.interpreter.rules.reading.references import Memory, Resolved, SceneView, check_role
+from vilain_tamp.interpreter.rules.reading.shapes import Group, Place, Shape
+from vilain_tamp.interpreter.rules.reading.units import SOURCE
+from vilain_tamp.interpreter.rules.reading.words import GERUND, PARTICIPLE
 
 __all__ = ["ClauseContext", "Elided", "check_sources", "destination", "items_of", "names_of", "one_place", "sliced_of",
            "text_of", "theme"]

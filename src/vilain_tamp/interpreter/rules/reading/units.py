@@ -13,11 +13,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Mapping
 
-from vilain_tamp.interpreter.constraints import ArmConstraint, read_arm_phrase
-from vilain_tamp.interpreter.lexicon import _Lexicon
-from vilain_tamp.interpreter.reading.mentions import Mention, read_mention
-from vilain_tamp.interpreter.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, STOPS
-from vilain_tamp.interpreter.reading.words import (
+from vilain_tamp.interpreter.rules.constraints import ArmConstraint, read_arm_phrase
+from vilain_tamp.interpreter.rules.lexicon import _Lexicon
+from vilain_tamp.interpreter.rules.reading.mentions import Mention, read_mention
+from vilain_tamp.interpreter.rules.reading.tokens import ASIDE_CLOSE, ASIDE_OPEN, DASH, STOPS
+from vilain_tamp.interpreter.rules.reading.words import (
     AWAY,
     BASE,
     CLEAR,

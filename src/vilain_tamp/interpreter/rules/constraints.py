@@ -25,7 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Sequence
 
-from vilain_tamp.interpreter.lexicon import ARM_QUANTIFIERS, ARM_WORDS, InstructionError
+from vilain_tamp.interpreter.rules.lexicon import ARM_QUANTIFIERS, ARM_WORDS, InstructionError
 
 __all__ = ["ArmChooser", "ArmConstraint", "SIDE_ROBOTS", "apply_arm_constraints", "read_arm_phrase"]
 

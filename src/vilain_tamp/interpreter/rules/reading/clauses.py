@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from vilain_tamp.interpreter.reading.units import (
+from vilain_tamp.interpreter.rules.reading.units import (
     AND,
     BUT,
     BY,
@@ -34,7 +34,7 @@ from vilain_tamp.interpreter.reading.units import (
     VERB,
     Unit,
 )
-from vilain_tamp.interpreter.reading.words import BASE, GERUND, PARTICIPLE
+from vilain_tamp.interpreter.rules.reading.words import BASE, GERUND, PARTICIPLE
 
 __all__ = ["Clause", "split"]
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable
 
-from vilain_tamp.interpreter.phrasing.setting import Setting
+from vilain_tamp.interpreter.rules.phrasing.setting import Setting
 
 __all__ = ["Task"]
 

@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Mapping
 
-from vilain_tamp.interpreter.lexicon import _Entry, _Lexicon
-from vilain_tamp.interpreter.reading.words import (
+from vilain_tamp.interpreter.rules.lexicon import _Entry, _Lexicon
+from vilain_tamp.interpreter.rules.reading.words import (
     BASE,
     DEFINITE,
     FREE_WORDS,

@@ -31,7 +31,7 @@ from typing import Collection, Iterable, Sequence
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.revise_rules.draft import (
+from vilain_tamp.interpreter.rules.revision.draft import (
     CAN_NOT_REACH,
     Draft,
     Edit,
@@ -41,9 +41,9 @@ from vilain_tamp.interpreter.revise_rules.draft import (
     reach_facts,
     replace_problem,
 )
-from vilain_tamp.interpreter.revise_rules.fit import revise_for_fit
-from vilain_tamp.interpreter.revise_rules.reach import REACH_REASONS, add_reach_fact
-from vilain_tamp.interpreter.revise_rules.state import correct_state
+from vilain_tamp.interpreter.rules.revision.fit import revise_for_fit
+from vilain_tamp.interpreter.rules.revision.reach import REACH_REASONS, add_reach_fact
+from vilain_tamp.interpreter.rules.revision.state import correct_state
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom

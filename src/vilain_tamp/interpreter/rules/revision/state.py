@@ -17,8 +17,8 @@ from typing import Any, Mapping, Sequence
 
 from vilain_tamp.contract.failures import FailureKind, Phase
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.revise_rules.draft import Draft, drop_objects, parse_latest, parsed, replace_problem
-from vilain_tamp.interpreter.revise_rules.reach import (
+from vilain_tamp.interpreter.rules.revision.draft import Draft, drop_objects, parse_latest, parsed, replace_problem
+from vilain_tamp.interpreter.rules.revision.reach import (
     add_first_reach_fact,
     reach_pairs,
     robot_of,

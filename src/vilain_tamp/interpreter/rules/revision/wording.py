@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterable, Sequence
 
-from vilain_tamp.interpreter.instructions import (
+from vilain_tamp.interpreter.rules.goal import (
     ALIASES,
     FREE_WORDS,
     INDEFINITE,

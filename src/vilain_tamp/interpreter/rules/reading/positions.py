@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Mapping, Sequence
 
-from vilain_tamp.interpreter.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
 from vilain_tamp.world.camera_view import ImagePlace
 
 __all__ = ["SIDE_MARGIN", "DEPTH_MARGIN", "by_side", "side_of"]

@@ -6,12 +6,12 @@ no goal; a statement the scene contradicts is refused, since it may be a request
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.lexicon import InstructionError
-from vilain_tamp.interpreter.reading.context import ClauseContext, names_of, one_place, text_of
-from vilain_tamp.interpreter.reading.frames import Evict, Frame
-from vilain_tamp.interpreter.reading.shapes import Shape
-from vilain_tamp.interpreter.reading.units import IN_WAY
-from vilain_tamp.interpreter.reading.words import SLICE
+from vilain_tamp.interpreter.rules.lexicon import InstructionError
+from vilain_tamp.interpreter.rules.reading.context import ClauseContext, names_of, one_place, text_of
+from vilain_tamp.interpreter.rules.reading.frames import Evict, Frame
+from vilain_tamp.interpreter.rules.reading.shapes import Shape
+from vilain_tamp.interpreter.rules.reading.units import IN_WAY
+from vilain_tamp.interpreter.rules.reading.words import SLICE
 
 __all__ = ["exist_frames", "statement_frames"]
 

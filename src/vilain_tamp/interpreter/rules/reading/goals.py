@@ -12,9 +12,9 @@ asks where the occupant should go. Every such reading is a note.
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.lexicon import AT, SERVED, SLICED, InstructionError
-from vilain_tamp.interpreter.reading.frames import Clear, Evict, Frame, Keep, Move, Serve, Slice
-from vilain_tamp.interpreter.reading.references import SceneView
+from vilain_tamp.interpreter.rules.lexicon import AT, SERVED, SLICED, InstructionError
+from vilain_tamp.interpreter.rules.reading.frames import Clear, Evict, Frame, Keep, Move, Serve, Slice
+from vilain_tamp.interpreter.rules.reading.references import SceneView
 from vilain_tamp.symbolic.logic import Atom, Literal
 
 __all__ = ["goal_literals"]

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vilain_tamp.interpreter.phrasing.referring import Reference, item_references, place_references, spoken
-from vilain_tamp.interpreter.phrasing.setting import Setting
-from vilain_tamp.interpreter.phrasing.tasks import Task
-from vilain_tamp.interpreter.phrasing.templates import ENDINGS, FAMILIES, WRAPPERS
+from vilain_tamp.interpreter.rules.phrasing.referring import Reference, item_references, place_references, spoken
+from vilain_tamp.interpreter.rules.phrasing.setting import Setting
+from vilain_tamp.interpreter.rules.phrasing.tasks import Task
+from vilain_tamp.interpreter.rules.phrasing.templates import ENDINGS, FAMILIES, WRAPPERS
 
 __all__ = ["Phrasing", "phrasings", "draw"]
 
