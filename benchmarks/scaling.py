@@ -7,7 +7,7 @@ every food and serves each into a dish of its own (SERVE_TO); a second table pos
 as first written, dishes shared round robin, and reports which sizes fail. Problems of more than 8 goal
 literals (5 foods and up) are planned with the greedy search of `search="auto"`
 (symbolic/planner.py); A* with LM-cut ran out of 20 s from 6 foods. The ground truth (with
-the true CanNotReach facts) comes from `tamp.grounding`. Target (issue 16): 8 foods <= 3 s, and
+the true CanNotReach facts) comes from `tamp.reachability`. Target (issue 16): 8 foods <= 3 s, and
 time growing no faster than linearly with plan length.
 
 Run: MUJOCO_GL=egl .venv/bin/python benchmarks/scaling.py [--foods 8] [--repeat 3] [--figure out/scaling.png]
@@ -28,7 +28,7 @@ from vilain_tamp.symbolic import plan_cache
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem
-from vilain_tamp.tamp.grounding import ground_truth_problem
+from vilain_tamp.tamp.reachability import ground_truth_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, solve
 from vilain_tamp.world.scene.reader import parse
 from vilain_tamp.world.scene.types import Scene

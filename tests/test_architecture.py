@@ -1,9 +1,11 @@
-"""The shape of the code base: small modules, no import cycles, layers that import downward only.
+"""The shape of the code base: cohesive modules, no import cycles, layers that import downward only.
 
 DESIGN.md section 2 fixes the layers; these tests read every module under src/vilain_tamp with
-`ast` (nothing is imported or executed) and check three rules that otherwise erode quietly:
-no file over MAX_LINES lines (a long file holds several ideas), no cycle among imports, and
-every import of one package from another allowed by the table `MAY_IMPORT` below.
+`ast` (nothing is imported or executed) and check the rules that otherwise erode quietly:
+modules that each hold one idea (no facade module that only re-exports others, no module of one
+small function, and a file over LONG_FILE lines says in its docstring why it is one file), no
+cycle among imports, and every import of one package from another allowed by `MAY_IMPORT` below.
+A package's `__init__` is its public face and may re-export; any other module holds code.
 """
 
 from __future__ import annotations
@@ -14,15 +16,12 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parent.parent / "src"
 PACKAGE = "vilain_tamp"
-MAX_LINES = 400
-
-#: Files allowed over MAX_LINES, each with the reason it cannot be split now. Keep it short; an
-#: entry whose file got short again (or is gone) makes `test_the_long_file_allow_list_is_current` fail.
-LONG_FILES_ALLOWED: dict[str, str] = {
-    "curation/importer/importer.py": "the import's one top-level flow (discover, translate, lay out, "
-    "measure, attach, write); over the cap by its import block, one name a line since ruff sorts imports. "
-    "Issue 26 replaces the line cap with rules of cohesion and moves the importer into benchmark/importer/",
-}
+#: A module this long holds several ideas unless its docstring says why it is one (LONG_REASON).
+LONG_FILE = 600
+#: The words that open the docstring's paragraph saying why a long file is one file.
+LONG_REASON = "One file because"
+#: A module whose only definition is one function this short belongs with its callers.
+SMALL_FUNCTION = 25
 
 #: Which package may import which (DESIGN.md section 2: dependencies point downward only).
 #: Every module may also import the package root (`vilain_tamp`) and `vilain_tamp.errors`.
@@ -207,26 +206,64 @@ def _show(module: str) -> str:
     return str(MODULES[module].relative_to(SRC.parent))
 
 
-# ---------------------------------------------------------------------------------------- sizes
+# ------------------------------------------------------------------------------------- cohesion
 
 
-def test_no_module_is_over_the_line_limit() -> None:
-    too_long = []
+def _top_level(path: Path) -> tuple[ast.Module, list[ast.stmt]]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    body = [n for n in tree.body if not (isinstance(n, ast.Expr) and isinstance(n.value, ast.Constant))]
+    return tree, body
+
+
+def _is_all(node: ast.stmt) -> bool:
+    targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+    return any(isinstance(t, ast.Name) and t.id == "__all__" for t in targets)
+
+
+def _ordinary_modules() -> dict[str, Path]:
+    return {m: p for m, p in MODULES.items() if p.name not in ("__init__.py", "__main__.py")}
+
+
+def test_no_module_only_re_exports_others() -> None:
+    """A facade module (imports and `__all__`, nothing else) hides where a name lives; a
+    package's `__init__` is the one place names are gathered."""
+    facades = []
+    for module, path in _ordinary_modules().items():
+        _, body = _top_level(path)
+        if all(isinstance(n, (ast.Import, ast.ImportFrom)) or _is_all(n) for n in body):
+            facades.append(_show(module))
+    assert not facades, "modules that only re-export (import the names from their home module):\n" + "\n".join(facades)
+
+
+def test_no_module_is_one_small_function() -> None:
+    """One small function is not an idea of its own: it belongs in the module of its callers
+    (a module of one class, a record type, is fine)."""
+    small = []
+    for module, path in _ordinary_modules().items():
+        _, body = _top_level(path)
+        functions = [n for n in body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
+        rest = [n for n in body if not isinstance(n, (ast.Import, ast.ImportFrom, ast.FunctionDef, ast.AsyncFunctionDef))
+                and not _is_all(n)]
+        if len(functions) == 1 and not rest and (functions[0].end_lineno or 0) - functions[0].lineno + 1 < SMALL_FUNCTION:
+            small.append(f"{_show(module)}: {functions[0].name}")
+    assert not small, "modules of a single small function (merge it into its callers' module):\n" + "\n".join(small)
+
+
+def test_a_long_file_says_why_it_is_one_file() -> None:
+    unexplained = []
     for module, path in MODULES.items():
-        relative = path.relative_to(SRC / PACKAGE).as_posix()
+        tree, _ = _top_level(path)
         lines = len(path.read_text(encoding="utf-8").splitlines())
-        if lines > MAX_LINES and relative not in LONG_FILES_ALLOWED:
-            too_long.append(f"{_show(module)}: {lines} lines")
-    assert not too_long, f"split these along the ideas they hold (limit {MAX_LINES} lines):\n" + "\n".join(too_long)
+        if lines > LONG_FILE and LONG_REASON not in (ast.get_docstring(tree) or ""):
+            unexplained.append(f"{_show(module)}: {lines} lines")
+    assert not unexplained, (f"over {LONG_FILE} lines without a docstring paragraph '{LONG_REASON} ...' "
+                             "(split it along its ideas, or say why they are one):\n" + "\n".join(unexplained))
 
 
-def test_the_long_file_allow_list_is_current() -> None:
-    stale = []
-    for relative in LONG_FILES_ALLOWED:
-        path = SRC / PACKAGE / relative
-        if not path.is_file() or len(path.read_text(encoding="utf-8").splitlines()) <= MAX_LINES:
-            stale.append(relative)
-    assert not stale, f"remove from LONG_FILES_ALLOWED (no longer over {MAX_LINES} lines): {stale}"
+def test_the_cohesion_rules_see_what_they_check() -> None:
+    """A guard: the rules would pass vacuously if they saw no module."""
+    assert len(_ordinary_modules()) > 100
+    assert any(p.name == "__init__.py" for p in MODULES.values())
 
 
 # --------------------------------------------------------------------------------------- cycles

@@ -14,7 +14,7 @@ import json
 import pytest
 
 from vilain_tamp.cli import main
-from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates
+from vilain_tamp.interpreter.vilain.estimators.prompting import describe_actions, describe_predicates
 from vilain_tamp.symbolic import load_domain, load_knowledge
 
 

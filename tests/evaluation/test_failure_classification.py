@@ -7,9 +7,8 @@ from typing import Any
 import pytest
 
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.evaluation.failures import failure_mode_of
 from vilain_tamp.evaluation.keys import EpisodeKey
-from vilain_tamp.evaluation.result_line import ResultLine
+from vilain_tamp.evaluation.result_line import ResultLine, failure_mode_of
 from vilain_tamp.evaluation.summary import summarize
 from vilain_tamp.pipeline.episode import EpisodeRecord
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES

@@ -34,7 +34,8 @@ from tests.fuzz.tally import examples
 from tests.support.images import tiny_png
 from tests.support.openai_server import Drop, ErrorReply, FakeOpenAIServer, Garbage, Hang, Malformed, Reply, Trickle
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.answers import (
+from vilain_tamp.interpreter.base import History, Observation, Proposal
+from vilain_tamp.interpreter.vilain.answers import (
     AnswerError,
     check_goal,
     check_init,
@@ -44,9 +45,8 @@ from vilain_tamp.interpreter.answers import (
     read_section,
     strip_fences,
 )
-from vilain_tamp.interpreter.base import History, Observation, Proposal
-from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS
-from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+from vilain_tamp.interpreter.vilain.estimators.objects import FIXED_LOCATIONS
+from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 from vilain_tamp.models import CallLog, ModelConfig, ModelError, build_chat_model
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge

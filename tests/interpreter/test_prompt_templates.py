@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates, template_hash
-from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+from vilain_tamp.interpreter.vilain.estimators.prompting import describe_actions, describe_predicates, template_hash
+from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 
 FEEDBACK = Feedback("motion", "motion_failure", "", " 4) equip_tool a_bot knife knife_holder carrot [FAILURE]",
                     "Motion planning has failed.\na_bot failed to equip the knife from the knife_holder.")
@@ -47,7 +47,7 @@ def test_every_call_records_its_templates_and_their_hashes(openai_server, make_m
 
 
 def test_a_changed_template_has_another_hash(monkeypatch):
-    from vilain_tamp.interpreter.estimators import prompting
+    from vilain_tamp.interpreter.vilain.estimators import prompting
 
     before = template_hash("goal")
     prompting.template_hash.cache_clear()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from vilain_tamp.interpreter.answers import (
+from vilain_tamp.interpreter.vilain.answers import (
     AnswerError,
     LabelledBox,
     check_init,
@@ -14,7 +14,7 @@ from vilain_tamp.interpreter.answers import (
     read_section,
     strip_fences,
 )
-from vilain_tamp.interpreter.estimators.prompting import fill, render
+from vilain_tamp.interpreter.vilain.estimators.prompting import fill, render
 from vilain_tamp.symbolic import PlanStep, load_example_problem
 
 OBJECTS = {"a_bot": "robot", "b_bot": "robot", "tray": "location", "carrot": "food", "knife": "tool"}

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from tests.support.openai_server import Hang, rate_limited, server_error
-from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 from vilain_tamp.models import ModelError
 
 

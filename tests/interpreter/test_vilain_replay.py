@@ -9,7 +9,7 @@ import pytest
 from tests.support.openai_server import FakeOpenAIServer
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 from vilain_tamp.models import ReplayMiss, build_chat_model
 
 

@@ -6,7 +6,7 @@ import pytest
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History, Proposal
-from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 from vilain_tamp.symbolic import Atom, validate_problem
 
 

@@ -12,9 +12,9 @@ import json
 
 from tests.support.openai_server import Reply
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.answer_boxes import parse_boxes
 from vilain_tamp.interpreter.base import History, Proposal
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
+from vilain_tamp.interpreter.vilain.answers.boxes import parse_boxes
+from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, Speaker, converse
 from vilain_tamp.models import ChatMessage
 
 HUGE = "x" * 1_000_000
@@ -42,7 +42,7 @@ def _problem() -> str:
 
 
 def test_the_reviser_keeps_no_oversized_answer_and_sends_a_capped_history(openai_server, make_backend):
-    from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+    from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 
     initial = _problem()
     interpreter = ViLaInInterpreter(make_backend(openai_server.base_url), model_name="fake-vlm")

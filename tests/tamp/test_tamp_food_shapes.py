@@ -15,7 +15,7 @@ from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import write_problem
-from vilain_tamp.tamp.grounding import ground_truth_problem
+from vilain_tamp.tamp.reachability import ground_truth_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, solve
 from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.scene.reader import parse

@@ -18,7 +18,7 @@ from vilain_tamp.cli.arguments import MAX_ROUNDS, count, path_text
 
 if TYPE_CHECKING:  # the heavy modules are imported only when the command runs
     from vilain_tamp.benchmark.dataset import BenchmarkProblem
-    from vilain_tamp.interpreter.estimators.objects import ObjectEstimate, ObjectEstimator
+    from vilain_tamp.interpreter.vilain.estimators.objects import ObjectEstimate, ObjectEstimator
 
 ESTIMATORS = ("objects", "initial_state", "goal", "reviser", "baseline")
 CHARS_PER_TOKEN = 4  # a rough rule for English and PDDL text; images are not counted
@@ -98,11 +98,11 @@ def run_show(args: argparse.Namespace) -> int:
 def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt]:
     """The prompts of one estimator, rendered by the estimator itself from the ground-truth stand-ins."""
     from vilain_tamp.contract.feedback import Feedback
-    from vilain_tamp.interpreter.answer_pddl import init_text
     from vilain_tamp.interpreter.base import History, Observation
     from vilain_tamp.interpreter.baseline import BaselinePlanner
-    from vilain_tamp.interpreter.estimators.prompting import render, template_versions
-    from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+    from vilain_tamp.interpreter.vilain.answers.pddl import init_text
+    from vilain_tamp.interpreter.vilain.estimators.prompting import render, template_versions
+    from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
     from vilain_tamp.models.scripted import ScriptedModel
     from vilain_tamp.pipeline.methods import icl_pairs
     from vilain_tamp.symbolic.domain import load_domain
@@ -171,7 +171,7 @@ def _ground_truth_objects(estimator: ObjectEstimator, objects: dict[str, str],
     the others with their ground-truth boxes and their label (`plate2` is a `plate`)."""
     import re
 
-    from vilain_tamp.interpreter.estimators.objects import ROBOT_TYPE, ObjectEstimate, SceneObject, with_places
+    from vilain_tamp.interpreter.vilain.estimators.objects import ROBOT_TYPE, ObjectEstimate, SceneObject, with_places
 
     fixed = set(estimator.fixed_locations)
     found = []

@@ -13,14 +13,25 @@ from dataclasses import dataclass
 from typing import Any
 
 from vilain_tamp.benchmark.dataset import LABELS
-from vilain_tamp.evaluation.failures import failure_mode_of
 from vilain_tamp.evaluation.keys import EpisodeKey
-from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+from vilain_tamp.pipeline.failure_modes import FAILURE_MODES, failure_mode
 from vilain_tamp.pipeline.reading import READINGS
 
 QUALITY_PARTS = ("objects", "init", "goal")
 QUALITY_SCORES = ("precision", "recall", "f1")
 TIME_FIELDS = ("total_s", "model_s", "task_planning_s", "motion_planning_s")
+
+
+def failure_mode_of(record: dict[str, Any]) -> str | None:
+    """One of FAILURE_MODES, or None for a success, judged again from a record (an
+    `EpisodeRecord.to_dict()`): the harness classifies every record itself, from its verdict and
+    the feedback of its last attempt, with the pipeline's `failure_mode`, so the failure-mode
+    figure means the same for every record in a sweep, whichever version of the pipeline wrote it."""
+    attempts = record.get("attempts") or []
+    last = attempts[-1].get("feedback") if attempts else None
+    last = last if isinstance(last, dict) else {}
+    return failure_mode(bool(record.get("success")), bool(record.get("plan_found")),
+                        record.get("goal_reached_on_ground_truth"), last.get("source"), last.get("kind"))
 
 
 @dataclass(frozen=True)

@@ -18,12 +18,12 @@ from typing import Any, Sequence
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.answer_plans import PLAN_FORM, PLAN_SCHEMA, parse_plan
 from vilain_tamp.interpreter.base import EpisodeContext, History, Observation, Proposal
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, converse, model_speakers
-from vilain_tamp.interpreter.estimators.examples import parse_examples
-from vilain_tamp.interpreter.estimators.objects import FIXED_LOCATIONS, ObjectEstimate, ObjectEstimator
-from vilain_tamp.interpreter.estimators.prompting import (
+from vilain_tamp.interpreter.vilain.answers.plans import PLAN_FORM, PLAN_SCHEMA, parse_plan
+from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, converse, model_speakers
+from vilain_tamp.interpreter.vilain.estimators.examples import parse_examples
+from vilain_tamp.interpreter.vilain.estimators.objects import FIXED_LOCATIONS, ObjectEstimate, ObjectEstimator
+from vilain_tamp.interpreter.vilain.estimators.prompting import (
     describe_actions,
     describe_objects,
     describe_predicates,

@@ -139,7 +139,7 @@ def _rules(setup: Setup) -> Proposer:
 
 
 def _vilain(setup: Setup) -> Proposer:
-    from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+    from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 
     m = setup.models
     assert m is not None

@@ -10,6 +10,7 @@ says is what the task constructor will find.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Iterable
 
 import numpy as np
 
@@ -18,7 +19,9 @@ from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, appr
 from vilain_tamp.motion.pose_sources import ROUND_TURNS
 from vilain_tamp.motion.room import footprint_at, outline_height
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.symbolic.logic import Atom
+from vilain_tamp.symbolic.logic import Atom, Literal
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.tamp.facts import scene_facts, scene_objects
 from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.scene.types import Item, Location, Scene
 from vilain_tamp.world.state import WorldState, initial_state
@@ -120,3 +123,19 @@ def reachability(scene: Scene, world: MotionWorld | None = None, robots: tuple[s
 def cannot_reach_facts(checks: list[ReachCheck]) -> set[Atom]:
     """The `CanNotReach(robot, item, location)` facts of the checks that found no reach."""
     return {Atom("CanNotReach", (c.robot, c.item, c.location)) for c in checks if not c.reachable}
+
+
+def ground_truth_problem(
+    scene: Scene,
+    goal: Iterable[Literal],
+    *,
+    name: str,
+    robots: tuple[str, ...] | None = None,
+    world: MotionWorld | None = None,
+) -> Problem:
+    """The full problem a scene implies for a goal, with the true CanNotReach facts: what builds
+    the benchmark's ground truths, and what the rules interpreter would know if it were told the
+    geometry (it is not: it learns CanNotReach from feedback)."""
+    objects = scene_objects(scene, robots)
+    init = scene_facts(scene, robots) | cannot_reach_facts(reachability(scene, world, robots))
+    return Problem(name=name, domain_name="cooking", objects=objects, init=frozenset(init), goal=tuple(goal))

@@ -2,7 +2,7 @@
 
 For each authors' problem: translate its PDDL (pddl.py), build this kitchen's scene from
 its objects, `At` facts and boxes (scene.py), and derive the ground truth from that scene
-the way the packaged benchmark is built (tamp/grounding.py): objects, initial facts and the true
+the way the packaged benchmark is built (tamp/reachability.py): objects, initial facts and the true
 `CanNotReach` set of this kitchen's geometry. Where the derived facts differ from the authors'
 the difference is recorded as a change. The result must pass the project's strict problem
 reader (a file that still fails is skipped with the reader's line, column and message), and Fast
@@ -227,7 +227,7 @@ def _seen(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Tran
 def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
              cameras: dict | None = None) -> _Prepared | SkippedProblem:
     from vilain_tamp.symbolic.planner import plan
-    from vilain_tamp.tamp.grounding import ground_truth_problem
+    from vilain_tamp.tamp.reachability import ground_truth_problem
 
     file = source.pddl
     try:

@@ -9,7 +9,13 @@ from __future__ import annotations
 
 from typing import Mapping, Sequence
 
-from vilain_tamp.interpreter.answer_text import AnswerError, ReaderBug, describe_issues, guarded_text, strip_fences
+from vilain_tamp.interpreter.vilain.answers.text import (
+    AnswerError,
+    ReaderBug,
+    describe_issues,
+    guarded_text,
+    strip_fences,
+)
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import INTERNAL_ERROR, shorten
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -80,11 +86,13 @@ def problem_text(
 
 
 def init_text(atoms: Sequence[Atom] | frozenset[Atom]) -> str:
+    """An :init section of these facts, one a line in a fixed order (so equal sets read alike)."""
     lines = "".join(f"\n    {atom}" for atom in sorted(atoms, key=lambda atom: (atom.key(), atom)))
     return f"(:init{lines}\n  )"
 
 
 def goal_text(literals: Sequence[Literal]) -> str:
+    """A :goal section of these literals, in their order."""
     lines = "".join(f"\n    {literal}" for literal in literals)
     return f"(:goal (and{lines}\n  ))"
 

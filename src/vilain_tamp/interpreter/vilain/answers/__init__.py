@@ -7,15 +7,15 @@ evaluated; JSON goes through `json.loads` plus shape checks, PDDL through the sy
 the problem validator. The only leniency is unwrapping a single Markdown code fence, because
 chat models add one even when told not to and the fence carries no meaning.
 
-The readers live with their kind of answer and are re-exported here: `answer_text` (the
-error, fences, the guard, strict JSON), `answer_boxes` (detected objects), `answer_pddl`
-(sections and problems), `answer_plans` (the baseline's plans).
+The readers live with their kind of answer and are re-exported here: `text` (the error,
+fences, the guard, strict JSON), `boxes` (detected objects), `pddl` (sections and problems),
+`plans` (the baseline's plans, read by `interpreter/baseline.py` too).
 """
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.answer_boxes import BOXES_FORM, BOXES_SCHEMA, MAX_BOXES, LabelledBox, parse_boxes
-from vilain_tamp.interpreter.answer_pddl import (
+from vilain_tamp.interpreter.vilain.answers.boxes import BOXES_FORM, BOXES_SCHEMA, MAX_BOXES, LabelledBox, parse_boxes
+from vilain_tamp.interpreter.vilain.answers.pddl import (
     check_goal,
     check_init,
     goal_text,
@@ -27,8 +27,8 @@ from vilain_tamp.interpreter.answer_pddl import (
     read_section,
     source_of_full,
 )
-from vilain_tamp.interpreter.answer_plans import MAX_PLAN_STEPS, PLAN_FORM, PLAN_SCHEMA, check_step, parse_plan
-from vilain_tamp.interpreter.answer_text import (
+from vilain_tamp.interpreter.vilain.answers.plans import MAX_PLAN_STEPS, PLAN_FORM, PLAN_SCHEMA, check_step, parse_plan
+from vilain_tamp.interpreter.vilain.answers.text import (
     MAX_ANSWER_CHARS,
     AnswerError,
     ReaderBug,

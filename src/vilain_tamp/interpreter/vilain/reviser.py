@@ -16,11 +16,16 @@ each cut saying how much it left out.
 from __future__ import annotations
 
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.answer_pddl import parse_problem_answer
-from vilain_tamp.interpreter.answer_text import MAX_ANSWER_CHARS, AnswerError, strip_fences
 from vilain_tamp.interpreter.base import History, Proposal
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse, shown_answer
-from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates, describe_types, render
+from vilain_tamp.interpreter.vilain.answers.pddl import parse_problem_answer
+from vilain_tamp.interpreter.vilain.answers.text import MAX_ANSWER_CHARS, AnswerError, strip_fences
+from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, Speaker, converse, shown_answer
+from vilain_tamp.interpreter.vilain.estimators.prompting import (
+    describe_actions,
+    describe_predicates,
+    describe_types,
+    render,
+)
 from vilain_tamp.models.base import ChatMessage
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge

@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 from typing import Any, Mapping
 
-from vilain_tamp.interpreter.answer_text import AnswerError, parse_json
+from vilain_tamp.interpreter.vilain.answers.text import AnswerError, parse_json
 from vilain_tamp.symbolic import names
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import shorten

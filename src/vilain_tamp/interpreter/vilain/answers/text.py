@@ -48,6 +48,7 @@ def describe_issue(issue: Issue) -> str:
 
 
 def describe_issues(issues: Sequence[Issue], limit: int = 12) -> str:
+    """The issues for the model, one a line, the first `limit` of them and how many more."""
     lines = [describe_issue(issue) for issue in issues[:limit]]
     if len(issues) > limit:
         lines.append(f"- ... and {len(issues) - limit} more")

@@ -17,8 +17,8 @@ import time
 from dataclasses import asdict, dataclass, field
 from typing import Any, Callable, Generic, Sequence, TypeVar
 
-from vilain_tamp.interpreter.answer_text import MAX_ANSWER_CHARS, AnswerError
-from vilain_tamp.interpreter.estimators.prompting import render, template_versions
+from vilain_tamp.interpreter.vilain.answers.text import MAX_ANSWER_CHARS, AnswerError
+from vilain_tamp.interpreter.vilain.estimators.prompting import render, template_versions
 from vilain_tamp.models.base import ChatMessage, ChatModel, ChatRequest, ModelError, one_line
 from vilain_tamp.models.config import ModelConfig
 

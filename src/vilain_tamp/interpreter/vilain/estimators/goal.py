@@ -11,12 +11,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from vilain_tamp.interpreter.answer_pddl import check_goal
-from vilain_tamp.interpreter.answer_text import AnswerError
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
-from vilain_tamp.interpreter.estimators.examples import Example, goal_examples
-from vilain_tamp.interpreter.estimators.initial_state import best_section
-from vilain_tamp.interpreter.estimators.prompting import (
+from vilain_tamp.interpreter.vilain.answers.pddl import check_goal
+from vilain_tamp.interpreter.vilain.answers.text import AnswerError
+from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, Speaker, converse
+from vilain_tamp.interpreter.vilain.estimators.examples import Example, goal_examples
+from vilain_tamp.interpreter.vilain.estimators.initial_state import best_section
+from vilain_tamp.interpreter.vilain.estimators.prompting import (
     describe_actions,
     describe_objects,
     describe_predicates,

@@ -17,10 +17,10 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from vilain_tamp.interpreter.answer_boxes import BOXES_FORM, BOXES_SCHEMA, LabelledBox, parse_boxes
-from vilain_tamp.interpreter.answer_text import AnswerError
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
-from vilain_tamp.interpreter.estimators.prompting import render
+from vilain_tamp.interpreter.vilain.answers.boxes import BOXES_FORM, BOXES_SCHEMA, LabelledBox, parse_boxes
+from vilain_tamp.interpreter.vilain.answers.text import AnswerError
+from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, Speaker, converse
+from vilain_tamp.interpreter.vilain.estimators.prompting import render
 from vilain_tamp.models.base import ChatMessage, ImagePart
 from vilain_tamp.symbolic import names
 from vilain_tamp.symbolic.domain import Domain

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from typing import Sequence
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.answer_pddl import goal_text, init_text
-from vilain_tamp.interpreter.estimators.prompting import describe_objects, render
+from vilain_tamp.interpreter.vilain.answers.pddl import goal_text, init_text
+from vilain_tamp.interpreter.vilain.estimators.prompting import describe_objects, render
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.problem import Problem, parse_problem
 

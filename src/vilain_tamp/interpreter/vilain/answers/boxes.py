@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from vilain_tamp.interpreter.answer_text import AnswerError, parse_json
+from vilain_tamp.interpreter.vilain.answers.text import AnswerError, parse_json
 from vilain_tamp.symbolic.issues import shorten
 
 MAX_BOXES = 100
