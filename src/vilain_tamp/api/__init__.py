@@ -17,9 +17,20 @@ that need them, when they are called.
 
 from __future__ import annotations
 
-from vilain_tamp.api.inputs import (ProblemError, SolveResult, list_problems, list_scenes, load_benchmark_problem,
-                                    load_domain, load_scene, parse_problem, plan, render, solve)
 from vilain_tamp.api.execution import execute
+from vilain_tamp.api.inputs import (
+    ProblemError,
+    SolveResult,
+    list_problems,
+    list_scenes,
+    load_benchmark_problem,
+    load_domain,
+    load_scene,
+    parse_problem,
+    plan,
+    render,
+    solve,
+)
 from vilain_tamp.api.runs import episode_spec, run_episode
 from vilain_tamp.api.sweeps import Evaluation, evaluate
 

@@ -13,6 +13,7 @@ from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.evaluation.availability import Refusal
+    from vilain_tamp.evaluation.outputs import Outputs
     from vilain_tamp.evaluation.runner import SweepOutcome
     from vilain_tamp.evaluation.summary import Summary
 
@@ -127,7 +128,9 @@ def evaluate(
     none can run, `InputError`.
     """
     from vilain_tamp.benchmark.dataset import resolve_root
-    from vilain_tamp.evaluation import SweepGrid, default_workers, expand, run_sweep, split_runnable
+    from vilain_tamp.evaluation.availability import split_runnable
+    from vilain_tamp.evaluation.grid import SweepGrid, expand
+    from vilain_tamp.evaluation.runner import default_workers, run_sweep
 
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
@@ -167,9 +170,9 @@ def evaluate(
     return Evaluation(folder, outputs.summary, outputs.summary_path, outputs.report_path, outcome, tuple(refused))
 
 
-def _rebuilt(folder: Path, root: str | None):
+def _rebuilt(folder: Path, root: str | None) -> Outputs:
     """summary.json and report.md from results.jsonl, then the episode pages and index.html, as the CLI."""
-    from vilain_tamp.evaluation import rebuild
+    from vilain_tamp.evaluation.outputs import rebuild
     from vilain_tamp.pages.sweep_episodes import write_sweep_pages
 
     outputs = rebuild(folder, benchmark=root)

@@ -16,7 +16,7 @@ import os
 import re
 import sys
 from pathlib import Path
-from typing import Callable, Iterable
+from typing import Callable, Iterable, NoReturn, Sequence
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
@@ -239,15 +239,16 @@ class OneLineParser(argparse.ArgumentParser):
 
     top_level = False
 
-    def parse_known_args(self, args=None, namespace=None):  # type: ignore[override]
-        args = list(sys.argv[1:] if args is None else args)
-        self._given = args
-        namespace, extras = super().parse_known_args(_join_dash_values(self, args), namespace)
+    def parse_known_args(self, args: Sequence[str] | None = None,  # type: ignore[override]  # typeshed overloads it per namespace type
+                         namespace: argparse.Namespace | None = None) -> tuple[argparse.Namespace, list[str]]:
+        given = list(sys.argv[1:] if args is None else args)
+        self._given = given
+        namespace, extras = super().parse_known_args(_join_dash_values(self, given), namespace)
         if extras and not self.top_level:  # say it with this command's name, not the top level's
             self.error("unrecognized arguments: " + " ".join(extras))
         return namespace, extras
 
-    def error(self, message: str) -> None:  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         message = re.sub(r"^argument ", "", message)
         needs_value = re.fullmatch(r"(\S+): expected one argument", message)
         if needs_value:

@@ -6,14 +6,29 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from vilain_tamp.cli.arguments import (MAX_ROUNDS, add_motion_budget, count, input_file, output_dir, output_file,
-                                      path_text, positive, seconds, seed)
+from vilain_tamp.cli.arguments import (
+    MAX_ROUNDS,
+    add_motion_budget,
+    count,
+    input_file,
+    output_dir,
+    output_file,
+    path_text,
+    positive,
+    seconds,
+    seed,
+)
 from vilain_tamp.cli.model_flags import add_sampling_arguments, sampling_flags
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
-from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings
+
+if TYPE_CHECKING:
+    from vilain_tamp.pipeline.execution_loop import ExecutionRound
+    from vilain_tamp.tamp.solve import TampBudget
 
 DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 6
 
@@ -125,7 +140,7 @@ def _echo(instruction: str, limit: int = 200) -> str:
     return flat if len(flat) <= limit else f"{flat[:limit]}… ({len(instruction):,} characters)"
 
 
-def _print_attempt(attempt) -> None:
+def _print_attempt(attempt: Attempt) -> None:
     label = "initial problem" if attempt.index == 0 else f"revision {attempt.index}"
     verdict = "verified plan found" if attempt.success else "failed"
     print(f"== attempt {attempt.index + 1} ({label}): {verdict}")
@@ -136,7 +151,7 @@ def _print_attempt(attempt) -> None:
         print(text)
 
 
-def summary(record: EpisodeRecord) -> dict:
+def summary(record: EpisodeRecord) -> dict[str, Any]:
     return {
         "success": record.success,
         "plan": record.plan,
@@ -195,7 +210,7 @@ def run_run(args: argparse.Namespace) -> int:
     return code
 
 
-def add_pose_arguments(parser) -> None:
+def add_pose_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
     """--poses and --box-noise (run and eval)."""
     parser.add_argument("--poses", choices=("truth", "perceived"), default="truth",
                         help="what TAMP plans on: the scene's true poses (default), or positions perceived from "
@@ -205,7 +220,7 @@ def add_pose_arguments(parser) -> None:
                              "image units, seeded by --seed)")
 
 
-def _budget(args: argparse.Namespace):
+def _budget(args: argparse.Namespace) -> TampBudget:
     """The TAMP budget of the command's flags (the planner is imported only when an episode runs)."""
     from vilain_tamp.tamp.solve import TampBudget
 
@@ -213,7 +228,7 @@ def _budget(args: argparse.Namespace):
 
 
 def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettings,
-                             record: EpisodeRecord, shown: str):
+                             record: EpisodeRecord, shown: str) -> list[ExecutionRound] | None:
     """Execute the verified plan; when adaptive execution finds no motion plan from the observed
     world, plan again on that world (paper V-D: back to the corrective loop, within N_CP) and
     execute the new plan. Returns the execution rounds (None when the plan could not be realised)."""
@@ -221,7 +236,7 @@ def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settin
     from vilain_tamp.pipeline.execute_episode import PlanNotRealised
     from vilain_tamp.pipeline.execution_loop import execute_with_correction, rounds_document
 
-    def show(done) -> None:
+    def show(done: ExecutionRound) -> None:
         if args.json:
             return
         print_execution(done.execution, shown)
@@ -244,7 +259,8 @@ def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settin
     return rounds
 
 
-def _json_summary(args: argparse.Namespace, record: EpisodeRecord, rounds) -> dict:
+def _json_summary(args: argparse.Namespace, record: EpisodeRecord,
+                  rounds: list[ExecutionRound] | None) -> dict[str, Any]:
     """What `run --json` prints: the episode summary, and with --execute its "execution", the
     document DIR/execution.json holds (null when nothing was executed)."""
     data = summary(record)

@@ -7,13 +7,23 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from vilain_tamp.cli.arguments import (MAX_ROUNDS, MAX_SEED, add_motion_budget, count, counts, input_file, output_dir,
-                                      path_text, seed)
+from vilain_tamp.cli.arguments import (
+    MAX_ROUNDS,
+    MAX_SEED,
+    add_motion_budget,
+    count,
+    counts,
+    input_file,
+    output_dir,
+    path_text,
+    seed,
+)
 from vilain_tamp.cli.episode_commands import add_model_arguments, add_pose_arguments, method_settings
 from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:
-    from vilain_tamp.evaluation import SweepGrid
+    from vilain_tamp.evaluation.execution_sweep import ExecutionSweep
+    from vilain_tamp.evaluation.grid import SweepGrid
 
 MAX_LISTED = 10  # failures and skipped lines printed one per line, then a count
 MAX_SAMPLES = 10_000
@@ -102,7 +112,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _grid(args: argparse.Namespace) -> "SweepGrid":
     from vilain_tamp.api.sweeps import sweep_methods, sweep_tasks
-    from vilain_tamp.evaluation import SweepGrid, split_runnable
+    from vilain_tamp.evaluation.availability import split_runnable
+    from vilain_tamp.evaluation.grid import SweepGrid
 
     tasks, benchmark = sweep_tasks(args.tasks, args.benchmark)
     pairs = sweep_methods(args.methods, args.interpreter)
@@ -139,7 +150,7 @@ def _studied(args: argparse.Namespace, candidates: list) -> list:
     return [replace(s, limits_dir=str(Path(args.out) / ".limits")) for s in variants]
 
 
-def _execution(args: argparse.Namespace):
+def _execution(args: argparse.Namespace) -> ExecutionSweep | None:
     """The executions after each verified plan (None without --execute); bad flags are InputErrors."""
     from vilain_tamp.evaluation.execution_sweep import ExecutionSweep, parse_disturb_sweep, parse_modes
 
@@ -158,7 +169,7 @@ def _print_listed(messages: list[str], what: str) -> None:
 
 
 def _rebuild(out: Path, benchmark: str | None) -> None:
-    from vilain_tamp.evaluation import rebuild
+    from vilain_tamp.evaluation.outputs import rebuild
     from vilain_tamp.evaluation.labels import cp_label, task_label
 
     outputs = rebuild(out, benchmark=benchmark)
@@ -175,18 +186,21 @@ def _rebuild(out: Path, benchmark: str | None) -> None:
                     f"{paraphrased['wrong']} misread)" if paraphrased else "")
             print(f"instructions {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} ICL={row.icl}  "
                   f"{read['right']} read right, {read['refused']} refused, {read['wrong']} misread{also}")
-    for row in outputs.summary.execution:
-        if row.task == "overall":
-            recovered = f"  recovered {row.recovered}/{row.open_loop_failures}" if row.recovered is not None else ""
-            print(f"execution {row.mode:9s} {cp_label(row.max_cp):10s} {row.disturb:18s} executed {row.executed}/{row.n}"
-                  f"  success {100 * row.success_rate:5.1f}%  replans {row.replans_mean:.2f}  "
-                  f"{row.wall_time_mean_s:.1f} s wall ({row.sim_time_mean_s:.1f} s simulated){recovered}")
-    if any(row.label != "feasible" for row in outputs.summary.labels):  # a set with more than feasible problems
-        for row in outputs.summary.labels:
-            false_plans = f", {row.false_plans} false plans" if row.label == "infeasible" else ""
-            print(f"label {row.label:16s} {row.method:12s} {row.interpreter:7s} {cp_label(row.max_cp):10s} "
-                  f"ICL={row.icl}  n={row.n:<4d} correct {100 * row.correct_rate:5.1f}%{false_plans}"
-                  + (f"  ({row.model})" if row.model else ""))
+    for executed in outputs.summary.execution:
+        if executed.task == "overall":
+            recovered = (f"  recovered {executed.recovered}/{executed.open_loop_failures}"
+                         if executed.recovered is not None else "")
+            print(f"execution {executed.mode:9s} {cp_label(executed.max_cp):10s} {executed.disturb:18s} "
+                  f"executed {executed.executed}/{executed.n}"
+                  f"  success {100 * executed.success_rate:5.1f}%  replans {executed.replans_mean:.2f}  "
+                  f"{executed.wall_time_mean_s:.1f} s wall ({executed.sim_time_mean_s:.1f} s simulated){recovered}")
+    if any(labelled.label != "feasible" for labelled in outputs.summary.labels):  # more than feasible problems
+        for labelled in outputs.summary.labels:
+            false_plans = f", {labelled.false_plans} false plans" if labelled.label == "infeasible" else ""
+            print(f"label {labelled.label:16s} {labelled.method:12s} {labelled.interpreter:7s} "
+                  f"{cp_label(labelled.max_cp):10s} "
+                  f"ICL={labelled.icl}  n={labelled.n:<4d} correct {100 * labelled.correct_rate:5.1f}%{false_plans}"
+                  + (f"  ({labelled.model})" if labelled.model else ""))
     errors = sum(row.errors for row in outputs.summary.overall_rows())
     if errors:
         print(f"note: {errors} episodes ended early with an input or model error; they count as failures "
@@ -222,7 +236,8 @@ def run_eval(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace, out: Path) -> int:
-    from vilain_tamp.evaluation import default_workers, expand
+    from vilain_tamp.evaluation.grid import expand
+    from vilain_tamp.evaluation.runner import default_workers
     from vilain_tamp.evaluation.results_file import SweepLock
 
     if args.backend == "ray":  # before anything is written
@@ -262,7 +277,7 @@ def _pin_poses(args: argparse.Namespace, out: Path) -> None:
 
 
 def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:
-    from vilain_tamp.evaluation import run_sweep
+    from vilain_tamp.evaluation.runner import run_sweep
     from vilain_tamp.evaluation.results_file import TORN_SUFFIX
 
     try:

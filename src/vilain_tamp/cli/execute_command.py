@@ -16,10 +16,15 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from vilain_tamp.cli.arguments import count, output_file, path_text, positive, seed
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.execute_episode import PlanNotRealised, execute_episode
+
+if TYPE_CHECKING:
+    from vilain_tamp.execution.records import ExecutionRecord
+    from vilain_tamp.pipeline.episode import EpisodeRecord
 
 DISTURB_HELP = ("seeded disturbances, KIND=VALUE,...: pose_noise=M (m, sd of each food's start offset), "
                 "obs_noise=M (m, sd of depth noise), slice_shift=M or slice-displacement=M (m the slicing skill pushes "
@@ -55,7 +60,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _read_record(episode: str):
+def _read_record(episode: str) -> tuple[EpisodeRecord, Path]:
     from vilain_tamp.pipeline.episode import EpisodeRecord
 
     path = Path(episode)
@@ -68,7 +73,7 @@ def _read_record(episode: str):
         raise InputError(f"{path}: not an episode record ({error})") from None
 
 
-def _plan(args: argparse.Namespace):
+def _plan(args: argparse.Namespace) -> tuple[EpisodeRecord | None, Path | None, str]:
     """(episode record or None, where its record file is, where it came from) -- or an InputError."""
     if args.episode:
         if args.task or args.problem is not None:
@@ -80,7 +85,8 @@ def _plan(args: argparse.Namespace):
     from vilain_tamp.api import run_episode
 
     record = run_episode(task=args.task, number=args.problem, benchmark=args.benchmark, max_cp=3, seed=args.seed)
-    return record if record.success else None, None, record.scene_source
+    source = record.scene_source or f"{args.task}/{args.problem}"  # a benchmark episode always names its source
+    return record if record.success else None, None, source
 
 
 def run(args: argparse.Namespace) -> int:
@@ -113,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
     return 0 if record.success else 1
 
 
-def print_execution(record, source: str) -> None:
+def print_execution(record: ExecutionRecord, source: str) -> None:
     """The execution record in a few lines (what `execute` prints)."""
     print(f"{source}: executed in physics ({'adaptive' if record.adaptive else 'as verified, no replanning'})")
     for line in record.segments:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Mapping
 
 from vilain_tamp.cli.arguments import MAX_ROUNDS, count, path_text
 
@@ -97,7 +97,7 @@ def run_show(args: argparse.Namespace) -> int:
 
 def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt]:
     """The prompts of one estimator, rendered by the estimator itself from the ground-truth stand-ins."""
-    from vilain_tamp.contract.feedback import Feedback
+    from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
     from vilain_tamp.interpreter.answer_pddl import init_text
     from vilain_tamp.interpreter.base import History, Observation
     from vilain_tamp.interpreter.baseline import BaselinePlanner
@@ -119,7 +119,7 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
     boxes_note = ("the object estimator's answer is replaced by the ground-truth objects of the problem, with the "
                   "boxes of its boxes.json for the detected ones")
     instruction = problem.instruction
-    feedback = Feedback("motion", "motion_failure", "", "", FEEDBACK_STAND_IN)
+    feedback = Feedback(FeedbackSource.MOTION, FeedbackKind.MOTION_FAILURE, "", "", FEEDBACK_STAND_IN)
 
     def shown(estimator: str, purpose: str, templates: tuple[str, ...], system: str, user: str, image: bool,
               stand_in: str = "") -> ShownPrompt:
@@ -157,16 +157,20 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
     ]
 
 
-def _boxes(problem: BenchmarkProblem) -> dict[str, tuple[float, ...]]:
+def _boxes(problem: BenchmarkProblem) -> dict[str, tuple[float, float, float, float]]:
     try:
         entries = json.loads(problem.boxes_path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         return {}
-    return {str(name): tuple(float(v) for v in box) for name, box in entries}
+    boxes = {}
+    for name, box in entries:
+        x0, y0, x1, y1 = (float(v) for v in box)
+        boxes[str(name)] = (x0, y0, x1, y1)
+    return boxes
 
 
-def _ground_truth_objects(estimator: ObjectEstimator, objects: dict[str, str],
-                          boxes: dict[str, tuple[float, ...]]) -> ObjectEstimate:
+def _ground_truth_objects(estimator: ObjectEstimator, objects: Mapping[str, str],
+                          boxes: Mapping[str, tuple[float, float, float, float]]) -> ObjectEstimate:
     """What the object estimator would answer if it were right: the fixed objects without boxes,
     the others with their ground-truth boxes and their label (`plate2` is a `plate`)."""
     import re
@@ -178,5 +182,5 @@ def _ground_truth_objects(estimator: ObjectEstimator, objects: dict[str, str],
     for name, kind in objects.items():
         box = None if kind == ROBOT_TYPE or name in fixed else boxes.get(name)
         label = re.sub(r"_?\d+\Z", "", name) if box is not None else name
-        found.append(SceneObject(name, label, kind, box))  # type: ignore[arg-type]
+        found.append(SceneObject(name, label, kind, box))
     return ObjectEstimate(with_places(found), ["ground-truth objects stand in for the object estimator's answer"])

@@ -18,8 +18,15 @@ from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.examples import example_problem_path, list_example_problems
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, read_limited
 from vilain_tamp.symbolic.issues import render_issues
-from vilain_tamp.symbolic.planner import (DEFAULT_MEMORY_LIMIT_MB, DEFAULT_SEARCH, DEFAULT_TIME_LIMIT_S, OPTIMAL_SEARCH,
-                                         OPTIMAL_UP_TO_GOALS, SATISFICING_SEARCH, plan)
+from vilain_tamp.symbolic.planner import (
+    DEFAULT_MEMORY_LIMIT_MB,
+    DEFAULT_SEARCH,
+    DEFAULT_TIME_LIMIT_S,
+    OPTIMAL_SEARCH,
+    OPTIMAL_UP_TO_GOALS,
+    SATISFICING_SEARCH,
+    plan,
+)
 from vilain_tamp.symbolic.validate import validate_problem
 
 PROBLEM_HELP = "a PDDL problem file, '-' for standard input, or the name of a built-in example problem ({})"
