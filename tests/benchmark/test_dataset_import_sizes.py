@@ -64,7 +64,7 @@ def test_sizes_come_back_from_the_rendered_camera_image():
     from vilain_tamp.world.state import initial_state
 
     scene = scene_dict("sizes", "", PLATES, [])
-    for name, food, factor, on, xy, yaw in FOODS_SHOWN:
+    for _name, food, factor, on, xy, yaw in FOODS_SHOWN:
         entry = food_item(food, on, xy, yaw, tuple(v * factor for v in FOODS[food][1]))
         entry["pose"]["xyz"][2] = round(surface_of(on) + entry["size"][2] / 2 + 0.0005, 4)
         scene["items"].insert(0, entry)

@@ -94,9 +94,9 @@ def test_a_cannot_reach_fact_a_verified_plan_uses_is_found_and_dropped() -> None
 
 def test_a_verdict_the_wall_clock_decided_says_so() -> None:
     from vilain_tamp.benchmark.generate_label import _why
+    from vilain_tamp.contract.stats import Stats
     from vilain_tamp.symbolic import fd_exit_codes as fd
     from vilain_tamp.symbolic.planner import PlannerResult
-    from vilain_tamp.contract.stats import Stats
     from vilain_tamp.tamp.solve import TampResult
     from vilain_tamp.tamp.task_feedback import task_planner_feedback
 

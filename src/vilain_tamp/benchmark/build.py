@@ -15,14 +15,15 @@ from pathlib import Path
 from vilain_tamp.benchmark.catalogue import scene_dict
 from vilain_tamp.benchmark.dataset import benchmark_dir
 from vilain_tamp.benchmark.spec import ProblemSpec, all_specs
-from vilain_tamp.symbolic.domain import load_domain
-from vilain_tamp.symbolic.logic import Atom, Literal
-from vilain_tamp.symbolic.problem import Problem, write_problem
-from vilain_tamp.tamp.grounding import ground_truth_problem
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.failures import FailureKind
+from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.interpreter.base import Observation, Proposal
 from vilain_tamp.interpreter.corrective import Policy, corrective_loop
 from vilain_tamp.interpreter.rules import RulesInterpreter
+from vilain_tamp.symbolic.domain import Domain, load_domain
+from vilain_tamp.symbolic.logic import Atom, Literal
+from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.tamp.grounding import ground_truth_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene, dumps, parse
 
@@ -50,7 +51,7 @@ def ground_truth(spec: ProblemSpec, scene: Scene, robots: tuple[str, ...] | None
 
 
 def _motion_feedback(feedback: Feedback) -> bool:
-    return feedback.source == "motion"
+    return feedback.source == FeedbackSource.MOTION
 
 
 #: a ground truth is corrected for what the motion level refuses, and only for that; every
@@ -59,8 +60,8 @@ GROUND_TRUTH = Policy("ground_truth", reuse_results=False, max_returns=None, sam
                       revises=_motion_feedback)
 
 
-def verify(domain, problem: Problem, scene: Scene, instruction: str, max_cp: int = 3,
-           budget: TampBudget | None = None) -> tuple[TampResult, list[str]]:
+def verify(domain: Domain, problem: Problem, scene: Scene, instruction: str, max_cp: int = 3,
+           budget: TampBudget | None = None) -> tuple[TampResult, list[FailureKind | FeedbackKind]]:
     """Is there a verified plan for the problem as posed? TAMP on the ground truth, then, if the
     motion level refuses it, up to `max_cp` corrections by the rules reviser, in the corrective
     loop under the `GROUND_TRUTH` policy (a problem whose ground truth needs a correction is a

@@ -152,7 +152,7 @@ class BenchmarkProblem:
         return parsed.problem
 
     def episode_spec(self, instruction: str | None = None, *, paraphrase: int | None = None,
-                     robots: Sequence[str] | None = None, domain=None) -> EpisodeSpec:
+                     robots: Sequence[str] | None = None, domain: Domain | None = None) -> EpisodeSpec:
         """The inputs of an episode on this problem: its scene, its ground truth (to judge by), its
         arms unless `robots` names others, and its instruction, or `instruction`, or its
         `paraphrase`-th paraphrase (from 1; InputError when it has no such paraphrase)."""
@@ -231,13 +231,14 @@ _FILE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}$")
 def _own_file(value: object, path: Path, key: str) -> str:
     """A file of the problem's folder named in instruction.json: a relative path, no '..', existing."""
     parts = value.split("/") if isinstance(value, str) else []
-    if not parts or len(parts) > 2 or not all(_FILE_NAME.match(p) and p.strip(".") for p in parts):
+    if not isinstance(value, str) or not parts or len(parts) > 2 or not all(
+            _FILE_NAME.match(p) and p.strip(".") for p in parts):
         raise InputError(f"'{key}' must name a file of the problem's folder (such as observation.png or "
                          f"recorded_failures/01.pddl), got {value!r}", where=str(path))
-    target = path.parent / value  # type: ignore[operator]
+    target = path.parent / value
     if target.is_symlink() or not target.is_file():
         raise InputError(f"'{key}' names {value}, which is not a file in {path.parent}", where=str(path))
-    return value  # type: ignore[return-value]
+    return value
 
 
 def _failures(value: object, path: Path) -> tuple[RecordedFailure, ...]:

@@ -14,12 +14,15 @@ no verified plan, with b_bot, as the benchmark's builder chooses its arm (`label
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Sequence
 
 from vilain_tamp.benchmark.build import ground_truth, verify
 from vilain_tamp.benchmark.dataset import LABELS  # noqa: F401  (the labels this module gives)
 from vilain_tamp.benchmark.spec import ProblemSpec
 from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT
-from vilain_tamp.symbolic.plans import validate_plan
+from vilain_tamp.contract.feedback import FeedbackSource
+from vilain_tamp.symbolic.domain import Domain
+from vilain_tamp.symbolic.plans import PlanStep, validate_plan
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene import Scene
@@ -87,7 +90,7 @@ def _clock_note(result: TampResult) -> str:
     return ""
 
 
-def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, instruction: str,
+def label_problem(domain: Domain, problem: Problem, scene: Scene, budget: TampBudget, instruction: str,
                   max_cp: int = MAX_CP) -> Label:
     """Plan the ground truth (correcting it with the rules reviser when the motion level refuses
     it), then its CanNotReach-free variant; see the module docstring for the labels."""
@@ -95,7 +98,7 @@ def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, in
     if not result.success:
         after = f"after correcting {', '.join(corrections)}: " if corrections else ""
         blocked = sorted(str(a) for a in problem.init if a.predicate == "CanNotReach" and a.args[1] != "knife")
-        hint = f" (given {', '.join(blocked)})" if blocked and result.feedback and result.feedback.source != "motion" else ""
+        hint = f" (given {', '.join(blocked)})" if blocked and result.feedback and result.feedback.source != FeedbackSource.MOTION else ""
         return Label("infeasible", after + _why(result) + hint, tuple(corrections))
     plan = tuple(str(step) for step in result.plan)
     if corrections:
@@ -105,7 +108,7 @@ def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, in
     if bare.init == problem.init:
         return Label("feasible", "TAMP solves the ground truth (it has no CanNotReach facts)", plan=plan)
     stripped = solve(domain, write_problem(bare), scene, budget)
-    if not stripped.success and stripped.feedback is not None and stripped.feedback.source == "motion":
+    if not stripped.success and stripped.feedback is not None and stripped.feedback.source == FeedbackSource.MOTION:
         first = _why(stripped)
         return Label("needs_correction", "without its CanNotReach facts the ground truth fails first at the motion "
                      f"level ({stripped.feedback.reason or stripped.feedback.kind})", without_cannot_reach=first, plan=plan)
@@ -114,7 +117,7 @@ def label_problem(domain, problem: Problem, scene: Scene, budget: TampBudget, in
                  contradicted=contradicted)
 
 
-def contradicted_facts(domain, problem: Problem, steps) -> tuple[str, ...]:
+def contradicted_facts(domain: Domain, problem: Problem, steps: Sequence[PlanStep]) -> tuple[str, ...]:
     """The CanNotReach facts of `problem` that `steps`, a plan verified without them, uses anyway.
 
     Why: a trap's CanNotReach fact is the generator's guess of what the geometry forbids (the arm
@@ -145,12 +148,12 @@ def without_facts(problem: Problem, facts: tuple[str, ...]) -> Problem:
 SINGLE_ARMS = (("a_bot",), ("b_bot",))
 
 
-def label_spec(domain, spec: ProblemSpec, scene: Scene, budget: TampBudget,
+def label_spec(domain: Domain, spec: ProblemSpec, scene: Scene, budget: TampBudget,
                max_cp: int = MAX_CP) -> tuple[Problem, tuple[str, ...] | None, Label]:
     """The ground truth of a spec, the arms it allows (None: both) and its label. A single-arm spec
     takes the first arm with a verified plan; with none, a_bot's problem and every arm's reason."""
     candidates = SINGLE_ARMS if spec.robots == ("?",) else (spec.robots,)
-    tried = []
+    tried: list[tuple[Problem, tuple[str, ...] | None, Label]] = []
     for robots in candidates:
         problem = ground_truth(spec, scene, robots)
         label = label_problem(domain, problem, scene, budget, spec.instructions[0], max_cp)
@@ -158,7 +161,7 @@ def label_spec(domain, spec: ProblemSpec, scene: Scene, budget: TampBudget,
             return without_facts(problem, label.contradicted), robots, label
         tried.append((problem, robots, label))
     problem, robots, label = tried[0]
-    if len(tried) > 1:
-        reason = "; ".join(f"[{r[0]} only] {lab.reason}" for _, r, lab in tried)
+    if len(tried) > 1:  # each of SINGLE_ARMS was tried, in its order
+        reason = "; ".join(f"[{arm} only] {lab.reason}" for (_, _, lab), (arm,) in zip(tried, SINGLE_ARMS))
         label = Label("infeasible", reason, label.corrections)
     return problem, robots, label

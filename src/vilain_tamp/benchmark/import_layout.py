@@ -181,15 +181,15 @@ def _task_folder(layout: Layout, folder: Path, task: str) -> None:
             found[problem_set.name][n] = rel
     failures = found.pop(FAILURES, {})
     paired: set[int] = set()
-    for problem_set, files in found.items():
+    for set_name, files in found.items():
         for n, rel in sorted(files.items()):
             stem = Path(rel).stem
             observation = next((o for o in (_side_file(root, folder, "observations", stem + s) for s in _IMAGE_SUFFIXES) if o), None)
             # a failure file is the wrong interpretation of the success problem of its number (else of problems/)
-            mine = n in failures and (problem_set == "success_problems" or n not in found.get("success_problems", {}))
+            mine = n in failures and (set_name == "success_problems" or n not in found.get("success_problems", {}))
             paired |= {n} if mine else set()
             layout.problems.append(SourceProblem(
-                task, name, problem_set, n, rel,
+                task, name, set_name, n, rel,
                 instruction=_side_file(root, folder, "instructions", f"{stem}.txt"),
                 bboxes=_side_file(root, folder, "bboxes", f"{stem}.json"), fixed_objects=fixed,
                 observation=observation, description=_side_file(root, folder, "descriptions", f"{stem}.txt"),

@@ -274,16 +274,17 @@ def build_scene(translation: Translation, boxes: dict[str, Box], name: str, fact
     items: list[tuple[str, str, tuple[float, float], float, tuple[float, float, float]]] = []
     for item, where in foods:
         factor = (factors or {}).get(item, 1.0)
-        size = tuple(round(v * factor, 4) for v in FOODS[catalogue_food(item) or item][1])
+        sx, sy, sz = (round(v * factor, 4) for v in FOODS[catalogue_food(item) or item][1])
+        size = (sx, sy, sz)
         support = empty.location(where)
         others = [location_prism(loc) for loc in empty.locations if loc.name != where]
         room = _Room(support, placed, others + [fixture_prism(f) for f in empty.fixtures])
-        x, y, yaw, change, problem = _place(file, item, size, room, boxes, (seen or {}).get(item))  # type: ignore[arg-type]
+        x, y, yaw, change, problem = _place(file, item, size, room, boxes, (seen or {}).get(item))
         if change is None:
             issues.append(ImportIssue(file, "no_layout", problem))
             continue
         changes.append(change)
-        items.append((item, where, (x, y), yaw, size))  # type: ignore[arg-type]
+        items.append((item, where, (x, y), yaw, size))
     if issues:
         raise SceneRefused(issues)
     said = ", ".join(f"{item} on the {where}" for item, where, _, _, _ in items)

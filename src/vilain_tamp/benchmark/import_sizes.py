@@ -360,7 +360,8 @@ def estimate_food(fit: CameraFit, name: str, food: str, location: str, box: Box)
         note, applied = f"its shape does not explain its box ({residual_px:.0f} px off): the catalogue's size is kept", False
     elif not all(used):
         note = "its box is cut off by the photo's border"
-    return SizeEstimate(name, tuple(int(round(v)) for v in observed), measure, catalogue * factor, catalogue,
+    left, top, right, bottom = (int(round(v)) for v in observed)
+    return SizeEstimate(name, (left, top, right, bottom), measure, catalogue * factor, catalogue,
                         camera.focal / depth if depth > 0 else 0.0, fit.references, residual_px, applied, note,
                         (float(p[0]), float(p[1])), _folded(p[3]) if turns else 0.0)
 

@@ -212,14 +212,16 @@ def _sizes(source: SourceProblem, translation: Translation, boxes: dict[str, Box
 
 def _seen(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Translation) -> dict[str, tuple[float, float, float]]:
     """Where each food stands relative to its location's centre, and its yaw, as the fitted camera sees it."""
+    if camera is None:
+        return {}
     where = food_locations(translation)
     out = {}
-    for estimate in sizes if camera else ():
+    for estimate in sizes:
         location = where[estimate.food]
         diameter = LOCATION_SIZES[location_kind(location)][0] if location not in _FIXED else None
-        offset = camera.offset(estimate, location, diameter)  # type: ignore[union-attr]
+        offset = camera.offset(estimate, location, diameter)
         if offset is not None:
-            out[estimate.food] = (*offset, estimate.yaw)
+            out[estimate.food] = (offset[0], offset[1], estimate.yaw)
     return out
 
 
