@@ -61,7 +61,7 @@ def test_feedback_is_frozen_and_its_reason_a_failure_kind():
     feedback = Feedback("execution", "execution_failure", "", "", "m", reason="replan_failed")
     assert feedback.reason is FailureKind.REPLAN_FAILED
     with pytest.raises(dataclasses.FrozenInstanceError):
-        feedback.message = "changed"  # type: ignore[misc]
+        feedback.message = "changed"  # type: ignore[misc]  # the test: a frozen record refuses the write
     with pytest.raises(ValueError, match="replan_fail"):
         Feedback("execution", "execution_failure", "", "", "m", reason="replan_fail")
     assert Phase.APPROACH.half is Phase.GRASP and Phase.RELEASE.half is Phase.PLACE and Phase.HOME.half is None

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 from tests.evaluation.conftest import line, write_lines
-
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.evaluation.reading_report import reading_section
 from vilain_tamp.evaluation.results_file import read_results

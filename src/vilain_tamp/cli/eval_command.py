@@ -169,8 +169,8 @@ def _print_listed(messages: list[str], what: str) -> None:
 
 
 def _rebuild(out: Path, benchmark: str | None) -> None:
-    from vilain_tamp.evaluation.outputs import rebuild
     from vilain_tamp.evaluation.labels import cp_label, task_label
+    from vilain_tamp.evaluation.outputs import rebuild
 
     outputs = rebuild(out, benchmark=benchmark)
     _print_listed([s.message(out / "results.jsonl") for s in outputs.skipped], "unreadable lines skipped")
@@ -237,8 +237,8 @@ def run_eval(args: argparse.Namespace) -> int:
 
 def _eval(args: argparse.Namespace, out: Path) -> int:
     from vilain_tamp.evaluation.grid import expand
-    from vilain_tamp.evaluation.runner import default_workers
     from vilain_tamp.evaluation.results_file import SweepLock
+    from vilain_tamp.evaluation.runner import default_workers
 
     if args.backend == "ray":  # before anything is written
         from vilain_tamp.evaluation.ray_backend import check_address, require_ray
@@ -277,8 +277,8 @@ def _pin_poses(args: argparse.Namespace, out: Path) -> None:
 
 
 def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:
-    from vilain_tamp.evaluation.runner import run_sweep
     from vilain_tamp.evaluation.results_file import TORN_SUFFIX
+    from vilain_tamp.evaluation.runner import run_sweep
 
     try:
         outcome = run_sweep(jobs, out, workers=workers, resume=args.resume, show_progress=not args.no_progress,

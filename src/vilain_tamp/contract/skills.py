@@ -90,9 +90,9 @@ class SkillDeclaration:
                 if index not in arguments:
                     raise ValueError(f"skill {self.action!r}: implicated index {index} is not one of its arguments "
                                      f"1..{len(arguments)} after the robot")
-        for name, index in (("grasps", self.grasps), ("cut_on", self.cut_on), *(("cuts", i) for i in self.cuts or ())):
-            if index is not None and index not in arguments:
-                raise ValueError(f"skill {self.action!r}: {name} index {index} is not one of its arguments 1..{len(arguments)}")
+        for name, named in (("grasps", self.grasps), ("cut_on", self.cut_on), *(("cuts", i) for i in self.cuts or ())):
+            if named is not None and named not in arguments:
+                raise ValueError(f"skill {self.action!r}: {name} index {named} is not one of its arguments 1..{len(arguments)}")
 
     def sentence(self, args: tuple[str, ...]) -> str | None:
         """`phrase` filled with the step's arguments, or None if the step has too few of them."""

@@ -69,6 +69,8 @@ def run_job(job: EpisodeJob) -> JobOutcome:
             record = unread_instruction(job.settings, spec, job.key.max_cp, job.seed, error)
         if job.execution is None:
             return JobOutcome(job.key, record.to_dict(), solution=record.solution)
+        if spec.ground_truth is None:  # a benchmark problem always has one: this is a bug, reported as one
+            raise RuntimeError(f"{job.key.slug()}: the benchmark problem has no ground truth to execute towards")
         solution = record.solution if record.plan_found else None
         runs, full = execute_verified(job.execution, solution, spec.scene, tuple(spec.ground_truth.goal), job.seed,
                                       cache)

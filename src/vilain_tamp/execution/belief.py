@@ -15,7 +15,7 @@ judging the goal on the physical end state.
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from typing import Callable, Mapping
 
 import numpy as np
 
@@ -95,7 +95,8 @@ def _regrasp(state: WorldState, name: str, robot: str, world_pose: np.ndarray) -
     return state.attach(name, robot)
 
 
-def _build(expected: WorldState, sim: Simulator, poses: Mapping[str, np.ndarray], support_of) -> WorldState:
+def _build(expected: WorldState, sim: Simulator, poses: Mapping[str, np.ndarray],
+           support_of: Callable[[str, np.ndarray], str | None]) -> WorldState:
     state = expected
     for robot in sim.robots:
         state = state.with_joints(robot, sim.joints(robot))

@@ -85,6 +85,8 @@ def parse_disturbances(text: str | None) -> Disturbances:
     out = Disturbances()
     if not text or not text.strip() or text.strip().lower() == "none":  # "none": what `Disturbances.text` writes
         return out
+    numbers: dict[str, float] = {}  # kind -> its size, the last one given
+    names: dict[str, str] = {}  # move_object, move_to -> the name given
     for part in text.split(","):
         part = part.strip()
         if not part:
@@ -101,7 +103,7 @@ def parse_disturbances(text: str | None) -> Disturbances:
             low, high = _FLOATS[key]
             if not (low <= number <= high) or math.isnan(number):
                 raise InputError(f"{key} must be between {low} and {high}, got {value}", where="--disturb")
-            out = replace(out, **{key: number})
+            numbers[key] = number
         elif key == "move_at":
             if not value.isdigit() or int(value) < 1:
                 raise InputError(f"move_at must be a plan step number from 1, got {value!r}", where="--disturb")
@@ -109,11 +111,15 @@ def parse_disturbances(text: str | None) -> Disturbances:
         elif key in ("move_object", "move_to"):
             if not value.replace("_", "").isalnum():
                 raise InputError(f"{key} must name a scene object, got {value!r}", where="--disturb")
-            out = replace(out, **{key: value.lower()})
+            names[key] = value.lower()
         else:
             known = ", ".join(list(_FLOATS) + ["move_at", "move_object", "move_to"])
             raise InputError(f"unknown disturbance {key!r} (known: {known})", where="--disturb")
-    return out
+    return replace(out, pose_noise=numbers.get("pose_noise", out.pose_noise),
+                   obs_noise=numbers.get("obs_noise", out.obs_noise),
+                   slice_shift=numbers.get("slice_shift", out.slice_shift),
+                   grasp_slip=numbers.get("grasp_slip", out.grasp_slip), move=numbers.get("move", out.move),
+                   move_object=names.get("move_object", out.move_object), move_to=names.get("move_to", out.move_to))
 
 
 def canonical_kind(name: str) -> str:

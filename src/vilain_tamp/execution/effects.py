@@ -78,8 +78,8 @@ def _touch_judge(literal: Literal, state: WorldState, sim: Simulator) -> tuple[b
         return ok, f"the {food} is {'held down' if ok else 'held down by no arm'}"
     if predicate == "handempty" and len(args) == 1:
         robot = args[0]
-        touched = sorted(n for n in sim.present() if any(sim.finger_contacts(robot, n)))
-        return not touched, f"{robot}'s fingers touch " + (", ".join(touched) if touched else "nothing")
+        touching = sorted(n for n in sim.present() if any(sim.finger_contacts(robot, n)))
+        return not touching, f"{robot}'s fingers touch " + (", ".join(touching) if touching else "nothing")
     return None
 
 
@@ -118,7 +118,7 @@ def effect_violations(domain: Domain, step: PlanStep, position: int, state: Worl
 def goal_judgements(goal: Sequence[Literal], state: WorldState, sim: Simulator) -> list[dict[str, Any]]:
     """Each goal literal judged on a (physical) state: {"goal", "holds", "observed"}; literals no
     geometry can judge are listed with holds None."""
-    out = []
+    out: list[dict[str, Any]] = []
     for literal in goal:
         judged = judge(literal, state, sim)
         if judged is None:

@@ -160,7 +160,7 @@ class _Run:
         self.rec.time = {k: round(v, 4) for k, v in self.times.items()}
 
     # ------------------------------------------------------------------ pieces
-    def _physics(self, fn) -> None:
+    def _physics(self, fn: Callable[[], object]) -> None:
         began = time.perf_counter()
         fn()
         self.times["physics_s"] += time.perf_counter() - began

@@ -105,7 +105,7 @@ class PhysicsCamera(Camera):
             quality.shadowsize, quality.offsamples = saved
         self._data_writer = _DataWriter(physics.mj)
 
-    def _write(self, state, data: mujoco.MjData) -> None:  # type: ignore[override] - renders an MjData
+    def _write(self, state: mujoco.MjData, data: mujoco.MjData) -> None:  # `render` is given the simulator's MjData
         self._data_writer.write(state, data)
 
 
@@ -208,7 +208,8 @@ class Perception:
             truth = sim.object_pose(name)
             period = yaw_period(self.physics, name)
             error_yaw = None if period is None else abs(_wrap(yaw - yaw_of(truth), period))
-            record.estimates[name] = ObjectEstimate(name, count, tuple(float(v) for v in xyz), float(yaw), rms,
+            x, y, z = (float(v) for v in xyz)
+            record.estimates[name] = ObjectEstimate(name, count, (x, y, z), float(yaw), rms,
                                                     float(np.linalg.norm(xyz - truth[:3, 3])), error_yaw)
         record.wall_s = time.perf_counter() - began
         return record
@@ -230,11 +231,13 @@ class Perception:
         for yaw in (base_yaw, base_yaw + math.pi / 2, pca):
             starts.append((pushed, yaw))
         fit_yaw = yaw_period(self.physics, name) is not None
-        best = None
+        best: tuple[np.ndarray, float] | None = None
         for xyz0, yaw0 in starts:
             theta, cost = _gauss_newton(shape, points, np.array([*xyz0, yaw0]), fit_yaw)
             if best is None or cost < best[1]:
                 best = (theta, cost)
+        if best is None:  # never: `starts` holds at least the three pushed starts
+            raise RuntimeError(f"no start to fit {name} from")
         theta, cost = best
         yaw = float(theta[3]) if fit_yaw else base_yaw  # a ball's yaw: whatever was believed
         return theta[:3], yaw, float(math.sqrt(cost))

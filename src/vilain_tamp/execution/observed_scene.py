@@ -38,7 +38,8 @@ def observed_scene(scene: Scene, state: WorldState) -> Scene:
             raise NoSceneForm(f"the {item.name} is in {holder}'s hand, which a scene file cannot describe")
         T = state.object_pose(item.name)
         yaw = math.atan2(float(T[1, 0]), float(T[0, 0]))
-        pose = Pose(tuple(round(float(v), 5) for v in T[:3, 3]), round(yaw, 5))  # type: ignore[arg-type]
+        x, y, z = (round(float(v), 5) for v in T[:3, 3])
+        pose = Pose((x, y, z), round(yaw, 5))
         items.append(replace(item, pose=pose, on=state.support_of(item.name) or item.on))
     try:  # the reader's checks: the observation must be a world the planner can start from
         return parse(to_dict(replace(scene, items=tuple(items))), f"{scene.name} as observed")

@@ -171,8 +171,8 @@ def build_physics_model(scene: Scene) -> PhysicsModel:
     for robot in scene.robot_names:
         arm[robot] = np.array([mj.actuator(f"{robot}_{j}_servo").id for j in rb.ARM_JOINT_NAMES])
         fingers[robot] = np.array([mj.actuator(f"{robot}_{s}_finger_servo").id for s in ("left", "right")])
-        finger_geoms[robot] = tuple(np.array(kitchen.geoms_of(rb.link_name(robot, f"{s}_inner_finger")))
-                                    for s in ("left", "right"))
+        left, right = (np.array(kitchen.geoms_of(rb.link_name(robot, f"{s}_inner_finger"))) for s in ("left", "right"))
+        finger_geoms[robot] = (left, right)
     welds = {}
     for i in range(mj.neq):
         name = mj.equality(i).name

@@ -24,6 +24,7 @@ from vilain_tamp.execution.simulator import Simulator
 from vilain_tamp.execution.timing import UR5E_LIMITS, JointLimits, time_path
 from vilain_tamp.execution.trajectory import ActionProgram, ExecStage
 from vilain_tamp.motion.skills import known_skill
+from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.world.pose import rot_z
 
 __all__ = ["ActionRun", "ActionRunner", "SKILL_SPEED", "SKILL_POSITION_TOLERANCE", "SKILL_ANGLE_TOLERANCE"]
@@ -33,7 +34,7 @@ SKILL_POSITION_TOLERANCE = 0.01  # m: how close the TCP must come to the skill's
 SKILL_ANGLE_TOLERANCE = 0.1  # rad
 
 
-def _cutting(step) -> tuple[str, str] | None:
+def _cutting(step: PlanStep) -> tuple[str, str] | None:
     """The (tool, surface) a skill cuts with and on, as its SkillSpec declares (`cuts`, `cut_on`)."""
     spec = known_skill(step.action)
     if spec is None or spec.cuts is None or spec.cut_on is None or len(step.args) <= max(spec.cuts[0], spec.cut_on):
@@ -92,15 +93,17 @@ class ActionRunner:
 
     # ------------------------------------------------------------------ stages
     def _move(self, stage: ExecStage, record: StageRecord, limits: JointLimits) -> None:
-        robot = stage.robot
+        robot = stage.arm
         q_now = self.sim.joints(robot)
         record.start_jump_rad = round(float(np.max(np.abs(q_now - stage.path[0]))), 6)
         timed = time_path([q_now, *stage.path], limits)
         record.tracking_error_rad = round(self.sim.follow(robot, timed), 6)
 
     def _skill_end(self, program: ActionProgram, stage: ExecStage) -> ExecutionFailure | None:
-        tcp = self.sim.tcp_pose(stage.robot)
+        tcp = self.sim.tcp_pose(stage.arm)
         goal = stage.end_tcp
+        if goal is None:  # `_stage` gives every skill its end pose
+            raise ValueError(f"skill stage {stage.name} has no end pose")
         distance = float(np.linalg.norm(tcp[:3, 3] - goal[:3, 3]))
         cos = (np.trace(goal[:3, :3].T @ tcp[:3, :3]) - 1.0) / 2.0
         angle = float(math.acos(min(1.0, max(-1.0, cos))))
@@ -112,8 +115,8 @@ class ActionRunner:
                                 details={"distance_m": round(distance, 5), "angle_rad": round(angle, 4)})
 
     def _gripper(self, program: ActionProgram, stage: ExecStage, record: StageRecord, out: ActionRun) -> None:
-        robot = stage.robot
         if stage.opening is not None:
+            robot = stage.arm
             opening_before = self.sim.gripper_opening(robot)
             if stage.opening > 2 * self.sim.finger_ref[robot] and robot in self.slipping:
                 self.sim.finger_friction(robot, None)

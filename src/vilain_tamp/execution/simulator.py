@@ -81,7 +81,7 @@ class Simulator:
             self.d.qpos[self._arm[r]] = self.q_ref[r]
             self.d.qpos[self._fingers[r]] = self.finger_ref[r]
         self.parked.clear()
-        for name, obj in self.kitchen.objects.items():
+        for name in self.kitchen.objects:
             if name in poses:
                 self.place(name, poses[name])
             else:

@@ -17,7 +17,7 @@ planner's own states where the segments carry them, else replayed from the event
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -41,6 +41,13 @@ class ExecStage:
     events: tuple[SceneEvent, ...] = ()
     start_tcp: np.ndarray | None = None  # "skill": object-centric start and end poses (world)
     end_tcp: np.ndarray | None = None
+
+    @property
+    def arm(self) -> str:
+        """The robot that runs the stage: a move, a skill and a gripper command each have one."""
+        if self.robot is None:
+            raise ValueError(f"{self.kind} stage {self.name} names no robot")
+        return self.robot
 
     def describe(self) -> str:
         if self.kind == "move":
@@ -67,13 +74,15 @@ class ActionProgram:
         return self.step.args[0] if self.step.args else ""
 
 
-def _stage(seg: Segment, fk) -> ExecStage | None:
+def _stage(seg: Segment, fk: Callable[[str, np.ndarray], np.ndarray]) -> ExecStage | None:
     name = seg.stage_path[-1]
     if seg.kind in ("transit", "cartesian"):
         if len(seg.waypoints) < 1 or seg.robot is None:
             return None
         return ExecStage("move", name, seg.robot, tuple(np.array(q, float) for q in seg.waypoints))
     if seg.kind == "skill":
+        if seg.robot is None:  # a segment read from a file may lack it
+            raise ValueError(f"skill segment {'/'.join(seg.stage_path)} names no robot")
         path = tuple(np.array(q, float) for q in seg.waypoints)
         return ExecStage("skill", name, seg.robot, path, start_tcp=fk(seg.robot, path[0]),
                          end_tcp=fk(seg.robot, path[-1]))
@@ -145,7 +154,8 @@ def action_programs(steps: Sequence[PlanStep], segments: Sequence[Segment], star
     programs = []
     before = start
     for index, (step, segs) in enumerate(zip(steps, grouped)):
-        end = after[index] if after[index] is not None else before
+        planned = after[index]
+        end = planned if planned is not None else before
         stages = tuple(s for s in (_stage(seg, fk) for seg in segs) if s is not None)
         programs.append(ActionProgram(first_position + index, step, stages, before, end))
         before = end

@@ -131,7 +131,7 @@ def build_timeline(model: KitchenModel, start: WorldState, plan: Sequence[PlanSt
     state = start
     for segment in segments:
         in_plan = segment.step is not None and 0 < segment.step <= len(plan)
-        index = segment.step - 1 if in_plan else max(len(actions) - 1, 0)
+        index = segment.step - 1 if segment.step is not None and in_plan else max(len(actions) - 1, 0)
         while len(actions) <= index and len(actions) < len(plan):  # an action without stages starts and ends here
             action_states.append(state)
             actions.append(ActionSpan(len(actions) + 1, str(plan[len(actions)]), len(frames), len(frames)))
