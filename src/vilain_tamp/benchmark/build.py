@@ -19,6 +19,7 @@ from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem import Problem, write_problem
 from vilain_tamp.tamp.grounding import ground_truth_problem
+from vilain_tamp.contract.failures import PLACEMENT_KINDS
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import Observation, Proposal
 from vilain_tamp.interpreter.corrective import Policy, corrective_loop
@@ -94,7 +95,7 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     else:
         report["error"] = " / ".join(errors)
         return report
-    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason != "does_not_fit" and result.feedback.kind != "unsolvable")):
+    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason not in PLACEMENT_KINDS and result.feedback.kind != "unsolvable")):
         why = "TAMP verified a plan" if result.success else f"TAMP failed for another reason ({result.feedback and result.feedback.reason})"
         report["error"] = f"posed as infeasible ({spec.infeasible}) but {why}"
         return report

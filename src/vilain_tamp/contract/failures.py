@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
-__all__ = ["FAILURE_KINDS", "STAGE_FAILURE_KINDS", "Failure", "FailureKind", "Part", "Parts", "Phase", "collision_comment",
+__all__ = ["FAILURE_KINDS", "PLACEMENT_KINDS", "STAGE_FAILURE_KINDS", "Failure", "FailureKind", "Part", "Parts", "Phase", "collision_comment",
            "wall_hit"]
 
 
@@ -35,7 +35,13 @@ class FailureKind(StrEnum):
     UNKNOWN_OBJECT = "unknown_object"  # the action names something the scene does not have
     PRECONDITION = "precondition"  # the scene contradicts what the action needs (e.g. nothing grasped)
     STATE_MISMATCH = "state_mismatch"  # the step's arguments contradict the world (`details`: object, expected, actual)
-    DOES_NOT_FIT = "does_not_fit"  # the object fits the location in no orientation, or no room is left (`details`)
+    DOES_NOT_FIT = "does_not_fit"  # (records from before physics judged placements) the outline fits nowhere
+    # -- a place or serving judged in physics (motion/placement.py): where the released object ends
+    SLIDES_OFF = "slides_off"  # it slides or tips off the location's edge onto the table
+    RESTS_ON_RIM = "rests_on_rim"  # it rests on the rim (the top of the walls) of a bowl or tray
+    FALLS_OUT = "falls_out"  # it falls out of a bowl or tray onto the table
+    NOT_AT_REST = "not_at_rest"  # it does not come to rest on the location within the settle time
+    NO_ROOM = "no_room"  # with what stands there already, it (or one of those) ends on the table
     VALIDATION = "validation"  # the dense replay of a finished solution found a violation (a planner bug)
     BUDGET = "budget"  # time or attempt budget ran out
     # -- the reasons of feedback that no stage records
@@ -49,6 +55,11 @@ class FailureKind(StrEnum):
 
 #: The kinds' values, in declaration order (for schemas and documentation).
 FAILURE_KINDS: tuple[str, ...] = tuple(kind.value for kind in FailureKind)
+#: The kinds of "the released object does not come to rest there": physics' causes, and the
+#: outline rule's `does_not_fit` of older records.
+PLACEMENT_KINDS: frozenset[FailureKind] = frozenset({
+    FailureKind.DOES_NOT_FIT, FailureKind.SLIDES_OFF, FailureKind.RESTS_ON_RIM, FailureKind.FALLS_OUT,
+    FailureKind.NOT_AT_REST, FailureKind.NO_ROOM})
 #: The kinds a motion stage records (the others are reasons of feedback from other layers).
 STAGE_FAILURE_KINDS: tuple[str, ...] = FAILURE_KINDS[:FAILURE_KINDS.index(FailureKind.BUDGET) + 1]
 

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from vilain_tamp.world import robots as rb
+from vilain_tamp.world.materials import DENSITY, FRICTION, TIMESTEP, make_physical
 from vilain_tamp.world.model import KitchenModel, MovableObject, compose_spec, slices_name, slices_shape, slices_size
 from vilain_tamp.world.model_geoms import lighter
 from vilain_tamp.world.scene import Scene
@@ -61,11 +62,7 @@ FINGER_KP = 1500.0  # N/m per finger
 FINGER_KV = 15.0  # N s/m
 #: force limit per finger (N): a Robotiq 2F-85 grips with 20 to 235 N; we stay at the gentle end
 FINGER_FORCE = 30.0
-#: densities (kg/m^3) by what a geom is: foods ~ water, a knife's handle plastic, its blade steel
-DENSITY = {"food": 950.0, "slices": 950.0, "tool": 1100.0, "blade": 7800.0}
-FRICTION = (1.0, 0.005, 0.0001)  # sliding, torsional, rolling
 CUT_BIT = 2  # contype/conaffinity bit of a knife while it cuts (it then meets only the workspace)
-TIMESTEP = 0.002
 
 
 def _frozen(T: np.ndarray) -> np.ndarray:
@@ -130,14 +127,7 @@ def _make_physical(spec: mujoco.MjSpec, scene: Scene) -> None:
         names = [item.name] + ([slices_name(item.name)] if item.kind == "food" else [])
         for name in names:
             kind = "slices" if name != item.name else item.kind
-            body = spec.body(name)
-            for index, geom in enumerate(body.geoms):
-                if not geom.contype:
-                    continue
-                blade = kind == "tool" and index > 0 and min(geom.size[:3][geom.size[:3] > 0]) < 0.003
-                geom.density = DENSITY["blade" if blade else kind]
-                geom.friction = list(FRICTION)
-                geom.condim = 4
+            make_physical(spec.body(name), kind)
     for robot in scene.robots:
         gripper = rb.link_name(robot.name, "gripper_base_link")
         for item in scene.items:

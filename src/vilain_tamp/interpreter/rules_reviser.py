@@ -11,7 +11,8 @@ its behaviour is known exactly:
 - a step the world contradicts (`state_mismatch`) -> the wrong initial `At` fact replaced by the
   world's location, or, when another arm holds the object, a `CanNotReach` fact for the acting
   arm (`revise_rules.state`);
-- an object too large for its target (`does_not_fit`) -> the goal moved to another free location
+- an object that comes to rest nowhere in its target (a `PLACEMENT_KINDS` cause: slides off, rests on
+  the rim, falls out, no room) -> the goal moved to another free location
   when the instruction leaves the location open, else the task is declared infeasible
   (`Edit.infeasible`) and the goal kept (`revise_rules.fit`);
 - a finished plan the dense re-check rejected (`validation`) -> nothing: a motion planner fault;
@@ -29,6 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Collection, Iterable, Sequence
 
+from vilain_tamp.contract.failures import PLACEMENT_KINDS
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.revise_rules.draft import (
@@ -86,7 +88,7 @@ def revise_problem(
         )
     elif feedback.source == "motion" and feedback.reason == "state_mismatch":
         correct_state(draft, feedback, chain, domain)
-    elif feedback.source == "motion" and feedback.reason == "does_not_fit":
+    elif feedback.source == "motion" and feedback.reason in PLACEMENT_KINDS:
         revise_for_fit(draft, feedback, history.feedbacks, chain, domain, instruction)
     elif feedback.source == "motion":
         add_reach_fact(draft, feedback, chain, domain)

@@ -13,11 +13,12 @@ from collections import Counter
 from dataclasses import replace
 from typing import Mapping, Sequence
 
-from vilain_tamp.contract.failures import Failure, FailureKind, Parts
+from vilain_tamp.contract.failures import PLACEMENT_KINDS, Failure, FailureKind, Parts
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.motion.containers import ActionContainer, StepRef
 from vilain_tamp.motion.core import Stage
 from vilain_tamp.motion.skills import known_skill
+
 
 def render_trace(steps: Sequence[StepRef], failed_step: int | None) -> str:
     """Level (b): the symbolic plan, numbered, with `[FAILURE]` on the failed step."""
@@ -68,8 +69,8 @@ def _summarised(stage: Stage) -> list[Stage]:
 def choose_reason(failures: Sequence[Failure]) -> Failure | None:
     """The failure that best explains an action's failure.
 
-    A contradiction between the step and the world, or an object that fits nowhere, explains
-    everything after it, so those come first; then a collision of a reachable pose, which says
+    A contradiction between the step and the world, or an object that comes to rest nowhere in its
+    target (PLACEMENT_KINDS), explains everything after it, so those come first; then a collision of a reachable pose, which says
     more than an unreachable one (the most frequent pair); then the most frequent other kind.
     Budget stops last.
     """
@@ -77,8 +78,8 @@ def choose_reason(failures: Sequence[Failure]) -> Failure | None:
         return None
     # a transit that found no path at all is the reason even when its straight tries collided:
     # the collisions say why the straight lines failed, not why the arm could not get there
-    for kind in (FailureKind.STATE_MISMATCH, FailureKind.DOES_NOT_FIT, FailureKind.NO_PATH):
-        decisive = next((f for f in failures if f.kind == kind), None)
+    for kinds in ({FailureKind.STATE_MISMATCH}, PLACEMENT_KINDS, {FailureKind.NO_PATH}):
+        decisive = next((f for f in failures if f.kind in kinds), None)
         if decisive is not None:
             return decisive
     collisions = [f for f in failures if f.kind is FailureKind.COLLISION and f.collisions]
@@ -128,7 +129,7 @@ def reason_sentence(reason: Failure, step: StepRef, collision: tuple[str, str] |
         actual = reason.details.get("actual")
         fact = f" (the problem assumes '{reason.details.get('expected')}', the world has '{actual}')" if actual else ""
         return f"the action's arguments contradict the world: {reason.comment.split(': ', 1)[-1]}{fact}"
-    if reason.kind is FailureKind.DOES_NOT_FIT:
+    if reason.kind in PLACEMENT_KINDS:
         return reason.comment + "; another location must be used"
     return reason.comment
 

@@ -2,19 +2,22 @@
 
 Pose sources are plain functions `(interface state, world) -> candidates, best first` that the
 generator stages (motion/stages.py) turn into outcomes; `fit_check` is the stage that refuses a
-place before any pose is tried when the object fits the location in no orientation.
+place before any pose is tried when physics lets the object rest at none of the first spots.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections import Counter
 from typing import Iterator
 
 import numpy as np
 
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
 from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, is_elongated, top_grasps
-from vilain_tamp.motion.room import footprint_at, free_spots, outline_height
+from vilain_tamp.motion.placement import judge_release
+from vilain_tamp.motion.room import Spot, footprint_at, free_spots
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.pose import inverse, rot_z
 from vilain_tamp.world.scene import Item
@@ -24,6 +27,8 @@ SLICE_CLEARANCE = 0.02  # m, blade above the food at the skill's start
 #: fingers are about 2.2 cm wide along the food, plus the blade and a margin (collision decides the rest)
 HOLDER_CLEARANCE = 0.035
 TURNS = (0.0, math.pi / 6, -math.pi / 6, math.pi / 2, math.pi / 3, -math.pi / 3)  # place: yaw changes tried
+#: spots the fit check judges by physics before it gives up on a location
+MAX_CHECKED = 32
 ROUND_TURNS = TURNS + (2 * math.pi / 3, -2 * math.pi / 3, 5 * math.pi / 6, -5 * math.pi / 6, math.pi)
 
 
@@ -48,7 +53,8 @@ def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near
 
 
 def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
-    """Poses of the TCP that put the held object inside `location` (or at `exact_pose`)."""
+    """Poses of the TCP that let the held object go where physics says it comes to rest in
+    `location` (motion/placement.py), in the outline rule's order (or at `exact_pose`)."""
     def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
         ws = state.world
         attachment = ws.attachments.get(obj)
@@ -58,19 +64,27 @@ def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
         if exact_pose is not None:
             yield exact_pose @ obj_T_tcp, "back to its place", 0.0
             return
-        loc = world.scene.location(location)
-        T_obj = ws.object_pose(obj)
-        item = world.item_now(ws, obj)
-        zmin, _ = item.z_range()
-        z = loc.surface_z + (T_obj[2, 3] - zmin) + 0.002
-        others = _others_on(world, ws, location, obj)
-        serving = world.model.objects[obj].kind == "slices"
-        for spot in free_spots(loc, item, z, _turns(item, others), others, serving=serving):
-            T = np.eye(4)
-            T[:3, :3] = rot_z(spot.dyaw)[:3, :3] @ T_obj[:3, :3]
-            T[:3, 3] = (spot.x, spot.y, z)
-            yield T @ obj_T_tcp, f"at ({spot.x:+.2f}, {spot.y:+.2f}), turned {math.degrees(spot.dyaw):.0f} deg", spot.rank
+        for spot, T in _release_poses(world, ws, obj, location):
+            if judge_release(world, ws, obj, location, T).stable:
+                yield T @ obj_T_tcp, f"at ({spot.x:+.2f}, {spot.y:+.2f}), turned {math.degrees(spot.dyaw):.0f} deg", spot.rank
     return source
+
+
+def _release_poses(world: MotionWorld, ws, obj: str, location: str) -> Iterator[tuple[Spot, np.ndarray]]:
+    """The outline rule's spots for the held `obj` on `location`, best first, each with the pose
+    (world) the object is let go at: 2 mm above where it would stand."""
+    loc = world.scene.location(location)
+    T_obj = ws.object_pose(obj)
+    item = world.item_now(ws, obj)
+    zmin, _ = item.z_range()
+    z = loc.surface_z + (T_obj[2, 3] - zmin) + 0.002
+    others = _others_on(world, ws, location, obj)
+    serving = world.model.objects[obj].kind == "slices"
+    for spot in free_spots(loc, item, z, _turns(item, others), others, serving=serving):
+        T = np.eye(4)
+        T[:3, :3] = rot_z(spot.dyaw)[:3, :3] @ T_obj[:3, :3]
+        T[:3, 3] = (spot.x, spot.y, z + spot.lift)
+        yield spot, T
 
 
 def _turns(item: Item, others: list[Item] = ()) -> tuple[float, ...]:
@@ -92,51 +106,36 @@ def _others_on(world: MotionWorld, ws, location: str, obj: str) -> list[Item]:
 
 
 def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
-    """`does_not_fit` when no turn of the held object puts its footprint inside the location's
-    usable region (with the sizes in the failure), before any pose or IK is tried."""
+    """Before any pose or IK is tried: does the held object come to rest in `location` at one of
+    the first MAX_CHECKED spots the outline rule proposes (judged by physics)? If not, the failure
+    is the physical cause most of them show (slides off, rests on the rim, falls out, no room)."""
     def check(stage: Stage, state: InterfaceState, ctx) -> Iterator[Outcome]:
         ws = state.world
         if ws.attachments.get(obj) is None:
             return
-        loc = world.scene.location(location)
-        item = world.item_now(ws, obj)
-        # every turn the place poses try, and the turns that align the item with the location's axes;
-        # the outline is centred on the location (an item's origin need not be its middle)
-        for dyaw in ROUND_TURNS + (-item.pose.yaw, math.pi / 2 - item.pose.yaw):
-            outline = footprint_at(item, (0.0, 0.0, 0.0), dyaw)
-            middle = (outline.max(axis=0) + outline.min(axis=0)) / 2
-            if loc.fits(outline - middle + np.asarray(loc.centre), z=outline_height(item, loc.surface_z)):
-                yield from _room_left(stage, state, world, item, loc)
+        verdicts = []
+        for _, T in itertools.islice(_release_poses(world, ws, obj, location), MAX_CHECKED):
+            verdict = judge_release(world, ws, obj, location, T)
+            if verdict.stable:
+                yield Outcome(state)
                 return
+            verdicts.append(verdict)
+        if not verdicts:  # no spot at all: nothing to let go at (cannot happen for a real location)
+            yield Outcome(state)
+            return
+        causes = Counter(v.cause for v in verdicts)
+        top = max(causes, key=lambda cause: (causes[cause], -[v.cause for v in verdicts].index(cause)))
+        first = next(v for v in verdicts if v.cause == top)
+        item = world.item_now(ws, obj)
         corners = footprint_at(item, (0.0, 0.0, 0.0), 0.0)
-        extent = (corners.max(axis=0) - corners.min(axis=0)).tolist()
-        ux, uy = loc.usable_extent
-        if loc.kind == "bowl":  # the slanted wall leaves less room where the object lies
-            ux = uy = min(ux, 2 * loc.inner_radius_at(outline_height(item, loc.surface_z)))
-        room = f"{ux:.3f} m across" if loc.round else f"{ux:.3f} x {uy:.3f} m"
-        stage.fail("does_not_fit",
-                   f"the {obj} ({max(extent):.3f} x {min(extent):.3f} m) does not fit in the {location} (usable {room})",
-                   robot=ws.attached_to(obj), objects=(world.model.item_of(obj), location), location=location,
-                   details={"object_extent": [round(v, 4) for v in sorted(extent, reverse=True)],
-                            "usable_extent": [round(ux, 4), round(uy, 4)], "location": location})
+        extent = sorted((corners.max(axis=0) - corners.min(axis=0)).tolist(), reverse=True)
+        occupants = sorted(world.model.item_of(n) for n in ws.objects_on(location) if n != obj)
+        stage.fail(str(top), first.comment, robot=ws.attached_to(obj), objects=(world.model.item_of(obj), location),
+                   location=location,
+                   details={"location": location, "object_extent": [round(v, 4) for v in extent],
+                            "occupied_by": occupants, "checked": len(verdicts),
+                            "causes": {str(cause): n for cause, n in sorted(causes.items())}})
     return FunctionStage("check fit", check, type_name="CheckFit")
-
-
-def _room_left(stage: Stage, state: InterfaceState, world: MotionWorld, item: Item, loc) -> Iterator[Outcome]:
-    """The item fits the empty location; is there still a spot beside what stands there now?
-    `does_not_fit` naming the occupants when there is none (a full bowl, a crowded tray)."""
-    ws = state.world
-    others = _others_on(world, ws, loc.name, item.name)
-    serving = world.model.objects[item.name].kind == "slices"
-    spots = free_spots(loc, item, item.pose.xyz[2], _turns(item, others), others, serving=serving)
-    if not others or next(spots, None) is not None:
-        yield Outcome(state)
-        return
-    names = sorted(other.name for other in others)
-    stage.fail("does_not_fit",
-               f"there is no room left for the {item.name} in the {loc.name}: it already holds the {', the '.join(names)}",
-               robot=ws.attached_to(item.name), objects=(world.model.item_of(item.name), loc.name), location=loc.name,
-               details={"location": loc.name, "occupied_by": names, "no_room": True})
 
 
 def _cut_points(item: Item, holder_xy: list[np.ndarray]):

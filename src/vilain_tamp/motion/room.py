@@ -1,10 +1,13 @@
 """Room on a location: an item's outline, where it fits, and what is already there.
 
-A place (or a serving) is only tried where the item's outline lies inside the location's usable
-region and keeps clear of the outlines of the objects already standing on it; that is how a bowl
-holds several servings and how "no room left" is told apart from "too big" before any inverse
-kinematics is tried. Outlines are 2-D point sets (circles for round items, box corners else);
-two outlines overlap when their convex hulls do.
+The outline rule proposes where a place (or a serving) is tried and in which order; physics
+decides (motion/placement.py), so this never refuses. First come the spots where the item's
+outline lies inside the location's usable region and keeps clear of the outlines already
+standing there (so a bowl holds several servings side by side), then the spots on top of what is
+there (a pile), then those that overhang the location's edge or rim (a long food across a plate).
+Each spot carries the height the item is let go at: the floor, or just above what lies under it,
+or the top of the walls it overhangs. Outlines are 2-D point sets (circles for round items, box
+corners else); two outlines overlap when their convex hulls do.
 """
 
 from __future__ import annotations
@@ -84,14 +87,19 @@ def outlines_overlap(a: np.ndarray, b: np.ndarray, clearance: float = 0.0) -> bo
     return True
 
 
+#: rank added to the spots on what is already there, and to those overhanging the location
+ON_TOP, OVERHANG = 1000.0, 2000.0
+
+
 @dataclass(frozen=True)
 class Spot:
-    """A position and turn where the item's outline fits the location and clears what is there."""
+    """A position and turn to let the item go at, `lift` (m) above where it stands on the floor."""
 
     x: float
     y: float
     dyaw: float
     rank: float  # lower is tried first
+    lift: float = 0.0
 
 
 def candidate_positions(location: Location, item: Item, occupied: bool = False,
@@ -136,9 +144,11 @@ def occupied_outlines(others: Iterable[Item]) -> list[tuple[str, np.ndarray]]:
 
 def free_spots(location: Location, item: Item, z: float, turns: Iterable[float], others: Iterable[Item],
                serving: bool = False) -> Iterator[Spot]:
-    """Where `item` (its reference point at height `z`) may stand on `location`, best first: inside
-    the usable region (at the height its outline lies, for a bowl's slanted wall) and clear of the
-    outlines of `others` by CLEARANCE. Positions first, then turns, as the place poses try them."""
+    """Where `item` (its reference point at height `z`) may be let go on `location`, best first
+    (see the module docstring): inside the usable region (at the height its outline lies, for a
+    bowl's slanted wall) and clear of the outlines of `others` by CLEARANCE; then on top of
+    others; then overhanging. Positions first, then turns, as the place poses try them."""
+    others = list(others)
     taken = occupied_outlines(others)
     judge_z = outline_height(item, location.surface_z)
     turns = tuple(turns)
@@ -148,12 +158,51 @@ def free_spots(location: Location, item: Item, z: float, turns: Iterable[float],
         if serving else item
     if serving and location.kind == "bowl":  # wall first only where two such servings could lie side by side
         serving = _room_for_two(location, item, judge_z)
-    for k, (x, y) in enumerate(candidate_positions(location, item, occupied=bool(taken), serving=serving)):
+    positions = candidate_positions(location, item, occupied=bool(taken), serving=serving)
+    on_top: list[Spot] = []
+    overhang: list[Spot] = []
+    for k, (x, y) in enumerate(positions):
         for j, dyaw in enumerate(turns):
             outline = footprint_at(item, (x, y, z), dyaw)
+            rank = k + 0.2 * j
             if not location.fits(outline, z=judge_z):
+                overhang.append(Spot(x, y, dyaw, OVERHANG + _overhang(location, outline) * 100 + rank,
+                                     _lift(location, item, outline, others)))
                 continue
             reach = footprint_at(held, (x, y, z), dyaw) if held is not item else outline
             if any(outlines_overlap(reach, there, CLEARANCE) for _, there in taken):
+                on_top.append(Spot(x, y, dyaw, ON_TOP + rank, _lift(location, item, outline, others)))
                 continue
-            yield Spot(x, y, dyaw, k + 0.2 * j)
+            yield Spot(x, y, dyaw, rank)
+    yield from sorted(on_top, key=lambda spot: spot.rank)
+    yield from sorted(overhang, key=lambda spot: spot.rank)
+
+
+def _overhang(location: Location, outline: np.ndarray) -> float:
+    """How far (m) the outline reaches past the location's usable region."""
+    d = np.asarray(outline, dtype=float)[:, :2] - np.asarray(location.centre)
+    ux, uy = location.usable_extent
+    if location.round:
+        return max(0.0, float(np.max(np.hypot(d[:, 0], d[:, 1]))) - ux / 2)
+    return max(0.0, float(np.max(np.abs(d[:, 0]))) - ux / 2, float(np.max(np.abs(d[:, 1]))) - uy / 2)
+
+
+def _lift(location: Location, item: Item, outline: np.ndarray, others: list[Item]) -> float:
+    """How far above the floor the item's bottom must be let go, so that it clears the walls it
+    overhangs (a bowl's slanted wall widens upwards: the height where the outline fits, at most
+    the rim) and the objects its outline overlaps (it lands on top of them)."""
+    floor = location.surface_z
+    bottom = floor
+    if location.kind in ("bowl", "tray") and not location.fits(outline):
+        bottom = location.top_z
+        if location.kind == "bowl":
+            d = np.asarray(outline, dtype=float)[:, :2] - np.asarray(location.centre)
+            needed = float(np.max(np.hypot(d[:, 0], d[:, 1])))
+            lowest, highest = location.inner_radius_at(location.base_z), location.inner_radius_at(location.top_z)
+            if needed <= highest:
+                share = (needed - lowest) / max(highest - lowest, 1e-9)
+                bottom = max(floor, location.base_z + share * location.size[2])
+    for other in others:
+        if outlines_overlap(outline, footprint_at(other, other.pose.xyz, 0.0)):
+            bottom = max(bottom, other.z_range()[1])
+    return bottom - floor

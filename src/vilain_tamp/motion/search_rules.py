@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vilain_tamp.contract.failures import Phase
+from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind, Phase
 from vilain_tamp.contract.skills import Role
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState
@@ -120,8 +120,10 @@ def hold_culprit(steps: list[StepRef], position: int):
 
 
 #: failure kinds no earlier motion choice can change: what stands where and who holds what
-#: follow from the symbolic steps alone, and an object's size from the scene
-UNFIXABLE_KINDS = ("state_mismatch", "does_not_fit")
+#: follow from the symbolic steps alone, and whether an object comes to rest in its target from
+#: its shape and the target's (physics judged the outline rule's spots before any motion; where
+#: an earlier serving lies could matter for `no_room`, but the spots it was tried at were judged)
+UNFIXABLE_KINDS = frozenset({FailureKind.STATE_MISMATCH}) | PLACEMENT_KINDS
 
 
 def unfixable_or(other):

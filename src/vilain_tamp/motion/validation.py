@@ -8,6 +8,8 @@ waypoints, and checks:
 - contacts: every contact a stage allowed is of an admissible kind (an object with the support
   surface it stands on, with a gripper's links, a tool with the food it cuts), never a wall,
   rim or arm link;
+- placements: an object let go on a location comes to rest there in physics (motion/placement.py,
+  the judgement the place poses were chosen by);
 - collisions: every configuration along every motion, stepped so that no point of the arm,
   its fingers or its load moves more than `max_travel` between two checks, and every state a
   scene change produces.
@@ -26,9 +28,10 @@ from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
 from vilain_tamp.contract.failures import Failure, FailureKind, collision_comment, wall_hit
 from vilain_tamp.motion.skills import known_skill
+from vilain_tamp.motion.placement import judge_release
 from vilain_tamp.motion.planners import first_blocked, first_invalid
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.events import apply_events
+from vilain_tamp.world.events import SceneEvent, apply_events
 from vilain_tamp.world.state import WorldState
 
 #: how far (rad) a motion may start from where the replayed arm stands
@@ -156,6 +159,10 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
             except (KeyError, ValueError) as error:
                 violation(seg, f"scene event does not fit the replayed state: {error}", segment=index)
                 return ReplayReport(tuple(violations), checks, None, covered)
+            for event in seg.events:
+                why = _release_unstable(world, state, event)
+                if why is not None:
+                    violation(seg, why, segment=index)
         scope = ContactScope(step, state, step_start[seg.stage_path[1]]) if step is not None else None
         for pair in seg.allowed:
             why = inadmissible_contact(world, pair, scope)
@@ -206,6 +213,22 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
                       config=[round(float(v), 6) for v in bad])
         state = state.with_joints(robot, path[-1])
     return ReplayReport(tuple(violations), checks, state, covered)
+
+
+def _release_unstable(world: MotionWorld, state: WorldState, event: SceneEvent) -> str | None:
+    """Why an object let go on a location does not come to rest there (the placement judgement
+    of motion/placement.py, on the replayed world), or None. A knife put back into its holder's
+    slot is not judged: it goes back to the exact pose it was taken from."""
+    if event.kind != "detach" or not event.on or not world.scene.has(event.on):
+        return None
+    try:
+        location = world.scene.location(event.on)
+    except KeyError:  # a fixture, not a location
+        return None
+    if location.kind == "holder":
+        return None
+    verdict = judge_release(world, state, event.name, event.on, state.object_pose(event.name))
+    return None if verdict.stable else f"the released object does not come to rest: {verdict.comment}"
 
 
 def _differs(replayed: WorldState, planned: WorldState) -> str:

@@ -27,6 +27,7 @@ from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolical
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.problem import Problem, parse_problem
+from vilain_tamp.motion.placement import judge_resting
 from vilain_tamp.tamp.end_state import goal_violations
 from vilain_tamp.tamp.task_feedback import task_planner_feedback, undeclared_skill_feedback, unknown_objects_feedback
 from vilain_tamp.world.model import build_model
@@ -184,7 +185,8 @@ def realise_plan(
                         replay_covered=report.covered, motion_planning_s=round(time.perf_counter() - began, 6))
         violations = list(report.violations)
         if not violations and report.end is not None:
-            violations = goal_violations(goal, report.end, root.children[-1].name if root.children else "")
+            violations = goal_violations(goal, report.end, root.children[-1].name if root.children else "",
+                                         rests=lambda end, location: judge_resting(world, end, location))
         if violations:
             return TampResult(False, tuple(steps), (), validation_feedback(violations, refs), stats)
         return TampResult(True, tuple(steps), segments, None, stats)

@@ -1,7 +1,10 @@
-"""An object too large for its target (`does_not_fit`) -> the goal moved, or the task declared infeasible.
+"""An object that comes to rest nowhere in its target -> the goal moved, or the task declared infeasible.
 
-No arm and no other motion can make a 17 cm carrot fit a 16 cm bowl, so a reach fact would only
-send the planner round the arms. What may change depends on who chose the location:
+The motion level judges a place by physics (motion/placement.py) and reports the cause as a kind
+of `PLACEMENT_KINDS`: the object slides off the location, rests on its rim, falls out of it, or
+there is no room beside what is there. No arm and no other motion changes that (a 17 cm carrot
+rests on the rim of a 16 cm bowl whoever puts it there), so a reach fact would only send the
+planner round the arms. What may change depends on who chose the location:
 
 - the goal does not ask for the object there (the planner chose it, e.g. to clear a way): no arm
   may put it there (`CanNotReach` for every arm);
@@ -20,7 +23,7 @@ from typing import Sequence
 from vilain_tamp.interpreter.revise_rules.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
 from vilain_tamp.interpreter.revise_rules.reach import add_first_reach_fact
 from vilain_tamp.interpreter.revise_rules.wording import family_of, location_words
-from vilain_tamp.contract.failures import FailureKind
+from vilain_tamp.contract.failures import PLACEMENT_KINDS
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -33,7 +36,8 @@ AT, SERVED, NOT_FREE, TOOL_HOLDER, WORKSPACE = "At", "Served", "isNotFree", "Too
 
 @dataclass(frozen=True)
 class Fit:
-    """An object that fits a location in no orientation, with the sizes the motion level measured."""
+    """An object that comes to rest nowhere in a location, with the physical cause (`comment`) and
+    the sizes the motion level measured."""
 
     obj: str
     location: str
@@ -42,7 +46,8 @@ class Fit:
     comment: str = ""
 
     def sizes(self) -> str:
-        """'the carrot (0.170 m) does not fit the bowl (0.144 m usable)'."""
+        """The motion level's sentence ('the carrot rests on the rim of the bowl'), or from sizes
+        alone 'the carrot (0.170 m) does not fit the bowl (0.144 m usable)'."""
         if not self.object_extent or not self.usable_extent:
             return self.comment or f"the {self.obj} does not fit the {self.location}"
         usable = self.usable_extent
@@ -60,10 +65,10 @@ def _floats(value: object) -> tuple[float, ...]:
 
 
 def read_fit(feedback: Feedback) -> Fit | None:
-    """The first does_not_fit failure: its object (a serving is its food, as the problem names it)
-    and its location; sizes from its details."""
+    """The first failure of a `PLACEMENT_KINDS` kind: its object (a serving is its food, as the
+    problem names it) and its location; sizes from its details."""
     for failure in feedback.failures:
-        if failure.kind is not FailureKind.DOES_NOT_FIT:
+        if failure.kind not in PLACEMENT_KINDS:
             continue
         details = failure.details or {}
         location = failure.location or details.get("location") or (failure.objects[1] if len(failure.objects) > 1 else None)
@@ -75,7 +80,7 @@ def read_fit(feedback: Feedback) -> Fit | None:
 
 def revise_for_fit(draft: Draft, feedback: Feedback, earlier: Sequence[Feedback], chain: Sequence[str],
                    domain: Domain, instruction: str | None) -> None:
-    """The does_not_fit rule (see the module docstring); `earlier` are the chain's earlier feedbacks."""
+    """The rule for an object that rests nowhere in its target (see the module docstring); `earlier` are the chain's earlier feedbacks."""
     problem = parse_latest(draft, domain)
     if problem is None:
         return
