@@ -183,12 +183,21 @@ def test_pick_out_of_reach_is_no_ik_and_stops_the_search(world, origin):
     assert "cannot succeed whatever" in result.budget_exhausted  # the knife never moved: no earlier choice helps
 
 
-def test_place_where_the_food_does_not_fit_is_refused_before_any_motion(world, chain, origin):
+def test_a_cucumber_longer_than_the_plate_is_placed_across_it(world, chain, origin):
     _, _, picked = chain["pick"]
-    result, fb = failed(world, origin, "place a_bot cucumber plate", picked.solution.state.world)
-    assert fb.reason == "does_not_fit" and fb.robot == "a_bot"
+    result, fb = realise(world, origin, ref("place a_bot cucumber plate"), picked.solution.state.world)
+    assert result.success, fb and fb.render()
+    end = result.solution.state.world
+    assert end.support_of("cucumber") == "plate"
+
+
+def test_place_where_the_food_comes_to_rest_nowhere_is_refused_before_any_motion(world, chain, origin):
+    _, _, picked = chain["pick"]
+    result, fb = failed(world, origin, "place a_bot cucumber bowl", picked.solution.state.world)
+    assert fb.reason == "rests_on_rim" and fb.robot == "a_bot"
     (failure,) = fb.failures
-    assert failure.objects == ("cucumber", "plate") and failure.details["location"] == "plate"
+    assert failure.objects == ("cucumber", "bowl") and failure.details["location"] == "bowl"
+    assert failure.comment == "the cucumber rests on the rim of the bowl"
     assert failure.details["object_extent"][0] == pytest.approx(0.21, abs=1e-3)
     assert "cannot succeed whatever" in result.budget_exhausted
 
@@ -250,10 +259,10 @@ def test_clean_up_under_the_other_arm_cannot_retreat(world, chain, origin):
     assert "straight-line motion of a_bot" in fb.message
 
 
-def test_serve_food_to_a_place_out_of_reach_stops_at_once(world, chain, origin):
+def test_serve_food_into_the_knife_holder_is_refused_by_physics_at_once(world, chain, origin):
     _, sliced, _ = chain["serve_food"]
     result, fb = failed(world, origin, "serve_food a_bot cucumber cutting_board knife_holder", sliced)
-    assert fb.reason == "no_ik" and fb.robot == "a_bot"
-    placing = [f for f in fb.failures if any(part.startswith("place_") for part in f.stage_path)]
-    assert placing and {f.kind for f in placing} == {"no_ik"}
-    assert "cannot succeed whatever" in result.budget_exhausted  # the destination is out of reach for every grasp
+    # the slices would lie on the holder's walls, which carry only the knife in their slot
+    assert fb.reason == "rests_on_rim" and fb.robot == "a_bot"
+    assert "the cucumber slices rest on the rim of the knife_holder" in fb.message
+    assert "cannot succeed whatever" in result.budget_exhausted

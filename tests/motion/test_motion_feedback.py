@@ -39,6 +39,16 @@ RECORDS = {
                            objects=("apple",), details={"object": "apple", "expected": "held by a_bot", "actual": "on tray"}),
     "does_not_fit": dict(comment="the apple (0.300 x 0.300 m) does not fit in the plate (usable 0.200 m across)",
                          objects=("apple", "plate"), details={"location": "plate"}),
+    "slides_off": dict(comment="the apple slides off the plate", objects=("apple", "plate"), location="plate",
+                       details={"location": "plate"}),
+    "rests_on_rim": dict(comment="the apple rests on the rim of the bowl", objects=("apple", "bowl"), location="bowl",
+                         details={"location": "bowl"}),
+    "falls_out": dict(comment="the apple falls out of the tray", objects=("apple", "tray"), location="tray",
+                      details={"location": "tray"}),
+    "not_at_rest": dict(comment="the apple does not come to rest on the plate within 0.6 s", objects=("apple", "plate"),
+                        location="plate", details={"location": "plate"}),
+    "no_room": dict(comment="no room in the bowl beside the carrot slices: the apple falls onto the table",
+                    objects=("apple", "bowl"), location="bowl", details={"location": "bowl", "occupied_by": ["carrot"]}),
     "validation": dict(comment="Collision between 'apple' and 'plate_wall' in the replay", collisions=(("apple", "plate_wall"),)),
     "budget": dict(comment="time budget exhausted"),
 }
@@ -106,7 +116,8 @@ REASONS = {
                              f"({RECORDS['skill_pose_infeasible']['comment']})",
     "state_mismatch": "the action's arguments contradict the world: a_bot does not hold the apple "
                       "(the problem assumes 'held by a_bot', the world has 'on tray')",
-    "does_not_fit": RECORDS["does_not_fit"]["comment"] + "; another location must be used",
+    **{kind: RECORDS[kind]["comment"] + "; another location must be used"
+       for kind in ("does_not_fit", "slides_off", "rests_on_rim", "falls_out", "not_at_rest", "no_room")},
     "precondition": RECORDS["precondition"]["comment"],
 }
 

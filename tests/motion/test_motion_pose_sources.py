@@ -78,24 +78,24 @@ def test_the_fit_check_passes_a_location_with_room(world, start):
     assert outcome.state.world is held and not stage.failures and stage.type_name == "CheckFit"
 
 
-def test_the_fit_check_refuses_a_full_location_naming_what_is_there(world, start):
+def test_the_fit_check_refuses_a_knife_holder_by_physics_naming_the_cause_and_what_is_there(world, start):
     held = start.attach("apple", "a_bot")
     stage = fit_check(world, "apple", "knife_holder")
     assert list(stage.expand(InterfaceState(held), ctx())) == []
     (failure,) = stage.failures
-    assert failure.kind == "does_not_fit" and failure.robot == "a_bot" and failure.objects == ("apple", "knife_holder")
-    assert failure.details == {"location": "knife_holder", "occupied_by": ["knife"], "no_room": True}
-    assert "it already holds the knife" in failure.comment
+    assert failure.kind == "rests_on_rim" and failure.robot == "a_bot" and failure.objects == ("apple", "knife_holder")
+    assert failure.comment == "the apple rests on the rim of the knife_holder"
+    assert failure.details["occupied_by"] == ["knife"] and failure.details["causes"] == {"rests_on_rim": failure.details["checked"]}
 
 
-def test_the_fit_check_refuses_a_location_too_small_with_both_sizes():
+def test_the_fit_check_passes_a_cucumber_longer_than_the_plate_and_refuses_it_on_the_small_bowls_rim():
     world = MotionWorld(build_model(resolve_scene("slice_serve_cucumber")))
     held = initial_state(world.model).attach("cucumber", "a_bot")
-    stage = fit_check(world, "cucumber", "plate")
+    across = fit_check(world, "cucumber", "plate")
+    assert len(list(across.expand(InterfaceState(held), ctx()))) == 1 and not across.failures
+    stage = fit_check(world, "cucumber", "bowl")
     assert list(stage.expand(InterfaceState(held), ctx())) == []
     (failure,) = stage.failures
-    assert failure.kind == "does_not_fit" and failure.objects == ("cucumber", "plate")
+    assert failure.kind == "rests_on_rim" and failure.objects == ("cucumber", "bowl")
     assert failure.details["object_extent"] == pytest.approx([0.21, 0.045], abs=1e-4)
-    usable = failure.details["usable_extent"]
-    assert max(usable) < 0.21 and failure.details["location"] == "plate"
-    assert failure.comment.startswith("the cucumber (0.210 x 0.045 m) does not fit in the plate")
+    assert failure.details["location"] == "bowl" and failure.comment == "the cucumber rests on the rim of the bowl"

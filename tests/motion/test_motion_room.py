@@ -3,8 +3,9 @@
 import math
 
 import numpy as np
+import pytest
 
-from vilain_tamp.motion.room import (CLEARANCE, candidate_positions, convex_hull, footprint_at, free_spots,
+from vilain_tamp.motion.room import (CLEARANCE, ON_TOP, OVERHANG, candidate_positions, convex_hull, footprint_at, free_spots,
                                      outlines_overlap)
 from vilain_tamp.world.scene import Item, Location, Pose
 
@@ -47,7 +48,7 @@ def test_servings_fill_a_bowl_from_its_wall_inwards_and_whole_items_go_to_the_mi
     assert len(candidate_positions(PLATE, item, occupied=True)) > 1
 
 
-def test_a_second_serving_finds_room_beside_the_first_in_a_serving_bowl_but_not_in_the_small_bowl():
+def test_a_second_serving_finds_room_beside_the_first_in_a_serving_bowl_and_on_top_of_it_in_the_small_bowl():
     cucumber = _slices("cucumber_slices", 0.092, 0.045, on="x")
     turns = (0.0, math.pi / 6, -math.pi / 6, math.pi / 2)
     # the first serving as the wall-first order leaves it
@@ -55,9 +56,19 @@ def test_a_second_serving_finds_room_beside_the_first_in_a_serving_bowl_but_not_
         first = next(free_spots(bowl, _slices("carrot_slices", 0.07, 0.034, on="x"), 0.784, turns, [], serving=True))
         carrot = _slices("carrot_slices", 0.07, 0.034, (first.x, first.y), first.dyaw)
         spots = list(free_spots(bowl, cucumber, 0.784, turns, [carrot], serving=True))
+        beside = [spot for spot in spots if spot.rank < ON_TOP]
         there = footprint_at(carrot, carrot.pose.xyz, 0.0)
-        for spot in spots:
+        for spot in beside:
             outline = footprint_at(cucumber, (spot.x, spot.y, 0.784), spot.dyaw)
             assert not outlines_overlap(outline, there, CLEARANCE)
-            assert bowl.fits(outline, z=bowl.surface_z)
-        assert bool(spots) == (bowl is BOWL)
+            assert bowl.fits(outline, z=bowl.surface_z) and spot.lift == 0.0
+        assert bool(beside) == (bowl is BOWL)
+        # then where the serving or the fingers holding it meet the first serving (a serving lying
+        # on the first is let go above its slices), then overhanging the rim
+        on_top = [spot for spot in spots if ON_TOP <= spot.rank < OVERHANG]
+        for spot in on_top:
+            outline = footprint_at(cucumber, (spot.x, spot.y, 0.784), spot.dyaw)
+            lying_on = outlines_overlap(outline, there)
+            assert spot.lift == (pytest.approx(carrot.z_range()[1] - bowl.surface_z) if lying_on else 0.0)
+        assert on_top
+        assert [spot.rank for spot in spots] == sorted(spot.rank for spot in spots)

@@ -87,23 +87,28 @@ def _verdict(loc: Location, labels: Sequence[str], rest: Rest, alone: bool = Tru
     the problem does, the released one first (`alone` False: all were there before, none released)."""
     touches, pose = rest.touches[0], rest.poses[0]
     thing, others = f"the {labels[0]}", list(labels[1:])
+    many = labels[0].endswith("slices")
+
+    def verb(one: str, more: str) -> str:
+        return more if many else one
+
     into = "in" if loc.kind in CONTAINERS else "on"
     pushed = [labels[j] for j in range(1, len(labels)) if "ground" in rest.touches[j]]
     if alone and others and (pushed or "ground" in touches):
-        what_falls = f"the {pushed[0]} is pushed off onto the table" if pushed else f"{thing} falls onto the table"
+        what_falls = f"the {pushed[0]} is pushed off onto the table" if pushed else f"{thing} {verb('falls', 'fall')} onto the table"
         return Verdict(FailureKind.NO_ROOM, f"no room {into} the {loc.name} beside the {', the '.join(others)}: {what_falls}",
                        pose, rest.seconds)
     if "ground" in touches:
         if loc.kind in CONTAINERS:
-            return Verdict(FailureKind.FALLS_OUT, f"{thing} falls out of the {loc.name}", pose, rest.seconds)
-        return Verdict(FailureKind.SLIDES_OFF, f"{thing} slides off the {loc.name}", pose, rest.seconds)
+            return Verdict(FailureKind.FALLS_OUT, f"{thing} {verb('falls', 'fall')} out of the {loc.name}", pose, rest.seconds)
+        return Verdict(FailureKind.SLIDES_OFF, f"{thing} {verb('slides', 'slide')} off the {loc.name}", pose, rest.seconds)
     rim = rest.rim_contact[0]
     if rim is not None and rim >= loc.top_z - RIM_BAND:
-        return Verdict(FailureKind.RESTS_ON_RIM, f"{thing} rests on the rim of the {loc.name}", pose, rest.seconds)
+        return Verdict(FailureKind.RESTS_ON_RIM, f"{thing} {verb('rests', 'rest')} on the rim of the {loc.name}", pose, rest.seconds)
     if not rest.at_rest or not _carried(rest)[0]:
-        return Verdict(FailureKind.NOT_AT_REST, f"{thing} does not come to rest {into} the {loc.name} "
+        return Verdict(FailureKind.NOT_AT_REST, f"{thing} {verb('does', 'do')} not come to rest {into} the {loc.name} "
                        f"within {rest.seconds:.1f} s", pose, rest.seconds)
-    return Verdict(None, f"{thing} rests {into} the {loc.name}", pose, rest.seconds)
+    return Verdict(None, f"{thing} {verb('comes', 'come')} to rest {into} the {loc.name}", pose, rest.seconds)
 
 
 def _carried(rest: Rest) -> list[bool]:
