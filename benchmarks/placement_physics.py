@@ -61,7 +61,7 @@ def main() -> None:
     world = MotionWorld(build_model(load_problem("slice_and_serve", 7).scene()))
     cases = list(releases(world))
     compile_s = []
-    for label, state, obj, location, pose in cases:  # the first of each shape set compiles its model
+    for _label, state, obj, location, pose in cases:  # the first of each shape set compiles its model
         began = time.perf_counter()
         judge_release(world, state, obj, location, pose)
         compile_s.append(time.perf_counter() - began)

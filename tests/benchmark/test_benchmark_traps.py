@@ -3,6 +3,7 @@
 import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
+from vilain_tamp.contract.failures import PLACEMENT_KINDS
 from vilain_tamp.interpreter.rules import RulesInterpreter
 from vilain_tamp.pipeline.run import run_episode
 from vilain_tamp.symbolic.domain import load_domain
@@ -39,8 +40,10 @@ def test_a_partition_in_one_arms_transit_path_is_a_no_path_then_the_other_arm_go
 @pytest.mark.parametrize("number", [4, 8])
 def test_an_obstacle_too_big_for_the_bowl_goes_elsewhere(number):
     problem, record = _episode("pick_obstacle_single", number, 3)
-    assert problem.needs_correction == ("does_not_fit",)
-    assert record.attempts[0].feedback.reason == "does_not_fit"
+    # the label predates the physics judgement (its kind, `does_not_fit`, is one of PLACEMENT_KINDS);
+    # the motion level now names the physical cause
+    assert len(problem.needs_correction) == 1 and problem.needs_correction[0] in PLACEMENT_KINDS
+    assert record.attempts[0].feedback.reason == "rests_on_rim"
     assert record.success
     assert not any(step.endswith(" bowl)") for step in record.plan)
 
@@ -49,7 +52,7 @@ def test_the_banana_that_fits_no_bowl_is_reported_infeasible_not_retried():
     problem, record = _episode("pick_and_place", 7, 3)
     assert problem.infeasible
     assert not record.success and len(record.attempts) == 1
-    assert record.attempts[0].feedback.reason == "does_not_fit"
+    assert record.attempts[0].feedback.reason == "rests_on_rim"
     assert any("corrective planning stopped: the task cannot be done as instructed" in note
                for note in record.attempts[-1].notes)
 

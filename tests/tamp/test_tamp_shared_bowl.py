@@ -1,15 +1,14 @@
 """Containers that hold several servings, and goals judged in the world a solution ends in.
 
 Real Fast Downward and real motion planning: two foods are served into one serving bowl and both
-servings lie in it at the end; the kitchen's 16 cm bowl has no room for a second serving and says
-so (`does_not_fit`, naming what is already there); serving out of a bowl again is impossible.
+servings lie in it at the end; the kitchen's 16 cm bowl has no room beside the first serving, and
+takes the second on top of it (judged by physics); serving out of a bowl again is impossible.
 """
 
 from dataclasses import replace
 
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.interpreter.base import History
-from vilain_tamp.interpreter.rules_reviser import revise_problem
+from vilain_tamp.motion.placement import judge_resting
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -39,19 +38,20 @@ def test_two_foods_served_into_one_bowl_both_lie_in_it_at_the_end():
     assert goal_violations(problem.ground_truth(DOMAIN).goal, end) == []
 
 
-def test_the_small_bowl_has_no_room_for_a_second_serving():
+def test_the_small_bowl_takes_the_second_serving_on_the_first():
+    """slice_and_serve/15: the paper's "slice two foods and serve them in the bowl" in the 16 cm
+    bowl; there is no room beside the first serving, and physics lets the second rest on it."""
     problem = load_problem("slice_and_serve", 15)
-    assert problem.infeasible
-    result = solve(DOMAIN, problem.problem_path.read_text(), problem.scene(), BUDGET)
-    assert not result.success
-    fb = result.feedback
-    assert fb.reason == "does_not_fit" and fb.failed_action == "serve_food"
-    record = next(f for f in fb.failures if f.kind == "does_not_fit")
-    assert record.details["no_room"] is True and len(record.details["occupied_by"]) == 1
-    assert "no room left" in fb.message and "it already holds the" in fb.message
-    # the instruction names the bowl: the reviser keeps the goal and says the task cannot be done
-    revision = revise_problem(problem.problem_path.read_text(), fb, History(), DOMAIN, instruction=problem.instruction)
-    assert revision.infeasible and "no room left" in revision.infeasible
+    scene = problem.scene()
+    cache = KitchenCache()
+    result = solve(DOMAIN, problem.problem_path.read_text(), scene, BUDGET, cache=cache)
+    assert result.success, result.feedback and result.feedback.render()
+    world = cache.world(scene)
+    end = replay_solution(world, initial_state(world.model, scene), result.trajectories).end
+    heights = sorted(end.object_pose(slices_name(food))[2, 3] for food in ("carrot", "cucumber"))
+    assert all(end.support_of(slices_name(food)) == "bowl" for food in ("carrot", "cucumber"))
+    assert heights[1] > heights[0] + 0.004  # one serving lies on the other
+    assert judge_resting(world, end, "bowl").stable
 
 
 def test_slices_once_served_cannot_be_served_elsewhere():

@@ -31,17 +31,16 @@ DOMAIN = load_domain()
 BUDGET = TampBudget(motion_time_s=20)
 
 
-def test_a_carrot_does_not_fit_the_small_bowl():
+def test_a_carrot_rests_on_the_rim_of_the_small_bowl():
     scene = load_problem("slice_food", 2).scene()  # a 17 cm carrot on the tray, a 16 cm bowl
     steps = [PlanStep("pick", ("a_bot", "carrot", "tray")), PlanStep("place", ("a_bot", "carrot", "bowl"))]
     result = realise_plan(steps, scene, BUDGET)
     assert not result.success
     fb = result.feedback
-    assert fb.failed_step == 2 and fb.reason == "does_not_fit"
-    assert "the carrot (0.170 x 0.034 m) does not fit in the bowl" in fb.message
-    record = next(f for f in fb.failures if f.kind == "does_not_fit")
+    assert fb.failed_step == 2 and fb.reason == "rests_on_rim"
+    assert "the carrot rests on the rim of the bowl; another location must be used" in fb.message
+    record = next(f for f in fb.failures if f.kind == "rests_on_rim")
     assert record.details["object_extent"][0] == pytest.approx(0.17, abs=1e-3)
-    assert record.details["usable_extent"][0] < 0.16
     # the size cannot change with earlier choices: the search stops at once
     assert "cannot succeed whatever" in (fb.details.get("budget_exhausted") or "")
 
