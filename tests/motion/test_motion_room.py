@@ -66,9 +66,11 @@ def test_a_second_serving_finds_room_beside_the_first_in_a_serving_bowl_and_on_t
         # then where the serving or the fingers holding it meet the first serving (a serving lying
         # on the first is let go above its slices), then overhanging the rim
         on_top = [spot for spot in spots if ON_TOP <= spot.rank < OVERHANG]
+        top = carrot.z_range()[1] - bowl.surface_z
         for spot in on_top:
             outline = footprint_at(cucumber, (spot.x, spot.y, 0.784), spot.dyaw)
-            lying_on = outlines_overlap(outline, there)
-            assert spot.lift == (pytest.approx(carrot.z_range()[1] - bowl.surface_z) if lying_on else 0.0)
+            if outlines_overlap(outline, there):  # lying on it: let go above it (its fingers too)
+                assert spot.lift == pytest.approx(top)
+            assert spot.lift in (0.0, pytest.approx(top))
         assert on_top
         assert [spot.rank for spot in spots] == sorted(spot.rank for spot in spots)

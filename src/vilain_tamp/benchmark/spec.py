@@ -104,9 +104,9 @@ PICK_AND_PLACE = [
     _pick_place(4, (("lemon", "tray", (0.12, 0.08), HALF_PI),), NEAR, "lemon", "cutting_board"),
     _pick_place(5, (("potato", "tray", (0.14, 0.0), 0.0),), FAR, "potato", "plate", ("target reachable by one arm",)),
     _pick_place(6, (("apple", "plate2", (0.42, 0.35), 0.0),), FAR, "apple", "plate", ("food only b_bot can take", "target only a_bot reaches")),
-    # posed as before; since placing checks the fit, an 18 cm banana is known not to go into the 16 cm bowl
+    # posed as before; an 18 cm banana rests on the rim of the 16 cm bowl (judged by physics)
     _pick_place(7, (("banana", "tray", (0.12, -0.04), HALF_PI),), FAR, "banana", "bowl", ("object too big for the target",),
-                infeasible="the banana (0.18 m long) does not fit in the bowl (0.144 m usable inside the rim)"),
+                infeasible="the banana (0.18 m long) rests on the rim of the 16 cm bowl"),
     _pick_place(8, (("carrot", "tray", (0.16, 0.04), HALF_PI),), FAR, "carrot", "plate2", ("target reachable by one arm",)),
     _pick_place(9, (("cucumber", "plate", (0.42, -0.35), 0.0),), FAR, "cucumber", "tray", ("food only a_bot can take",)),
     _pick_place(10, (("tomato", "plate2", (0.42, 0.35), 0.0), ("apple", "tray", (0.14, -0.08), 0.0)), FAR, "tomato", "bowl", ("food only b_bot can take",)),
@@ -169,10 +169,10 @@ SLICE_AND_SERVE = [
            [("banana", "plate"), ("eggplant", "plate2")]),
     _serve(9, (("cucumber", "cutting_board", (-0.12, 0.035), HALF_PI),), NEAR, [("cucumber", "bowl")], ("food already on the board",)),
     _serve(10, (("carrot", "tray", (0.14, 0.0), HALF_PI), ("apple", "plate", (0.42, -0.22), 0.0)), NEAR, [("carrot", "bowl")]),
-    # posed as a user would; an orange's four slices lie 12.2 x 6.0 cm and the bowl's slanted wall
-    # leaves 11.8 cm where they would lie, so the motion level refuses it (a failing row)
-    replace(_serve(11, (("orange", "tray", (0.12, -0.05), 0.0),), NEAR, [("orange", "bowl")], ("round food",)),
-            infeasible="the orange's slices (0.122 x 0.060 m) do not fit on the bowl's floor (0.118 m across where they lie)"),
+    # posed as a user would; an orange's four slices lie 12.2 x 6.0 cm, wider than the bowl's floor
+    # (11.8 cm where they lie): physics lets them rest on its slanted wall (issue 27; labelled
+    # infeasible while an outline rule judged placements)
+    _serve(11, (("orange", "tray", (0.12, -0.05), 0.0),), NEAR, [("orange", "bowl")], ("round food", "serving wider than the bowl's floor")),
     _serve(12, (("tomato", "tray", (0.16, 0.06), 0.0),), FAR, [("tomato", "plate")], ("round food", "target only a_bot reaches")),
     # two foods into one bowl (the paper's "slice the carrot and cucumber and serve them in the bowl"):
     # a serving bowl has room for both, side by side
@@ -180,11 +180,11 @@ SLICE_AND_SERVE = [
                     ("carrot", "cucumber"), "bowl", sizes={"bowl": SERVING_BOWL}),
     _serve_together(14, (("tomato", "tray", (0.12, -0.06), 0.0), ("banana", "tray", (0.20, 0.06), HALF_PI)), FAR,
                     ("tomato", "banana"), "bowl", ("round food",), sizes={"bowl": SERVING_BOWL}),
-    # the same request with the kitchen's 16 cm bowl: the first serving takes its floor, the second
-    # has no room left (a failing row, as posed)
-    replace(_serve_together(15, (("carrot", "tray", (0.10, 0.06), HALF_PI), ("cucumber", "tray", (0.20, -0.06), HALF_PI)),
-                            FAR, ("carrot", "cucumber"), "bowl", ("container too small for both",)),
-            infeasible="the 16 cm bowl holds one serving: after the first food's slices there is no room left for the second's"),
+    # the same request with the kitchen's 16 cm bowl: the first serving takes its floor, and the
+    # second rests on it, as the authors' robots served two foods into a small bowl (issue 27;
+    # labelled infeasible while an outline rule judged placements)
+    _serve_together(15, (("carrot", "tray", (0.10, 0.06), HALF_PI), ("cucumber", "tray", (0.20, -0.06), HALF_PI)),
+                    FAR, ("carrot", "cucumber"), "bowl", ("second serving on the first",)),
 ]
 
 

@@ -165,13 +165,14 @@ def free_spots(location: Location, item: Item, z: float, turns: Iterable[float],
         for j, dyaw in enumerate(turns):
             outline = footprint_at(item, (x, y, z), dyaw)
             rank = k + 0.2 * j
+            # the fingers holding a serving reach as low as it: they too must clear walls and piles
+            reach = footprint_at(held, (x, y, z), dyaw) if held is not item else outline
             if not location.fits(outline, z=judge_z):
                 overhang.append(Spot(x, y, dyaw, OVERHANG + _overhang(location, outline) * 100 + rank,
-                                     _lift(location, item, outline, others)))
+                                     _lift(location, reach, others)))
                 continue
-            reach = footprint_at(held, (x, y, z), dyaw) if held is not item else outline
             if any(outlines_overlap(reach, there, CLEARANCE) for _, there in taken):
-                on_top.append(Spot(x, y, dyaw, ON_TOP + rank, _lift(location, item, outline, others)))
+                on_top.append(Spot(x, y, dyaw, ON_TOP + rank, _lift(location, reach, others)))
                 continue
             yield Spot(x, y, dyaw, rank)
     yield from sorted(on_top, key=lambda spot: spot.rank)
@@ -187,9 +188,9 @@ def _overhang(location: Location, outline: np.ndarray) -> float:
     return max(0.0, float(np.max(np.abs(d[:, 0]))) - ux / 2, float(np.max(np.abs(d[:, 1]))) - uy / 2)
 
 
-def _lift(location: Location, item: Item, outline: np.ndarray, others: list[Item]) -> float:
-    """How far above the floor the item's bottom must be let go, so that it clears the walls it
-    overhangs (a bowl's slanted wall widens upwards: the height where the outline fits, at most
+def _lift(location: Location, outline: np.ndarray, others: list[Item]) -> float:
+    """How far above the floor the item's bottom must be let go, so that its outline (with the
+    fingers holding it, for a serving) clears the walls it overhangs (a bowl's slanted wall widens upwards: the height where the outline fits, at most
     the rim) and the objects its outline overlaps (it lands on top of them)."""
     floor = location.surface_z
     bottom = floor
