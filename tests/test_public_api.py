@@ -193,10 +193,10 @@ def _episode_validator():
 def test_run_episode_returns_a_record_that_validates() -> None:
     _, validator = _episode_validator()
     solved = vt.run_episode("pick_and_place/01", max_cp=0)
-    refused = vt.run_episode("pick_and_place/07", max_cp=1)  # does_not_fit, then stopped as infeasible
+    refused = vt.run_episode("pick_and_place/07", max_cp=1)  # rests_on_rim, then stopped as infeasible
     assert isinstance(solved, vt.EpisodeRecord) and solved.success and solved.goal_reached_on_ground_truth
     assert not refused.success and refused.stop.kind == "infeasible"
-    assert refused.attempts[0].feedback.reason == "does_not_fit"
+    assert refused.attempts[0].feedback.reason == "rests_on_rim"
     for record in (solved, refused):
         data = json.loads(json.dumps(record.to_dict()))  # as written to episode.json
         errors = [f"{error.json_path}: {error.message}" for error in validator.iter_errors(data)]

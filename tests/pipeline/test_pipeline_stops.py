@@ -73,7 +73,7 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
 def test_an_infeasible_instruction_stops_after_the_first_failure():
     record = _run("slice_food", 2, instruction="Put the carrot in the bowl.")
     assert not record.success and record.stop.kind == "infeasible"
-    assert "does not fit the bowl" in record.stop.message
+    assert "the carrot rests on the rim of the bowl" in record.stop.message
     assert len(record.attempts) == 1
 
 
