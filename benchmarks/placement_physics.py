@@ -20,10 +20,10 @@ from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.motion.placement import judge_release
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world import settle
 from vilain_tamp.world.model import build_model
 from vilain_tamp.world.model_names import slices_name
 from vilain_tamp.world.pose import from_xyz_yaw
+from vilain_tamp.world.settle import forget_verdicts
 from vilain_tamp.world.state import initial_state
 
 TARGET_MS = 30.0  # issue 27: at most 30 ms per placement checked (median)
@@ -68,7 +68,7 @@ def main() -> None:
     times: dict[str, list[float]] = {}
     for _ in range(max(1, args.repeats)):
         for label, state, obj, location, pose in cases:
-            settle._VERDICTS.clear()
+            forget_verdicts()
             began = time.perf_counter()
             judge_release(world, state, obj, location, pose)
             times.setdefault(label, []).append(time.perf_counter() - began)

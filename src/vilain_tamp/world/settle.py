@@ -26,7 +26,7 @@ from vilain_tamp.world.model_names import slices_name, wall_name
 from vilain_tamp.world.pose import quat_from_matrix
 from vilain_tamp.world.scene_types import Item, Location, Part, Pose
 
-__all__ = ["Body", "Rest", "SETTLE_TIME", "settle"]
+__all__ = ["Body", "Rest", "SETTLE_TIME", "forget_verdicts", "settle", "tilt"]
 
 #: longest simulated time after the release (s); most placements come to rest well before
 SETTLE_TIME = 0.6
@@ -36,8 +36,6 @@ SETTLE_TIME = 0.6
 REST_SPEED, REST_SPIN, REST_STEPS, MIN_TIME = 0.01, 0.2, 50, 0.2
 #: steps simulated between two looks at the velocities
 CHUNK = 25
-#: contacts deeper than this (m) at the release mean the object was let go inside something
-RELEASE_PENETRATION = 0.002
 _GREY = (0.5, 0.5, 0.5, 1.0)
 
 
@@ -78,7 +76,6 @@ class Rest:
     poses: tuple[np.ndarray, ...]
     touches: tuple[frozenset[str], ...]
     rim_contact: tuple[float | None, ...]
-    let_go_inside: bool  # the release pose already overlapped something (by more than RELEASE_PENETRATION)
 
 
 def settle(location: Location, bodies: Sequence[Body]) -> Rest:
@@ -100,6 +97,11 @@ def _settled(location: Location, shapes: tuple, poses: tuple, bodies: tuple[Body
 
 
 _VERDICTS: dict[tuple, Rest] = {}
+
+
+def forget_verdicts() -> None:
+    """Empty the verdict cache (the compiled models stay): the next release is simulated afresh."""
+    _VERDICTS.clear()
 
 
 @dataclass
@@ -154,8 +156,6 @@ def _simulate(location: Location, bodies: Sequence[Body]) -> Rest:
         T = np.asarray(body.pose, dtype=float)
         d.qpos[adr:adr + 3] = T[:3, 3]
         d.qpos[adr + 3:adr + 7] = quat_from_matrix(T[:3, :3])
-    mujoco.mj_forward(m, d)
-    let_go_inside = bool(d.ncon and np.min(d.contact.dist[:d.ncon]) < -RELEASE_PENETRATION)
     still, steps, limit = 0, 0, int(round(SETTLE_TIME / m.opt.timestep))
     while steps < limit:
         mujoco.mj_step(m, d, nstep=CHUNK)
@@ -191,7 +191,7 @@ def _simulate(location: Location, bodies: Sequence[Body]) -> Rest:
         T[:3, 3] = d.xpos[b]
         poses.append(T)
     return Rest(names=tuple(b.name for b in bodies), at_rest=still >= REST_STEPS, seconds=steps * m.opt.timestep, poses=tuple(poses),
-                touches=tuple(frozenset(t) for t in touches), rim_contact=tuple(rim), let_go_inside=let_go_inside)
+                touches=tuple(frozenset(t) for t in touches), rim_contact=tuple(rim))
 
 
 def tilt(before: np.ndarray, after: np.ndarray) -> float:
