@@ -62,4 +62,5 @@ def test_the_dataset_listing_marks_the_problems_infeasible_as_posed(capsys):
 
     assert main(["dataset", "list"]) == 0
     lines = [line for line in capsys.readouterr().out.splitlines() if "[infeasible as posed]" in line]
-    assert [line.split()[:2] for line in lines] == [["pick_and_place", "7"], ["slice_and_serve", "11"], ["slice_and_serve", "15"]]
+    # slice_and_serve/11 and /15 were posed infeasible until physics judged placements (issue 27)
+    assert [line.split()[:2] for line in lines] == [["pick_and_place", "7"]]
