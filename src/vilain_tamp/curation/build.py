@@ -15,7 +15,7 @@ from pathlib import Path
 from vilain_tamp.benchmark.catalogue import scene_dict
 from vilain_tamp.benchmark.dataset import benchmark_dir
 from vilain_tamp.benchmark.spec import ProblemSpec, all_specs
-from vilain_tamp.contract.failures import FailureKind
+from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.interpreter.base import Observation, Proposal
 from vilain_tamp.interpreter.corrective import Policy, corrective_loop
@@ -98,7 +98,7 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     else:
         report["error"] = " / ".join(errors)
         return report
-    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason != "does_not_fit" and result.feedback.kind != "unsolvable")):
+    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason not in PLACEMENT_KINDS and result.feedback.kind != "unsolvable")):
         why = "TAMP verified a plan" if result.success else f"TAMP failed for another reason ({result.feedback and result.feedback.reason})"
         report["error"] = f"posed as infeasible ({spec.infeasible}) but {why}"
         return report

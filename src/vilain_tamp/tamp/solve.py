@@ -18,6 +18,7 @@ from vilain_tamp.motion.actions import build_plan
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState, Segment
 from vilain_tamp.motion.feedback import motion_feedback, validation_feedback, with_perceived
+from vilain_tamp.motion.placement import judge_resting
 from vilain_tamp.motion.planning import plan_stages
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.validation import replay_solution
@@ -184,7 +185,8 @@ def realise_plan(
                         replay_covered=report.covered, motion_planning_s=round(time.perf_counter() - began, 6))
         violations = list(report.violations)
         if not violations and report.end is not None:
-            violations = goal_violations(goal, report.end, root.children[-1].name if root.children else "")
+            violations = goal_violations(goal, report.end, root.children[-1].name if root.children else "",
+                                         rests=lambda end, location: judge_resting(world, end, location))
         if violations:
             return TampResult(False, tuple(steps), (), validation_feedback(violations, refs), stats)
         return TampResult(True, tuple(steps), segments, None, stats)
