@@ -66,7 +66,8 @@ class _Rows(HTMLParser):
 
     def handle_endtag(self, tag: str) -> None:
         if tag == "td" and self._cell is not None:
-            self.rows[-1].append(tuple(self._cell))  # type: ignore[arg-type]
+            text, attributes, link = self._cell
+            self.rows[-1].append((text, attributes, link))
             self._cell = None
         elif tag == "table":
             self._in_table = self._in_body = False

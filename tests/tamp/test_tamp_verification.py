@@ -4,8 +4,8 @@ Each test rebuilds one case from the verification issue on real MuJoCo, OMPL and
 and checks that it now fails with the right failure kind and a message that says why.
 """
 
-from dataclasses import replace
 import itertools
+from dataclasses import replace
 
 import numpy as np
 import pytest

@@ -13,13 +13,17 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 from vilain_tamp.pages.episode_sections import attempt_label, attempt_section
 from vilain_tamp.pages.html import data_uri, esc, image_bytes, page, table
 from vilain_tamp.pages.problem_diff import diff_problems
 from vilain_tamp.pipeline.episode import EpisodeRecord
 from vilain_tamp.world.gl import RenderingUnavailable
+
+if TYPE_CHECKING:  # names for annotations only: the planner is imported when a plan is realised
+    from vilain_tamp.motion.core import Segment
+    from vilain_tamp.symbolic.plans import PlanStep
 
 __all__ = ["PAGE_NAME", "default_page", "episode_page_html", "record_file", "write_episode_page"]
 
@@ -144,7 +148,7 @@ def _animation(record: EpisodeRecord, record_path: Path | None, scene: Any, worl
             f'jump to it, drag the scrubber, or play.</p></div></div>')
 
 
-def _realised(record: EpisodeRecord, scene: Any, world: Any) -> tuple[list, list]:
+def _realised(record: EpisodeRecord, scene: Any, world: Any) -> tuple[Sequence[PlanStep], Sequence[Segment]]:
     """(plan, segments) of a record written before records kept trajectories: its plan planned
     again from its scene with its seed, as `execute` does; no segments if that fails now."""
     from vilain_tamp.symbolic.plans import parse_plan_text

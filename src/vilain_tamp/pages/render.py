@@ -100,13 +100,14 @@ class SceneRenderer(HoldsModelWeakly):
         m, d = self.model.mj, self.pose_data(state)
         wanted = {frozenset((a, b)) for a, b in pairs}
         mujoco.mj_collision(m, d)
-        points = []
+        points: list[tuple[float, float, float]] = []
         for k in range(d.ncon):
             contact = d.contact[k]
             a = self.model.body_name(int(self.model.geom_body[contact.geom1]))
             b = self.model.body_name(int(self.model.geom_body[contact.geom2]))
             if frozenset((a, b)) in wanted:
-                points.append(tuple(float(v) for v in contact.pos))
+                x, y, z = (float(v) for v in contact.pos)
+                points.append((x, y, z))
         return points
 
     def project(self, points: Sequence[Sequence[float]]) -> list[tuple[float, float]]:
@@ -139,7 +140,8 @@ class SceneRenderer(HoldsModelWeakly):
         mujoco.mjr_readPixels(rgb, None, self._rect, self._context)
         return Picture(np.ascontiguousarray(np.flipud(rgb)), self.project(points))
 
-    def _decorate(self, ghosts: Sequence[Ghost], tints: dict[str, tuple], markers) -> None:
+    def _decorate(self, ghosts: Sequence[Ghost], tints: dict[str, tuple],
+                  markers: Sequence[tuple[Sequence[float], tuple]]) -> None:
         scene, geom_body = self._scene, self.model.geom_body
         tint_ids = {self.model.body_id(n): rgba for n, rgba in tints.items() if self.model.has_body(n)}
         count = scene.ngeom

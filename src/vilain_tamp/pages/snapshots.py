@@ -29,9 +29,10 @@ from vilain_tamp.pages.html import image_bytes
 from vilain_tamp.pages.moment import Replanned, decisive_stages, replan_to_failure, stage_input
 from vilain_tamp.pages.render import GHOST_RGBA, HIT_RGBA, OTHER_HIT_RGBA, Ghost, crop_box, draw_labels, renderer_for
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text
-from vilain_tamp.world.pose import inverse
 from vilain_tamp.world.model_names import slices_name
+from vilain_tamp.world.pose import inverse
 from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene_fields import triple
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["GEOMETRIC_KINDS", "Snapshot", "Snapshots", "failure_snapshots", "write_snapshots"]
@@ -86,8 +87,9 @@ class Snapshots:
 
 
 def _steps(plan: Sequence[PlanStep | str]) -> list[PlanStep]:
-    if all(isinstance(s, PlanStep) for s in plan):
-        return list(plan)  # type: ignore[arg-type]
+    steps = [s for s in plan if isinstance(s, PlanStep)]
+    if len(steps) == len(plan):
+        return steps
     return parse_plan_text("\n".join(str(s) for s in plan)).steps
 
 
@@ -238,7 +240,7 @@ def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, t
     if failure.collisions:
         moment.markers = [(p, HIT_RGBA) for p in renderer.contacts(state, failure.collisions)[:40]]
     if robot:
-        moment.tags.append((robot, tuple(float(v) for v in state.tcp_pose(robot)[:3, 3]), WHITE))
+        moment.tags.append((robot, triple(tuple(float(v) for v in state.tcp_pose(robot)[:3, 3])), WHITE))
     named = list(failure.objects) + [str(v) for k, v in failure.details.items() if k in ("object", "location")]
     for name in dict.fromkeys(named):
         shown = _present_name(state, name)
@@ -251,7 +253,8 @@ def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, t
         position = renderer.body_position(state, body)
         if position is not None and not any(text == body for text, _, _ in moment.tags):
             moment.tags.append((body, position, RED))
-    tips = [tuple(float(v) for v in (g.delta @ state.tcp_pose(robot))[:3, 3]) for g in moment.ghosts] if robot else []
+    tips = ([triple(tuple(float(v) for v in (g.delta @ state.tcp_pose(robot))[:3, 3])) for g in moment.ghosts]
+            if robot else [])
     if tips:
         moment.tags.append(("target, no IK" if kind == "no_ik" else "goal", tips[0], CYAN))
     moment.focus = [p for _, p, _ in moment.tags] + tips + [p for p, _ in moment.markers]
@@ -267,7 +270,7 @@ def _framed(renderer: Any, moment: _Moment, size: Sequence[int], caption: str) -
     box = crop_box(picture.points, renderer.width, renderer.height)
     width, height = int(size[0]), int(size[1])
     sx, sy = width / (box[2] - box[0]), height / (box[3] - box[1])
-    image = Image.fromarray(picture.rgb).crop(box).resize((width, height), Image.LANCZOS)
+    image = Image.fromarray(picture.rgb).crop(box).resize((width, height), Image.Resampling.LANCZOS)
     tags = [(text, ((x - box[0]) * sx, (y - box[1]) * sy), colour)
             for (text, _, colour), (x, y) in zip(moment.tags, picture.points)]
     return draw_labels(np.asarray(image), tags, caption)

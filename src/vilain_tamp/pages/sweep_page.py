@@ -38,9 +38,9 @@ def episode_link(out: Path, line: ResultLine) -> str:
     """The episode's page when one exists (`episodes/<key>.html` or `episodes/<key>/index.html`),
     else its record `episodes/<key>.json`: the sweep page never waits for pages to be written."""
     record = _record_path(line)
-    for page in (record.with_suffix(".html"), record.with_suffix("") / "index.html"):
-        if (out / page).is_file():
-            return page.as_posix()
+    for candidate in (record.with_suffix(".html"), record.with_suffix("") / "index.html"):
+        if (out / candidate).is_file():
+            return candidate.as_posix()
     return record.as_posix()
 
 

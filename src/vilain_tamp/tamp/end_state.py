@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from vilain_tamp.contract.failures import Failure, FailureKind
 from vilain_tamp.motion.arguments import where
-from vilain_tamp.contract.failures import Failure
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.world.model import slices_name
 from vilain_tamp.world.state import WorldState
@@ -53,7 +53,7 @@ def goal_violations(goal: Sequence[Literal], end: WorldState, last_action: str =
         if holds == literal.positive:
             continue
         wanted = f"{'not ' if not literal.positive else ''}{literal.atom}"
-        out.append(Failure(("plan", last_action or "end state"), "validation",
+        out.append(Failure(("plan", last_action or "end state"), FailureKind.VALIDATION,
                            f"the goal {wanted} does not hold in the world the solution ends in: {shown}",
                            objects=tuple(a.lower() for a in literal.atom.args), stage_type="EndState",
                            details={"goal": str(literal), "world": shown}))

@@ -146,8 +146,9 @@ def perceived_scene(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], 
     Items without a box keep their pose (noted); boxes of anything but an item are the fixed
     scene and are not used. The first box of a name counts."""
     boxed: dict[str, Box] = {}
-    for label, box in boxes:
-        boxed.setdefault(str(label), tuple(float(v) for v in box))  # type: ignore[arg-type]
+    for label, given in boxes:
+        x0, y0, x1, y1 = (float(v) for v in given)
+        boxed.setdefault(str(label), (x0, y0, x1, y1))
     poses: dict[str, PerceivedPose] = {}
     notes: list[str] = []
     planned = scene

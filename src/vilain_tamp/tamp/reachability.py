@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from vilain_tamp.motion.action_phases import APPROACH, allow_fingers
+from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, approach_offset, top_grasps
 from vilain_tamp.motion.pose_sources import ROUND_TURNS
 from vilain_tamp.motion.room import footprint_at, outline_height
-from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, approach_offset, top_grasps
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.world.model import slices_name

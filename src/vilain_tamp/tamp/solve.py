@@ -12,20 +12,21 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Mapping, Sequence
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.motion.actions import build_plan
-from vilain_tamp.motion.skills import known_skill
-from vilain_tamp.motion.containers import StepRef
+from vilain_tamp.motion.containers import ActionContainer, StepRef, Task
 from vilain_tamp.motion.core import InterfaceState, Segment
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.motion.feedback import motion_feedback, validation_feedback, with_perceived
 from vilain_tamp.motion.planning import plan_stages
+from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.motion.world_view import MAX_TRAVEL, MotionWorld
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolically
-from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.symbolic.logic import Literal
+from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolically
+from vilain_tamp.symbolic.planner_result import PlannerResult
+from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.symbolic.problem import Problem, parse_problem
 from vilain_tamp.tamp.end_state import goal_violations
 from vilain_tamp.tamp.task_feedback import task_planner_feedback, undeclared_skill_feedback, unknown_objects_feedback
@@ -126,15 +127,30 @@ def solve(
     began = time.perf_counter()
     planned = plan_symbolically(domain, problem, time_limit_s=budget.task_time_limit_s,
                                 memory_limit_mb=budget.task_memory_limit_mb, search=budget.search)
-    task = dict(task_planning_s=round(planned.time_s, 6), tp_attempts=1, planner_status=planned.status,
-                planner_exit_code=planned.exit_code, planner_limit=planned.limit, plan_length=len(planned.steps))
     if not planned.solved:
-        stats = Stats(**task, total_s=round(time.perf_counter() - began, 6))
+        stats = _with_task_planning(Stats(), planned, total_s=round(time.perf_counter() - began, 6))
         return TampResult(False, (), (), task_planner_feedback(planned), stats)
     goal = _goal_of(domain, problem)
     result = realise_plan(planned.steps, scene, budget, start=start, cache=cache, goal=goal)
     return replace(result, feedback=with_perceived(result.feedback, perceived or {}),
-                   stats=replace(result.stats, **task, total_s=round(time.perf_counter() - began, 6)))
+                   stats=_with_task_planning(result.stats, planned, total_s=round(time.perf_counter() - began, 6)))
+
+
+def _with_task_planning(stats: Stats, planned: PlannerResult, total_s: float) -> Stats:
+    """`stats` with the task planner's part (one Fast Downward call) and the call's total time."""
+    return replace(stats, task_planning_s=round(planned.time_s, 6), tp_attempts=1, planner_status=planned.status,
+                   planner_exit_code=planned.exit_code, planner_limit=planned.limit, plan_length=len(planned.steps),
+                   total_s=total_s)
+
+
+def _actions(root: Task) -> list[ActionContainer]:
+    """The plan's action containers: `build_plan` makes the task of one per step."""
+    actions = []
+    for child in root.children:
+        if not isinstance(child, ActionContainer):
+            raise TypeError(f"the plan's task holds a {type(child).__name__}, not an action container")
+        actions.append(child)
+    return actions
 
 
 def _goal_of(domain: Domain, problem: Problem | str) -> tuple[Literal, ...]:
@@ -175,7 +191,7 @@ def realise_plan(
         mp_attempts=1, motion_planning_s=round(time.perf_counter() - began, 6), stage_attempts=motion.attempts,
         collision_queries=motion.queries, budget_exhausted=motion.budget_exhausted, stop_reason=motion.stop_reason,
         actions=tuple(ActionStats(a.name, a.step.action, a.calls, len(a.solutions), round(a.time_s, 6))
-                      for a in root.children))
+                      for a in _actions(root)))
     if motion.success and motion.solution is not None:
         segments = tuple(motion.solution.segments)
         replayed = time.perf_counter()

@@ -30,8 +30,8 @@ def task_planner_feedback(result: PlannerResult) -> Feedback:
     if result.status == "invalid_input":
         issues = render_issues(result.issues, "problem.pddl")
         return Feedback(
-            source="task_planner",
-            kind="invalid_problem",
+            source=FeedbackSource.TASK_PLANNER,
+            kind=FeedbackKind.INVALID_PROBLEM,
             summary="Problems found in the PDDL problem:\n" + issues,
             trace="",
             message=(
