@@ -15,8 +15,7 @@ import functools
 import tempfile
 from pathlib import Path
 
-from hypothesis import given
-from hypothesis import strategies as st
+from hypothesis import given, strategies as st
 
 from tests.fuzz.contract import Case
 from tests.fuzz.mutations import NASTY_CHARS, mutated_text, nasty_text, pick, token_soup

@@ -25,8 +25,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from hypothesis import given
-from hypothesis import strategies as st
+from hypothesis import given, strategies as st
 
 from tests.fuzz.contract import Case
 from tests.fuzz.mutations import dumps_loose, json_text_mutation, mutated_json, mutated_text, nasty_text, pick
