@@ -21,7 +21,7 @@ from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
-from vilain_tamp.contract.episode import EpisodeSpec
+from vilain_tamp.contract.episode import EpisodeSpec, Photo
 from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:
@@ -107,6 +107,15 @@ class BenchmarkProblem:
     #: the photo of the problem's scene kept with it (a file name in `directory`; "" for none)
     observation: str = ""
     recorded_failures: tuple[RecordedFailure, ...] = ()
+    #: the photo's size in pixels, and the fixed objects' boxes on it (normalised), as imported
+    observation_size: tuple[int, int] | None = None
+    observation_fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
+
+    def photo(self) -> Photo | None:
+        """The photo kept with the problem, for an episode to show a model (None without one)."""
+        if not self.observation:
+            return None
+        return Photo(str(self.observation_path), self.observation_size, self.observation_fixed_boxes)
 
     @property
     def label(self) -> str:
@@ -162,7 +171,7 @@ class BenchmarkProblem:
                 raise InputError(f"problem {self.id} has paraphrases 1 to {len(self.paraphrases)}", argument="paraphrase")
             text = self.paraphrases[paraphrase - 1]
         return EpisodeSpec(text, self.scene(), self.ground_truth(domain), tuple(robots) if robots else self.robots,
-                           task=self.task, problem_id=self.number, scene_source=self.id)
+                           task=self.task, problem_id=self.number, scene_source=self.id, photo=self.photo())
 
     def to_dict(self) -> dict:
         return {
@@ -281,4 +290,34 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
                             _strings(meta.get("ground_truth_needs_correction", []), path, "ground_truth_needs_correction"),
                             str(meta.get("source", "")), label,
                             _own_file(meta["observation"], path, "observation") if meta.get("observation") else "",
-                            _failures(meta.get("recorded_failures", []), path))
+                            _failures(meta.get("recorded_failures", []), path),
+                            _size(meta.get("observation_size"), path), _fixed_boxes(meta.get("observation_fixed_boxes"), path))
+
+
+def _size(value: object, path: Path) -> tuple[int, int] | None:
+    """`observation_size`: [width, height] in pixels, or absent."""
+    if value is None:
+        return None
+    if (not isinstance(value, list) or len(value) != 2
+            or not all(isinstance(v, int) and not isinstance(v, bool) and 0 < v <= 100_000 for v in value)):
+        raise InputError(f"'observation_size' must be [width, height] in pixels, got {value!r}", where=str(path))
+    return value[0], value[1]
+
+
+def _fixed_boxes(value: object, path: Path) -> tuple[tuple[str, tuple[float, float, float, float]], ...]:
+    """`observation_fixed_boxes`: [[name, [xmin, ymin, xmax, ymax]], ...] normalised to the photo, or absent."""
+    if value is None:
+        return ()
+    expected = "'observation_fixed_boxes' must be a list of [name, [xmin, ymin, xmax, ymax]] normalised to 0..1"
+    if not isinstance(value, list):
+        raise InputError(expected, where=str(path))
+    out = []
+    for entry in value:
+        ok = (isinstance(entry, list) and len(entry) == 2 and isinstance(entry[0], str) and isinstance(entry[1], list)
+              and len(entry[1]) == 4 and all(isinstance(v, (int, float)) and not isinstance(v, bool) and 0 <= v <= 1
+                                             for v in entry[1]))
+        if not ok:
+            raise InputError(f"{expected}, got {entry!r}", where=str(path))
+        xmin, ymin, xmax, ymax = (float(v) for v in entry[1])
+        out.append((entry[0], (xmin, ymin, xmax, ymax)))
+    return tuple(out)

@@ -304,6 +304,10 @@ def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
     if photo is not None and source.observation:
         meta["observation"] = photo_name(source.observation)
         meta["observation_size"] = list(photo)
+        # the fixed objects' boxes on the photo, as the authors give them: shown to a model in their
+        # prompting style (the movable objects' boxes are the answer and never kept)
+        meta["observation_fixed_boxes"] = [[name, [round(v, 5) for v in (b.xmin, b.ymin, b.xmax, b.ymax)]]
+                                           for name, b in boxes.items() if name in _FIXED]
     failures = attach_failures(root, source.failures, translation, name, domain, warnings)
     if failures:
         meta["recorded_failures"] = [f.meta() for f in failures]

@@ -42,6 +42,15 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
                        help="model time one episode may spend in all, retries and waits included (default 600;"
                             " episode_model_time_s in the config file); the episode then ends model_unavailable")
     add_sampling_arguments(group)
+    group.add_argument("--observation", choices=("photo", "render"),
+                       help="what the model is shown: the problem's own photo (the default where it has one: an "
+                            "imported problem of the authors' dataset) or the rendered scene (the default otherwise)")
+    group.add_argument("--prompt-style", choices=("project", "authors"), default="project",
+                       help="ask as this project does (the answer only) or as the authors' prompts do (reasoning "
+                            "first, the actions as PDDL, the fixed objects' boxes; the last PDDL block is read)")
+    group.add_argument("--box-format", choices=("normalised", "qwen", "auto"),
+                       help="the detector's answer: boxes normalised to 0..1, Qwen2.5-VL's bbox_2d in pixels, or "
+                            "either (default: qwen with --prompt-style authors, else normalised)")
 
 
 def method_settings(args: argparse.Namespace, interpreter: str | None = None, method: str | None = None) -> MethodSettings:
@@ -61,6 +70,9 @@ def method_settings(args: argparse.Namespace, interpreter: str | None = None, me
         replay=args.replay,
         poses=getattr(args, "poses", None) or "truth",
         box_noise=getattr(args, "box_noise", None) or 0.0,
+        observation=getattr(args, "observation", None),
+        prompt_style=getattr(args, "prompt_style", None) or "project",
+        box_format=getattr(args, "box_format", None),
     )
 
 

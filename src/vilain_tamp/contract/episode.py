@@ -7,7 +7,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["EpisodeSpec"]
+__all__ = ["EpisodeSpec", "Photo"]
+
+
+@dataclass(frozen=True)
+class Photo:
+    """A photo of the problem's scene kept with it (an imported problem's authors' photo), which a
+    model is shown instead of the rendered scene: the file, its size in pixels, and the fixed
+    objects' boxes on it (normalised to it, as the authors give them)."""
+
+    path: str
+    size: tuple[int, int] | None = None
+    fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -26,3 +37,5 @@ class EpisodeSpec:
     #: the scene TAMP plans on when poses are perceived (a tamp.perceived_scene.PerceivedScene);
     #: None: the true scene's poses. `scene` stays the truth, for the interpreter and judging
     planning: Any | None = None
+    #: the photo of the scene kept with the problem (None: only the rendered scene can be shown)
+    photo: Photo | None = None

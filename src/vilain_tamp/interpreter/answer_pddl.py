@@ -7,6 +7,7 @@ the planner would accept the problem made of it. Also the helpers that write sec
 
 from __future__ import annotations
 
+import re
 from typing import Mapping, Sequence
 
 from vilain_tamp.interpreter.answer_text import AnswerError, ReaderBug, describe_issues, guarded_text, strip_fences
@@ -137,3 +138,48 @@ def parse_problem_answer(text: str, domain: Domain) -> Problem:
     if not body:
         raise AnswerError("the answer is empty; expected a complete (define (problem ...) ...) problem")
     return _validated(body, domain, body, "the answer is not a valid problem of this domain:")
+
+
+def last_block(text: str, head: str) -> str:
+    """The last complete `(head ...)` form in an answer that reasons before it (the authors' prompting).
+
+    Strict: the block must open with `(head` and close with its own parenthesis (a `;` comment
+    runs to the end of its line and its parentheses do not count); an answer without a complete
+    one is unusable, whatever it says around it."""
+    body = guarded_text(text)
+    example = {":init": "(:init ...)", ":goal": "(:goal (and ...))", "define": "(define (problem ...) ...)"}.get(
+        head, f"({head} ...)")
+    opening = re.compile(r"\(\s*" + re.escape(head) + r"(?![A-Za-z0-9_\-])", re.IGNORECASE)
+    complete: list[str] = []
+    unclosed = 0
+    for match in opening.finditer(body):
+        end = _closing(body, match.start())
+        if end is None:
+            unclosed += 1
+        else:
+            complete.append(body[match.start():end + 1])
+    if not complete:
+        why = f"its {example} block is never closed" if unclosed else f"it has no {example} block"
+        raise AnswerError(f"the answer cannot be used: {why}; end your answer with one complete {example} block")
+    return complete[-1]
+
+
+def _closing(text: str, start: int) -> int | None:
+    """The index of the parenthesis that closes the one at `start`, or None."""
+    depth = 0
+    i = start
+    while i < len(text):
+        char = text[i]
+        if char == ";":
+            newline = text.find("\n", i)
+            if newline < 0:
+                return None
+            i = newline
+        elif char == "(":
+            depth += 1
+        elif char == ")":
+            depth -= 1
+            if depth == 0:
+                return i
+        i += 1
+    return None

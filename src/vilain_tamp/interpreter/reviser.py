@@ -15,11 +15,19 @@ each cut saying how much it left out.
 
 from __future__ import annotations
 
-from vilain_tamp.interpreter.answer_pddl import parse_problem_answer
+from typing import Callable
+
+from vilain_tamp.interpreter.answer_pddl import last_block, parse_problem_answer
 from vilain_tamp.interpreter.answer_text import MAX_ANSWER_CHARS, AnswerError, strip_fences
 from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse, shown_answer
-from vilain_tamp.interpreter.estimators.prompting import describe_actions, describe_predicates, describe_types, render
+from vilain_tamp.interpreter.estimators.prompting import (
+    actions_as_pddl,
+    describe_actions,
+    describe_predicates,
+    describe_types,
+    render,
+)
 from vilain_tamp.models.base import ChatMessage
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
@@ -28,6 +36,8 @@ from vilain_tamp.symbolic.problem import parse_problem, write_problem
 
 PURPOSE = "reviser"
 EXPECTED = "Answer again with only the complete revised problem, (define (problem ...) ...), and nothing else."
+EXPECTED_AUTHORS = ("Work through it step by step again, and end with the complete revised problem as one "
+                    "(define (problem ...) ...) block.")
 MAX_SHOWN_CHARS = 20_000  # one problem or one feedback as shown (this domain's are a few kilobytes)
 MAX_ROUNDS_CHARS = 60_000  # all earlier rounds together
 
@@ -66,21 +76,32 @@ def render_rounds(history: History, template: str, show, limit: int = MAX_ROUNDS
 class Reviser:
     """ViLaIn-REVISE: re-prompts the model with the failure feedback and reads back a complete revised problem."""
 
-    def __init__(self, speaker: Speaker, domain: Domain, *, retries: int = 2) -> None:
+    def __init__(self, speaker: Speaker, domain: Domain, *, retries: int = 2, style: str = "project") -> None:
         self.speaker = speaker
         self.domain = domain
         self.retries = retries
+        self.style = style  # "authors": reasoning first, the actions as PDDL, the last (define ...) block read
+
+    def templates(self, history: History) -> tuple[str, ...]:
+        """The templates its messages are made from (for the call records)."""
+        rounds = ("reviser_round",) if history.problems else ()
+        return (("reviser_authors",) if self.style == "authors" else ("reviser_system", "reviser")) + rounds
+
+    def _problem(self, text: str) -> str:
+        """The problem of an answer: all of it (project), or its last complete (define ...) block (authors)."""
+        return last_block(text, "define") if self.style == "authors" else text
 
     def prompt(
         self, instruction: str, knowledge: DomainKnowledge, initial_problem: str, feedback: Feedback, history: History
     ) -> str:
         rounds = render_rounds(history, "reviser_round", lambda text: text.strip())
+        authors = self.style == "authors"
         return render(
-            "reviser",
+            "reviser_authors" if authors else "reviser",
             instruction=instruction.strip(),
             types=describe_types(self.domain),
             predicates=describe_predicates(self.domain, knowledge),
-            actions=describe_actions(self.domain, knowledge),
+            actions=actions_as_pddl(self.domain) if authors else describe_actions(self.domain, knowledge),
             first_problem=clip(initial_problem.strip(), what="problem"),
             rounds=rounds or "(none: this is the first revision)",
             feedback=clip(feedback.render(), what="feedback"),
@@ -96,24 +117,23 @@ class Reviser:
         ledger: CallLedger,
     ) -> Proposal:
         """The revised problem (its calls are in `ledger`; the caller adds them and the context)."""
-        messages = [
-            ChatMessage.system(render("reviser_system")),
-            ChatMessage.user(self.prompt(instruction, knowledge, initial_problem, feedback, history)),
-        ]
+        messages = [ChatMessage.user(self.prompt(instruction, knowledge, initial_problem, feedback, history))]
+        if self.style == "project":  # the authors ask in one user turn
+            messages.insert(0, ChatMessage.system(render("reviser_system")))
         exchange = converse(
             self.speaker,
             PURPOSE,
             messages,
-            lambda text: parse_problem_answer(text, self.domain),
+            lambda text: parse_problem_answer(self._problem(text), self.domain),
             ledger,
-            expected=EXPECTED,
+            expected=EXPECTED_AUTHORS if self.style == "authors" else EXPECTED,
             retries=self.retries,
-            templates=("reviser_system", "reviser") + (("reviser_round",) if history.problems else ()),
+            templates=self.templates(history),
         )
         if exchange.value is None:
             error = exchange.error
             return Proposal(
-                problem_text=_best_text(exchange.answer, error),
+                problem_text=_best_text(exchange.answer, error, self._problem),
                 error=f"reviser: {error}" if error else "reviser: no answer",
                 notes=(f"reviser: no usable revision after {exchange.rounds} rounds",),
             )
@@ -125,12 +145,12 @@ class Reviser:
         return Proposal(problem_text=text, notes=tuple(notes))
 
 
-def _best_text(answer: str, error: AnswerError | None) -> str:
+def _best_text(answer: str, error: AnswerError | None, extract: Callable[[str], str]) -> str:
     if len(answer) > MAX_ANSWER_CHARS:  # kept as a comment: it is shown again in every later round
         return f"; {shown_answer(answer, 'answer from the reviser')}\n"
     if error is not None and error.section is not None:
         return error.section
     try:
-        return strip_fences(answer)
+        return strip_fences(extract(answer))
     except AnswerError:
         return answer

@@ -21,7 +21,7 @@ The interpreter never reads `observation.scene`: it sees the scene through the i
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import Sequence
+from typing import Mapping, Sequence
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.answer_pddl import goal_text, init_text, problem_text
@@ -48,6 +48,11 @@ class ViLaInInterpreter(Interpreter):
     problems of the same task, shown to the initial-state and goal estimators. `model_name` and
     `detector_model_name` are read from the backends' configs when not given (a replayed or
     scripted model has none, so pass them then).
+
+    `prompt_style` "authors" asks as the authors' prompts do (reasoning before the answer, the
+    actions as PDDL, the fixed objects' boxes, `fixed_boxes`, shown; the answer's last complete
+    PDDL block read); `box_format` is the detector's answer form (normalised, qwen or auto; None:
+    qwen for the authors' style, whose detector is Qwen2.5-VL, else normalised).
     """
 
     name = "vilain"
@@ -71,6 +76,9 @@ class ViLaInInterpreter(Interpreter):
         vision: bool = True,
         fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
         problem_name: str = "vilain_problem",
+        prompt_style: str = "project",
+        box_format: str | None = None,
+        fixed_boxes: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
         if not is_name(problem_name):
             raise ValueError(f"problem_name must be a PDDL name, got {problem_name!r}")
@@ -83,10 +91,15 @@ class ViLaInInterpreter(Interpreter):
                                              top_p=top_p, sample=sample)
         self.examples = parse_examples(icl_examples, self.domain)
         retries = max_answer_retries
-        self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=retries)
-        self.initial_state = InitialStateEstimator(speaker, self.domain, examples=self.examples, retries=retries)
-        self.goal = GoalEstimator(speaker, self.domain, examples=self.examples, retries=retries)
-        self.reviser = Reviser(speaker, self.domain, retries=retries)
+        style = prompt_style
+        box_format = box_format or ("qwen" if style == "authors" else "normalised")
+        boxes = {name: tuple(float(v) for v in box) for name, box in (fixed_boxes or {}).items()}
+        self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=retries,
+                                       box_format=box_format)
+        self.initial_state = InitialStateEstimator(speaker, self.domain, examples=self.examples, retries=retries,
+                                                   style=style, fixed_boxes=boxes)  # type: ignore[arg-type]
+        self.goal = GoalEstimator(speaker, self.domain, examples=self.examples, retries=retries, style=style)
+        self.reviser = Reviser(speaker, self.domain, retries=retries, style=style)
 
     # -- ViLaIn-INITIAL ------------------------------------------------------------------------
 

@@ -113,6 +113,9 @@ class EpisodeRecord:
     failure_mode: str | None = None
     error: str | None = None  # an input or model error that ended the episode early
     model_usage: dict[str, Any] | None = None  # calls, tokens and latency totals of model calls
+    #: the image the model was shown (pipeline/observation_image.py): source, file, sha256, sizes,
+    #: why it was resized; None without a model
+    observation: dict[str, Any] | None = None
     #: why corrective planning stopped before its budget (None: it did not stop early)
     stop: Stop | None = None
     #: the sidecar file (beside this record) holding the verified solution's trajectories, or null

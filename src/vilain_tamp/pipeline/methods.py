@@ -8,7 +8,6 @@ every command.
 
 from __future__ import annotations
 
-import io
 from dataclasses import asdict, dataclass, field, replace
 from typing import TYPE_CHECKING, Any, Callable, Sequence
 
@@ -22,6 +21,7 @@ from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 
 if TYPE_CHECKING:  # the planner and MuJoCo are loaded by run_with, not by whoever reads the settings
     from vilain_tamp.interpreter.base import Proposer
+    from vilain_tamp.pipeline.observation_image import ShownImage
     from vilain_tamp.tamp.solve import KitchenCache, TampBudget
 
 
@@ -42,6 +42,10 @@ class MethodSettings:
     limits_dir: str | None = None  # where the endpoint limits live (a sweep's, shared by its workers)
     poses: str = "truth"  # what TAMP plans on: the scene's true poses, or "perceived" from boxes + depth
     box_noise: float = 0.0  # with perceived poses: std of the boxes' shift (normalised units, seeded)
+    #: what a model is shown: "photo" (the problem's, the default where it has one) or "render"
+    observation: str | None = None
+    prompt_style: str = "project"  # or "authors": the authors' way of asking (interpreter/vilain.py)
+    box_format: str | None = None  # the detector's answer: normalised, qwen, auto (None: by the style)
 
     def needs_model(self) -> bool:
         method, interpreter = METHODS.get(self.method), INTERPRETERS.get(self.interpreter)
@@ -58,24 +62,31 @@ class MethodSettings:
             raise InputError(method.refusal)
         if self.icl < 0:
             raise InputError(f"--icl must be 0 or more, got {self.icl}")
+        from vilain_tamp.interpreter.answer_boxes import BOX_FORMATS
+        from vilain_tamp.interpreter.estimators.initial_state import PROMPT_STYLES
+        from vilain_tamp.pipeline.observation_image import check_observation
         from vilain_tamp.pipeline.perception import check_poses
 
         check_poses(self.poses, self.box_noise)
+        check_observation(self.observation)
+        if self.prompt_style not in PROMPT_STYLES:
+            raise InputError(f"unknown prompt style '{self.prompt_style}' (styles: {', '.join(PROMPT_STYLES)})")
+        if self.box_format is not None and self.box_format not in BOX_FORMATS:
+            raise InputError(f"unknown box format '{self.box_format}' (formats: {', '.join(BOX_FORMATS)})")
+        if self.method == "baseline" and self.prompt_style != "project":
+            raise InputError("--prompt-style authors is ViLaIn's: the baseline asks in the project's style only")
+
+    def prompting(self) -> dict[str, Any]:
+        """How the model is asked, for the record: the prompt style and the box format asked for."""
+        return {"prompt_style": self.prompt_style,
+                "box_format": self.box_format or ("qwen" if self.prompt_style == "authors" else "normalised")}
 
 
 def render_observation_png(scene: Any) -> bytes:
     """The camera image of a scene as PNG bytes (what a vision-language model is shown)."""
-    from PIL import Image
+    from vilain_tamp.pipeline.observation_image import render_with_boxes
 
-    from vilain_tamp.world.camera import render
-    from vilain_tamp.world.model import build_model
-    from vilain_tamp.world.state import initial_state
-
-    model = build_model(scene)
-    observation = render(model, initial_state(model, scene))
-    buffer = io.BytesIO()
-    Image.fromarray(observation.rgb).save(buffer, format="PNG")
-    return buffer.getvalue()
+    return render_with_boxes(scene)[0]
 
 
 @dataclass(frozen=True)
@@ -130,6 +141,7 @@ class Setup:
     seed: int
     models: Models | None = None
     examples: Sequence[tuple[str, str, Sequence[Any]]] = ()  # (instruction, problem text, plan steps)
+    shown: ShownImage | None = None  # the image the model is shown, with the fixed objects' boxes on it
 
 
 def _rules(setup: Setup) -> Proposer:
@@ -143,9 +155,12 @@ def _vilain(setup: Setup) -> Proposer:
 
     m = setup.models
     assert m is not None
+    prompting = setup.settings.prompting()
     return ViLaInInterpreter(m.model, m.detector, setup.domain, setup.knowledge,
                              icl_examples=[(i, p) for i, p, _ in setup.examples], model_name=m.model_name,
                              detector_model_name=m.detector_name, seed=setup.seed, vision=m.vision,
+                             prompt_style=prompting["prompt_style"], box_format=prompting["box_format"],
+                             fixed_boxes=dict(setup.shown.fixed_boxes) if setup.shown else None,
                              **m.sampling(setup.settings.sample))
 
 
@@ -242,18 +257,22 @@ def run_with(
 
     from vilain_tamp.models import CallLog, ModelError
 
+    from vilain_tamp.pipeline.observation_image import shown_image
+
     log = CallLog()
     models = _models(settings, log)
-    if image_png is None:
-        image_png = render_observation_png(spec.scene)
-    setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain))
+    shown = shown_image(spec, settings.observation, image_png)
+    setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain),
+                    shown=shown)
     try:
-        record = run_episode(method.make(setup), spec, image_png=image_png, **common)
+        record = run_episode(method.make(setup), spec, image_png=shown.data, **common)
     except ModelError as error:
         record = _errored(settings, spec, max_cp, seed, str(error))
-    # which model answered, and how it was sampled: every episode says so (sweeps group by it)
+    # which model answered, how it was sampled and asked: every episode says so (sweeps group by it)
     record.model_usage = {"model": models.model_name, "detector_model": models.detector_name,
-                          "sampling": models.sampling(settings.sample), **asdict(log.totals())}
+                          "sampling": models.sampling(settings.sample), "prompting": settings.prompting(),
+                          **asdict(log.totals())}
+    record.observation = shown.to_dict()
     return record
 
 

@@ -50,6 +50,9 @@ class ModelCall:
     error_kind: str | None = None  # a ModelError kind when the call itself failed
     #: name -> hash (version) of every prompt template this call's messages were made from
     prompt_templates: dict[str, str] = field(default_factory=dict)
+    #: the form the accepted answer was read in, where a stage reads more than one (the object
+    #: estimator: "normalised" or "qwen" boxes); None otherwise
+    answer_format: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -139,12 +142,14 @@ def converse(
     json_schema: dict[str, Any] | None = None,
     schema_name: str = "answer",
     templates: Sequence[str] = (),
+    answer_format: Callable[[T], str] | None = None,
 ) -> Exchange[T]:
     """Ask until `read` accepts an answer or `retries` re-asks are used up.
 
     `expected` says, in one sentence, what a correct answer looks like; it ends every retry
     message. `templates` names the prompt templates the messages were rendered from; each call
-    records them with their hashes (and `retry` from the second round on). Raises `ModelError`
+    records them with their hashes (and `retry` from the second round on); `answer_format` says, of
+    an accepted value, which form it was read in, for the call record. Raises `ModelError`
     (with the ledger attached) when a call fails.
     """
     conversation = list(messages)
@@ -202,6 +207,7 @@ def converse(
                 accepted=error is None,
                 rejection=None if error is None else one_line(str(error), 300),
                 prompt_templates=versions,
+                answer_format=answer_format(value) if error is None and answer_format is not None else None,
             )
         )
         if error is None:

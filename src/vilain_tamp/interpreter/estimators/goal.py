@@ -11,12 +11,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Sequence
 
-from vilain_tamp.interpreter.answer_pddl import check_goal
+from vilain_tamp.interpreter.answer_pddl import check_goal, last_block
 from vilain_tamp.interpreter.answer_text import AnswerError
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
 from vilain_tamp.interpreter.estimators.examples import Example, goal_examples
-from vilain_tamp.interpreter.estimators.initial_state import best_section
+from vilain_tamp.interpreter.estimators.initial_state import PROMPT_STYLES, best_section
 from vilain_tamp.interpreter.estimators.prompting import (
+    actions_as_pddl,
     describe_actions,
     describe_objects,
     describe_predicates,
@@ -30,6 +31,8 @@ from vilain_tamp.symbolic.logic import Atom, Literal
 
 PURPOSE = "goal_estimator"
 EXPECTED = "Answer again with only the (:goal (and ...)) section, using only the listed objects and predicates."
+EXPECTED_AUTHORS = ("Work through it step by step again, and end with one complete (:goal (and ...)) block using "
+                    "only the listed objects and predicates.")
 
 
 @dataclass
@@ -43,24 +46,34 @@ class GoalEstimate:
 class GoalEstimator:
     """Asks the model for the goal `(:goal ...)` from the instruction, the objects and the initial state; reads it strictly."""
 
-    def __init__(self, speaker: Speaker, domain: Domain, *, examples: Sequence[Example] = (), retries: int = 2) -> None:
+    def __init__(self, speaker: Speaker, domain: Domain, *, examples: Sequence[Example] = (), retries: int = 2,
+                 style: str = "project") -> None:
+        if style not in PROMPT_STYLES:
+            raise ValueError(f"prompt style must be one of {', '.join(PROMPT_STYLES)}, got {style!r}")
         self.speaker = speaker
         self.domain = domain
         self.examples = tuple(examples)
         self.retries = retries
+        self.style = style
 
     def templates(self) -> tuple[str, ...]:
         """The templates its messages are made from (for the call records)."""
-        return ("goal_system", "goal") + (("examples_block", "example_goal") if self.examples else ())
+        examples = ("examples_block", "example_goal") if self.examples else ()
+        return (("goal_authors",) if self.style == "authors" else ("goal_system", "goal")) + examples
+
+    def _section(self, text: str) -> str:
+        """The (:goal ...) of an answer: all of it (project), or its last complete block (authors)."""
+        return last_block(text, ":goal") if self.style == "authors" else text
 
     def prompt(self, instruction: str, objects: dict[str, str], init: str, knowledge: DomainKnowledge,
                places: dict[str, str] | None = None) -> str:
+        authors = self.style == "authors"
         return render(
-            "goal",
+            "goal_authors" if authors else "goal",
             instruction=instruction.strip(),
             types=describe_types(self.domain),
             predicates=describe_predicates(self.domain, knowledge),
-            actions=describe_actions(self.domain, knowledge),
+            actions=actions_as_pddl(self.domain) if authors else describe_actions(self.domain, knowledge),
             objects=describe_objects(objects, places),
             init=init,
             examples=goal_examples(self.examples),
@@ -78,17 +91,16 @@ class GoalEstimator:
     ) -> GoalEstimate:
         """`init` is the checked initial state (None when it was rejected); `init_shown` the text shown."""
         checked = init if init is not None else frozenset()
-        messages = [
-            ChatMessage.system(render("goal_system")),
-            ChatMessage.user(self.prompt(instruction, objects, init_shown, knowledge, places)),
-        ]
+        messages = [ChatMessage.user(self.prompt(instruction, objects, init_shown, knowledge, places))]
+        if self.style == "project":  # the authors ask in one user turn
+            messages.insert(0, ChatMessage.system(render("goal_system")))
         exchange = converse(
             self.speaker,
             PURPOSE,
             messages,
-            lambda text: check_goal(text, objects, checked, self.domain).goal,
+            lambda text: check_goal(self._section(text), objects, checked, self.domain).goal,
             ledger,
-            expected=EXPECTED,
+            expected=EXPECTED_AUTHORS if self.style == "authors" else EXPECTED,
             retries=self.retries,
             templates=self.templates(),
         )
@@ -100,7 +112,7 @@ class GoalEstimator:
             )
         return GoalEstimate(
             None,
-            best_section(exchange.answer, ":goal", exchange.error),
+            best_section(exchange.answer, ":goal", exchange.error, self._section),
             exchange.error,
             [f"goal estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}"],
         )

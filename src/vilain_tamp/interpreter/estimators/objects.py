@@ -17,10 +17,19 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from vilain_tamp.interpreter.answer_boxes import BOXES_FORM, BOXES_SCHEMA, LabelledBox, parse_boxes
+from vilain_tamp.interpreter.answer_boxes import (
+    BOX_FORMATS,
+    BOXES_FORM,
+    BOXES_SCHEMA,
+    QWEN_FORM,
+    LabelledBox,
+    qwen_input_size,
+    read_boxes,
+)
 from vilain_tamp.interpreter.answer_text import AnswerError
 from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse
 from vilain_tamp.interpreter.estimators.prompting import render
+from vilain_tamp.interpreter.estimators.seen_image import image_size
 from vilain_tamp.models.base import ChatMessage, ImagePart
 from vilain_tamp.symbolic import names
 from vilain_tamp.symbolic.domain import Domain
@@ -30,7 +39,8 @@ PURPOSE = "object_estimator"
 ROBOT_TYPE = "robot"
 FIXED_LOCATIONS = ("tray", "cutting_board", "knife_holder")
 DUPLICATE_IOU = 0.5
-TEMPLATES = ("object_estimator_system", "object_estimator")
+#: the user turn's template for each box format asked for (auto asks as normalised, reads either)
+PROMPTS = {"normalised": "object_estimator", "qwen": "object_estimator_qwen", "auto": "object_estimator"}
 
 _NUMBERED = re.compile(r"(.*?[a-z])_?(\d+)\Z")
 
@@ -58,6 +68,11 @@ class ObjectEstimate:
     notes: list[str] = field(default_factory=list)
     error: AnswerError | None = None
     answer: str = ""
+    #: the form the boxes were read in ("normalised" or "qwen"; "" when none were read)
+    box_format: str = ""
+    #: (width, height) of the image the detector was sent, and of the input a Qwen model made of it
+    image_size: tuple[int, int] | None = None
+    model_input: tuple[int, int] | None = None
 
     @property
     def types(self) -> dict[str, str]:
@@ -118,11 +133,20 @@ class ObjectEstimator:
         *,
         fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
         retries: int = 2,
+        box_format: str = "normalised",
     ) -> None:
+        if box_format not in BOX_FORMATS:
+            raise ValueError(f"box_format must be one of {', '.join(BOX_FORMATS)}, got {box_format!r}")
         self.speaker = speaker
         self.domain = domain
         self.fixed_locations = tuple(fixed_locations)
         self.retries = retries
+        self.box_format = box_format
+
+    @property
+    def templates(self) -> tuple[str, str]:
+        """The templates its messages are made from (for the call records)."""
+        return ("object_estimator_system", PROMPTS[self.box_format])
 
     # -- what to detect and what is known -------------------------------------------------------
 
@@ -158,14 +182,14 @@ class ObjectEstimator:
     def prompt(self, knowledge: DomainKnowledge) -> str:
         """The user turn (besides the image): the labels to look for, with the object characteristics."""
         labels = self.labels(knowledge)
-        return render("object_estimator", labels="\n".join(f"- {name}: {knowledge.objects[name].description}" for name in labels))
+        return render(PROMPTS[self.box_format], labels="\n".join(f"- {name}: {knowledge.objects[name].description}" for name in labels))
 
-    def _reader(self, labels: dict[str, str], ignorable: set[str]):
+    def _reader(self, labels: dict[str, str], ignorable: set[str], model_input: tuple[int, int]):
         index = names.index(labels)
         ignorable_keys = {name.lower() for name in ignorable}
 
-        def read(text: str) -> tuple[list[LabelledBox], list[str]]:
-            boxes = parse_boxes(text)
+        def read(text: str) -> tuple[list[LabelledBox], list[str], str]:
+            boxes, box_format = read_boxes(text, self.box_format, model_input)
             kept: list[LabelledBox] = []
             ignored: list[str] = []
             unknown: list[str] = []
@@ -187,9 +211,18 @@ class ObjectEstimator:
                 )
             if not kept:
                 raise AnswerError("no object of the list was detected; every scene shows at least one of them")
-            return kept, ignored
+            return kept, ignored, box_format
 
         return read
+
+    def _expected(self, model_input: tuple[int, int]) -> str:
+        """The retry turn's last sentence: what a correct answer looks like in the format asked for."""
+        if self.box_format == "qwen":
+            return (f"Answer again with only the JSON list, like {QWEN_FORM}, using only the listed labels and "
+                    f"pixel coordinates of the {model_input[0]} x {model_input[1]} image.")
+        either = f", or a list like {QWEN_FORM} in pixels" if self.box_format == "auto" else ""
+        return (f"Answer again with only the JSON object, like {BOXES_FORM}{either}, using only the listed labels "
+                "and boxes normalised to 0..1.")
 
     def estimate(
         self,
@@ -209,27 +242,34 @@ class ObjectEstimator:
             ChatMessage.user(self.prompt(knowledge), ImagePart(image_png)),
         ]
         every_robot = [name for name in knowledge.objects if self._type(knowledge, name) == ROBOT_TYPE]
+        sent = image_size(image_png)
+        model_input = qwen_input_size(*sent)
         exchange = converse(
             self.speaker,
             PURPOSE,
             messages,
-            self._reader(labels, set(fixed_names) | set(every_robot) | set(robot_names)),
+            self._reader(labels, set(fixed_names) | set(every_robot) | set(robot_names), model_input),
             ledger,
-            expected=f"Answer again with only the JSON object, like {BOXES_FORM}, using only the listed labels "
-            "and boxes normalised to 0..1.",
+            expected=self._expected(model_input),
             retries=self.retries,
-            json_schema=BOXES_SCHEMA,
+            # a schema would forbid Qwen's native answer: only the normalised form is constrained
+            json_schema=BOXES_SCHEMA if self.box_format == "normalised" else None,
             schema_name="detected_objects",
-            templates=TEMPLATES,
+            templates=self.templates,
+            answer_format=lambda value: value[2],
         )
         notes = [
             "object estimator: fixed objects with known positions, not detected: "
             + " ".join(obj.name for obj in fixed_objects)
         ]
+        sizes = dict(image_size=sent, model_input=model_input if self.box_format != "normalised" else None)
         if exchange.value is None:
             notes.append(f"object estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}")
-            return ObjectEstimate(self._ordered(fixed_objects), notes, exchange.error, exchange.answer)
-        boxes, ignored = exchange.value
+            return ObjectEstimate(self._ordered(fixed_objects), notes, exchange.error, exchange.answer, **sizes)
+        boxes, ignored, box_format = exchange.value
+        notes.append(f"object estimator: boxes read as {box_format} (asked for {self.box_format})"
+                     + (f", pixels of a {model_input[0]} x {model_input[1]} model input made of the "
+                        f"{sent[0]} x {sent[1]} image sent" if box_format == "qwen" else ""))
         if ignored:
             notes.append("object estimator: ignored detections of fixed objects: " + " ".join(ignored))
         detected = self._deduplicate_and_name(boxes, labels, notes)
@@ -237,7 +277,7 @@ class ObjectEstimator:
             "object estimator: detected "
             + " ".join(f"{obj.name}[{', '.join(f'{v:.3f}' for v in obj.box or ())}]" for obj in detected)
         )
-        return ObjectEstimate(self._ordered(fixed_objects + detected), notes, None, exchange.answer)
+        return ObjectEstimate(self._ordered(fixed_objects + detected), notes, None, exchange.answer, box_format, **sizes)
 
     @staticmethod
     def _deduplicate_and_name(boxes: list[LabelledBox], labels: dict[str, str], notes: list[str]) -> list[SceneObject]:

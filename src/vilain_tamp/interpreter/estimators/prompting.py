@@ -85,6 +85,26 @@ def describe_actions(domain: Domain, knowledge: DomainKnowledge | None) -> str:
     return "\n".join(lines)
 
 
+def actions_as_pddl(domain: Domain) -> str:
+    """The domain's actions as its file defines them (`(:action ...)` forms, comments left out):
+    how the authors' prompting shows them. Falls back to the signatures for a domain without text."""
+    from vilain_tamp.symbolic.sexpr import SList, Symbol, read
+
+    forms = read(domain.source).forms if domain.source else []
+    define = next((f for f in forms if isinstance(f, SList) and f.head == "define"), None)
+    actions = [item for item in (define.items if define else [])
+               if isinstance(item, SList) and item.items and isinstance(item.items[0], Symbol)
+               and item.items[0].lower == ":action"]
+    if not actions:
+        return describe_actions(domain, None)
+    return "\n".join(_uncommented(domain.source[a.start:a.end]) for a in actions)
+
+
+def _uncommented(text: str) -> str:
+    lines = [re.sub(r";.*$", "", line).rstrip() for line in text.splitlines()]
+    return "\n".join(line for line in lines if line.strip())
+
+
 def describe_types(domain: Domain) -> str:
     """`food and tool are kinds of item.`: what may fill a parameter of which type."""
     children: dict[str, list[str]] = {}
