@@ -92,3 +92,15 @@ def test_objects_that_share_a_label_are_told_their_place_from_the_left(capsys):
     assert "- plate2 - location (the second plate from the left in the image)" in out
     assert main(["prompts", "show", "--task", "slice_and_serve", "--problem", "6", "--estimator", "baseline"]) == 0
     assert "It is the second plate from the left in the image." in capsys.readouterr().out
+
+
+def test_the_authors_style_is_shown_too():
+    code, out, err = run("prompts", "show", "--task", "slice_and_serve", "--problem", "6", "--prompt-style", "authors")
+    assert code == 0, err
+    sections = {part.split(" ", 1)[0]: part for part in out.split("===== ")[1:]}
+    assert "bbox_2d" in sections["objects"]  # the authors' detector, Qwen2.5-VL, answers in its own form
+    for estimator in ("initial_state", "goal", "reviser"):
+        assert "step by step" in sections[estimator] and "(:action pick" in sections[estimator]
+        assert "(none: one user turn)" in sections[estimator]
+    assert "- tray: [" in sections["initial_state"] and "pixels of the 1280 x 720 image" in sections["initial_state"]
+    assert "project's style only" in sections["baseline"]

@@ -65,6 +65,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     show.add_argument("--icl", type=count(0, MAX_ROUNDS), default=0, metavar="N",
                       help="in-context examples from other problems of the task, as `run --icl N` shows them")
     show.add_argument("--benchmark", metavar="DIR", type=path_text, help="read the problem from this benchmark directory")
+    show.add_argument("--prompt-style", choices=("project", "authors"), default="project",
+                      help="the project's prompts (default) or the authors' style, as `run --prompt-style` asks")
+    show.add_argument("--box-format", choices=("normalised", "qwen", "auto"),
+                      help="the detector's answer form, as `run --box-format` (default: by the style)")
     show.add_argument("--json", action="store_true", help="print JSON (with chars and tokens_estimate per prompt)")
     show.set_defaults(func=run_show)
     parser.set_defaults(func=lambda args: (parser.print_help(), 2)[1])
@@ -75,12 +79,13 @@ def run_show(args: argparse.Namespace) -> int:
 
     problem = load_problem(args.task, args.problem, args.benchmark)
     wanted = (args.estimator,) if args.estimator else ESTIMATORS
-    shown = [prompt for name in wanted for prompt in _prompts(name, problem, args.icl)]
+    shown = [prompt for name in wanted
+             for prompt in _prompts(name, problem, args.icl, args.prompt_style, args.box_format)]
     if args.json:
         print(json.dumps({"task": problem.task, "problem": problem.number, "prompts": [p.to_dict() for p in shown]},
                          indent=2))
         return 0
-    print(f"Prompts for {problem.id}: {problem.instruction}")
+    print(f"Prompts for {problem.id} ({args.prompt_style} style): {problem.instruction}")
     print(f"(no model is called; sizes are characters and ~tokens = characters/{CHARS_PER_TOKEN}, a rough estimate "
           "that leaves out the image)")
     for prompt in shown:
@@ -90,13 +95,16 @@ def run_show(args: argparse.Namespace) -> int:
         print(f"templates: {templates}")
         if prompt.stand_in:
             print(f"stand-in: {prompt.stand_in}")
-        print("--- system ---\n" + prompt.system.rstrip())
+        print("--- system ---\n" + (prompt.system.rstrip() or "(none: one user turn)"))
         print("--- user" + (" (sent with the camera image) ---" if prompt.image else " ---") + "\n" + prompt.user.rstrip())
     return 0
 
 
-def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt]:
+def _prompts(name: str, problem: BenchmarkProblem, icl: int, style: str = "project",
+             box_format: str | None = None) -> list[ShownPrompt]:
     """The prompts of one estimator, rendered by the estimator itself from the ground-truth stand-ins."""
+    from dataclasses import replace
+
     from vilain_tamp.contract.feedback import Feedback
     from vilain_tamp.interpreter.answer_pddl import init_text
     from vilain_tamp.interpreter.base import History, Observation
@@ -108,36 +116,47 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.knowledge import load_knowledge
     from vilain_tamp.symbolic.problem import write_problem
+    from vilain_tamp.world.camera import DEFAULT_SIZE
 
     domain, knowledge = load_domain(), load_knowledge()
     truth = problem.ground_truth(domain)
     examples = icl_pairs(problem.task, problem.number, icl, domain) if icl else []
     model = ScriptedModel([])  # never asked: only the prompts are rendered
+    boxes = _boxes(problem)
+    fixed_boxes = dict(problem.observation_fixed_boxes) if problem.observation else boxes
     vilain = ViLaInInterpreter(model, domain=domain, knowledge=knowledge, model_name="none",
-                               icl_examples=[(i, p) for i, p, _ in examples])
-    objects = _ground_truth_objects(vilain.objects, truth.objects, _boxes(problem))
+                               icl_examples=[(i, p) for i, p, _ in examples], prompt_style=style,
+                               box_format=box_format, fixed_boxes=fixed_boxes)
+    size = problem.observation_size if problem.observation else None
+    objects = replace(_ground_truth_objects(vilain.objects, truth.objects, boxes), image_size=size or DEFAULT_SIZE)
     boxes_note = ("the object estimator's answer is replaced by the ground-truth objects of the problem, with the "
                   "boxes of its boxes.json for the detected ones")
     instruction = problem.instruction
     feedback = Feedback("motion", "motion_failure", "", "", FEEDBACK_STAND_IN)
 
-    def shown(estimator: str, purpose: str, templates: tuple[str, ...], system: str, user: str, image: bool,
+    authors = style == "authors"  # the authors ask in one user turn: no system message
+
+    def shown(estimator: str, purpose: str, templates: tuple[str, ...], system: str | None, user: str, image: bool,
               stand_in: str = "") -> ShownPrompt:
-        return ShownPrompt(estimator, purpose, template_versions(templates), render(system), user, image, stand_in)
+        return ShownPrompt(estimator, purpose, template_versions(templates), render(system) if system else "", user,
+                           image, stand_in)
 
     if name == "objects":
-        return [shown(name, "object_estimator", ("object_estimator_system", "object_estimator"),
-                      "object_estimator_system", vilain.objects.prompt(knowledge), True)]
+        return [shown(name, "object_estimator", vilain.objects.templates, "object_estimator_system",
+                      vilain.objects.prompt(knowledge), True)]
     if name == "initial_state":
-        return [shown(name, "initial_state_estimator", vilain.initial_state.templates(), "initial_state_system",
-                      vilain.initial_state.prompt(objects, knowledge), True, boxes_note)]
+        return [shown(name, "initial_state_estimator", vilain.initial_state.templates(),
+                      None if authors else "initial_state_system", vilain.initial_state.prompt(objects, knowledge), True,
+                      boxes_note + ("; the fixed objects' boxes are the photo's" if authors and problem.observation
+                                    else ""))]
     if name == "goal":
-        return [shown(name, "goal_estimator", vilain.goal.templates(), "goal_system",
+        return [shown(name, "goal_estimator", vilain.goal.templates(), None if authors else "goal_system",
                       vilain.goal.prompt(instruction, objects.types, init_text(truth.init), knowledge, objects.places()), False,
                       boxes_note + "; the initial state shown is the ground-truth initial state")]
     if name == "reviser":
         user = vilain.reviser.prompt(instruction, knowledge, write_problem(truth), feedback, History())
-        return [shown(name, "reviser", ("reviser_system", "reviser"), "reviser_system", user, False,
+        return [shown(name, "reviser", vilain.reviser.templates(History()), None if authors else "reviser_system", user,
+                      False,
                       "the first problem is the ground-truth problem, the feedback a placeholder (real feedback "
                       "is some hundreds to a few thousand characters); later rounds add each earlier feedback "
                       "and revision")]
@@ -146,6 +165,8 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
     planner = BaselinePlanner(model, domain=domain, knowledge=knowledge, model_name="none", icl_examples=examples)
     steps = plan(domain, truth).steps
     context = planner.resume(instruction, Observation(), knowledge, objects, steps)
+    if authors:
+        boxes_note += "; the baseline asks in the project's style only"
     return [
         shown(name, "baseline_planner", ("baseline_planner_system", "baseline_planner")
               + (("examples_block", "example_plan") if examples else ()), "baseline_planner_system",
