@@ -89,3 +89,22 @@ def test_render_shows_the_scene_instead_and_a_problem_without_a_photo_has_none(i
         run_with(MethodSettings(interpreter="vilain", observation="photo", model_flags={"base_url": "http://127.0.0.1:9",
                                                                                         "model": "fake-vlm"}),
                  packaged.episode_spec(), max_cp=0, seed=0)
+
+
+def test_perceived_poses_place_the_photos_boxes_by_the_camera_fitted_to_it(imported, tmp_path):
+    assert imported.observation_camera is not None  # the importer kept the camera it fitted to the photo
+    spec = imported.episode_spec()
+    tray_apple = [0.44321, 0.60819, 0.47948, 0.67298]  # where the authors' photo shows it
+    plate = [0.30985, 0.77506, 0.43003, 0.93619]
+    cx, cy = (plate[0] + plate[2]) / 2, (plate[1] + plate[3]) / 2
+    w, h = (tray_apple[2] - tray_apple[0]) / 2, (tray_apple[3] - tray_apple[1]) / 2
+    on_plate = [cx - w, cy - h - 0.02, cx + w, cy + h - 0.02]
+    supports = {}
+    for name, apple in (("tray", tray_apple), ("plate", on_plate)):
+        answer = _qwen_answer((1280, 720), {"plate": plate, "apple": apple})
+        record, _ = _run(spec, tmp_path / name, answer, INIT, GOAL, box_format="qwen", poses="perceived")
+        perceived = {p["name"]: p for p in record.attempts[0].stats.perceived_poses}
+        supports[name] = perceived["apple"]
+    assert supports["tray"]["support"] == "tray" and supports["tray"]["error_m"] < 0.03
+    assert supports["plate"]["support"] == "plate"
+    assert "as the camera fitted to the photo sees its box" in supports["plate"]["note"]

@@ -110,12 +110,14 @@ class BenchmarkProblem:
     #: the photo's size in pixels, and the fixed objects' boxes on it (normalised), as imported
     observation_size: tuple[int, int] | None = None
     observation_fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
+    observation_camera: dict | None = None  # the camera fitted to the photo at import (import_sizes.py)
 
     def photo(self) -> Photo | None:
         """The photo kept with the problem, for an episode to show a model (None without one)."""
         if not self.observation:
             return None
-        return Photo(str(self.observation_path), self.observation_size, self.observation_fixed_boxes)
+        return Photo(str(self.observation_path), self.observation_size, self.observation_fixed_boxes,
+                     self.observation_camera)
 
     @property
     def label(self) -> str:
@@ -291,7 +293,21 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
                             str(meta.get("source", "")), label,
                             _own_file(meta["observation"], path, "observation") if meta.get("observation") else "",
                             _failures(meta.get("recorded_failures", []), path),
-                            _size(meta.get("observation_size"), path), _fixed_boxes(meta.get("observation_fixed_boxes"), path))
+                            _size(meta.get("observation_size"), path), _fixed_boxes(meta.get("observation_fixed_boxes"), path),
+                            _camera(meta.get("observation_camera"), path))
+
+
+def _camera(value: object, path: Path) -> dict | None:
+    """`observation_camera`: the fit import_sizes.py made of the photo, checked, or absent."""
+    if value is None:
+        return None
+    from vilain_tamp.benchmark.photo_poses import camera_from_record
+
+    try:
+        camera_from_record(value)
+    except ValueError as error:
+        raise InputError(f"'observation_camera' is malformed: {error}", where=str(path)) from None
+    return value  # type: ignore[return-value]
 
 
 def _size(value: object, path: Path) -> tuple[int, int] | None:

@@ -61,6 +61,7 @@ from vilain_tamp.benchmark.import_scene import (
     read_boxes,
 )
 from vilain_tamp.benchmark.import_sizes import CameraFit, SizeEstimate, estimate_food, fit_camera
+from vilain_tamp.benchmark.photo_poses import camera_record
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
@@ -308,6 +309,8 @@ def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
         # prompting style (the movable objects' boxes are the answer and never kept)
         meta["observation_fixed_boxes"] = [[name, [round(v, 5) for v in (b.xmin, b.ymin, b.xmax, b.ymax)]]
                                            for name, b in boxes.items() if name in _FIXED]
+        if camera is not None:  # the camera fitted to the photo: where a model's boxes on it stand here
+            meta["observation_camera"] = camera_record(camera)
     failures = attach_failures(root, source.failures, translation, name, domain, warnings)
     if failures:
         meta["recorded_failures"] = [f.meta() for f in failures]

@@ -14,11 +14,14 @@ __all__ = ["EpisodeSpec", "Photo"]
 class Photo:
     """A photo of the problem's scene kept with it (an imported problem's authors' photo), which a
     model is shown instead of the rendered scene: the file, its size in pixels, and the fixed
-    objects' boxes on it (normalised to it, as the authors give them)."""
+    objects' boxes on it (normalised to it, as the authors give them), the camera fitted to it."""
 
     path: str
     size: tuple[int, int] | None = None
     fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
+    #: the camera the importer fitted to the photo (benchmark/import_sizes.CameraFit.record()), which
+    #: places boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
+    camera: dict[str, Any] | None = None
 
 
 @dataclass(frozen=True)

@@ -256,12 +256,13 @@ def run_with(
         return run_episode(method.make(setup), spec, image_png=image_png, **common)
 
     from vilain_tamp.models import CallLog, ModelError
-
     from vilain_tamp.pipeline.observation_image import shown_image
 
     log = CallLog()
     models = _models(settings, log)
     shown = shown_image(spec, settings.observation, image_png)
+    if perceive is not None and shown.source == "photo":  # the model's boxes are on the photo
+        common["perceive"] = _perceiver(spec, settings, seed, on_photo=True)
     setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain),
                     shown=shown)
     try:
@@ -276,15 +277,17 @@ def run_with(
     return record
 
 
-def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int):
+def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int, on_photo: bool = False):
     """With `--poses perceived`: boxes (None: the scene's own) -> the spec planning on the poses
-    perceived from them, noise added as set; None for the truth."""
+    perceived from them, noise added as set; None for the truth. `on_photo`: the model's boxes are
+    on the problem's photo, placed by the camera fitted to it."""
     if settings.poses == "truth":
         return None
     from vilain_tamp.pipeline.perception import with_poses
 
     def perceive(boxes):
-        return with_poses(spec, settings.poses, box_noise=settings.box_noise, seed=seed, boxes=boxes)
+        return with_poses(spec, settings.poses, box_noise=settings.box_noise, seed=seed, boxes=boxes,
+                          on_photo=on_photo)
 
     return perceive
 

@@ -23,7 +23,8 @@ from vilain_tamp.world.model import KitchenModel, build_model
 from vilain_tamp.world.scene import Item, Location, Pose, Scene
 from vilain_tamp.world.state import initial_state
 
-__all__ = ["PerceivedPose", "PerceivedScene", "perceived_scene", "perceive", "noisy_boxes", "PERCEIVE_SIZE"]
+__all__ = ["PerceivedPose", "PerceivedScene", "perceived_scene", "placed_scene", "perceive", "noisy_boxes",
+           "PERCEIVE_SIZE"]
 
 PERCEIVE_SIZE = (640, 360)
 ABOVE_SUPPORT_M = 0.008  # a point counts as the object's when this far above the surface under it
@@ -148,15 +149,12 @@ def perceived_scene(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], 
     boxed: dict[str, Box] = {}
     for label, box in boxes:
         boxed.setdefault(str(label), tuple(float(v) for v in box))  # type: ignore[arg-type]
-    poses: dict[str, PerceivedPose] = {}
-    notes: list[str] = []
-    planned = scene
-    for item in sorted(scene.items, key=lambda i: i.name):
-        box = boxed.get(item.name)
-        if box is None:
-            notes.append(f"perceived poses: no box for {item.name}; it keeps its pose from the scene")
+    seen: dict[str, tuple[float, float, int, str]] = {}
+    for item in scene.items:
+        found = boxed.get(item.name)
+        if found is None:
             continue
-        us, vs = _box_pixels(box, geometry)
+        us, vs = _box_pixels(found, geometry)
         points = geometry.points(depth, us, vs)
         height = points[:, 2] - _surface_heights(scene, points[:, :2])
         above = points[(height > ABOVE_SUPPORT_M) & (height < MAX_ABOVE_M)]
@@ -164,12 +162,33 @@ def perceived_scene(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], 
         if len(above) < MIN_POINTS:  # nothing stands out of the surface there: the box's surface it is
             above, how = points, "nothing above the support in the box: the surface seen in it"
         x, y = _centre(item, np.median(above[:, :2], axis=0), geometry.position[:2])
+        seen[item.name] = (x, y, len(above), f"{len(above)} {how}")
+    return _moved(scene, seen, "no box for {name}")
+
+
+def placed_scene(scene: Scene, positions: dict[str, tuple[float, float, str]], missing: str) -> PerceivedScene:
+    """The scene with each item of `positions` (name -> x, y, how it was found) moved there, as
+    `perceived_scene` moves them; `missing` says why another keeps its pose ("{name}" is filled in).
+    For positions found another way than the rendered depth (a photo's camera, benchmark/photo_poses.py)."""
+    return _moved(scene, {name: (x, y, 0, how) for name, (x, y, how) in positions.items()}, missing)
+
+
+def _moved(scene: Scene, seen: dict[str, tuple[float, float, int, str]], missing: str) -> PerceivedScene:
+    """The scene with the items of `seen` (name -> x, y, points, how) snapped onto the support there."""
+    poses: dict[str, PerceivedPose] = {}
+    notes: list[str] = []
+    planned = scene
+    for item in sorted(scene.items, key=lambda i: i.name):
+        if item.name not in seen:
+            notes.append(f"perceived poses: {missing.format(name=item.name)}; it keeps its pose from the scene")
+            continue
+        x, y, count, how = seen[item.name]
         placed, kept = _place(planned, item, x, y)
         error = float(np.hypot(x - item.pose.xyz[0], y - item.pose.xyz[1]))
         where = placed.on if placed is not None else "nothing"
-        note = f"{item.name} at ({x:.3f}, {y:.3f}) on {where} from {len(above)} {how}{kept}"
+        note = f"{item.name} at ({x:.3f}, {y:.3f}) on {where} from {how}{kept}"
         xyz = placed.pose.xyz if placed is not None else (x, y, item.pose.xyz[2])
-        poses[item.name] = PerceivedPose(item.name, xyz, where, len(above), error, note)
+        poses[item.name] = PerceivedPose(item.name, xyz, where, count, error, note)
         notes.append("perceived poses: " + note)
         planned = planned.with_item(placed) if placed is not None else replace(
             planned, items=tuple(i for i in planned.items if i.name != item.name))  # perceived nowhere

@@ -262,10 +262,11 @@ class ObjectEstimator:
             "object estimator: fixed objects with known positions, not detected: "
             + " ".join(obj.name for obj in fixed_objects)
         ]
-        sizes = dict(image_size=sent, model_input=model_input if self.box_format != "normalised" else None)
+        shown_input = model_input if self.box_format != "normalised" else None
         if exchange.value is None:
             notes.append(f"object estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}")
-            return ObjectEstimate(self._ordered(fixed_objects), notes, exchange.error, exchange.answer, **sizes)
+            return ObjectEstimate(self._ordered(fixed_objects), notes, exchange.error, exchange.answer,
+                                  image_size=sent, model_input=shown_input)
         boxes, ignored, box_format = exchange.value
         notes.append(f"object estimator: boxes read as {box_format} (asked for {self.box_format})"
                      + (f", pixels of a {model_input[0]} x {model_input[1]} model input made of the "
@@ -277,7 +278,8 @@ class ObjectEstimator:
             "object estimator: detected "
             + " ".join(f"{obj.name}[{', '.join(f'{v:.3f}' for v in obj.box or ())}]" for obj in detected)
         )
-        return ObjectEstimate(self._ordered(fixed_objects + detected), notes, None, exchange.answer, box_format, **sizes)
+        return ObjectEstimate(self._ordered(fixed_objects + detected), notes, None, exchange.answer, box_format, sent,
+                              shown_input)
 
     @staticmethod
     def _deduplicate_and_name(boxes: list[LabelledBox], labels: dict[str, str], notes: list[str]) -> list[SceneObject]:
