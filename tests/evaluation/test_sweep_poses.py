@@ -22,3 +22,14 @@ def test_a_sweep_on_perceived_poses_is_pinned_and_said_in_the_report(tmp_path, c
     capsys.readouterr()
     assert main(args + ["--resume"]) == 2  # the true poses, on a sweep of perceived ones
     assert "resume with the same --poses" in capsys.readouterr().err
+
+
+def test_a_sweep_asks_its_model_one_way_and_a_resume_must_ask_the_same(tmp_path, capsys):
+    out = tmp_path / "sweep"
+    out.mkdir()
+    (out / "asking.json").write_text(json.dumps({"observation": "photo", "prompt_style": "authors",
+                                                 "box_format": None}))
+    args = ["eval", "--tasks", "pick_and_place", "--problems", "1", "--max-cp", "0", "--workers", "1",
+            "--no-progress", "--out", str(out), "--resume"]
+    assert main(args) == 2  # the project's prompts, on a sweep asked in the authors' style
+    assert "prompt_style=authors" in capsys.readouterr().err

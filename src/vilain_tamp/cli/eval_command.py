@@ -242,23 +242,37 @@ def _eval(args: argparse.Namespace, out: Path) -> int:
 
 
 def _pin_poses(args: argparse.Namespace, out: Path) -> None:
-    """A sweep plans on one kind of poses: DIR/poses.json says which, and a resume must ask the same."""
+    """A sweep plans on one kind of poses and asks its model one way: DIR/poses.json and DIR/asking.json
+    say which, and a resume must ask the same."""
+    _pin(args, out, "poses.json", {"poses": args.poses, "box_noise": float(args.box_noise or 0.0)},
+         "--poses/--box-noise")
+    _pin(args, out, "asking.json", {"observation": args.observation, "prompt_style": args.prompt_style,
+                                    "box_format": args.box_format}, "--observation/--prompt-style/--box-format")
+
+
+def _pin(args: argparse.Namespace, out: Path, name: str, asked: dict, flags: str) -> None:
     import json
 
-    asked = {"poses": args.poses, "box_noise": float(args.box_noise or 0.0)}
-    path = out / "poses.json"
+    path = out / name
     if args.resume and path.is_file():
         try:
             before = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError):
             before = None
         if before is not None and before != asked:
-            raise InputError(f"{out} holds a sweep planned on poses={before.get('poses')} (box noise "
-                             f"{before.get('box_noise')}): resume with the same --poses/--box-noise, or choose another --out")
-    elif args.resume and (out / "results.jsonl").is_file() and asked != {"poses": "truth", "box_noise": 0.0}:
-        raise InputError(f"{out} holds a sweep planned on the true poses: resume without --poses, or choose another --out")
+            shown = ", ".join(f"{key}={value}" for key, value in before.items())
+            raise InputError(f"{out} holds a sweep run with {shown}: resume with the same {flags}, or choose another "
+                             "--out")
+    elif args.resume and (out / "results.jsonl").is_file() and asked != _PIN_DEFAULTS[name]:
+        raise InputError(f"{out} holds a sweep run with the default {flags}: resume without them, or choose another "
+                         "--out")
     out.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(asked) + "\n", encoding="utf-8")
+
+
+#: what a sweep written before a pin file existed was run with
+_PIN_DEFAULTS = {"poses.json": {"poses": "truth", "box_noise": 0.0},
+                 "asking.json": {"observation": None, "prompt_style": "project", "box_format": None}}
 
 
 def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:

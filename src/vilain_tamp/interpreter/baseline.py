@@ -83,6 +83,7 @@ class BaselinePlanner:
         sample: int = 0,
         fixed_locations: tuple[str, ...] = FIXED_LOCATIONS,
         include_image: bool = False,
+        box_format: str = "normalised",
     ) -> None:
         self.domain = domain if domain is not None else load_domain()
         self.knowledge = knowledge
@@ -91,7 +92,8 @@ class BaselinePlanner:
         self.speaker, detector_speaker = model_speakers(model, detector, model_name, detector_model_name, max_answer_retries,
                                              temperature=temperature, seed=seed, max_tokens=max_tokens,
                                              top_p=top_p, sample=sample)
-        self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=max_answer_retries)
+        self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=max_answer_retries,
+                                       box_format=box_format)  # the detector's answer form (answer_boxes.py)
         self.examples = self._examples(icl_examples)
 
     def _examples(self, triples: Sequence[tuple[str, str, Sequence[PlanStep]]]) -> tuple[PlanExample, ...]:

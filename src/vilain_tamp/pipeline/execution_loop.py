@@ -68,7 +68,8 @@ def correct_after_execution(spec: EpisodeSpec, settings: MethodSettings, executi
         return Correction(failure.position, cause, None, f"the observed world cannot be planned from: {why}")
     image = render_observation_png(world) if settings.needs_model() else None
     source = f"{spec.scene_source or scene.name}, as observed after step {failure.position}"
-    again = replace(spec, scene=world, ground_truth=None, scene_source=source)
+    # the world as observed now, not the problem's photo: the model is shown its render
+    again = replace(spec, scene=world, ground_truth=None, scene_source=source, photo=None)
     record = run_with(settings, again, max_cp=budget_left - 1, seed=seed, budget=budget, image_png=image)
     verdict = "found a verified plan" if record.success else "found no verified plan"
     return Correction(failure.position, cause, record,

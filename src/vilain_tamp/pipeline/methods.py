@@ -171,6 +171,7 @@ def _baseline(setup: Setup) -> Proposer:
     assert m is not None
     return BaselinePlanner(m.model, m.detector, setup.domain, setup.knowledge, icl_examples=setup.examples,
                            model_name=m.model_name, detector_model_name=m.detector_name, seed=setup.seed,
+                           box_format=setup.settings.prompting()["box_format"],
                            **m.sampling(setup.settings.sample))
 
 
