@@ -79,10 +79,9 @@ def test_the_photo_is_sent_and_a_qwen_answer_on_it_names_the_objects(imported, t
 
 
 def test_render_shows_the_scene_instead_and_a_problem_without_a_photo_has_none(imported, tmp_path):
-    boxes = json.dumps({"objects": [{"label": "apple", "box": [0.51, 0.62, 0.55, 0.69]},
-                                    {"label": "plate", "box": [0.31, 0.775, 0.43, 0.936]}]})
-    record, requests = _run(imported.episode_spec(), tmp_path, boxes, INIT, GOAL, observation="render")
-    assert requests[0].images() != [imported.observation_path.read_bytes()]
+    # the detector's answers are unusable, so the episode ends at the problem's validation: only the image matters
+    record, requests = _run(imported.episode_spec(), tmp_path, "no", "no", "no", observation="render")
+    assert requests[0].images() and requests[0].images() != [imported.observation_path.read_bytes()]
     assert record.observation["source"] == "render" and record.observation["file"] is None
     packaged = load_problem("pick_and_place", 1)
     with pytest.raises(InputError, match="no photo"):
