@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from tests.support.openai_server import FakeOpenAIServer
+from tests.test_public_api import _episode_validator
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.benchmark.importer import import_dataset
 from vilain_tamp.errors import InputError
@@ -76,6 +77,16 @@ def test_the_photo_is_sent_and_a_qwen_answer_on_it_names_the_objects(imported, t
     assert record.model_usage["prompting"] == {"prompt_style": "project", "box_format": "qwen"}
     # the init prompt shows the boxes, normalised again: the apple's pixels of the 1288 x 728 input
     assert "- apple: [0.443, 0.609, 0.480, 0.673]" in "\n".join(init.texts())
+    _assert_valid(record)
+
+
+def _assert_valid(record) -> None:
+    """The record, its observation and answer formats included, validates against the shipped schema."""
+    _, validator = _episode_validator()
+    errors = [f"{error.json_path}: {error.message}" for error in validator.iter_errors(record.to_dict())]
+    assert not errors, errors
+    broken = {**record.to_dict(), "observation": {**record.observation, "source": "camera"}}
+    assert any("observation" in error.json_path for error in validator.iter_errors(broken))
 
 
 def test_render_shows_the_scene_instead_and_a_problem_without_a_photo_has_none(imported, tmp_path):
@@ -83,6 +94,7 @@ def test_render_shows_the_scene_instead_and_a_problem_without_a_photo_has_none(i
     record, requests = _run(imported.episode_spec(), tmp_path, "no", "no", "no", observation="render")
     assert requests[0].images() and requests[0].images() != [imported.observation_path.read_bytes()]
     assert record.observation["source"] == "render" and record.observation["file"] is None
+    _assert_valid(record)
     packaged = load_problem("pick_and_place", 1)
     with pytest.raises(InputError, match="no photo"):
         run_with(MethodSettings(interpreter="vilain", observation="photo", model_flags={"base_url": "http://127.0.0.1:9",
