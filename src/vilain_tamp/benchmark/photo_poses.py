@@ -7,8 +7,9 @@ returns on the same photo goes the same way: for each location the fitted camera
 references and the problem's plates and bowls, `CameraFit.places`), the food's shape is fitted to
 the box standing on that location's surface (`estimate_food`), which gives where it stands
 relative to the location's centre (`CameraFit.offset`); that offset from this kitchen's location
-centre is its position here. Of the locations whose region then holds the food, the one whose fit
-explains the box best is taken. A food the camera cannot place (no location holds it, or only the
+centre is its position here. The location is the one the food stands on in the fitted camera's
+world: the one whose centre it is nearest, relative to the location's size, within a quarter
+beyond its edge (a food may overhang a plate's rim). A food the camera cannot place (no location holds it, or only the
 cutting board, whose height in the authors' photos the fit cannot know) is left where the scene has
 it, and the note says so.
 """
@@ -23,7 +24,10 @@ from vilain_tamp.benchmark.catalogue import LOCATION_SIZES, location_kind
 from vilain_tamp.benchmark.import_scene import catalogue_food
 from vilain_tamp.benchmark.import_shapes import Box
 from vilain_tamp.benchmark.import_sizes import UNKNOWN_HEIGHT, CameraFit, estimate_food
-from vilain_tamp.world.scene import Scene
+from vilain_tamp.world.scene import Location, Scene
+
+#: how far out a food may stand on a location and still be on it (1: at its edge)
+MAX_OUTSIDE = 1.25
 
 
 def camera_record(fit: CameraFit) -> dict:
@@ -92,13 +96,25 @@ def photo_positions(fit: CameraFit, scene: Scene, boxes: Sequence[tuple[str, Seq
             offset = fit.offset(estimate, name, diameter)
             if offset is None:
                 continue
-            x, y = location.centre[0] + offset[0], location.centre[1] + offset[1]
-            candidates.append((not location.contains_xy(x, y), estimate.residual_px, name, (x, y)))
-        inside = [c for c in candidates if not c[0]]
-        if not inside:
+            candidates.append((_outside(fit, name, location, estimate.xy), name,
+                               (location.centre[0] + offset[0], location.centre[1] + offset[1])))
+        held = [c for c in candidates if c[0] <= MAX_OUTSIDE]
+        if not held:
             out.append(PhotoPosition(item.name, None, "", "no location the fitted camera knows holds its box"))
             continue
-        _, residual, name, xy = min(inside)
+        reach, name, xy = min(held)
         out.append(PhotoPosition(item.name, xy, name, f"on {name} as the camera fitted to the photo sees its box "
-                                 f"({residual:.1f} px off)"))
+                                 f"({reach:.2f} of the way from its centre to its edge)"))
     return out
+
+
+def _outside(fit: CameraFit, name: str, location: Location, xy: tuple[float, float]) -> float:
+    """How far out on `name` (in the fitted camera's world) the food stands: 0 at its centre, 1 at its
+    edge (a plate's or bowl's fitted diameter, else this kitchen's size of it)."""
+    cx, cy = fit.places[name]
+    dx, dy = xy[0] - cx, xy[1] - cy
+    if name in fit.diameters:
+        return math.hypot(dx, dy) / (fit.diameters[name] / 2)
+    if location.round:
+        return math.hypot(dx, dy) / (location.size[0] / 2)
+    return max(abs(dx) / (location.size[0] / 2), abs(dy) / (location.size[1] / 2))
