@@ -90,8 +90,17 @@ def _assert_valid(record) -> None:
 
 
 def test_render_shows_the_scene_instead_and_a_problem_without_a_photo_has_none(imported, tmp_path):
-    # the detector's answers are unusable, so the episode ends at the problem's validation: only the image matters
-    record, requests = _run(imported.episode_spec(), tmp_path, "no", "no", "no", observation="render")
+    # the detector's answers are unusable, so the episode ends at the problem's validation: only the image
+    # matters; through the API, which renders the scene itself and says so
+    from vilain_tamp.api import run_episode
+
+    with FakeOpenAIServer() as server:
+        server.push("no", "no", "no")
+        settings = MethodSettings(interpreter="vilain", model_flags={"base_url": server.base_url, "model": "fake-vlm"},
+                                  cache_dir=None, observation="render")
+        record = run_episode(imported, settings=settings, max_cp=0, out=tmp_path / "episode")
+        requests = server.chat_requests
+    assert (tmp_path / "episode" / "observation.png").read_bytes() == requests[0].images()[0]
     assert requests[0].images() and requests[0].images() != [imported.observation_path.read_bytes()]
     assert record.observation["source"] == "render" and record.observation["file"] is None
     _assert_valid(record)

@@ -134,7 +134,9 @@ def run_episode(
                          argument="settings")
     settings = settings or keywords
     settings.check()
-    rendered = image_png is None and (out is not None or settings.needs_model())
+    # a model shown the problem's photo needs no render (the record names the photo it saw)
+    photo_shown = settings.needs_model() and spec.photo is not None and settings.observation != "render"
+    rendered = image_png is None and not photo_shown and (out is not None or settings.needs_model())
     if rendered:
         from vilain_tamp.world.gl import RenderingUnavailable
 
@@ -146,7 +148,7 @@ def run_episode(
             rendered = False
     budget = TampBudget(motion_time_s=motion_time_s, seed=seed, motion_queries=motion_queries)
     episode = run_with(settings, spec, max_cp=max_cp, seed=seed, budget=budget, domain=load_domain(),
-                       image_png=image_png, progress=progress)
+                       image_png=image_png, progress=progress, image_source="render" if rendered else "given")
     if out is not None:
         folder = Path(out)
         folder.mkdir(parents=True, exist_ok=True)

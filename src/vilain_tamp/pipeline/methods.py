@@ -237,8 +237,12 @@ def run_with(
     image_png: bytes | None = None,
     progress: Any = None,
     cache: KitchenCache | None = None,
+    image_source: str = "given",
 ) -> EpisodeRecord:
-    """One episode of the chosen method. Model failures end the episode as a recorded error."""
+    """One episode of the chosen method. Model failures end the episode as a recorded error.
+
+    `image_png` is shown to a model unless the problem's photo is (`settings.observation`);
+    `image_source` says what it is for the record ("render" when the caller rendered the scene)."""
     settings.check()
     from vilain_tamp.pipeline.run import run_episode
     from vilain_tamp.tamp.solve import TampBudget
@@ -261,7 +265,7 @@ def run_with(
 
     log = CallLog()
     models = _models(settings, log)
-    shown = shown_image(spec, settings.observation, image_png)
+    shown = shown_image(spec, settings.observation, image_png, image_source)
     if perceive is not None and shown.source == "photo":  # the model's boxes are on the photo
         common["perceive"] = _perceiver(spec, settings, seed, on_photo=True)
     setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain),

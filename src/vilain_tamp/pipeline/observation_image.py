@@ -49,8 +49,11 @@ def check_observation(observation: str | None) -> None:
         raise InputError(f"unknown observation '{observation}' (observations: {', '.join(OBSERVATIONS)})")
 
 
-def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None = None) -> ShownImage:
-    """The image for `spec` as `observation` asks (None: the photo where there is one, else the render)."""
+def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None = None,
+                given_source: str = "given") -> ShownImage:
+    """The image for `spec` as `observation` asks (None: the photo where there is one, else the render);
+    `given` is an image the caller made (`given_source`: "render" if it rendered the scene, else "given"),
+    shown in place of a render."""
     from vilain_tamp.interpreter.estimators.seen_image import image_size
 
     check_observation(observation)
@@ -67,7 +70,7 @@ def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None 
         sent, resized = _within_limits(data, size)
         return ShownImage(sent, "photo", image_size(sent), str(path), size, resized, spec.photo.fixed_boxes)
     if given is not None:
-        return ShownImage(given, "given", image_size(given))
+        return ShownImage(given, given_source if given_source in ("render", "given") else "given", image_size(given))
     data, boxes = render_with_boxes(spec.scene)
     items = set(spec.scene.item_names)
     fixed = tuple((name, tuple(float(v) for v in box)) for name, box in boxes if name not in items)
