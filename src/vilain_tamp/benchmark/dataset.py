@@ -27,7 +27,7 @@ from vilain_tamp.errors import InputError
 if TYPE_CHECKING:
     from vilain_tamp.symbolic.domain import Domain
     from vilain_tamp.symbolic.problem import Problem
-    from vilain_tamp.world.scene import Scene
+    from vilain_tamp.world.scene.types import Scene
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
 #: tasks a benchmark directory may hold beyond the paper's five (the packaged benchmark has none of them)
@@ -110,7 +110,7 @@ class BenchmarkProblem:
     #: the photo's size in pixels, and the fixed objects' boxes on it (normalised), as imported
     observation_size: tuple[int, int] | None = None
     observation_fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    observation_camera: dict | None = None  # the camera fitted to the photo at import (import_sizes.py)
+    observation_camera: dict | None = None  # the camera fitted to the photo at import (benchmark/photo_camera.py)
 
     def photo(self) -> Photo | None:
         """The photo kept with the problem, for an episode to show a model (None without one)."""
@@ -149,7 +149,7 @@ class BenchmarkProblem:
         return f"{self.task}/{self.number:02d}"
 
     def scene(self) -> Scene:
-        from vilain_tamp.world.scene import load
+        from vilain_tamp.world.scene.io import load
 
         return load(self.scene_path)
 
@@ -298,13 +298,13 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
 
 
 def _camera(value: object, path: Path) -> dict | None:
-    """`observation_camera`: the fit import_sizes.py made of the photo, checked, or absent."""
+    """`observation_camera`: the camera the import fitted to the photo (benchmark/photo_camera.py), checked, or absent."""
     if value is None:
         return None
-    from vilain_tamp.benchmark.photo_poses import camera_from_record
+    from vilain_tamp.benchmark.photo_camera import PhotoCamera
 
     try:
-        camera_from_record(value)
+        PhotoCamera.from_record(value)
     except ValueError as error:
         raise InputError(f"'observation_camera' is malformed: {error}", where=str(path)) from None
     return value  # type: ignore[return-value]

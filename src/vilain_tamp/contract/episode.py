@@ -19,7 +19,7 @@ class Photo:
     path: str
     size: tuple[int, int] | None = None
     fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    #: the camera the importer fitted to the photo (benchmark/import_sizes.CameraFit.record()), which
+    #: the camera the import fitted to the photo (benchmark/photo_camera.PhotoCamera.to_record()), which
     #: places boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
     camera: dict[str, Any] | None = None
 

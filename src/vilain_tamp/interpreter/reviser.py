@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from typing import Callable
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.answer_pddl import last_block, parse_problem_answer
 from vilain_tamp.interpreter.answer_text import MAX_ANSWER_CHARS, AnswerError, strip_fences
 from vilain_tamp.interpreter.base import History, Proposal
@@ -29,7 +30,6 @@ from vilain_tamp.interpreter.estimators.prompting import (
     render,
 )
 from vilain_tamp.models.base import ChatMessage
-from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.problem import parse_problem, write_problem

@@ -8,7 +8,7 @@ The interpreter still reads the true scene, so a wrong box shows up as a motion 
 
 When the model was shown an imported problem's photo, its boxes are on the photo, not on this
 kitchen's render: they are placed by the camera the importer fitted to that photo
-(benchmark/photo_poses.py), the same camera model that placed the foods at import.
+(pipeline/photo_poses.py), the same camera model that placed the foods at import.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
     from vilain_tamp.tamp.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceived_scene
     from vilain_tamp.world.camera import render
     from vilain_tamp.world.camera_geometry import CameraGeometry
-    from vilain_tamp.world.model import build_model
+    from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.state import initial_state
 
     scene = spec.scene
@@ -64,14 +64,15 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
 def _on_photo(spec: EpisodeSpec, camera: dict[str, Any], boxes: Sequence[tuple[str, Sequence[float]]],
               box_noise: float, seed: int) -> PerceivedScene:
     """The planning scene with the items where the photo's fitted camera puts their boxes."""
-    from vilain_tamp.benchmark.photo_poses import camera_from_record, photo_positions
+    from vilain_tamp.benchmark.photo_camera import PhotoCamera
+    from vilain_tamp.pipeline.photo_poses import photo_positions
     from vilain_tamp.tamp.perceived_scene import noisy_boxes, placed_scene
 
     scene = spec.scene
     chosen: Sequence[tuple[str, Sequence[float]]] = list(boxes)
     if box_noise > 0:
         chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
-    found = photo_positions(camera_from_record(camera), scene, chosen)
+    found = photo_positions(PhotoCamera.from_record(camera), scene, chosen)
     positions = {p.name: (p.xy[0], p.xy[1], p.note) for p in found if p.xy is not None}
     planning = placed_scene(scene, positions, "no box on the photo the fitted camera could place for {name}")
     unplaced = [f"perceived poses: {p.name}: {p.note}; it keeps its pose from the scene" for p in found if p.xy is None]

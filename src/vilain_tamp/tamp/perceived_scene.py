@@ -19,8 +19,8 @@ import numpy as np
 
 from vilain_tamp.world.camera import render
 from vilain_tamp.world.camera_geometry import CameraGeometry
-from vilain_tamp.world.model import KitchenModel, build_model
-from vilain_tamp.world.scene import Item, Location, Pose, Scene
+from vilain_tamp.world.model.kitchen import KitchenModel, build_model
+from vilain_tamp.world.scene.types import Item, Location, Pose, Scene
 from vilain_tamp.world.state import initial_state
 
 __all__ = ["PerceivedPose", "PerceivedScene", "perceived_scene", "placed_scene", "perceive", "noisy_boxes",
@@ -169,7 +169,7 @@ def perceived_scene(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], 
 def placed_scene(scene: Scene, positions: dict[str, tuple[float, float, str]], missing: str) -> PerceivedScene:
     """The scene with each item of `positions` (name -> x, y, how it was found) moved there, as
     `perceived_scene` moves them; `missing` says why another keeps its pose ("{name}" is filled in).
-    For positions found another way than the rendered depth (a photo's camera, benchmark/photo_poses.py)."""
+    For positions found another way than the rendered depth (a photo's camera, pipeline/photo_poses.py)."""
     return _moved(scene, {name: (x, y, 0, how) for name, (x, y, how) in positions.items()}, missing)
 
 
