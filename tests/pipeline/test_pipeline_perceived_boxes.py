@@ -17,12 +17,6 @@ INIT = "(:init (HandEmpty a_bot) (HandEmpty b_bot) (At apple tray) (isNotFree tr
 GOAL = "(:goal (and (At apple plate)))"
 
 
-@pytest.fixture(autouse=True)
-def _offline(monkeypatch):
-    for name in ("OPENAI_API_KEY", "OPENAI_BASE_URL", "HTTP_PROXY", "HTTPS_PROXY", "http_proxy", "https_proxy"):
-        monkeypatch.delenv(name, raising=False)
-
-
 @pytest.fixture(scope="module")
 def problem():
     p = load_problem("pick_and_place", 1)
