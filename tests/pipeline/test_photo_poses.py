@@ -35,7 +35,7 @@ def test_the_authors_boxes_land_where_the_import_put_the_foods(imported):
         assert found
         for position in found:
             item = next(i for i in scene.items if i.name == position.name)
-            assert position.location == item.on, position
+            assert position.location == item.on and position.xy is not None, position
             assert math.hypot(position.xy[0] - item.pose.xyz[0], position.xy[1] - item.pose.xyz[1]) < 0.03
 
 

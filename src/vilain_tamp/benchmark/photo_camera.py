@@ -23,10 +23,10 @@ class PhotoCamera:
     world, as CameraGeometry has them), its focal length in pixels, and the locations it placed."""
 
     photo: tuple[int, int]
-    position: tuple[float, float, float]
-    rotation: tuple[tuple[float, float, float], ...]  # 3 rows
+    position: tuple[float, ...]  # x, y, z
+    rotation: tuple[tuple[float, ...], ...]  # 3 rows of 3
     focal_px: float
-    places: dict[str, tuple[float, float]]
+    places: dict[str, tuple[float, ...]]  # name -> x, y
     diameters: dict[str, float]
 
     def to_record(self) -> dict[str, Any]:
@@ -52,8 +52,8 @@ class PhotoCamera:
         if focal <= 0:
             raise ValueError("focal_px must be positive")
         return PhotoCamera((photo[0], photo[1]), _numbers(data["position"], 3),
-                           tuple(_numbers(row, 3) for row in rotation), focal,  # type: ignore[arg-type]
-                           {str(k): _numbers(v, 2) for k, v in places.items()},  # type: ignore[misc]
+                           tuple(_numbers(row, 3) for row in rotation), focal,
+                           {str(k): _numbers(v, 2) for k, v in places.items()},
                            {str(k): _number(v) for k, v in diameters.items()})
 
     def ground_point(self, u: float, v: float, z: float) -> tuple[float, float] | None:

@@ -229,9 +229,9 @@ def _kept_camera(fit: CameraFit) -> dict:
     """The camera fitted to the photo as the problem keeps it (benchmark/photo_camera.py), with the
     places of the locations whose height the fit knows (not the cutting board's: UNKNOWN_HEIGHT)."""
     geometry = fit.camera()
-    places = {name: xy for name, xy in fit.places.items() if name not in UNKNOWN_HEIGHT}
+    places: dict[str, tuple[float, ...]] = {name: xy for name, xy in fit.places.items() if name not in UNKNOWN_HEIGHT}
     rotation = tuple(tuple(float(v) for v in row) for row in geometry.rotation)
-    return PhotoCamera(fit.photo, tuple(float(v) for v in geometry.position), rotation, geometry.focal,  # type: ignore[arg-type]
+    return PhotoCamera(fit.photo, tuple(float(v) for v in geometry.position), rotation, geometry.focal,
                        places, dict(fit.diameters)).to_record()
 
 
