@@ -16,7 +16,7 @@ from tests.test_public_api import _episode_validator
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.curation.importer.importer import import_dataset
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.answer_boxes import qwen_input_size
+from vilain_tamp.interpreter.vilain.answers.boxes import qwen_input_size
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 
 FIXTURE = Path(__file__).resolve().parent.parent / "fixtures" / "vilain_dataset" / "moving"

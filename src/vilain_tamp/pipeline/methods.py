@@ -44,7 +44,7 @@ class MethodSettings:
     box_noise: float = 0.0  # with perceived poses: std of the boxes' shift (normalised units, seeded)
     #: what a model is shown: "photo" (the problem's, the default where it has one) or "render"
     observation: str | None = None
-    prompt_style: str = "project"  # or "authors": the authors' way of asking (interpreter/vilain.py)
+    prompt_style: str = "project"  # or "authors": the authors' way of asking (interpreter/vilain/interpreter.py)
     box_format: str | None = None  # the detector's answer: normalised, qwen, auto (None: by the style)
 
     def needs_model(self) -> bool:
@@ -62,8 +62,8 @@ class MethodSettings:
             raise InputError(method.refusal)
         if self.icl < 0:
             raise InputError(f"--icl must be 0 or more, got {self.icl}")
-        from vilain_tamp.interpreter.answer_boxes import BOX_FORMATS
-        from vilain_tamp.interpreter.estimators.initial_state import PROMPT_STYLES
+        from vilain_tamp.interpreter.vilain.answers.boxes import BOX_FORMATS
+        from vilain_tamp.interpreter.vilain.estimators.initial_state import PROMPT_STYLES
         from vilain_tamp.pipeline.observation_image import check_observation
         from vilain_tamp.pipeline.perception import check_poses
 
@@ -151,7 +151,7 @@ def _rules(setup: Setup) -> Proposer:
 
 
 def _vilain(setup: Setup) -> Proposer:
-    from vilain_tamp.interpreter.vilain import ViLaInInterpreter
+    from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 
     m = setup.models
     assert m is not None

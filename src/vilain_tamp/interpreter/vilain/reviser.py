@@ -18,11 +18,11 @@ from __future__ import annotations
 from typing import Callable
 
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.answer_pddl import last_block, parse_problem_answer
-from vilain_tamp.interpreter.answer_text import MAX_ANSWER_CHARS, AnswerError, strip_fences
 from vilain_tamp.interpreter.base import History, Proposal
-from vilain_tamp.interpreter.estimators.conversation import CallLedger, Speaker, converse, shown_answer
-from vilain_tamp.interpreter.estimators.prompting import (
+from vilain_tamp.interpreter.vilain.answers.pddl import last_block, parse_problem_answer
+from vilain_tamp.interpreter.vilain.answers.text import MAX_ANSWER_CHARS, AnswerError, strip_fences
+from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, Speaker, converse, shown_answer
+from vilain_tamp.interpreter.vilain.estimators.prompting import (
     actions_as_pddl,
     describe_actions,
     describe_predicates,

@@ -1,7 +1,7 @@
 """The image as a model receives it: its size in pixels, read from the encoded bytes.
 
 A Qwen answer's pixels refer to the image Qwen's processor made of the one sent
-(`answer_boxes.qwen_input_size`), and the authors' prompting shows boxes in pixels of the image
+(`answers.boxes.qwen_input_size`), and the authors' prompting shows boxes in pixels of the image
 the model sees; both need the sent image's size, which only its header holds (PIL reads the
 header, not the pixels).
 """
