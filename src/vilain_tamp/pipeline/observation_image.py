@@ -54,7 +54,7 @@ def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None 
     """The image for `spec` as `observation` asks (None: the photo where there is one, else the render);
     `given` is an image the caller made (`given_source`: "render" if it rendered the scene, else "given"),
     shown in place of a render."""
-    from vilain_tamp.interpreter.vilain.estimators.seen_image import image_size
+    from vilain_tamp.interpreter.vilain.answers.boxes import image_size
 
     check_observation(observation)
     if observation == "photo" and spec.photo is None:

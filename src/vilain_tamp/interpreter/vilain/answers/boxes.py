@@ -11,10 +11,12 @@ more turn can fix them all.
 
 from __future__ import annotations
 
+import io
 import math
 from dataclasses import dataclass
 from typing import Any, Callable
 
+from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.vilain.answers.text import AnswerError, parse_json
 from vilain_tamp.symbolic.issues import shorten
 
@@ -148,6 +150,20 @@ QWEN_FORM = '[{"bbox_2d": [128, 402, 371, 575], "label": "plate"}, ...]'
 QWEN_FACTOR = 28
 QWEN_MIN_PIXELS = 56 * 56
 QWEN_MAX_PIXELS = 16384 * 28 * 28
+
+
+def image_size(data: bytes) -> tuple[int, int]:
+    """(width, height) in pixels of an encoded image, read from its header (PIL does not decode the
+    pixels for it): what a Qwen answer's pixels and the authors' pixel boxes refer to. InputError
+    when it is not an image."""
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(io.BytesIO(data)) as image:
+            width, height = image.size
+    except (UnidentifiedImageError, OSError, ValueError) as error:
+        raise InputError(f"the observation image cannot be read: {error}") from None
+    return int(width), int(height)
 
 
 def qwen_input_size(width: int, height: int, *, min_pixels: int = QWEN_MIN_PIXELS,

@@ -23,13 +23,13 @@ from vilain_tamp.interpreter.vilain.answers.boxes import (
     BOXES_SCHEMA,
     QWEN_FORM,
     LabelledBox,
+    image_size,
     qwen_input_size,
     read_boxes,
 )
 from vilain_tamp.interpreter.vilain.answers.text import AnswerError
 from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, Speaker, converse
 from vilain_tamp.interpreter.vilain.estimators.prompting import render
-from vilain_tamp.interpreter.vilain.estimators.seen_image import image_size
 from vilain_tamp.models.base import ChatMessage, ImagePart
 from vilain_tamp.symbolic import names
 from vilain_tamp.symbolic.domain import Domain
