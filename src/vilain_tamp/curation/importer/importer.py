@@ -32,6 +32,7 @@ from pathlib import Path
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, LOCATION_SIZES, location_kind
 from vilain_tamp.benchmark.dataset import ALL_TASKS
+from vilain_tamp.benchmark.photo_camera import PhotoCamera
 from vilain_tamp.curation.importer.failures import attach_failures
 from vilain_tamp.curation.importer.layout import (
     FileRefused,
@@ -60,7 +61,7 @@ from vilain_tamp.curation.importer.scene import (
     food_locations,
     read_boxes,
 )
-from vilain_tamp.curation.importer.sizes import CameraFit, SizeEstimate, estimate_food, fit_camera
+from vilain_tamp.curation.importer.sizes import UNKNOWN_HEIGHT, CameraFit, SizeEstimate, estimate_food, fit_camera
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
@@ -226,6 +227,16 @@ def _seen(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Tran
     return out
 
 
+def _kept_camera(fit: CameraFit) -> dict:
+    """The camera fitted to the photo as the problem keeps it (benchmark/photo_camera.py), with the
+    places of the locations whose height the fit knows (not the cutting board's: UNKNOWN_HEIGHT)."""
+    geometry = fit.camera()
+    places: dict[str, tuple[float, ...]] = {name: xy for name, xy in fit.places.items() if name not in UNKNOWN_HEIGHT}
+    rotation = tuple(tuple(float(v) for v in row) for row in geometry.rotation)
+    return PhotoCamera(fit.photo, tuple(float(v) for v in geometry.position), rotation, geometry.focal,
+                       places, dict(fit.diameters)).to_record()
+
+
 def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
              cameras: dict | None = None) -> _Prepared | SkippedProblem:
     from vilain_tamp.symbolic.planner import plan
@@ -307,6 +318,12 @@ def _prepare(root: Path, source: SourceProblem, number: int, domain: Domain,
     if photo is not None and source.observation:
         meta["observation"] = photo_name(source.observation)
         meta["observation_size"] = list(photo)
+        # the fixed objects' boxes on the photo, as the authors give them: shown to a model in their
+        # prompting style (the movable objects' boxes are the answer and never kept)
+        meta["observation_fixed_boxes"] = [[name, [round(v, 5) for v in (b.xmin, b.ymin, b.xmax, b.ymax)]]
+                                           for name, b in boxes.items() if name in _FIXED]
+        if camera is not None:  # the camera fitted to the photo: where a model's boxes on it stand here
+            meta["observation_camera"] = _kept_camera(camera)
     failures = attach_failures(root, source.failures, translation, name, domain, warnings)
     if failures:
         meta["recorded_failures"] = [f.meta() for f in failures]
