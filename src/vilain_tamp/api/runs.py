@@ -15,6 +15,7 @@ if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.benchmark.dataset import BenchmarkProblem
     from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord
     from vilain_tamp.pipeline.methods import MethodSettings
+    from vilain_tamp.pipeline.run import GivenProblem
 
 __all__ = ["episode_spec", "run_episode"]
 
@@ -23,7 +24,7 @@ __all__ = ["episode_spec", "run_episode"]
 def method_settings(method: str, interpreter: str, icl: int, model: str | None, base_url: str | None,
                      api_key_env: str | None, detector_model: str | None, detector_base_url: str | None,
                      model_config: str | Path | None, cache_dir: str | Path | None, record: str | Path | None,
-                     replay: str | Path | None) -> MethodSettings:
+                     replay: str | Path | None, protocol: str = "robust", icl_source: str = "same") -> MethodSettings:
     """The `MethodSettings` of `run_episode`'s and `evaluate`'s method keywords (the command builds its
     own from its flags, which say more: sampling, time limits, poses)."""
     from vilain_tamp.pipeline.methods import MethodSettings
@@ -38,7 +39,7 @@ def method_settings(method: str, interpreter: str, icl: int, model: str | None, 
                           model_flags=given(model=model, base_url=base_url, api_key_env=api_key_env),
                           detector_flags=given(model=detector_model, base_url=detector_base_url),
                           config_file=text(model_config), cache_dir=text(cache_dir), record=text(record),
-                          replay=text(replay))
+                          replay=text(replay), protocol=protocol, icl_source=icl_source)
 
 
 def episode_spec(
@@ -89,7 +90,10 @@ def run_episode(
     seed: int = 0,
     motion_time_s: float = WALL_CLOCK_LIMIT_S,
     motion_queries: int = MAX_QUERIES,
+    protocol: str = "robust",
+    initial_problem: str | Path | GivenProblem | None = None,
     icl: int = 0,
+    icl_source: str = "same",
     model: str | None = None,
     base_url: str | None = None,
     api_key_env: str | None = None,
@@ -110,7 +114,9 @@ def run_episode(
     `instruction`), or an `EpisodeSpec` it made. The method is the rules interpreter (offline) by
     default; `interpreter="vilain"` or `method="baseline"` use a model reached as the `run`
     command's flags say (`model`, `base_url`, `replay`, ...), or `settings`, a `MethodSettings`
-    (as the command builds from all its flags), instead of those keywords. `out` writes
+    (as the command builds from all its flags), instead of those keywords. `protocol` "paper" runs
+    Algorithm 1 as written (docs/design.md), "robust" the default loop; `initial_problem` (a PDDL
+    file, or a `GivenProblem`) replaces ViLaIn-INITIAL: corrective planning starts from it. `out` writes
     episode.json (and observation.png when an image was rendered); `progress` is called after
     every attempt. Returns the `EpisodeRecord` (see docs/episode-record.md).
     """
@@ -128,12 +134,13 @@ def run_episode(
         spec = episode_spec(problem, task=task, number=number, scene=scene, instruction=instruction,
                             paraphrase=paraphrase, robots=robots, benchmark=benchmark)
     keywords = method_settings(method, interpreter, icl, model, base_url, api_key_env, detector_model,
-                                detector_base_url, model_config, cache_dir, record, replay)
+                                detector_base_url, model_config, cache_dir, record, replay, protocol, icl_source)
     if settings is not None and keywords != _default_settings():
         raise InputError("give either settings or the method keywords (method, interpreter, model, ...), not both",
                          argument="settings")
     settings = settings or keywords
     settings.check()
+    given = given_problem(initial_problem)
     rendered = image_png is None and (out is not None or settings.needs_model())
     if rendered:
         from vilain_tamp.world.gl import RenderingUnavailable
@@ -146,7 +153,7 @@ def run_episode(
             rendered = False
     budget = TampBudget(motion_time_s=motion_time_s, seed=seed, motion_queries=motion_queries)
     episode = run_with(settings, spec, max_cp=max_cp, seed=seed, budget=budget, domain=load_domain(),
-                       image_png=image_png, progress=progress)
+                       image_png=image_png, progress=progress, initial_problem=given)
     if out is not None:
         folder = Path(out)
         folder.mkdir(parents=True, exist_ok=True)
@@ -154,6 +161,32 @@ def run_episode(
             (folder / "observation.png").write_bytes(image_png)
         episode.write(folder / "episode.json")
     return episode
+
+
+def given_problem(initial_problem: str | Path | GivenProblem | None) -> GivenProblem | None:
+    """The problem an episode starts from: a `GivenProblem` as is, or a PDDL file's text (its path the
+    source). The text is not judged here: TAMP validates it like any proposal, and corrective
+    planning revises it when it does not validate."""
+    from vilain_tamp.pipeline.run import GivenProblem
+    from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, read_limited
+
+    if initial_problem is None or isinstance(initial_problem, GivenProblem):
+        return initial_problem
+    if not isinstance(initial_problem, (str, Path)):
+        raise InputError(f"expected a PDDL file's path or a GivenProblem, got {type(initial_problem).__name__}",
+                         argument="initial_problem")
+    path = Path(initial_problem)
+    if not path.is_file():
+        raise InputError("no such problem file", where=str(path), argument="initial_problem")
+    data = read_limited(path)
+    if len(data) > MAX_PROBLEM_BYTES:
+        raise InputError(f"larger than {MAX_PROBLEM_BYTES:,} bytes; a problem is a few kilobytes", where=str(path),
+                         argument="initial_problem")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise InputError(f"not UTF-8 text (byte {error.start})", where=str(path), argument="initial_problem") from None
+    return GivenProblem(text, str(path))
 
 
 def _default_settings() -> MethodSettings:

@@ -90,6 +90,9 @@ def evaluate(
     interpreters: str | Iterable[str] = ("rules",),
     max_cp: int | Iterable[int] = (0, 1, 3),
     icl: int | Iterable[int] = (0,),
+    icl_source: str = "same",
+    protocol: str = "robust",
+    from_recorded_failures: bool = False,
     samples: int = 1,
     seed: int = 0,
     problems: Iterable[int] | None = None,
@@ -124,7 +127,9 @@ def evaluate(
     `backend` "ray" runs the episodes as Ray tasks (the `ray` extra; on the cluster at `address`,
     else on a local one started for the sweep; docs/ray.md), with the same results as "local".
     Methods that cannot run (no model endpoint, say) are left out and listed in `refused`; when
-    none can run, `InputError`.
+    none can run, `InputError`. `protocol` "paper" runs Algorithm 1 as written (a sweep runs one:
+    out/protocol.json pins it); `from_recorded_failures` starts each problem's episodes from each of
+    its recorded wrong interpretations; `icl_source` says where in-context examples come from.
     """
     from vilain_tamp.benchmark.dataset import resolve_root
     from vilain_tamp.evaluation import SweepGrid, default_workers, expand, run_sweep, split_runnable
@@ -146,19 +151,34 @@ def evaluate(
         raise InputError(f"motion_time_s must be positive, got {motion_time_s}")
     if not motion_queries >= 1:
         raise InputError(f"motion_queries must be at least 1, got {motion_queries}")
+    if from_recorded_failures and any(m == "baseline" for m, _ in pairs):
+        raise InputError("the baseline writes plans, not problems: it cannot start from a recorded failure",
+                         argument="from_recorded_failures")
     candidates = [method_settings(m, i, 0, model, base_url, api_key_env, detector_model, detector_base_url,
-                                   model_config, cache_dir, record, replay)
+                                   model_config, cache_dir, record, replay, protocol, icl_source)
                   for m, i in pairs]
+    from vilain_tamp.pipeline.icl import check_icl_source
+    from vilain_tamp.pipeline.protocol import protocol_named
+
+    protocol_named(protocol)
+    check_icl_source(icl_source)
     runnable, refused = split_runnable(candidates)
     if not runnable:
         raise InputError("; ".join(refusal.line() for refusal in refused))
     grid = SweepGrid(tasks=chosen, settings=tuple(runnable), max_cps=_counts(max_cp, "max_cp"),
                      icls=_counts(icl, "icl"), samples=samples, seed=seed, limit=limit,
                      problems=_counts(list(problems), "problems") if problems is not None else None,
-                     motion_time_s=float(motion_time_s), motion_queries=int(motion_queries), benchmark=root)
+                     motion_time_s=float(motion_time_s), motion_queries=int(motion_queries), benchmark=root,
+                     from_recorded_failures=from_recorded_failures)
     jobs = expand(grid)
     if not jobs:
-        raise InputError("the sweep has no episodes")
+        raise InputError("the sweep has no episodes" + (" (no problem swept has recorded failures)"
+                                                         if from_recorded_failures else ""))
+    from vilain_tamp.evaluation.results_file import SweepLock
+    from vilain_tamp.evaluation.sweep_pins import pin_protocol
+
+    with SweepLock(folder):
+        pin_protocol(folder, protocol, from_recorded_failures, resume)
     local = backend == "local"
     outcome = run_sweep(jobs, folder, workers=workers or default_workers() if local else workers, resume=resume,
                         show_progress=show_progress, backend=backend, address=address,

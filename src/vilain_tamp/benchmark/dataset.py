@@ -162,7 +162,8 @@ class BenchmarkProblem:
                 raise InputError(f"problem {self.id} has paraphrases 1 to {len(self.paraphrases)}", argument="paraphrase")
             text = self.paraphrases[paraphrase - 1]
         return EpisodeSpec(text, self.scene(), self.ground_truth(domain), tuple(robots) if robots else self.robots,
-                           task=self.task, problem_id=self.number, scene_source=self.id)
+                           task=self.task, problem_id=self.number, scene_source=self.id,
+                           benchmark=str(self.directory.parent.parent))
 
     def to_dict(self) -> dict:
         return {

@@ -38,6 +38,9 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
                        help="answer model calls from this cassette, offline")
     group.add_argument("--icl", type=count(0, MAX_ROUNDS), default=0, metavar="N",
                        help="in-context examples from other problems of the task")
+    group.add_argument("--icl-source", default="same", metavar="same|other|TASK",
+                       help="where the in-context examples come from: other problems of the same task (default), "
+                            "problems of the other tasks (in turn), or the problems of the task named")
     group.add_argument("--model-timeout", type=seconds, metavar="S",
                        help="model time one episode may spend in all, retries and waits included (default 600;"
                             " episode_model_time_s in the config file); the episode then ends model_unavailable")
@@ -61,7 +64,19 @@ def method_settings(args: argparse.Namespace, interpreter: str | None = None, me
         replay=args.replay,
         poses=getattr(args, "poses", None) or "truth",
         box_noise=getattr(args, "box_noise", None) or 0.0,
+        protocol=getattr(args, "protocol", None) or "robust",
+        icl_source=getattr(args, "icl_source", None) or "same",
     )
+
+
+def add_protocol_argument(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """--protocol (run and eval): Algorithm 1 as the paper wrote it, or the robust loop."""
+    from vilain_tamp.pipeline.protocol import DEFAULT_PROTOCOL, PROTOCOLS
+
+    parser.add_argument("--protocol", choices=tuple(PROTOCOLS), default=DEFAULT_PROTOCOL,
+                        help="how corrective planning runs: " + "; ".join(
+                            f"{name}{' (default)' if name == DEFAULT_PROTOCOL else ''}: {p.description}"
+                            for name, p in PROTOCOLS.items()))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -86,6 +101,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--max-cp", type=count(0, MAX_ROUNDS), default=3, metavar="N",
                      help="corrective planning rounds N_CP,max (default 3)")
     run.add_argument("--seed", type=seed, default=0, help="seed of the motion planner")
+    add_protocol_argument(run)
+    run.add_argument("--initial-problem", metavar="FILE", type=input_file,
+                     help="start corrective planning from this PDDL problem instead of interpreting the "
+                          "instruction (a recorded wrong interpretation, say: see `dataset show`)")
     add_motion_budget(run, "each motion planning attempt")
     run.add_argument("--json", action="store_true", help="print the episode summary as JSON")
     run.add_argument("--out", metavar="DIR", type=output_dir,
@@ -152,6 +171,8 @@ def summary(record: EpisodeRecord) -> dict:
         "failure_mode": record.failure_mode,
         "error": record.error,
         "stop": record.stop.to_dict() if record.stop else None,
+        "protocol": record.protocol,
+        "initial_problem": record.initial_problem,
         "environment": record.environment.to_dict() if record.environment is not None else None,
     }
 
@@ -162,7 +183,8 @@ def _episode(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettin
     from vilain_tamp.api import run_episode
 
     record = run_episode(spec, settings=settings, max_cp=args.max_cp, seed=args.seed, motion_time_s=args.motion_time,
-                         motion_queries=args.motion_queries, out=out, progress=_print_attempt if verbose else None)
+                         motion_queries=args.motion_queries, out=out, progress=_print_attempt if verbose else None,
+                         initial_problem=getattr(args, "initial_problem", None))
     if out and verbose and not (Path(out) / "observation.png").is_file():  # the rules interpreter did without
         print("note: no observation image (offscreen rendering is not available here)")
     return record

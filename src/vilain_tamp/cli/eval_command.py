@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 
 from vilain_tamp.cli.arguments import (MAX_ROUNDS, MAX_SEED, add_motion_budget, count, counts, input_file, output_dir,
                                       path_text, seed)
-from vilain_tamp.cli.episode_commands import add_model_arguments, add_pose_arguments, method_settings
+from vilain_tamp.cli.episode_commands import (add_model_arguments, add_pose_arguments, add_protocol_argument,
+                                              method_settings)
 from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:
@@ -63,6 +64,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        "without it a local cluster on 127.0.0.1 is started for the sweep")
     add_motion_budget(sweep, "each motion planning attempt")
     add_pose_arguments(sweep)  # one poses setting per sweep (DIR/poses.json): compare two sweeps
+    add_protocol_argument(sweep)  # one protocol per sweep (DIR/protocol.json), as the poses
+    sweep.add_argument("--from-recorded-failures", action="store_true",
+                       help="run each problem that has recorded wrong interpretations (an imported dataset's "
+                       "failure_problems/, see `dataset show`) once from each of them instead of from the "
+                       "interpreter's own problem: the report counts how many corrective planning repairs")
     sweep.add_argument("--limit", type=count(1), help=argparse.SUPPRESS)  # first N problems per task (tests)
     sweep.add_argument("--problems", type=counts(1), help=argparse.SUPPRESS)  # these problems only (tests)
     execution = parser.add_argument_group("execution in physics")
@@ -106,6 +112,9 @@ def _grid(args: argparse.Namespace) -> "SweepGrid":
 
     tasks, benchmark = sweep_tasks(args.tasks, args.benchmark)
     pairs = sweep_methods(args.methods, args.interpreter)
+    if args.from_recorded_failures and any(method == "baseline" for method, _ in pairs):
+        raise InputError("--from-recorded-failures starts corrective planning from a recorded problem: the baseline "
+                         "writes plans, not problems (use --methods vilain-tamp)")
     if args.seed + args.samples - 1 > MAX_SEED:
         raise InputError(f"--seed: sample k runs with seed {args.seed}+k, which passes {MAX_SEED} with --samples "
                          f"{args.samples}: choose a smaller --seed")
@@ -124,7 +133,7 @@ def _grid(args: argparse.Namespace) -> "SweepGrid":
     return SweepGrid(tasks=tasks, settings=tuple(runnable), max_cps=args.max_cp, icls=args.icl,
                      samples=args.samples, seed=args.seed, limit=args.limit, problems=args.problems,
                      motion_time_s=args.motion_time, motion_queries=args.motion_queries, benchmark=benchmark,
-                     execution=_execution(args))
+                     execution=_execution(args), from_recorded_failures=args.from_recorded_failures)
 
 
 def _studied(args: argparse.Namespace, candidates: list) -> list:
@@ -233,6 +242,9 @@ def _eval(args: argparse.Namespace, out: Path) -> int:
             check_address(args.address)
     grid = _grid(args)
     jobs = expand(grid)
+    if not jobs and args.from_recorded_failures:
+        raise InputError("no problem of the tasks swept has recorded failures (they come with an imported dataset's "
+                         "failure_problems/: `vilain-tamp dataset import`, then --benchmark DIR)")
     if not jobs:
         raise InputError("the sweep has no episodes")
     workers = args.workers if args.backend == "ray" else args.workers or default_workers()  # Ray: the cluster's
@@ -242,23 +254,13 @@ def _eval(args: argparse.Namespace, out: Path) -> int:
 
 
 def _pin_poses(args: argparse.Namespace, out: Path) -> None:
-    """A sweep plans on one kind of poses: DIR/poses.json says which, and a resume must ask the same."""
-    import json
+    """A sweep runs one kind of poses and one protocol: DIR/poses.json and DIR/protocol.json say
+    which, and a resume must ask the same."""
+    from vilain_tamp.evaluation.sweep_pins import pin_protocol, pin_setting
 
-    asked = {"poses": args.poses, "box_noise": float(args.box_noise or 0.0)}
-    path = out / "poses.json"
-    if args.resume and path.is_file():
-        try:
-            before = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            before = None
-        if before is not None and before != asked:
-            raise InputError(f"{out} holds a sweep planned on poses={before.get('poses')} (box noise "
-                             f"{before.get('box_noise')}): resume with the same --poses/--box-noise, or choose another --out")
-    elif args.resume and (out / "results.jsonl").is_file() and asked != {"poses": "truth", "box_noise": 0.0}:
-        raise InputError(f"{out} holds a sweep planned on the true poses: resume without --poses, or choose another --out")
-    out.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(asked) + "\n", encoding="utf-8")
+    pin_setting(out / "poses.json", {"poses": args.poses, "box_noise": float(args.box_noise or 0.0)},
+                {"poses": "truth", "box_noise": 0.0}, "--poses/--box-noise", args.resume)
+    pin_protocol(out, args.protocol, args.from_recorded_failures, args.resume)
 
 
 def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:

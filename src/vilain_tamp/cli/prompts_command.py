@@ -104,14 +104,15 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int) -> list[ShownPrompt
     from vilain_tamp.interpreter.estimators.prompting import render, template_versions
     from vilain_tamp.interpreter.vilain import ViLaInInterpreter
     from vilain_tamp.models.scripted import ScriptedModel
-    from vilain_tamp.pipeline.methods import icl_pairs
+    from vilain_tamp.pipeline.icl import icl_pairs
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.knowledge import load_knowledge
     from vilain_tamp.symbolic.problem import write_problem
 
     domain, knowledge = load_domain(), load_knowledge()
     truth = problem.ground_truth(domain)
-    examples = icl_pairs(problem.task, problem.number, icl, domain) if icl else []
+    examples = icl_pairs(problem.task, problem.number, icl, domain,
+                         benchmark=str(problem.directory.parent.parent)) if icl else []
     model = ScriptedModel([])  # never asked: only the prompts are rendered
     vilain = ViLaInInterpreter(model, domain=domain, knowledge=knowledge, model_name="none",
                                icl_examples=[(i, p) for i, p, _ in examples])

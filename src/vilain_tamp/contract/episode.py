@@ -26,3 +26,5 @@ class EpisodeSpec:
     #: the scene TAMP plans on when poses are perceived (a tamp.perceived_scene.PerceivedScene);
     #: None: the true scene's poses. `scene` stays the truth, for the interpreter and judging
     planning: Any | None = None
+    #: the benchmark directory the problem belongs to (in-context examples come from it); None: none
+    benchmark: str | None = None

@@ -7,6 +7,9 @@ keeps the instruction; sample k is an independent model answer: its requests car
 the sample index, which key the cache and the cassettes, so a rerun gets each sample back exactly
 (with the default temperature 0 the answers only differ as far as the server's seed makes them).
 Each model studied (`--models`, `[[models]]`) is its own setting, named in the episode key.
+A sweep from recorded failures (`--from-recorded-failures`) runs, instead of each problem once from
+the interpreter's own problem, each problem that has recorded wrong interpretations once from each
+of them (the key's `start`), and leaves out the problems that have none.
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ class SweepGrid:
     motion_queries: int = MAX_QUERIES  # the counted budget that decides it
     benchmark: str | None = None  # a benchmark directory other than the packaged one (e.g. an import)
     execution: ExecutionSweep | None = None  # --execute: the executions after each verified plan
+    from_recorded_failures: bool = False  # start from each recorded failure of a problem, not from INITIAL
 
 
 @dataclass(frozen=True)
@@ -79,7 +83,8 @@ def expand(grid: SweepGrid) -> list[EpisodeJob]:
         if grid.limit is not None:
             problems = problems[: grid.limit]
         for problem in problems:
-            for settings, model in zip(grid.settings, models):
+            starts = range(1, len(problem.recorded_failures) + 1) if grid.from_recorded_failures else (0,)
+            for settings, model, start in ((s, m, k) for s, m in zip(grid.settings, models) for k in starts):
                 for max_cp in grid.max_cps:
                     for icl in grid.icls:
                         for sample in range(grid.samples):
@@ -88,7 +93,7 @@ def expand(grid: SweepGrid) -> list[EpisodeJob]:
                             else:
                                 text, index = problem.instruction, 0
                             key = EpisodeKey(task, problem.number, settings.method, settings.interpreter,
-                                             max_cp, icl, sample, model)
+                                             max_cp, icl, sample, model, start)
                             jobs.append(EpisodeJob(key, grid.seed + sample, text, index,
                                                    replace(settings, icl=icl, sample=sample), grid.motion_time_s,
                                                    grid.benchmark, grid.execution, problem.label,

@@ -19,7 +19,9 @@ class EpisodeKey:
     """Task, problem, method, interpreter, N_CP,max, ICL examples, sample index and model name.
 
     `model` is the model a model-driven method asked ("" for the rules interpreter, and in lines
-    written before model studies existed), so one sweep can compare several models.
+    written before model studies existed), so one sweep can compare several models. `start` is the
+    problem corrective planning started from: 0 the interpreter's own (ViLaIn-INITIAL), k the
+    problem's k-th recorded failure (`eval --from-recorded-failures`; 0 in older lines).
     """
 
     task: str
@@ -30,27 +32,31 @@ class EpisodeKey:
     icl: int
     sample: int
     model: str = ""
+    start: int = 0
 
     def slug(self) -> str:
         """A file name for the episode record (unique per key, readable)."""
         base = (f"{self.task}-{self.problem:02d}-{self.method}-{self.interpreter}"
                 f"-cp{self.max_cp}-icl{self.icl}-s{self.sample}")
-        return base + (f"-m{model_slug(self.model)}" if self.model else "")
+        return base + (f"-m{model_slug(self.model)}" if self.model else "") + (f"-f{self.start}" if self.start else "")
 
     def sort_key(self) -> tuple:
         """Benchmark task order first, then the numeric and named fields."""
         return (task_rank(self.task), self.task, self.problem, self.method, self.interpreter, self.model,
-                self.max_cp, self.icl, self.sample)
+                self.max_cp, self.icl, self.sample, self.start)
 
     def setting(self) -> tuple[str, str, int, int]:
         """What a summary row groups by besides the task: method, interpreter, max_cp, icl."""
         return (self.method, self.interpreter, self.max_cp, self.icl)
 
     def to_dict(self) -> dict[str, Any]:
-        """The key fields of a results line; `model` only when a model was asked (older lines have none)."""
+        """The key fields of a results line; `model` only when a model was asked, `start` only from a
+        recorded failure (older lines have neither)."""
         data = asdict(self)
         if not self.model:
             del data["model"]
+        if not self.start:
+            del data["start"]
         return data
 
     @staticmethod
@@ -63,6 +69,12 @@ class EpisodeKey:
                 if not isinstance(model, str):
                     raise ValueError(f"key field 'model' must be a string, got {model!r}")
                 values["model"] = model
+                continue
+            if f.name == "start":
+                start = data.get("start", 0)
+                if isinstance(start, bool) or not isinstance(start, int) or start < 0:
+                    raise ValueError(f"key field 'start' must be a non-negative integer, got {start!r}")
+                values["start"] = start
                 continue
             if f.name not in data:
                 raise ValueError(f"missing key field '{f.name}'")

@@ -15,6 +15,7 @@ from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, t
 from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.plots import combo_label, combo_of, combos, draw_all
 from vilain_tamp.evaluation.reading_report import reading_section
+from vilain_tamp.evaluation.repairs_report import repairs_section
 from vilain_tamp.evaluation.summary import OVERALL, Summary, SummaryRow
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
 
@@ -140,13 +141,15 @@ def _metrics_table(summary: Summary, method: str, interpreter: str, max_cp: int,
 
 
 def _table_section(summary: Summary) -> list[str]:
+    paper = summary.protocol == "paper"  # only then are #TP and #MP the paper's quantities
     out = [
         "## Planning metrics (the paper's Table 1)", "",
         "%SR success rate, #TP mean task-planning attempts (Fast Downward calls), #MP mean motion-planning "
         "attempts (skeletons sent to the motion level), Mean/SD the planning time of a trial in seconds (the "
-        "whole episode: interpretation, model calls, task and motion planning; SD over trials, n − 1). The "
-        "paper's Table 1 is ViLaIn-TAMP-CP with GPT-4o; compare its columns with the largest N_CP,max below. "
-        "Times are not comparable across machines, and ours include no model latency for the rules interpreter.",
+        "whole episode: interpretation, model calls, task and motion planning; SD over trials, n − 1). "
+        + ("The paper's Table 1 is ViLaIn-TAMP-CP with GPT-4o; compare its columns with the largest N_CP,max below. "
+           if paper else "")
+        + "Times are not comparable across machines, and ours include no model latency for the rules interpreter.",
         "",
     ]
     several = len(summary.models()) > 1  # a model study: one table per model, or one model's would overwrite another's
@@ -154,6 +157,10 @@ def _table_section(summary: Summary) -> list[str]:
     for method, interpreter, max_cp, model in settings:
         out += [f"### {method_label(method, interpreter, 0, False, model if several else '')}, {cp_label(max_cp)}", ""]
         out += _metrics_table(summary, method, interpreter, max_cp, model) + [""]
+    if not paper:
+        return out + [f"The paper's Table 1 is not shown beside these numbers: this sweep ran the {summary.protocol} "
+                      "protocol, which re-asks unusable answers inside a stage (not counted in #TP) and stops "
+                      "corrective planning early. Run the sweep with `--protocol paper` to compare with it.", ""]
     out += ["Paper, Table 1 (GPT-4o, ViLaIn-TAMP-CP), %SR:", "",
             "| Task | without ICL | ICL = 1 |", "|---|---|---|"]
     for task, (without, with_icl) in PAPER_TABLE1_SR.items():
@@ -190,6 +197,7 @@ def render_report(summary: Summary, figures: dict[str, Path], benchmark: str | P
            f"{len({r.setting() for r in summary.rows})} settings (method, interpreter, N_CP,max, ICL). "
            "Rebuild with `vilain-tamp eval --out DIR --report-only`; numbers are in summary.json.", ""]
     out += _environment_paragraph(summary)
+    out += [_protocol_paragraph(summary.protocol), ""]
     if any(r.interpreter == "rules" for r in summary.rows):
         out += [RULES_NOTE, ""]
     if poses and poses.get("poses") == "perceived":
@@ -207,11 +215,21 @@ def render_report(summary: Summary, figures: dict[str, Path], benchmark: str | P
     out += _unavailable_paragraph(summary)
     out += ["## Effect of corrective planning", "", f"![success against N_CP,max]({figures['cp'].name})", "",
             _cp_paragraph(summary), ""]
-    out += (model_study_section(summary) + _table_section(summary)
+    out += (repairs_section(summary.repairs) + model_study_section(summary) + _table_section(summary)
             + label_section(summary.labels, len(summary.models()) > 1) + reading_section(summary)
             + _kinds_section(summary, benchmark)
             + _quality_section(summary) + usage_section(summary) + execution_section(summary.execution, figures.get("execution")))
     return "\n".join(out)
+
+
+def _protocol_paragraph(protocol: str) -> str:
+    """Which corrective-planning protocol the numbers come from (summary.json's "protocol")."""
+    from vilain_tamp.pipeline.protocol import PROTOCOLS
+
+    known = PROTOCOLS.get(protocol)
+    if known is None:
+        return f"Protocols: {protocol} (episodes of several protocols pooled: the numbers mix two loops)."
+    return f"Protocol: {protocol} ({known.description})."
 
 
 def _environment_paragraph(summary: Summary) -> list[str]:

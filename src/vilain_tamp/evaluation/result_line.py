@@ -16,6 +16,7 @@ from vilain_tamp.benchmark.dataset import LABELS
 from vilain_tamp.evaluation.failures import failure_mode_of
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+from vilain_tamp.pipeline.protocol import PROTOCOLS
 from vilain_tamp.pipeline.reading import READINGS
 
 QUALITY_PARTS = ("objects", "init", "goal")
@@ -52,6 +53,8 @@ class ResultLine:
     label: str | None = None
     #: how the interpreter read the instruction (pipeline/reading.py: right, refused, wrong; None if unknown)
     instruction_read: str | None = None
+    #: how corrective planning ran (pipeline/protocol.py: paper, robust; None in older lines, which ran robust)
+    protocol: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         data = self.key.to_dict()
@@ -65,6 +68,8 @@ class ResultLine:
             data["label"] = self.label
         if self.instruction_read is not None:
             data["instruction_read"] = self.instruction_read
+        if self.protocol is not None:
+            data["protocol"] = self.protocol
         return data
 
     @staticmethod
@@ -94,6 +99,7 @@ class ResultLine:
             execution=execution,
             label=label or None,
             instruction_read=record.get("instruction_read"),
+            protocol=record.get("protocol") or "robust",
         )
 
     @staticmethod
@@ -121,6 +127,9 @@ class ResultLine:
         read = data.get("instruction_read")
         if read is not None and read not in READINGS:
             raise ValueError(f"'instruction_read' must be one of {', '.join(READINGS)}, got {read!r}")
+        protocol = data.get("protocol")
+        if protocol is not None and protocol not in PROTOCOLS:
+            raise ValueError(f"'protocol' must be one of {', '.join(PROTOCOLS)}, got {protocol!r}")
         return ResultLine(
             key=key, seed=data["seed"], instruction=str(data.get("instruction", "")),
             paraphrase=int(data.get("paraphrase") or 0), success=data["success"], plan_found=data["plan_found"],
@@ -134,6 +143,7 @@ class ResultLine:
             execution=_execution(data.get("execution")),
             label=label,
             instruction_read=read,
+            protocol=protocol,
         )
 
 

@@ -41,7 +41,9 @@ from vilain_tamp.evaluation.keys import task_rank
 from vilain_tamp.evaluation.label_summary import LabelRow, label_rows, model_unavailable
 from vilain_tamp.evaluation.prices import Prices, cost_of
 from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
+from vilain_tamp.evaluation.repairs import repair_rows
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
+from vilain_tamp.pipeline.protocol import DEFAULT_PROTOCOL
 from vilain_tamp.pipeline.reading import READINGS
 
 OVERALL = "overall"
@@ -116,9 +118,15 @@ class Summary:
     labels: list[LabelRow] = field(default_factory=list)  # success per feasibility label
     #: where the episodes ran, in order of first use (None: unknown, episodes from before it was recorded)
     environments: tuple[EnvironmentFingerprint | None, ...] = ()
+    #: how corrective planning ran (pipeline/protocol.py): "paper" or "robust"; a sweep runs one, so
+    #: several (joined by "+") only in a results file put together by hand
+    protocol: str = DEFAULT_PROTOCOL
+    #: a sweep started from recorded failures (`eval --from-recorded-failures`): repairs per setting
+    repairs: list[dict[str, Any]] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        data = {"version": SUMMARY_VERSION, "episodes": self.episodes, "skipped_lines": self.skipped_lines,
+        data = {"version": SUMMARY_VERSION, "protocol": self.protocol, "episodes": self.episodes,
+                "skipped_lines": self.skipped_lines,
                 "environments": [e.to_dict() if e is not None else None for e in self.environments],
                 "rows": [row.to_dict() for row in self.rows]}
         if self.execution:
@@ -129,6 +137,8 @@ class Summary:
             data["model_usage"] = self.model_usage
         if self.prices is not None:
             data["prices"] = self.prices
+        if self.repairs:
+            data["recorded_failure_repairs"] = self.repairs
         return data
 
     def models(self) -> list[str]:
@@ -166,8 +176,10 @@ def summarize(lines: Iterable[ResultLine], skipped_lines: Iterable[int] = (), pr
         row.tasks = len([r for r in task_rows if r.group() == group])
         row.task_mean_success_rate = _round(statistics.fmean(rates)) if rates else None
         overall.append(row)
+    protocols = sorted({line.protocol or DEFAULT_PROTOCOL for line in ordered}) or [DEFAULT_PROTOCOL]
     return Summary(task_rows + overall, len(ordered), sorted(skipped_lines), execution_rows(ordered),
-                   model_usage=_usage(ordered, prices), prices=prices, labels=label_rows(ordered, DIGITS))
+                   model_usage=_usage(ordered, prices), prices=prices, labels=label_rows(ordered, DIGITS),
+                   protocol="+".join(protocols), repairs=repair_rows(ordered))
 
 
 

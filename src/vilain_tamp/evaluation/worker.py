@@ -20,7 +20,7 @@ from typing import Any
 # of a 0.27 s pick-and-place episode importing these).
 import numpy.random  # noqa: F401
 
-from vilain_tamp.benchmark.dataset import load_problem
+from vilain_tamp.benchmark.dataset import BenchmarkProblem, load_problem
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.evaluation.execution_sweep import execute_verified
 from vilain_tamp.evaluation.grid import EpisodeJob
@@ -31,6 +31,7 @@ from vilain_tamp.interpreter.lexicon import InstructionError
 from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: F401
 from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: F401
 from vilain_tamp.pipeline.methods import run_with, unread_instruction
+from vilain_tamp.pipeline.run import GivenProblem
 from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: F401
 from vilain_tamp.tamp import facts as _facts  # noqa: F401  (warm import)
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget
@@ -56,6 +57,13 @@ class JobOutcome:
     execution_records: list[dict[str, Any]] | None = None  # their full execution records
 
 
+def recorded_failure(problem: BenchmarkProblem, start: int) -> GivenProblem:
+    """The problem's `start`-th recorded wrong interpretation, as the problem an episode starts from."""
+    failure = problem.recorded_failures[start - 1]
+    text = (problem.directory / failure.file).read_text(encoding="utf-8")
+    return GivenProblem(text, f"{problem.id}:{failure.file}")
+
+
 def run_job(job: EpisodeJob) -> JobOutcome:
     """Run one episode; an internal error comes back as data, so one bad episode stops nothing."""
     try:
@@ -63,8 +71,10 @@ def run_job(job: EpisodeJob) -> JobOutcome:
         spec = problem.episode_spec(job.instruction)
         budget = TampBudget(motion_time_s=job.motion_time_s, seed=job.seed, motion_queries=job.motion_queries)
         cache = KitchenCache()
+        given = recorded_failure(problem, job.key.start) if job.key.start else None
         try:
-            record = run_with(job.settings, spec, max_cp=job.key.max_cp, seed=job.seed, budget=budget, cache=cache)
+            record = run_with(job.settings, spec, max_cp=job.key.max_cp, seed=job.seed, budget=budget, cache=cache,
+                              initial_problem=given)
         except InstructionError as error:  # the benchmark's words, not a user's: the interpreter failed them
             record = unread_instruction(job.settings, spec, job.key.max_cp, job.seed, error)
         if job.execution is None:

@@ -20,7 +20,7 @@ from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.interpreter.base import EpisodeContext, History, Proposal, Proposer
 from vilain_tamp.models.base import ModelError
 
-__all__ = ["STOP_EARLY", "Correction", "Outcome", "Policy", "Round", "corrective_loop"]
+__all__ = ["PAPER", "STOP_EARLY", "Correction", "Outcome", "Policy", "Round", "corrective_loop"]
 
 
 class Outcome(Protocol):
@@ -54,6 +54,11 @@ class Policy:
 
 #: what an episode runs: stop as soon as retrying cannot help (docs/design.md, section 1)
 STOP_EARLY = Policy("stop_early")
+
+#: the paper's Algorithm 1 as written: revise until a plan is found or N_CP,max revisions were made,
+#: realising every revision (no early stop, no earlier result taken for a proposal tried before)
+PAPER = Policy("paper", stop_if_infeasible=False, stop_if_unchanged=False, reuse_results=False, max_returns=None,
+               same_failure_limit=None)
 
 
 @dataclass(frozen=True)

@@ -123,6 +123,12 @@ class EpisodeRecord:
     #: goal is the ground truth's), "wrong" (another goal was accepted: a misread), "refused" (it could
     #: not read the instruction); null without a ground truth or a first problem (pipeline/reading.py)
     instruction_read: str | None = None
+    #: how corrective planning ran (pipeline/protocol.py): "paper" (Algorithm 1 as written) or "robust"
+    #: (answers re-asked inside a stage, early stops; records from before protocols existed ran it)
+    protocol: str = "robust"
+    #: where the problem Algorithm 1 started from came from, when it was given instead of interpreted
+    #: (a file, or a benchmark problem's recorded failure); null: ViLaIn-INITIAL wrote it
+    initial_problem: str | None = None
     version: int = RECORD_VERSION
     #: the verified solution's trajectories document (pipeline/solution.py), in memory only (not
     #: part of the JSON): `write` puts it in the sidecar file and names that file in `trajectories_file`
@@ -134,7 +140,8 @@ class EpisodeRecord:
                       goal_reached: bool | None = None, total_s: float = 0.0, scene: dict[str, Any] | None = None,
                       ground_truth_check: dict[str, Any] | None = None, problem_quality: dict[str, Any] | None = None,
                       error: str | None = None, stop: Stop | None = None,
-                      instruction_read: str | None = None) -> "EpisodeRecord":
+                      instruction_read: str | None = None, protocol: str = "robust",
+                      initial_problem: str | None = None) -> "EpisodeRecord":
         """The record of an episode from its inputs and its attempts: the one place a record is made.
 
         `plan` is the verified plan (None: none was found); success is a verified plan that does not
@@ -171,6 +178,8 @@ class EpisodeRecord:
             error=error,
             stop=stop,
             instruction_read=instruction_read,
+            protocol=protocol,
+            initial_problem=initial_problem,
         )
 
     def to_dict(self) -> dict[str, Any]:

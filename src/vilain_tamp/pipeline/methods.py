@@ -22,6 +22,7 @@ from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 
 if TYPE_CHECKING:  # the planner and MuJoCo are loaded by run_with, not by whoever reads the settings
     from vilain_tamp.interpreter.base import Proposer
+    from vilain_tamp.pipeline.run import GivenProblem
     from vilain_tamp.tamp.solve import KitchenCache, TampBudget
 
 
@@ -42,6 +43,8 @@ class MethodSettings:
     limits_dir: str | None = None  # where the endpoint limits live (a sweep's, shared by its workers)
     poses: str = "truth"  # what TAMP plans on: the scene's true poses, or "perceived" from boxes + depth
     box_noise: float = 0.0  # with perceived poses: std of the boxes' shift (normalised units, seeded)
+    protocol: str = "robust"  # how corrective planning runs (pipeline/protocol.py): "paper" or "robust"
+    icl_source: str = "same"  # where in-context examples come from: "same" task, "other" tasks, or a task's name
 
     def needs_model(self) -> bool:
         method, interpreter = METHODS.get(self.method), INTERPRETERS.get(self.interpreter)
@@ -58,6 +61,11 @@ class MethodSettings:
             raise InputError(method.refusal)
         if self.icl < 0:
             raise InputError(f"--icl must be 0 or more, got {self.icl}")
+        from vilain_tamp.pipeline.icl import check_icl_source
+        from vilain_tamp.pipeline.protocol import protocol_named
+
+        protocol_named(self.protocol)
+        check_icl_source(self.icl_source)
         from vilain_tamp.pipeline.perception import check_poses
 
         check_poses(self.poses, self.box_noise)
@@ -130,6 +138,7 @@ class Setup:
     seed: int
     models: Models | None = None
     examples: Sequence[tuple[str, str, Sequence[Any]]] = ()  # (instruction, problem text, plan steps)
+    answer_retries: int = 2  # re-asks of an unusable answer inside a stage (the protocol's)
 
 
 def _rules(setup: Setup) -> Proposer:
@@ -144,7 +153,8 @@ def _vilain(setup: Setup) -> Proposer:
     m = setup.models
     assert m is not None
     return ViLaInInterpreter(m.model, m.detector, setup.domain, setup.knowledge,
-                             icl_examples=[(i, p) for i, p, _ in setup.examples], model_name=m.model_name,
+                             icl_examples=[(i, p) for i, p, _ in setup.examples],
+                             max_answer_retries=setup.answer_retries, model_name=m.model_name,
                              detector_model_name=m.detector_name, seed=setup.seed, vision=m.vision,
                              **m.sampling(setup.settings.sample))
 
@@ -155,7 +165,7 @@ def _baseline(setup: Setup) -> Proposer:
     m = setup.models
     assert m is not None
     return BaselinePlanner(m.model, m.detector, setup.domain, setup.knowledge, icl_examples=setup.examples,
-                           model_name=m.model_name, detector_model_name=m.detector_name, seed=setup.seed,
+                           max_answer_retries=setup.answer_retries, model_name=m.model_name, detector_model_name=m.detector_name, seed=setup.seed,
                            **m.sampling(setup.settings.sample))
 
 
@@ -192,23 +202,6 @@ METHODS: dict[str, Method] = {
 }
 
 
-def icl_pairs(task: str | None, problem_id: int | None, n: int, domain: Domain) -> list[tuple[str, str, list]]:
-    """N in-context examples from other problems of the same task: (instruction, problem, plan)."""
-    if n <= 0 or task is None:
-        return []
-    from vilain_tamp.benchmark.dataset import list_problems
-    from vilain_tamp.symbolic.planner import plan
-
-    others = [p for p in list_problems(task) if p.number != problem_id]
-    chosen = others[:n]
-    out = []
-    for other in chosen:
-        text = other.problem_path.read_text(encoding="utf-8")
-        steps = plan(domain, text).steps
-        out.append((other.instruction, text, steps))
-    return out
-
-
 def run_with(
     settings: MethodSettings,
     spec: EpisodeSpec,
@@ -221,9 +214,13 @@ def run_with(
     image_png: bytes | None = None,
     progress: Any = None,
     cache: KitchenCache | None = None,
+    initial_problem: GivenProblem | None = None,
 ) -> EpisodeRecord:
-    """One episode of the chosen method. Model failures end the episode as a recorded error."""
+    """One episode of the chosen method, under the settings' protocol, from ViLaIn-INITIAL or from
+    `initial_problem`. Model failures end the episode as a recorded error."""
     settings.check()
+    from vilain_tamp.pipeline.icl import icl_pairs
+    from vilain_tamp.pipeline.protocol import protocol_named
     from vilain_tamp.pipeline.run import run_episode
     from vilain_tamp.tamp.solve import TampBudget
 
@@ -234,9 +231,10 @@ def run_with(
     perceive = _perceiver(spec, settings, seed)
     if perceive is not None:
         spec = perceive(None)  # the scene's own boxes, until a model detects its own
+    protocol = protocol_named(settings.protocol)
     common = dict(method=method.name, max_cp=max_cp, seed=seed, budget=budget, domain=domain, knowledge=knowledge,
-                  progress=progress, cache=cache, perceive=perceive)
-    setup = Setup(settings, domain, knowledge, seed)
+                  progress=progress, cache=cache, perceive=perceive, protocol=protocol, initial_problem=initial_problem)
+    setup = Setup(settings, domain, knowledge, seed, answer_retries=protocol.answer_retries)
     if not settings.needs_model():
         return run_episode(method.make(setup), spec, image_png=image_png, **common)
 
@@ -246,7 +244,8 @@ def run_with(
     models = _models(settings, log)
     if image_png is None:
         image_png = render_observation_png(spec.scene)
-    setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain))
+    examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain, settings.icl_source, spec.benchmark)
+    setup = replace(setup, models=models, examples=examples)
     try:
         record = run_episode(method.make(setup), spec, image_png=image_png, **common)
     except ModelError as error:

@@ -5,23 +5,28 @@ problem proposal goes to TAMP, a plan proposal (the VLM-as-a-planner baseline's)
 level, and every round becomes an `Attempt` of the record. A model call that fails (`ModelError`) ends the episode with the outcome `model_unavailable`: the
 attempts before it are kept, a last attempt holds the calls of the failed interpretation, its
 time and feedback from the source "model", and `stop` says which request failed and why.
+The `Protocol` (pipeline/protocol.py) says when corrective planning stops and whether an unusable
+answer is planned on its best-effort text or is a failed task-planning attempt as it stands. A
+`GivenProblem` starts Algorithm 1 from that problem instead of ViLaIn-INITIAL (a recorded wrong
+interpretation, say): corrective planning then repairs it.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any, Callable
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Observation, Proposal, Proposer
-from vilain_tamp.interpreter.corrective import STOP_EARLY, Policy, Round, corrective_loop
+from vilain_tamp.interpreter.corrective import Round, corrective_loop
 from vilain_tamp.models.base import ModelError
 from vilain_tamp.contract.feedback import Feedback, FeedbackSource
 from vilain_tamp.contract.stats import Stats
 from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.motion.feedback import with_perceived
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
+from vilain_tamp.pipeline.protocol import DEFAULT_PROTOCOL, PROTOCOLS, Protocol
 from vilain_tamp.pipeline.reading import instruction_read
 from vilain_tamp.pipeline.failure_modes import (
     MODEL_UNAVAILABLE,
@@ -40,6 +45,15 @@ from vilain_tamp.world.scene import to_dict as scene_to_dict
 Progress = Callable[[Attempt], None]
 
 
+@dataclass(frozen=True)
+class GivenProblem:
+    """A problem Algorithm 1 starts from instead of ViLaIn-INITIAL, and where it came from (the
+    record names it: a file, or a benchmark problem's recorded failure)."""
+
+    text: str
+    source: str
+
+
 def _interpreter_feedback(proposal: Proposal) -> Feedback:
     """An interpreter that could not produce a problem reports it as task-planner feedback."""
     return Feedback(
@@ -53,9 +67,9 @@ def _interpreter_feedback(proposal: Proposal) -> Feedback:
 
 
 def _tamp(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBudget,
-          cache: KitchenCache) -> TampResult:
+          cache: KitchenCache, protocol: Protocol) -> TampResult:
     text = proposal.problem_text or ""
-    if proposal.error and not text.strip():
+    if proposal.error and (protocol.unusable_fails or not text.strip()):
         fb = _interpreter_feedback(proposal)
         return TampResult(False, (), (), fb, Stats(tp_attempts=1))
     if spec.planning is None:
@@ -84,22 +98,30 @@ def run_episode(
     progress: Progress | None = None,
     cache: KitchenCache | None = None,
     perceive: Callable[[Any], EpisodeSpec] | None = None,
-    policy: Policy = STOP_EARLY,
+    protocol: Protocol | None = None,
+    initial_problem: GivenProblem | None = None,
 ) -> EpisodeRecord:
     """Run Algorithm 1 for one instruction in one scene and return the episode record.
 
     The proposer's problems go to TAMP, its plans (the baseline's) to the motion level; `method`
     names the method in the record. `perceive`, given the boxes the interpreter detected
     (`EpisodeContext.data["boxes"]`), returns the spec planning on the poses perceived from them
-    (`--poses perceived` with a model). `policy` says when corrective planning stops early."""
+    (`--poses perceived` with a model). `protocol` says how corrective planning runs (None: the
+    default, robust); `initial_problem` replaces ViLaIn-INITIAL (a problem proposer only)."""
     domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
+    protocol = protocol or PROTOCOLS[DEFAULT_PROTOCOL]
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
+    finish = dict(protocol=protocol.name, initial_problem=initial_problem.source if initial_problem else None)
 
-    try:
-        initial = proposer.initial(spec.instruction, observation, knowledge)  # ViLaIn-INITIAL
-    except ModelError as error:
-        return _unavailable_at_start(proposer.name, method, spec, error, max_cp, seed, began, domain, progress)
+    if initial_problem is not None:
+        initial = _given(proposer, initial_problem)
+    else:
+        try:
+            initial = proposer.initial(spec.instruction, observation, knowledge)  # ViLaIn-INITIAL
+        except ModelError as error:
+            return _unavailable_at_start(proposer.name, method, spec, error, max_cp, seed, began, domain, progress,
+                                         finish)
     context = _context(proposer, initial, spec.instruction, observation, knowledge)
     if perceive is not None and context.data.get("boxes"):  # plan where the model saw the objects
         spec = perceive(context.data["boxes"])
@@ -110,8 +132,9 @@ def run_episode(
         if progress:
             progress(attempts[-1])
 
-    loop = corrective_loop(proposer, context, initial, lambda proposal: _realise(domain, proposal, spec, budget, cache),
-                           max_cp, policy=policy, key=proposal_key(domain), on_round=record)
+    loop = corrective_loop(proposer, context, initial,
+                           lambda proposal: _realise(domain, proposal, spec, budget, cache, protocol),
+                           max_cp, policy=protocol.policy, key=proposal_key(domain), on_round=record)
     attempts[-1].notes.extend(loop.closing_notes)
     stop = loop.stop
     if loop.error is not None:  # a failed model call: the attempt it ended holds its calls
@@ -120,12 +143,21 @@ def run_episode(
         if progress:
             progress(attempts[-1])
     return _with_solution(_finish(proposer.name, method, spec, attempts, loop.result, max_cp, seed, began, domain,
-                                  final_problem_text=loop.proposal.problem_text, stop=stop), loop.result, spec, cache)
+                                  final_problem_text=loop.proposal.problem_text, stop=stop, **finish), loop.result,
+                          spec, cache)
 
 
 def run_baseline_episode(planner: Proposer, spec: EpisodeSpec, **options: Any) -> EpisodeRecord:
     """The VLM-as-a-planner baseline: `run_episode` with a plan proposer, recorded as method "baseline"."""
     return run_episode(planner, spec, method="baseline", **options)
+
+
+def _given(proposer: Proposer, given: GivenProblem) -> Proposal:
+    """The given problem as the first proposal; only a proposer of problems can revise one."""
+    if not isinstance(proposer, Interpreter):
+        raise InputError(f"the {proposer.name} proposes plans, not problems: it cannot start from a given problem",
+                         argument="initial_problem")
+    return Proposal(problem_text=given.text, notes=(f"initial problem given ({given.source}), not interpreted",))
 
 
 def _context(proposer: Proposer, initial: Proposal, instruction: str, observation: Observation,
@@ -139,11 +171,11 @@ def _context(proposer: Proposer, initial: Proposal, instruction: str, observatio
 
 
 def _realise(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBudget,
-             cache: KitchenCache) -> TampResult:
+             cache: KitchenCache, protocol: Protocol) -> TampResult:
     """TAMP on a problem proposal; the motion level on a plan proposal."""
     if proposal.plan is not None:
-        return _realise_plan(proposal, spec, budget, cache)
-    return _tamp(domain, proposal, spec, budget, cache)
+        return _realise_plan(proposal, spec, budget, cache, protocol)
+    return _tamp(domain, proposal, spec, budget, cache, protocol)
 
 
 def _attempt(done: Round[TampResult]) -> Attempt:
@@ -196,17 +228,19 @@ def _unavailable_attempt(index: int, error: ModelError) -> Attempt:
 
 
 def _unavailable_at_start(interpreter_name: str, method: str, spec: EpisodeSpec, error: ModelError, max_cp: int,
-                          seed: int, began: float, domain: Domain, progress: Progress | None) -> EpisodeRecord:
+                          seed: int, began: float, domain: Domain, progress: Progress | None,
+                          finish: dict[str, Any]) -> EpisodeRecord:
     attempts = [_unavailable_attempt(0, error)]
     if progress:
         progress(attempts[0])
     return _finish(interpreter_name, method, spec, attempts, TampResult(False, (), (), None), max_cp, seed, began,
-                   domain, final_problem_text=None, stop=model_unavailable_stop(error, -1))
+                   domain, final_problem_text=None, stop=model_unavailable_stop(error, -1), **finish)
 
 
 def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: list[Attempt], result: TampResult,
             max_cp: int, seed: int, began: float, domain: Domain, final_problem_text: str | None,
-            stop: Stop | None = None) -> EpisodeRecord:
+            stop: Stop | None = None, protocol: str = DEFAULT_PROTOCOL,
+            initial_problem: str | None = None) -> EpisodeRecord:
     plan_found = result.success
     goal_reached: bool | None = None
     check: dict[str, Any] | None = None
@@ -228,7 +262,9 @@ def _finish(interpreter_name: str, method: str, spec: EpisodeSpec, attempts: lis
         plan=[str(s) for s in result.plan] if plan_found else None, goal_reached=goal_reached,
         total_s=time.perf_counter() - began, scene=scene_to_dict(spec.scene), ground_truth_check=check,
         problem_quality=quality, error=stop.message if stop is not None and unavailable else None, stop=stop,
-        instruction_read=instruction_read(spec.ground_truth, attempts[0].problem_text if attempts else "", domain))
+        instruction_read=None if initial_problem is not None else instruction_read(
+            spec.ground_truth, attempts[0].problem_text if attempts else "", domain),
+        protocol=protocol, initial_problem=initial_problem)
     if not unavailable:
         record.failure_mode = classify_failure(record.success, plan_found, goal_reached, attempts[-1].feedback)
     return record
@@ -244,8 +280,9 @@ def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec,
     return record
 
 
-def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache) -> TampResult:
-    if proposal.error and not proposal.plan:
+def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
+                  protocol: Protocol) -> TampResult:
+    if proposal.error and (protocol.unusable_fails or not proposal.plan):
         fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
         return TampResult(False, (), (), fb)
@@ -256,4 +293,4 @@ def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cac
     return replace(result, feedback=with_perceived(result.feedback, spec.planning.sentences()))
 
 
-__all__ = ["run_episode", "run_baseline_episode", "proposal_key", "InputError"]
+__all__ = ["GivenProblem", "run_episode", "run_baseline_episode", "proposal_key", "InputError"]

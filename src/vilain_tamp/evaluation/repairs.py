@@ -1,0 +1,41 @@
+"""How many recorded wrong interpretations corrective planning repairs (`eval --from-recorded-failures`).
+
+Each episode of such a sweep starts Algorithm 1 from one of a problem's recorded failures (the
+authors' failure_problems/) instead of the interpreter's own problem; it is repaired when a
+verified plan reaching the ground-truth goal is found within N_CP,max revisions. One row per task
+and setting (method, interpreter, N_CP,max, ICL, model), then one per setting over every task.
+Episodes the model endpoint could not serve are left out, as everywhere in the summary.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterable
+
+from vilain_tamp.evaluation.keys import task_rank
+from vilain_tamp.evaluation.label_summary import model_unavailable
+from vilain_tamp.evaluation.result_line import ResultLine
+
+__all__ = ["repair_rows"]
+
+OVERALL = "overall"
+
+
+def repair_rows(lines: Iterable[ResultLine]) -> list[dict[str, Any]]:
+    """Starts and repairs per task and setting, then per setting overall (empty: no line started
+    from a recorded failure)."""
+    started = [line for line in lines if line.key.start and not model_unavailable(line)]
+    groups: dict[tuple[str, ...], list[ResultLine]] = {}
+    for line in started:
+        setting = (line.key.method, line.key.interpreter, line.key.max_cp, line.key.icl, line.key.model)
+        groups.setdefault((line.key.task, *setting), []).append(line)
+        groups.setdefault((OVERALL, *setting), []).append(line)
+    rows = []
+    for (task, method, interpreter, max_cp, icl, model), members in groups.items():
+        repaired = sum(1 for line in members if line.success)
+        row = {"task": task, "method": method, "interpreter": interpreter, "max_cp": max_cp, "icl": icl,
+               "starts": len(members), "repaired": repaired, "problems": len({line.key.problem for line in members})}
+        if model:
+            row["model"] = model
+        rows.append(row)
+    return sorted(rows, key=lambda r: (r["task"] == OVERALL, task_rank(r["task"]), r["task"], r["method"],
+                                       r["interpreter"], r.get("model", ""), r["max_cp"], r["icl"]))
