@@ -8,7 +8,7 @@ import pytest
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.base import EpisodeContext, History, Observation, Proposal
-from vilain_tamp.interpreter.corrective import STOP_EARLY, Policy, corrective_loop
+from vilain_tamp.interpreter.corrective import PAPER, STOP_EARLY, Policy, corrective_loop
 from vilain_tamp.models.base import ModelError
 
 CONTEXT = EpisodeContext("Put the apple on the plate.", Observation(), None)
@@ -127,3 +127,15 @@ def test_a_proposal_is_a_problem_or_a_plan() -> None:
     with pytest.raises(ValueError):
         Proposal(problem_text="(define (problem p))", plan=())
     assert Proposal(plan=[], notes=["n"]).plan == () and Proposal(plan=[]).notes == ()
+
+
+def test_the_paper_policy_makes_every_revision_and_plans_each_one() -> None:
+    """Algorithm 1 as written: unchanged, repeated and infeasible revisions are all realised, none reused."""
+    answers = [Proposal(problem_text="p0"), Proposal(problem_text="p0"), Proposal(problem_text="p1", infeasible="no"),
+               Proposal(problem_text="p0")]
+    realised: list[str] = []
+    loop = corrective_loop(Counting(answers=answers), CONTEXT, Proposal(problem_text="p0"),
+                           lambda p: realised.append(p.problem_text) or Outcome(False, stuck()), 4, policy=PAPER,
+                           key=text)
+    assert realised == ["p0", "p0", "p0", "p1", "p0"] and loop.stop is None
+    assert [r.reused for r in loop.rounds] == [None] * 5

@@ -24,7 +24,7 @@ def repair_rows(lines: Iterable[ResultLine]) -> list[dict[str, Any]]:
     """Starts and repairs per task and setting, then per setting overall (empty: no line started
     from a recorded failure)."""
     started = [line for line in lines if line.key.start and not model_unavailable(line)]
-    groups: dict[tuple[str, ...], list[ResultLine]] = {}
+    groups: dict[tuple[Any, ...], list[ResultLine]] = {}
     for line in started:
         setting = (line.key.method, line.key.interpreter, line.key.max_cp, line.key.icl, line.key.model)
         groups.setdefault((line.key.task, *setting), []).append(line)
@@ -33,7 +33,7 @@ def repair_rows(lines: Iterable[ResultLine]) -> list[dict[str, Any]]:
     for (task, method, interpreter, max_cp, icl, model), members in groups.items():
         repaired = sum(1 for line in members if line.success)
         row = {"task": task, "method": method, "interpreter": interpreter, "max_cp": max_cp, "icl": icl,
-               "starts": len(members), "repaired": repaired, "problems": len({line.key.problem for line in members})}
+               "starts": len(members), "repaired": repaired, "problems": len({(line.key.task, line.key.problem) for line in members})}
         if model:
             row["model"] = model
         rows.append(row)

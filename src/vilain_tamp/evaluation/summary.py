@@ -40,8 +40,8 @@ from vilain_tamp.evaluation.execution_summary import ExecutionRow, execution_row
 from vilain_tamp.evaluation.keys import task_rank
 from vilain_tamp.evaluation.label_summary import LabelRow, label_rows, model_unavailable
 from vilain_tamp.evaluation.prices import Prices, cost_of
-from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
 from vilain_tamp.evaluation.repairs import repair_rows
+from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
 from vilain_tamp.pipeline.protocol import DEFAULT_PROTOCOL
 from vilain_tamp.pipeline.reading import READINGS

@@ -112,7 +112,8 @@ def run_episode(
     protocol = protocol or PROTOCOLS[DEFAULT_PROTOCOL]
     began = time.perf_counter()
     observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
-    finish = dict(protocol=protocol.name, initial_problem=initial_problem.source if initial_problem else None)
+    finish: dict[str, Any] = dict(protocol=protocol.name,
+                                  initial_problem=initial_problem.source if initial_problem else None)
 
     if initial_problem is not None:
         initial = _given(proposer, initial_problem)

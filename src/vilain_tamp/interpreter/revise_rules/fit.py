@@ -1,7 +1,10 @@
 """An object too large for its target (`does_not_fit`) -> the goal moved, or the task declared infeasible.
 
 No arm and no other motion can make a 17 cm carrot fit a 16 cm bowl, so a reach fact would only
-send the planner round the arms. What may change depends on who chose the location:
+send the planner round the arms. A place that fails because the location already holds objects
+the problem calls it free of (its `isNotFree` fact missing) is a wrong initial state, not a wrong
+goal: the fact is added (and the occupants' `At` where the problem places them nowhere), so the
+planner clears the location first. Otherwise what may change depends on who chose the location:
 
 - the goal does not ask for the object there (the planner chose it, e.g. to clear a way): no arm
   may put it there (`CanNotReach` for every arm);
@@ -40,6 +43,8 @@ class Fit:
     object_extent: tuple[float, ...] = ()
     usable_extent: tuple[float, ...] = ()
     comment: str = ""
+    #: what already stands on the location when it is the room left, not the size, that is lacking
+    occupied_by: tuple[str, ...] = ()
 
     def sizes(self) -> str:
         """'the carrot (0.170 m) does not fit the bowl (0.144 m usable)'."""
@@ -67,9 +72,11 @@ def read_fit(feedback: Feedback) -> Fit | None:
             continue
         details = failure.details or {}
         location = failure.location or details.get("location") or (failure.objects[1] if len(failure.objects) > 1 else None)
+        occupants = details.get("occupied_by") if details.get("no_room") else None
         if failure.objects and location:
             return Fit(failure.objects[0], str(location), _floats(details.get("object_extent")),
-                       _floats(details.get("usable_extent")), failure.comment)
+                       _floats(details.get("usable_extent")), failure.comment,
+                       tuple(str(o) for o in occupants) if isinstance(occupants, list) else ())
     return None
 
 
@@ -89,7 +96,9 @@ def revise_for_fit(draft: Draft, feedback: Feedback, earlier: Sequence[Feedback]
         draft.notes.append(f"{fit.sizes()}, but the problem declares no {fit.obj if obj is None else fit.location}; "
                            "nothing is changed")
         return
-    fit = Fit(obj, loc, fit.object_extent, fit.usable_extent, fit.comment)
+    fit = Fit(obj, loc, fit.object_extent, fit.usable_extent, fit.comment, fit.occupied_by)
+    if feedback.failed_action == "place" and _mark_occupied(draft, problem, domain, fit):
+        return
     predicates = {domain.predicate_name(name) or name for name in (AT, SERVED)}
     targets = [lit for lit in problem.goal if lit.positive and lit.atom.predicate in predicates
                and lit.atom.args == (obj, loc)]
@@ -123,6 +132,26 @@ def revise_for_fit(draft: Draft, feedback: Feedback, earlier: Sequence[Feedback]
             f"does not name the {loc}; {chosen} is the first free location not known to be too small"
             + (f" (not chosen: {'; '.join(skipped)})" if skipped else "")
         )
+
+
+def _mark_occupied(draft: Draft, problem: Problem, domain: Domain, fit: Fit) -> bool:
+    """A place found the location holding objects the problem calls it free of: add its `isNotFree`
+    (and an occupant's `At` when the problem has it nowhere). False when the problem already says
+    the location is taken, or names no occupant: then the other rules decide."""
+    name = domain.predicate_name
+    not_free, at = name(NOT_FREE) or NOT_FREE, name(AT) or AT
+    occupants = [o for o in (problem.object_name(o) for o in fit.occupied_by) if o is not None]
+    occupied = Atom(not_free, (fit.location,))
+    if not occupants or occupied in problem.init:
+        return False
+    placed = {atom.args[0] for atom in problem.init if atom.predicate == at and atom.args}
+    added = [occupied] + [Atom(at, (o, fit.location)) for o in occupants if o not in placed]
+    replace_problem(draft, problem.with_init_added(added))
+    draft.added.extend(added)
+    for fact in added:
+        draft.notes.append(f"added {fact}: {fit.comment or 'the motion level finds the ' + fit.location + ' taken'}; "
+                           f"the problem had the {fit.location} free")
+    return True
 
 
 def _keep(draft: Draft, why: str) -> None:

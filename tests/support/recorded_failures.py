@@ -1,0 +1,33 @@
+"""A benchmark directory with a recorded wrong interpretation, made from the packaged benchmark.
+
+`with_recorded_failure` copies one packaged problem into a new benchmark directory and keeps
+beside it, as the importer keeps the authors' failure_problems/ files (recorded_failures/01.pddl,
+named in instruction.json), its ground truth with some initial facts left out: the kind of
+mistake the authors recorded (an `isNotFree` missing).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+from vilain_tamp.benchmark.dataset import load_problem
+
+
+def with_recorded_failure(root: Path, task: str, number: int, lacks: tuple[str, ...]) -> Path:
+    """`root`, a benchmark holding the packaged problem `task`/`number` with one recorded failure
+    that lacks the facts `lacks` (each a line of the ground truth, such as "(isNotFree plate)")."""
+    source = load_problem(task, number)
+    folder = root / task / f"{number:02d}"
+    shutil.copytree(source.directory, folder)
+    truth = source.problem_path.read_text(encoding="utf-8")
+    kept = [line for line in truth.splitlines() if line.strip() not in lacks]
+    assert len(kept) == len(truth.splitlines()) - len(lacks), "every fact left out is a line of the ground truth"
+    (folder / "recorded_failures").mkdir()
+    (folder / "recorded_failures" / "01.pddl").write_text("\n".join(kept) + "\n", encoding="utf-8")
+    meta = json.loads((folder / "instruction.json").read_text(encoding="utf-8"))
+    meta["recorded_failures"] = [{"problem": "recorded_failures/01.pddl", "source": "written for the tests",
+                                  "lacks": list(lacks), "adds": []}]
+    (folder / "instruction.json").write_text(json.dumps(meta, indent=2) + "\n", encoding="utf-8")
+    return root
