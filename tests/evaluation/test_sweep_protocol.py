@@ -46,7 +46,8 @@ def test_the_paper_protocol_counts_unusable_answers_as_attempts_and_never_stops_
     assert record["failure_mode"] == "task_planning"
     summary = json.loads((out / "summary.json").read_text())
     assert summary["protocol"] == "paper"
-    assert json.loads((out / "protocol.json").read_text()) == {"protocol": "paper", "from_recorded_failures": False}
+    assert json.loads((out / "protocol.json").read_text()) == {"protocol": "paper", "from_recorded_failures": False,
+                                                                  "icl_source": "same"}
     report = (out / "report.md").read_text()
     assert "Protocol: paper" in report and "Paper, Table 1" in report
 

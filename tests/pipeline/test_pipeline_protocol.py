@@ -31,13 +31,14 @@ def test_an_unusable_answer_is_asked_again_or_is_a_failed_attempt(protocol, roun
     spec = load_problem("pick_and_place", 1).episode_spec()
     with FakeOpenAIServer() as server:
         server.push("I see a kitchen.", "still a kitchen", "only a kitchen")
-        settings = MethodSettings(interpreter="vilain", protocol=protocol, cache_dir=None,
+        settings = MethodSettings(interpreter="vilain", protocol=protocol, cache_dir=None, icl=1, icl_source="other",
                                   model_flags={"base_url": server.base_url, "model": "fake-vlm"})
         record = run_with(settings, spec, max_cp=0, seed=0)
         assert len(server.chat_requests) == len(rounds)
     assert record.protocol == protocol and len(record.attempts) == 1 and record.tp_attempts == 1
     assert [call["round"] for call in record.attempts[0].model_calls] == rounds
     assert record.failure_mode == "task_planning"
+    assert record.icl_examples == ["pick_obstacle_dual/01"]  # the record names the example shown
 
 
 def test_run_from_a_recorded_failure_of_an_obstacle_problem_is_repaired_by_the_rules_reviser(tmp_path: Path,

@@ -178,7 +178,7 @@ def evaluate(
     from vilain_tamp.evaluation.sweep_pins import pin_protocol
 
     with SweepLock(folder):
-        pin_protocol(folder, protocol, from_recorded_failures, resume)
+        pin_protocol(folder, protocol, from_recorded_failures, resume, icl_source)
     local = backend == "local"
     outcome = run_sweep(jobs, folder, workers=workers or default_workers() if local else workers, resume=resume,
                         show_progress=show_progress, backend=backend, address=address,

@@ -260,7 +260,7 @@ def _pin_poses(args: argparse.Namespace, out: Path) -> None:
 
     pin_setting(out / "poses.json", {"poses": args.poses, "box_noise": float(args.box_noise or 0.0)},
                 {"poses": "truth", "box_noise": 0.0}, "--poses/--box-noise", args.resume)
-    pin_protocol(out, args.protocol, args.from_recorded_failures, args.resume)
+    pin_protocol(out, args.protocol, args.from_recorded_failures, args.resume, args.icl_source)
 
 
 def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:

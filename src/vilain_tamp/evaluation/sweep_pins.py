@@ -39,8 +39,10 @@ def pin_setting(path: Path, asked: dict[str, Any], default: dict[str, Any], flag
     path.write_text(json.dumps(asked) + "\n", encoding="utf-8")
 
 
-def pin_protocol(out: Path, protocol: str, from_recorded_failures: bool, resume: bool) -> None:
-    """DIR/protocol.json: the sweep's protocol and whether it starts from recorded failures."""
-    pin_setting(out / PROTOCOL_FILE, {"protocol": protocol, "from_recorded_failures": from_recorded_failures},
-                {"protocol": "robust", "from_recorded_failures": False}, "--protocol and --from-recorded-failures",
-                resume)
+def pin_protocol(out: Path, protocol: str, from_recorded_failures: bool, resume: bool, icl_source: str = "same") -> None:
+    """DIR/protocol.json: the sweep's protocol, whether it starts from recorded failures and where
+    its in-context examples come from."""
+    pin_setting(out / PROTOCOL_FILE, {"protocol": protocol, "from_recorded_failures": from_recorded_failures,
+                                      "icl_source": icl_source},
+                {"protocol": "robust", "from_recorded_failures": False, "icl_source": "same"},
+                "--protocol, --from-recorded-failures and --icl-source", resume)

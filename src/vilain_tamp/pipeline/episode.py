@@ -129,6 +129,8 @@ class EpisodeRecord:
     #: where the problem Algorithm 1 started from came from, when it was given instead of interpreted
     #: (a file, or a benchmark problem's recorded failure); null: ViLaIn-INITIAL wrote it
     initial_problem: str | None = None
+    #: the benchmark problems shown to the model as in-context examples, in order (`--icl`, `--icl-source`)
+    icl_examples: list[str] = field(default_factory=list)
     version: int = RECORD_VERSION
     #: the verified solution's trajectories document (pipeline/solution.py), in memory only (not
     #: part of the JSON): `write` puts it in the sidecar file and names that file in `trajectories_file`

@@ -14,7 +14,7 @@ from typing import Any
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain
 
-__all__ = ["ICL_SOURCES", "check_icl_source", "icl_pairs"]
+__all__ = ["ICL_SOURCES", "check_icl_source", "icl_pairs", "icl_problems"]
 
 #: the named sources; any benchmark task's name is a source too
 ICL_SOURCES = ("same", "other")
@@ -33,11 +33,22 @@ def icl_pairs(task: str | None, problem_id: int | None, n: int, domain: Domain, 
               benchmark: str | None = None) -> list[tuple[str, str, list[Any]]]:
     """N in-context examples (instruction, ground-truth problem text, its plan) from `source`, never
     the episode's own problem; fewer when the source has fewer problems."""
+    from vilain_tamp.symbolic.planner import plan
+
+    out = []
+    for other in icl_problems(task, problem_id, n, source, benchmark):
+        text = other.problem_path.read_text(encoding="utf-8")
+        out.append((other.instruction, text, plan(domain, text).steps))
+    return out
+
+
+def icl_problems(task: str | None, problem_id: int | None, n: int, source: str = "same",
+                 benchmark: str | None = None) -> list[Any]:
+    """The benchmark problems (`BenchmarkProblem`) `icl_pairs` shows, in order: what a record names."""
     if n <= 0 or task is None:
         return []
     check_icl_source(source)
     from vilain_tamp.benchmark.dataset import ALL_TASKS, list_problems, tasks_in
-    from vilain_tamp.symbolic.planner import plan
 
     if source == "other":  # round robin over the other tasks, in benchmark order: task by task, lowest numbers first
         others = [t for t in tasks_in(benchmark) if t != task and t in ALL_TASKS]
@@ -49,9 +60,4 @@ def icl_pairs(task: str | None, problem_id: int | None, n: int, domain: Domain, 
         if chosen_task not in tasks_in(benchmark):
             raise InputError(f"no problems of task '{chosen_task}' to take in-context examples from", argument="icl_source")
         candidates = list_problems(chosen_task, benchmark)
-    candidates = [p for p in candidates if (p.task, p.number) != (task, problem_id)]
-    out = []
-    for other in candidates[:n]:
-        text = other.problem_path.read_text(encoding="utf-8")
-        out.append((other.instruction, text, plan(domain, text).steps))
-    return out
+    return [p for p in candidates if (p.task, p.number) != (task, problem_id)][:n]

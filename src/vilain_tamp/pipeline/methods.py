@@ -219,7 +219,7 @@ def run_with(
     """One episode of the chosen method, under the settings' protocol, from ViLaIn-INITIAL or from
     `initial_problem`. Model failures end the episode as a recorded error."""
     settings.check()
-    from vilain_tamp.pipeline.icl import icl_pairs
+    from vilain_tamp.pipeline.icl import icl_pairs, icl_problems
     from vilain_tamp.pipeline.protocol import protocol_named
     from vilain_tamp.pipeline.run import run_episode
     from vilain_tamp.tamp.solve import TampBudget
@@ -244,6 +244,7 @@ def run_with(
     models = _models(settings, log)
     if image_png is None:
         image_png = render_observation_png(spec.scene)
+    shown = icl_problems(spec.task, spec.problem_id, settings.icl, settings.icl_source, spec.benchmark)
     examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain, settings.icl_source, spec.benchmark)
     setup = replace(setup, models=models, examples=examples)
     try:
@@ -253,6 +254,7 @@ def run_with(
     # which model answered, and how it was sampled: every episode says so (sweeps group by it)
     record.model_usage = {"model": models.model_name, "detector_model": models.detector_name,
                           "sampling": models.sampling(settings.sample), **asdict(log.totals())}
+    record.icl_examples = [problem.id for problem in shown]  # which problems the model was shown, in order
     return record
 
 
