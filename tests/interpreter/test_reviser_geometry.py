@@ -442,3 +442,29 @@ def test_two_episodes_with_the_same_problem_keep_their_own_instructions(interpre
     moved = interpreter.revise(open_.context, feedback, History())
     assert kept.infeasible is not None and goal_of(kept.problem_text, domain) == ["(At carrot plate)"]
     assert moved.infeasible is None and goal_of(moved.problem_text, domain) != ["(At carrot plate)"]
+
+
+# ------------------------------------------------------------------------------------ a taken location
+def no_room(obj: str, location: str, occupants: tuple[str, ...], action: str = "place", step: int = 2) -> Feedback:
+    failure = Failure(
+        stage_path=("plan", f"{action}_{step}", "check fit"), kind="does_not_fit",
+        comment=f"there is no room left for the {obj} in the {location}: it already holds the {', the '.join(occupants)}",
+        robot="a_bot", objects=(obj, location), stage_type="CheckFit",
+        details={"location": location, "occupied_by": list(occupants), "no_room": True},
+    )
+    return motion(action, "a_bot", obj, location, reason="does_not_fit", failures=[failure], step=step)
+
+
+def test_a_place_into_a_location_the_problem_calls_free_adds_that_it_is_taken(domain):
+    """A recorded wrong interpretation (the authors' kind): the plate's isNotFree is missing."""
+    truth = benchmark_problem("pick_obstacle_dual", 1)  # the apple to the plate, which holds the tomato
+    wrong = "\n".join(line for line in truth.splitlines() if line.strip() != "(isNotFree plate)")
+    revision = revise_problem(wrong, no_room("apple", "plate", ("tomato",)), History(), domain,
+                              instruction="Put the apple on the plate.")
+    assert revision.infeasible is None and [str(a) for a in revision.added] == ["(isNotFree plate)"]
+    assert init_of(revision.problem_text, domain) == init_of(truth, domain)  # the goal stays
+    assert "the problem had the plate free" in notes_of(revision)
+    # the problem already says the plate is taken: the instruction names the plate, so nothing can be done
+    again = revise_problem(truth, no_room("apple", "plate", ("tomato",)), History(), domain,
+                           instruction="Put the apple on the plate.")
+    assert again.infeasible and not again.added

@@ -175,8 +175,10 @@ def evaluate(
         raise InputError("the sweep has no episodes" + (" (no problem swept has recorded failures)"
                                                          if from_recorded_failures else ""))
     from vilain_tamp.evaluation.results_file import SweepLock
+    from vilain_tamp.evaluation.runner import check_backend
     from vilain_tamp.evaluation.sweep_pins import pin_protocol
 
+    check_backend(backend, address)  # before anything is written
     with SweepLock(folder):
         pin_protocol(folder, protocol, from_recorded_failures, resume, icl_source)
     local = backend == "local"

@@ -105,6 +105,14 @@ def _with_workers(workers: int) -> str:
     return f"with {workers} worker{'s' if workers != 1 else ''}"
 
 
+def check_backend(backend: str, address: str | None) -> None:
+    """`InputError` unless `backend` is known and `address` is given only with Ray."""
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend {backend!r} (backends: {', '.join(BACKENDS)})")
+    if address is not None and backend != "ray":
+        raise InputError("--address is the Ray cluster to run on: it needs --backend ray")
+
+
 def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool,
               show_progress: bool = True, backend: str = "local", address: str | None = None,
               allow_environment_change: bool = False) -> SweepOutcome:
@@ -117,10 +125,7 @@ def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume:
     A resume whose environment differs from the sweep's in what decides results raises `InputError`
     naming the difference, unless `allow_environment_change` (out/environment.json then lists both).
     """
-    if backend not in BACKENDS:
-        raise InputError(f"unknown backend {backend!r} (backends: {', '.join(BACKENDS)})")
-    if address is not None and backend != "ray":
-        raise InputError("--address is the Ray cluster to run on: it needs --backend ray")
+    check_backend(backend, address)
     if backend == "ray":
         from vilain_tamp.evaluation.ray_backend import require_ray
 
