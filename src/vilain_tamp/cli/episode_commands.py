@@ -296,7 +296,8 @@ def _print_verdict(record: EpisodeRecord) -> None:
     t = record.time
     print(f"success: {'yes' if record.success else 'no'}; attempts: {len(record.attempts)} "
           f"(#TP {record.tp_attempts}, #MP {record.mp_attempts}); time {t['total_s']:.2f} s "
-          f"(task planning {t['task_planning_s']:.2f} s, motion planning {t['motion_planning_s']:.2f} s)")
+          f"(task planning {t['task_planning_s']:.2f} s, motion planning {t['motion_planning_s']:.2f} s); "
+          f"protocol {record.protocol}")
 
 
 def run_demo(args: argparse.Namespace) -> int:
