@@ -112,7 +112,7 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int, style: str = "proje
     from vilain_tamp.interpreter.vilain.estimators.prompting import render, template_versions
     from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
     from vilain_tamp.models.scripted import ScriptedModel
-    from vilain_tamp.pipeline.methods import icl_pairs
+    from vilain_tamp.pipeline.icl import icl_pairs
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.knowledge import load_knowledge
     from vilain_tamp.symbolic.problem import write_problem
@@ -120,7 +120,8 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int, style: str = "proje
 
     domain, knowledge = load_domain(), load_knowledge()
     truth = problem.ground_truth(domain)
-    examples = icl_pairs(problem.task, problem.number, icl, domain) if icl else []
+    examples = icl_pairs(problem.task, problem.number, icl, domain,
+                         benchmark=str(problem.directory.parent.parent)) if icl else []
     model = ScriptedModel([])  # never asked: only the prompts are rendered
     boxes = _boxes(problem)
     fixed_boxes = dict(problem.observation_fixed_boxes) if problem.observation else boxes

@@ -42,3 +42,5 @@ class EpisodeSpec:
     planning: Any | None = None
     #: the photo of the scene kept with the problem (None: only the rendered scene can be shown)
     photo: Photo | None = None
+    #: the benchmark directory the problem belongs to (in-context examples come from it); None: none
+    benchmark: str | None = None

@@ -22,6 +22,7 @@ from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 if TYPE_CHECKING:  # the planner and MuJoCo are loaded by run_with, not by whoever reads the settings
     from vilain_tamp.interpreter.base import Proposer
     from vilain_tamp.pipeline.observation_image import ShownImage
+    from vilain_tamp.pipeline.run import GivenProblem
     from vilain_tamp.tamp.solve import KitchenCache, TampBudget
 
 
@@ -46,6 +47,8 @@ class MethodSettings:
     observation: str | None = None
     prompt_style: str = "project"  # or "authors": the authors' way of asking (interpreter/vilain/interpreter.py)
     box_format: str | None = None  # the detector's answer: normalised, qwen, auto (None: by the style)
+    protocol: str = "robust"  # how corrective planning runs (pipeline/protocol.py): "paper" or "robust"
+    icl_source: str = "same"  # where in-context examples come from: "same" task, "other" tasks, or a task's name
 
     def needs_model(self) -> bool:
         method, interpreter = METHODS.get(self.method), INTERPRETERS.get(self.interpreter)
@@ -64,7 +67,12 @@ class MethodSettings:
             raise InputError(f"--icl must be 0 or more, got {self.icl}")
         from vilain_tamp.interpreter.vilain.answers.boxes import BOX_FORMATS
         from vilain_tamp.interpreter.vilain.estimators.initial_state import PROMPT_STYLES
+        from vilain_tamp.pipeline.icl import check_icl_source
         from vilain_tamp.pipeline.observation_image import check_observation
+        from vilain_tamp.pipeline.protocol import protocol_named
+
+        protocol_named(self.protocol)
+        check_icl_source(self.icl_source)
         from vilain_tamp.pipeline.perception import check_poses
 
         check_poses(self.poses, self.box_noise)
@@ -142,6 +150,7 @@ class Setup:
     models: Models | None = None
     examples: Sequence[tuple[str, str, Sequence[Any]]] = ()  # (instruction, problem text, plan steps)
     shown: ShownImage | None = None  # the image the model is shown, with the fixed objects' boxes on it
+    answer_retries: int = 2  # re-asks of an unusable answer inside a stage (the protocol's)
 
 
 def _rules(setup: Setup) -> Proposer:
@@ -157,7 +166,8 @@ def _vilain(setup: Setup) -> Proposer:
     assert m is not None
     prompting = setup.settings.prompting()
     return ViLaInInterpreter(m.model, m.detector, setup.domain, setup.knowledge,
-                             icl_examples=[(i, p) for i, p, _ in setup.examples], model_name=m.model_name,
+                             icl_examples=[(i, p) for i, p, _ in setup.examples],
+                             max_answer_retries=setup.answer_retries, model_name=m.model_name,
                              detector_model_name=m.detector_name, seed=setup.seed, vision=m.vision,
                              prompt_style=prompting["prompt_style"], box_format=prompting["box_format"],
                              fixed_boxes=dict(setup.shown.fixed_boxes) if setup.shown else None,
@@ -170,7 +180,8 @@ def _baseline(setup: Setup) -> Proposer:
     m = setup.models
     assert m is not None
     return BaselinePlanner(m.model, m.detector, setup.domain, setup.knowledge, icl_examples=setup.examples,
-                           model_name=m.model_name, detector_model_name=m.detector_name, seed=setup.seed,
+                           max_answer_retries=setup.answer_retries, model_name=m.model_name,
+                           detector_model_name=m.detector_name, seed=setup.seed,
                            box_format=setup.settings.prompting()["box_format"],
                            **m.sampling(setup.settings.sample))
 
@@ -208,23 +219,6 @@ METHODS: dict[str, Method] = {
 }
 
 
-def icl_pairs(task: str | None, problem_id: int | None, n: int, domain: Domain) -> list[tuple[str, str, list]]:
-    """N in-context examples from other problems of the same task: (instruction, problem, plan)."""
-    if n <= 0 or task is None:
-        return []
-    from vilain_tamp.benchmark.dataset import list_problems
-    from vilain_tamp.symbolic.planner import plan
-
-    others = [p for p in list_problems(task) if p.number != problem_id]
-    chosen = others[:n]
-    out = []
-    for other in chosen:
-        text = other.problem_path.read_text(encoding="utf-8")
-        steps = plan(domain, text).steps
-        out.append((other.instruction, text, steps))
-    return out
-
-
 def run_with(
     settings: MethodSettings,
     spec: EpisodeSpec,
@@ -238,12 +232,16 @@ def run_with(
     progress: Any = None,
     cache: KitchenCache | None = None,
     image_source: str = "given",
+    initial_problem: GivenProblem | None = None,
 ) -> EpisodeRecord:
-    """One episode of the chosen method. Model failures end the episode as a recorded error.
+    """One episode of the chosen method, under the settings' protocol, from ViLaIn-INITIAL or from
+    `initial_problem`. Model failures end the episode as a recorded error.
 
     `image_png` is shown to a model unless the problem's photo is (`settings.observation`);
     `image_source` says what it is for the record ("render" when the caller rendered the scene)."""
     settings.check()
+    from vilain_tamp.pipeline.icl import icl_pairs, icl_problems
+    from vilain_tamp.pipeline.protocol import protocol_named
     from vilain_tamp.pipeline.run import run_episode
     from vilain_tamp.tamp.solve import TampBudget
 
@@ -254,9 +252,10 @@ def run_with(
     perceive = _perceiver(spec, settings, seed)
     if perceive is not None:
         spec = perceive(None)  # the scene's own boxes, until a model detects its own
+    protocol = protocol_named(settings.protocol)
     common = dict(method=method.name, max_cp=max_cp, seed=seed, budget=budget, domain=domain, knowledge=knowledge,
-                  progress=progress, cache=cache, perceive=perceive)
-    setup = Setup(settings, domain, knowledge, seed)
+                  progress=progress, cache=cache, perceive=perceive, protocol=protocol, initial_problem=initial_problem)
+    setup = Setup(settings, domain, knowledge, seed, answer_retries=protocol.answer_retries)
     if not settings.needs_model():
         return run_episode(method.make(setup), spec, image_png=image_png, **common)
 
@@ -268,8 +267,9 @@ def run_with(
     shown = shown_image(spec, settings.observation, image_png, image_source)
     if perceive is not None and shown.source == "photo":  # the model's boxes are on the photo
         common["perceive"] = _perceiver(spec, settings, seed, on_photo=True)
-    setup = replace(setup, models=models, examples=icl_pairs(spec.task, spec.problem_id, settings.icl, domain),
-                    shown=shown)
+    icl_shown = icl_problems(spec.task, spec.problem_id, settings.icl, settings.icl_source, spec.benchmark)
+    examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain, settings.icl_source, spec.benchmark)
+    setup = replace(setup, models=models, examples=examples, shown=shown)
     try:
         record = run_episode(method.make(setup), spec, image_png=shown.data, **common)
     except ModelError as error:
@@ -279,6 +279,7 @@ def run_with(
                           "sampling": models.sampling(settings.sample), "prompting": settings.prompting(),
                           **asdict(log.totals())}
     record.observation = shown.to_dict()
+    record.icl_examples = [problem.id for problem in icl_shown]  # which problems the model was shown, in order
     return record
 
 
