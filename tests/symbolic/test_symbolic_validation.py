@@ -269,7 +269,7 @@ def test_bugs_become_internal_errors_not_input_errors(domain: Domain, monkeypatc
     def broken(text: str, domain: Domain):
         raise KeyError("oops")
 
-    monkeypatch.setattr(validate_module, "read_problem", broken)
+    monkeypatch.setattr(validate_module, "read_problem_sections", broken)
     report = validate_problem(BASE, domain)
     assert not report.valid
     assert [issue.kind for issue in report.issues] == [kinds.INTERNAL_ERROR]

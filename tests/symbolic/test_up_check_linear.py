@@ -12,22 +12,9 @@ import sys
 
 import pytest
 
+from tests.symbolic.conftest import size_problem as _problem
 from vilain_tamp.symbolic import Domain, validate_problem
 from vilain_tamp.symbolic.up_check import cross_check
-
-
-def _problem(foods: int) -> str:
-    names = " ".join(f"f{i}" for i in range(foods))
-    facts = "".join(f"  (At f{i} tray)\n" for i in range(foods))
-    return (
-        "(define (problem size)\n (:domain cooking)\n (:objects\n  a_bot b_bot - robot\n"
-        "  tray cutting_board knife_holder plate plate2 bowl - location\n"
-        f"  carrot {names} - food\n  knife - tool)\n"
-        " (:init (At carrot tray) (At knife knife_holder) (HandEmpty a_bot) (HandEmpty b_bot)\n"
-        "  (isNotFree knife_holder) (isNotFree tray) (isWorkspace cutting_board) (ToolHolder knife_holder)\n"
-        f"{facts} )\n"
-        " (:goal (and (isSliced carrot))))\n"
-    )
 
 
 def _calls(work) -> int:

@@ -120,10 +120,18 @@ class Domain:
             current = self.types.get(current)
         return chain
 
+    @cached_property
+    def _subtype_answers(self) -> dict[tuple[str, str], bool]:
+        return {}  # (child, parent) as asked -> answer: a problem asks the same few pairs per fact
+
     def is_subtype(self, child: str, parent: str) -> bool:
         """True when an object of type `child` may fill a parameter of type `parent`."""
-        wanted = self.type_name(parent)
-        return wanted is not None and wanted in self.ancestors(child)
+        answers = self._subtype_answers
+        answer = answers.get((child, parent))
+        if answer is None:
+            wanted = self.type_name(parent)
+            answer = answers[(child, parent)] = wanted is not None and wanted in self.ancestors(child)
+        return answer
 
     def subtypes(self, type_name: str) -> list[str]:
         """All declared types that are `type_name` or below it, in declaration order."""

@@ -19,7 +19,7 @@ class FactReader(ReaderState):
     def _atom(self, node: SList, section: str) -> Atom | None:
         head = node.items[0]
         assert isinstance(head, Symbol)
-        predicates = list(self.domain.predicates)
+        predicates = self.domain.predicates
         if not names.is_name(head.text):
             self.issue(
                 kinds.INVALID_NAME,
@@ -32,7 +32,7 @@ class FactReader(ReaderState):
         predicate = self.domain.predicate_name(head.text)
         if predicate is None:
             suggestion = names.closest(head.text, predicates)
-            known = "" if suggestion else f"; its predicates are {listing(predicates)}"
+            known = "" if suggestion else f"; its predicates are {listing(list(predicates))}"
             self.issue(
                 kinds.UNKNOWN_PREDICATE,
                 f"'{head.text}' is not a predicate of domain {self.domain.name}{known}",

@@ -15,7 +15,8 @@ are the data of `problem_syntax`.
 
 from __future__ import annotations
 
-from typing import Iterator
+from dataclasses import dataclass
+from typing import Iterator, Mapping
 
 from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import Domain
@@ -45,7 +46,9 @@ __all__ = [
     "SECTION_ORDER",
     "UNSUPPORTED_SECTIONS",
     "ProblemReader",
+    "ProblemReading",
     "read_problem",
+    "read_problem_sections",
 ]
 
 
@@ -231,6 +234,7 @@ class ProblemReader(InitGoalReader, ObjectsReader):
                 )
             last_rank = max(last_rank, rank)
             sections[head] = item
+        self.sections = sections
         for head, reason in UNSUPPORTED_SECTIONS.items():
             if head in sections:
                 self.issue(kinds.UNSUPPORTED_CONSTRUCT, reason, sections[head].items[0])
@@ -339,8 +343,23 @@ class ProblemReader(InitGoalReader, ObjectsReader):
         return tuple(found)
 
 
-def read_problem(text: str, domain: Domain) -> tuple[Problem | None, list[Issue]]:
-    """Strictly read problem text (already known to be small text); never raises for bad text."""
+@dataclass(frozen=True)
+class ProblemReading:
+    """One reading: the problem (None when there are issues), the issues, and the sections read."""
+
+    problem: Problem | None
+    issues: list[Issue]
+    sections: Mapping[str, SList]
+
+
+def read_problem_sections(text: str, domain: Domain) -> ProblemReading:
+    """Strictly read problem text, keeping the sections (positions and all) for a second reader."""
     reader = ProblemReader(text, domain)
     problem = reader.read()
-    return (problem if not reader.issues else None), reader.issues
+    return ProblemReading(problem if not reader.issues else None, reader.issues, reader.sections)
+
+
+def read_problem(text: str, domain: Domain) -> tuple[Problem | None, list[Issue]]:
+    """Strictly read problem text (already known to be small text); never raises for bad text."""
+    reading = read_problem_sections(text, domain)
+    return reading.problem, reading.issues

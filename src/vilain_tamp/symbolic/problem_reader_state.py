@@ -37,6 +37,7 @@ class ReaderState:
         self.typed = ":typing" in domain.requirements
         self.declared_names: list[str] = list(domain.constants)  # completed by _objects
         self._fitting: dict[str, list[str]] = {}  # parameter type -> objects of that type
+        self.sections: dict[str, SList] = {}  # head -> section, as read (the cross-check thins them)
 
     def full(self) -> bool:
         """True once the issue list is capped: skip the (linear) search for suggestions then."""

@@ -22,21 +22,22 @@ from vilain_tamp.symbolic.issues import Issue, shorten
 
 MAX_DEPTH = 64
 
-_TOKEN = re.compile(r"[ \t\r\n\f\v]+|;[^\n]*|\(|\)|[^ \t\r\n\f\v();]+")
+# Every character is whitespace or starts one of these, so `finditer` skips exactly the whitespace.
+_TOKEN = re.compile(r";[^\n]*|\(|\)|[^ \t\r\n\f\v();]+")
 
 
 class Positions:
     """Converts source offsets to 1-based (line, column) pairs."""
 
     def __init__(self, text: str) -> None:
-        self._starts = [0] + [match.end() for match in re.finditer("\n", text)]
+        self.starts = [0] + [match.end() for match in re.finditer("\n", text)]  # offset of each line
 
     def at(self, offset: int) -> tuple[int, int]:
-        line = bisect.bisect_right(self._starts, offset) - 1
-        return line + 1, offset - self._starts[line] + 1
+        line = bisect.bisect_right(self.starts, offset) - 1
+        return line + 1, offset - self.starts[line] + 1
 
 
-@dataclass
+@dataclass(slots=True)
 class Symbol:
     """A token that is not a parenthesis: a name, variable, keyword, number or junk."""
 
@@ -51,7 +52,7 @@ class Symbol:
         return self.text.lower()
 
 
-@dataclass
+@dataclass(slots=True)
 class SList:
     """A parenthesised list; `closed` is False when the text ended before its ')'."""
 
@@ -98,18 +99,25 @@ def source_of(node: Node, text: str) -> str:
 
 
 def read(text: str, max_depth: int = MAX_DEPTH) -> ReadResult:
-    """Read all top-level forms of `text`; problems with the structure become issues."""
-    positions = Positions(text)
+    """Read all top-level forms of `text`; problems with the structure become issues.
+
+    The loop is the reader's hot spot (a 1 MB problem has a quarter of a million tokens), so it
+    skips whitespace by the pattern (`finditer` jumps over what matches no token) and finds lines
+    with one `bisect` call per token instead of a `Positions.at` call.
+    """
+    starts = Positions(text).starts
     result = ReadResult()
     stack: list[SList] = []
+    items = result.forms
     for match in _TOKEN.finditer(text):
         token = match.group()
-        first = token[0]
-        if first in " \t\r\n\f\v" or first == ";":
+        if token[0] == ";":
             continue
-        line, column = positions.at(match.start())
+        start, end = match.span()
+        line = bisect.bisect_right(starts, start)
+        column = start - starts[line - 1] + 1
         if token == "(":
-            node = SList([], line, column, match.start(), depth=len(stack) + 1)
+            node = SList([], line, column, start, depth=len(stack) + 1)
             if node.depth > max_depth:
                 result.issues.append(
                     Issue(
@@ -122,17 +130,18 @@ def read(text: str, max_depth: int = MAX_DEPTH) -> ReadResult:
                     )
                 )
                 return result
-            (stack[-1].items if stack else result.forms).append(node)
+            items.append(node)
             stack.append(node)
+            items = node.items
         elif token == ")":
             if stack:
                 closed = stack.pop()
-                closed.end = match.end()
+                closed.end = end
+                items = stack[-1].items if stack else result.forms
             else:
-                result.extra_closers.append(Symbol(")", line, column, match.start(), match.end()))
+                result.extra_closers.append(Symbol(")", line, column, start, end))
         else:
-            symbol = Symbol(token, line, column, match.start(), match.end())
-            (stack[-1].items if stack else result.forms).append(symbol)
+            items.append(Symbol(token, line, column, start, end))
     for node in stack:
         node.closed = False
         node.end = len(text)

@@ -101,8 +101,12 @@ def _parse(reader: Any, domain_text: str, problem_text: str) -> None:
             reader_module.up = unified_planning
 
 
-def cross_check(text: str, domain: Domain) -> list[Issue]:
-    """Parse domain + problem with unified-planning; an empty list means it agreed."""
+def cross_check(text: str, domain: Domain, source: str | None = None) -> list[Issue]:
+    """Parse domain + problem with unified-planning; an empty list means it agreed.
+
+    `source` is the text the positions refer to when `text` is it with parts blanked (same lines
+    and columns): the offending line is quoted from it.
+    """
     try:
         from unified_planning.io import PDDLReader
     except Exception as error:  # unified-planning missing or broken: say so, do not pretend
@@ -122,7 +126,7 @@ def cross_check(text: str, domain: Domain) -> list[Issue]:
             line, column = int(match.group(1)), int(match.group(2))
         offending = None
         if line is not None:
-            lines = text.splitlines()
+            lines = (text if source is None else source).splitlines()
             if 0 < line <= len(lines):
                 offending = shorten(lines[line - 1].strip(), 80) or None
         return [

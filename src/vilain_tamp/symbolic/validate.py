@@ -16,9 +16,10 @@ from vilain_tamp.symbolic import issues as kinds
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, check_text
 from vilain_tamp.symbolic.issues import Issue, render_issues
-from vilain_tamp.symbolic.problem_reader import read_problem
+from vilain_tamp.symbolic.problem_reader import read_problem_sections
 from vilain_tamp.symbolic.problem_value import Problem
 from vilain_tamp.symbolic.up_check import cross_check as up_cross_check
+from vilain_tamp.symbolic.up_representatives import representative_text
 
 __all__ = ["Issue", "ValidationReport", "validate_problem", "internal_error"]
 
@@ -60,17 +61,20 @@ def validate_problem(
     """Check problem text against a domain; never raises.
 
     `cross_check` also runs unified-planning's reader when ours accepts the text (about 0.1 s,
-    the first call in a process about 1 s).
+    the first call in a process about 1 s); it reads the text with repeated facts blanked
+    (`up_representatives`), which gives its verdict at the same positions in linear time.
     """
     try:
         guarded = check_text(text, max_bytes)
         if guarded.text is None:
             return ValidationReport(False, guarded.issues)
-        problem, issues = read_problem(guarded.text, domain)
+        reading = read_problem_sections(guarded.text, domain)
+        problem, issues = reading.problem, reading.issues
         if problem is None or issues:
             return ValidationReport(False, issues)
         if cross_check:
-            disagreement = up_cross_check(guarded.text, domain)
+            thinned = representative_text(guarded.text, reading.sections, problem, domain)
+            disagreement = up_cross_check(thinned, domain, source=guarded.text)
             if disagreement:
                 return ValidationReport(False, disagreement)
         return ValidationReport(True, [], problem)
