@@ -59,12 +59,15 @@ fuzz: $(STAMP)
 	VILAIN_FUZZ_PROFILE=fuzz VILAIN_FUZZ_SCALE=$(FUZZ_SCALE) VILAIN_FUZZ_REPORT=$(FUZZ_REPORT) \
 		$(VENV)/bin/python -m pytest -q -p no:cacheprovider tests/fuzz $(if $(FUZZ_SEED),--hypothesis-seed=$(FUZZ_SEED))
 
-# `make bench QUICK=1` passes --quick to the benchmarks that have it (planning_speed, scaling).
-QUICK ?=
+# `make bench` runs every benchmark's quick default (issue 30: within 15 minutes on 2 cores), each
+# ending with its medians beside their targets; `make bench FULL=1` passes --full to the scripts that
+# have a long study (perception_noise: every problem, 5 seeds, 26 minutes alone; see benchmarks/bench_mode.py).
+FULL ?=
 bench: $(STAMP)
 	$(COMPILE)
 	for b in benchmarks/*.py; do \
-		extra=""; if [ -n "$(QUICK)" ] && grep -q -- '"--quick"' $$b; then extra="--quick"; fi; \
+		grep -q '^def main' $$b || continue; \
+		extra=""; if [ -n "$(FULL)" ] && grep -q 'add_mode(' $$b; then extra="--full"; fi; \
 		echo "== $$b $$extra"; $(VENV)/bin/python $$b $$extra || exit 1; done
 
 clean:

@@ -18,6 +18,8 @@ from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from bench_mode import Measure, print_measures  # noqa: E402  # benchmarks/bench_mode.py
+
 from vilain_tamp.benchmark.dataset import TASKS  # noqa: E402
 from vilain_tamp.contract.environment_probe import current_environment  # noqa: E402
 from vilain_tamp.evaluation import SweepGrid, default_workers, expand, read_results, rebuild, run_sweep  # noqa: E402
@@ -25,6 +27,9 @@ from vilain_tamp.pipeline.methods import MethodSettings  # noqa: E402
 
 #: issue 16: the rules sweep (then 96 episodes, now 116: 58 problems x N_CP,max 0 and 3) in 8 s wall
 TARGET_SWEEP_S = 8.0
+TARGET_EPISODE_S = 3.0  # issue 30: no episode of the packaged benchmark over 3 s
+TARGET_PROBLEM_S = 0.1  # issue 30: TAMP median per feasible problem
+TARGET_SLICE_SERVE_S = 0.3  # issue 30
 
 
 def tamp_seconds(record: dict) -> float:
@@ -48,9 +53,15 @@ def main() -> None:
         summary = rebuild(out).summary
         lines = read_results(out / "results.jsonl").lines
         per_problem: dict[tuple[str, int], list[float]] = {}
+        episodes: list[float] = []
+        feasible: set[tuple[str, int]] = set()
         for line in lines:
             record = json.loads((out / line.episode).read_text())
-            per_problem.setdefault((line.key.task, line.key.problem), []).append(tamp_seconds(record))
+            key = (line.key.task, line.key.problem)
+            per_problem.setdefault(key, []).append(tamp_seconds(record))
+            episodes.append(float(record["time"]["total_s"]))
+            if record.get("success"):
+                feasible.add(key)
 
     print(f"rules-interpreter sweep: {len(jobs)} episodes ({len(per_problem)} problems × N_CP,max {max_cps}), "
           f"{args.workers} workers: wall time {outcome.wall_s:.1f} s "
@@ -64,8 +75,16 @@ def main() -> None:
         cells = "".join(f"{100 * rates.get((task, cp), float('nan')):>9.1f}%" for cp in max_cps)
         print(f"{task:<22}{cells}{statistics.median(medians) if medians else float('nan'):>15.3f}")
     busy = sum(sum(v) for v in per_problem.values())
-    print(f"\n{'measure':44s} {'median':>10s} {'target':>10s}")
-    print(f"{'rules sweep, wall (one run)':44s} {outcome.wall_s:9.1f}s {TARGET_SWEEP_S:9.1f}s  ({len(jobs)} episodes)")
+    solved = [statistics.median(v) for key, v in per_problem.items() if key in feasible]
+    serve = [statistics.median(v) for key, v in per_problem.items() if key in feasible and key[0] == "slice_and_serve"]
+    print_measures([
+        Measure("rules sweep, wall (one run)", outcome.wall_s, TARGET_SWEEP_S, note=f"{len(jobs)} episodes"),
+        Measure("episode", statistics.median(episodes), TARGET_EPISODE_S),
+        Measure("  the longest (no episode over 3 s)", max(episodes), TARGET_EPISODE_S),
+        Measure("TAMP per solved problem", statistics.median(solved) if solved else float("nan"), TARGET_PROBLEM_S,
+                note=f"n={len(solved)}"),
+        Measure("  Slice and Serve", statistics.median(serve) if serve else float("nan"), TARGET_SLICE_SERVE_S),
+    ])
     print(f"  TAMP time summed over the episodes {busy:.1f} s, i.e. {busy / max(1, args.workers):.1f} s on "
           f"{args.workers} workers; the rest is process start-up, record writing and the slowest worker's tail")
     print("median TAMP time per problem (task + motion planning, median over its episodes):")

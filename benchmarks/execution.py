@@ -1,6 +1,6 @@
 """Benchmarks of execution in physics: simulated seconds per wall second, the cost of a look. Medians.
 
-Run: python benchmarks/execution.py [--quick]. Executes the verified plan of pick_and_place/01
+Run: python benchmarks/execution.py [--full]. Executes the verified plan of pick_and_place/01
 (pick the apple, place it on the plate) in MuJoCo physics, and separately times the camera
 observation (render depth + segmentation, fit every object's pose) and its parts. Then executes
 slice_and_serve/01 from its stored trajectories document (as `eval --execute` does) with the
@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+
+from bench_mode import Measure, add_mode, print_measures  # benchmarks/bench_mode.py
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.benchmark.dataset import load_problem
@@ -26,11 +28,11 @@ from vilain_tamp.tamp.solve import KitchenCache, TampBudget, solve
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    add_mode(parser, "more repetitions (5 executions, 20 looks)")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
-    runs = 2 if args.quick else 5
-    looks = 5 if args.quick else 20
+    runs = 5 if args.full else 2
+    looks = 20 if args.full else 5
 
     problem = load_problem("pick_and_place", 1)
     scene, truth = problem.scene(), problem.ground_truth()
@@ -71,12 +73,21 @@ def main(argv: list[str] | None = None) -> int:
     sim.step(steps)
     per_step = (time.perf_counter() - began) / steps
     print(f"one physics step ({1000 * sim.dt:.0f} ms simulated, arms holding still): {1e6 * per_step:.0f} us")
-    _slice_and_serve(runs)
+    serve_walls = _slice_and_serve(runs)
+    print_measures([  # no issue has set a target for execution yet
+        Measure("execute pick_and_place/01, wall", statistics.median(walls), None),
+        Measure("one observation", statistics.median(costs), None),
+        *(Measure(f"execute slice_and_serve/01, {mode}, wall", wall, None) for mode, wall in serve_walls.items()),
+    ])
     return 0
 
 
-def _slice_and_serve(runs: int) -> None:
-    """slice_and_serve/01 from its stored trajectories, slices pushed 4 cm: both execution modes."""
+def _slice_and_serve(runs: int) -> dict[str, float]:
+    """slice_and_serve/01 from its stored trajectories, slices pushed 4 cm: both execution modes.
+
+    Returns the median wall seconds per mode.
+    """
+    medians: dict[str, float] = {}
     problem = load_problem("slice_and_serve", 1)
     scene, truth = problem.scene(), problem.ground_truth()
     cache = KitchenCache()
@@ -96,6 +107,8 @@ def _slice_and_serve(runs: int) -> None:
         print(f"execute slice_and_serve/01 from stored trajectories, slices pushed 4 cm, "
               f"{'adaptive' if adaptive else 'open loop'}: {statistics.median(walls):.2f} s wall, "
               f"{successes}/{runs} succeed{replan}")
+        medians["adaptive" if adaptive else "open loop"] = statistics.median(walls)
+    return medians
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@ skips configurations it knows are free, world/clearance.py) while the benchmark'
 ground-truth plans are realised (motion level only: Fast Downward runs once per problem, outside
 the timings, since its ~0.3 s start-up is not motion planning).
 
-Run: MUJOCO_GL=egl .venv/bin/python benchmarks/planning_speed.py [--repeat N] [--quick] [--task T]
+Run: MUJOCO_GL=egl .venv/bin/python benchmarks/planning_speed.py [--repeat N] [--full] [--task T]
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from collections import defaultdict
 from typing import Callable
 
 import numpy as np
+from bench_mode import add_mode  # benchmarks/bench_mode.py
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.benchmark.dataset import list_problems
@@ -60,7 +61,7 @@ def _timed(original: Callable, kind: str) -> Callable:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="realisations per problem (median taken)")
-    parser.add_argument("--quick", action="store_true", help="every third problem plus slice_and_serve/01..03")
+    add_mode(parser, "every problem (default: every third problem plus slice_and_serve/01..03)")
     parser.add_argument("--task", default=None, help="only this task")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
@@ -68,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     MotionWorld.clearance = _timed(MotionWorld.clearance, "clearance")  # type: ignore[method-assign]  # counted, for this run
     domain = load_domain()
     problems = [p for p in list_problems(args.task) if not p.infeasible]
-    if args.quick:
+    if not args.full:
         problems = [p for i, p in enumerate(problems) if i % 3 == 0 or p.id in
                     ("slice_and_serve/01", "slice_and_serve/02", "slice_and_serve/03")]
     per_problem: dict[str, float] = {}

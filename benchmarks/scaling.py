@@ -21,6 +21,8 @@ import sys
 import time
 from pathlib import Path
 
+from bench_mode import add_mode  # benchmarks/bench_mode.py
+
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.benchmark.catalogue import food_item, scene_dict
 from vilain_tamp.contract.environment_probe import current_environment
@@ -140,12 +142,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--foods", type=int, default=8, help="largest number of foods (1..8)")
     parser.add_argument("--repeat", type=int, default=3, help="timed solves per size (median taken)")
     parser.add_argument("--figure", type=Path, default=Path("out/scaling.png"))
-    parser.add_argument("--quick", action="store_true", help="sizes 1, 2 and 4 only, one timed solve each")
+    add_mode(parser, "every size up to --foods with --repeat solves each, and the family as first posed")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
     began = time.perf_counter()
-    sizes = [n for n in (1, 2, 4) if n <= args.foods] if args.quick else list(range(1, min(8, args.foods) + 1))
-    repeat = 1 if args.quick else max(1, args.repeat)
+    sizes = list(range(1, min(8, args.foods) + 1)) if args.full else [n for n in (1, 2, 4) if n <= args.foods]
+    repeat = max(1, args.repeat) if args.full else 1
     print(f"{'foods':>5s} {'steps':>6s} {'total s':>8s} {'FD s':>7s} {'motion s':>9s} {'ms/step':>8s}  ok")
     rows = []
     for foods in sizes:
@@ -164,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{largest['total_s']:9.3f}s {TARGET_EIGHT_FOODS_S:9.3f}s")
     print(f"{'time per plan step, smallest -> largest':44s} {1e3 * first_rate:7.1f}->{1e3 * last_rate:.1f} ms "
           f"(linear or better if it does not grow)")
-    if not args.quick:
+    if args.full:
         print("\nthe family as first posed, dishes shared round robin (one solve each; failing rows are the result):")
         for foods in sizes:
             row = measure(foods, 1, shared=True)

@@ -6,7 +6,7 @@ not import MuJoCo, OMPL, unified-planning or the model client; `run --task pick_
 --problem 1` reads the instruction, writes and solves the PDDL problem and verifies the motions.
 Also printed: which of the heavy modules `--help` imported (none, if start-up is lazy).
 
-Run: .venv/bin/python benchmarks/startup.py [--repeat N] [--quick]
+Run: .venv/bin/python benchmarks/startup.py [--repeat N] [--full]
 """
 
 from __future__ import annotations
@@ -19,6 +19,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from bench_mode import add_mode  # benchmarks/bench_mode.py
 
 from vilain_tamp.contract.environment_probe import current_environment
 
@@ -58,10 +60,10 @@ def _heavy_imports_of_help() -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=9, help="processes per measurement (median taken)")
-    parser.add_argument("--quick", action="store_true", help="5 processes per measurement")
+    add_mode(parser, "--repeat processes per measurement (default 9; 5 without --full)")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
-    repeat = 5 if args.quick else args.repeat
+    repeat = args.repeat if args.full else 5
     cli = _cli()
     with tempfile.TemporaryDirectory(prefix="vilain-startup-") as scratch:
         _time(cli + ["--help"], 1, scratch)  # warm the file cache

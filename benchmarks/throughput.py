@@ -10,7 +10,7 @@ an episode beyond the episode's own time (`time.total_s` in results.jsonl), i.e.
 the backend's scheduling.
 
 Run: MUJOCO_GL=egl .venv/bin/python benchmarks/throughput.py [--n 200] [--task pick_and_place]
-     [--workers 2] [--quick] [--work DIR] [--backends local,ray]
+     [--workers 2] [--full] [--work DIR] [--backends local,ray]
 """
 
 from __future__ import annotations
@@ -20,10 +20,13 @@ import importlib.util
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+from bench_mode import Measure, add_mode, print_measures  # benchmarks/bench_mode.py
 
 from vilain_tamp.contract.environment_probe import current_environment
 
@@ -59,6 +62,7 @@ def sweep(benchmark: Path, out: Path, backend: str, workers: int) -> dict:
     episodes = len(lines)
     return {"backend": backend, "episodes": episodes, "wall_s": wall, "per_minute": 60.0 * episodes / wall,
             "episode_s": own / episodes, "overhead_s": (wall * workers - own) / episodes,
+            "episode_median_s": statistics.median(float(line["time"]["total_s"]) for line in lines),
             "success": sum(1 for line in lines if line["success"]) / episodes}
 
 
@@ -70,10 +74,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--backends", default="local,ray")
     parser.add_argument("--work", type=Path, default=Path("out/bench-throughput"))
-    parser.add_argument("--quick", action="store_true", help="40 problems instead of --n")
+    add_mode(parser, "--n problems (default: 40)")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
-    n = 40 if args.quick else args.n
+    n = args.n if args.full else 40
     args.work.mkdir(parents=True, exist_ok=True)
     benchmark, generate_s = generated(args.work, args.task, n, args.seed, args.workers)
     rows = []
@@ -91,6 +95,10 @@ def main(argv: list[str] | None = None) -> int:
               f"{row['episode_s']:10.3f} {row['overhead_s']:11.3f} {100 * row['success']:7.1f}%")
     if len(rows) == 2:
         print(f"ray / local wall: {rows[1]['wall_s'] / rows[0]['wall_s']:.2f}")
+    print_measures([  # throughput has no target of its own; an episode's is issue 30's 3 s at the longest
+        *(Measure(f"episode, {row['backend']}", row["episode_median_s"], None) for row in rows),
+        *(Measure(f"overhead per episode, {row['backend']} (a mean)", row["overhead_s"], None) for row in rows),
+    ])
     return 0
 
 

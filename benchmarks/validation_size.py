@@ -1,13 +1,13 @@
 """Validation time against problem size: `vilain-tamp validate` on problems with growing object counts.
 
 Run: python benchmarks/validation_size.py [--sizes 100,1000,10000,60000] [--fact-sizes 100,1000,10000,30000]
-[--repeats N] [--quick]. Writes cooking problems with N extra foods (N objects; the "+facts" rows
+[--repeats N] [--full]. Writes cooking problems with N extra foods (N objects; the "+facts" rows
 also give each food an `At` fact), then prints the median of the runs of `validate_problem` (our
 strict reader and the unified-planning cross-check, what `vilain-tamp validate` runs) and of our
 reader alone, with the time per object. Linear validation shows as a flat (or falling) µs/object
 column. Last, issue 30's measure: the whole `vilain-tamp validate` process on a problem at the
 input limit (0.94 MB, 40,002 objects, 40,001 initial facts), its median beside the 5 s target.
-About a minute with the defaults, half that with --quick.
+Half a minute by default (the quick series); about a minute with --full.
 """
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ import argparse
 import resource
 import statistics
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
 
+from bench_mode import Measure, add_mode, print_measures  # benchmarks/bench_mode.py
 from startup import _cli  # benchmarks/startup.py: the console script, as a user starts it
 from symbolic import median_time  # benchmarks/symbolic.py: the scripts run from this folder
 
@@ -89,10 +89,9 @@ def main() -> None:
     parser.add_argument("--fact-sizes", default=DEFAULT_FACT_SIZES,
                         help=f"object counts with one fact each (default {DEFAULT_FACT_SIZES})")
     parser.add_argument("--repeats", type=int, default=3, help="runs per measurement (default 3)")
-    parser.add_argument("--quick", action="store_true",
-                        help=f"sizes {QUICK_SIZES} and fact sizes {QUICK_FACT_SIZES} only")
+    add_mode(parser, "the --sizes and --fact-sizes series (default: the quick ones)")
     args = parser.parse_args()
-    if args.quick:
+    if not args.full:
         args.sizes, args.fact_sizes = QUICK_SIZES, QUICK_FACT_SIZES
     print(f"environment: {current_environment().describe()}")
     series = {False: [int(size) for size in args.sizes.split(",")],
@@ -121,12 +120,11 @@ def main() -> None:
 
     print()
     times, cpu = time_limit_process(repeats)
-    median = statistics.median(times)
-    print(f"{'measure':44s} {'median':>10s} {'target':>10s}")
-    print(f"{'vilain-tamp validate at the input limit':44s} {median:9.2f}s {TARGET_LIMIT_S:9.2f}s"
-          f"  (min {min(times):.2f}, max {max(times):.2f}, n={repeats})")
-    print(f"{'  the same, CPU seconds of the process':44s} {statistics.median(cpu):9.2f}s {TARGET_LIMIT_S:9.2f}s")
-    sys.exit(0 if median <= TARGET_LIMIT_S else 1)
+    print_measures([
+        Measure("vilain-tamp validate at the input limit", statistics.median(times), TARGET_LIMIT_S,
+                note=f"min {min(times):.2f}, max {max(times):.2f}, n={repeats}"),
+        Measure("  the same, CPU seconds of the process", statistics.median(cpu), TARGET_LIMIT_S),
+    ])
 
 
 if __name__ == "__main__":

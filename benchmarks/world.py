@@ -1,6 +1,6 @@
 """Benchmarks of the world layer: collision query, IK, rendering. Prints medians.
 
-Run: python benchmarks/world.py [--quick]. Targets: dual-arm collision query <= 50 us median.
+Run: python benchmarks/world.py [--full]. Targets: dual-arm collision query <= 50 us median.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import sys
 import time
 
 import numpy as np
+from bench_mode import Measure, add_mode, print_measures  # benchmarks/bench_mode.py
 
 import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
 from vilain_tamp.contract.environment_probe import current_environment
@@ -34,12 +35,15 @@ def _median_us(fn, arguments, repeat: int) -> float:
     return statistics.median(times) * 1e6
 
 
+TARGET_QUERY_US = 50.0  # the dual-arm collision query (docstring above)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    add_mode(parser, "more repetitions (5000 queries, 15 renders)")
     args = parser.parse_args(argv)
     print(f"environment: {current_environment().describe()}")
-    repeat = 500 if args.quick else 5000
+    repeat = 5000 if args.full else 500
 
     scene = resolve_scene("slice_serve_cucumber")
     model = build_model(scene)
@@ -72,22 +76,25 @@ def main(argv: list[str] | None = None) -> int:
     ik_us = _median_us(kin.ik, poses, max(500, repeat // 5))
     fk_us = _median_us(kin.fk, [rng.uniform(-math.pi, math.pi, 6) for _ in range(200)], repeat)
 
-    print(f"collision query, dual arm (is_collision_free): median {free_us:8.1f} us   (target <= 50 us)")
-    print(f"collision query, object held:                 median {held_us:8.1f} us")
-    print(f"named collision pairs (collisions):           median {named_us:8.1f} us")
-    print(f"UR5e IK, all solutions:                       median {ik_us:8.1f} us")
-    print(f"UR5e FK (TCP):                                median {fk_us:8.1f} us")
+    measures = [
+        Measure("collision query, dual arm (is_collision_free)", free_us, TARGET_QUERY_US, "us"),
+        Measure("collision query, object held", held_us, None, "us"),
+        Measure("named collision pairs (collisions)", named_us, None, "us"),
+        Measure("UR5e IK, all solutions", ik_us, None, "us"),
+        Measure("UR5e FK (TCP)", fk_us, None, "us"),
+    ]
 
     try:
         from vilain_tamp.world.camera import Camera, RenderingUnavailable
 
         camera = Camera(model, (1280, 720))
         camera.render(state)
-        renders = 5 if args.quick else 15
+        renders = 15 if args.full else 5
         render_ms = _median_us(camera.render, [state], renders) / 1000.0
-        print(f"render 1280x720 (rgb + depth + segmentation): median {render_ms:8.1f} ms")
+        measures.append(Measure("render 1280x720 (rgb + depth + segmentation)", render_ms, None, "ms"))
     except RenderingUnavailable as error:
         print(f"render: skipped ({error})")
+    print_measures(measures)
     return 0
 
 
