@@ -61,7 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     perception.observe(sim, "warm-up", beliefs)
     costs, renders = [], []
     for _ in range(looks):
-        costs.append(perception.observe(sim, "look", beliefs).cost_s)
+        costs.append(perception.observe(sim, "look", beliefs).wall_s)
         began = time.perf_counter()
         perception.camera.render(sim.d)
         renders.append(time.perf_counter() - began)
