@@ -101,7 +101,7 @@ def _slice_and_serve(runs: int) -> dict[str, float]:
             settings = ExecutionSettings(adaptive=adaptive, seed=run, disturb=Disturbances(slice_shift=0.04))
             record = executor.run(stored.plan, stored.segments, truth.goal, settings)
             walls.append(record.wall_time_s)
-            replans += [r.time_s for r in record.replans]
+            replans += [r.wall_s for r in record.replans]
             successes += record.success
         replan = f", {len(replans)} replans of {1000 * statistics.median(replans):.0f} ms median" if replans else ""
         print(f"execute slice_and_serve/01 from stored trajectories, slices pushed 4 cm, "
