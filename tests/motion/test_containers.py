@@ -100,7 +100,7 @@ def test_a_collision_query_budget_stops_the_search_after_counted_work():
     for _ in range(2):
         queries = [0]
         endless = Serial("plan", [choices("g", range(10**6)), _querying(queries, 7)])
-        result = plan_stages(endless, InterfaceState(None), max_queries=100, meter=lambda: queries[0])
+        result = plan_stages(endless, InterfaceState(None), max_queries=100, meter=lambda queries=queries: queries[0])
         runs.append((result.stop_reason, result.attempts, result.queries, len(endless.children[1].failures)))
     # 15 checks of 7 queries pass the 100; the 16th check's attempt finds the budget gone (the
     # plan and the generator are one attempt each)

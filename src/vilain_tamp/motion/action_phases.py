@@ -104,7 +104,7 @@ def return_home(world: MotionWorld, robot: str) -> Stage:
                                                            stay("stay where it is")]))[0]
 
 
-def move_from_here(world: MotionWorld, robot: str, offset: tuple[float, float, float]):
+def move_from_here(world: MotionWorld, robot: str, offset: tuple[float, float, float]) -> Callable[[InterfaceState], np.ndarray]:
     """The target of a straight move by `offset` (metres, world frame) from the TCP's pose in the
     state, its orientation kept (for `MoveCartesian`)."""
     def target(state: InterfaceState) -> np.ndarray:
@@ -114,18 +114,19 @@ def move_from_here(world: MotionWorld, robot: str, offset: tuple[float, float, f
     return target
 
 
-def up_from_here(world: MotionWorld, robot: str, height: float):
+def up_from_here(world: MotionWorld, robot: str, height: float) -> Callable[[InterfaceState], np.ndarray]:
     """The target of a straight move `height` metres up from the TCP's pose in the state."""
     return move_from_here(world, robot, (0.0, 0.0, height))
 
 
 def to_target(state: InterfaceState) -> np.ndarray:
     """The TCP target a pose generator left in the state (`target_tcp`)."""
-    return state.prop("target_tcp")
+    target: np.ndarray = state.prop("target_tcp")
+    return target
 
 
 def grasp_phase(name: str, world: MotionWorld, robot: str, obj: str, objects: tuple[str, ...],
-                 offsets=(0.0, 0.25, -0.25), near_side: bool = False) -> list[Stage]:
+                 offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near_side: bool = False) -> list[Stage]:
     """Choose a grasp, reach its pre-grasp and approach it (fingers may touch the object)."""
     touch = allow_fingers(world, robot, obj)
     # a fixture (near_side) holds a round food on a chord off its middle; a pick takes it across the middle
@@ -179,7 +180,7 @@ def close_and_attach(world: MotionWorld, robot: str, obj: str) -> Stage:
     return in_phase(Phase.GRIP, ModifyScene("close gripper and attach", edit, world, robot, kind="gripper"))[0]
 
 
-def lift(world: MotionWorld, robot: str, obj: str, support: str, objects) -> list[Stage]:
+def lift(world: MotionWorld, robot: str, obj: str, support: str, objects: tuple[str, ...]) -> list[Stage]:
     """Lift what was just grasped straight up off its support."""
     return in_phase(
         Phase.LIFT,

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
-from typing import Iterator, Sequence
+from typing import Callable, Generator, Hashable, Iterator, Sequence
 
 from vilain_tamp.contract.budgets import HOPELESS
+from vilain_tamp.contract.failures import Failure
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
 
 
@@ -121,6 +122,14 @@ class StepRef:
         return " ".join((self.action,) + self.args)
 
 
+#: `signature(state)`: a hashable summary of a state, to recognise one seen before
+Signature = Callable[[InterfaceState], Hashable]
+#: `hopeless(state, failures)`: no earlier choice can change these failures of an action
+Hopeless = Callable[[InterfaceState, Sequence[Failure]], bool]
+#: `culprit(state, failures)`: the index of the earlier action these failures depend on, or None
+Culprit = Callable[[InterfaceState, Sequence[Failure]], "int | None"]
+
+
 class ActionContainer(Serial):
     """The serial container that realises one symbolic step, named `<action>_<index>`.
 
@@ -133,14 +142,15 @@ class ActionContainer(Serial):
     """
 
     def __init__(self, step: StepRef, children: Sequence[Stage], type_name: str, *,
-                 signature=None, hopeless=None, culprit=None, max_calls: int = 40) -> None:
+                 signature: Signature | None = None, hopeless: Hopeless | None = None, culprit: Culprit | None = None,
+                 max_calls: int = 40) -> None:
         super().__init__(f"{step.action}_{step.index}", children, type_name=type_name)
         self.step = step
         self.signature = signature
         self.hopeless = hopeless
-        self.culprit = culprit  # (state, failures) -> index of the earlier action to jump back to
+        self.culprit = culprit
         self.max_calls = max_calls
-        self._dead: set = set()
+        self._dead: set[Hashable] = set()
         self.skipped = 0
         self.time_s = 0.0  # wall time spent inside this action (its own stages only)
 
@@ -150,7 +160,7 @@ class ActionContainer(Serial):
         self.skipped = 0
         self.time_s = 0.0
 
-    def expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+    def expand(self, state: InterfaceState, ctx: SearchContext) -> Generator[Outcome, None, None]:
         stream = super().expand(state, ctx)
         while True:
             began = time.perf_counter()

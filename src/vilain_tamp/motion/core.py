@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Iterator, Mapping
+from typing import Any, Callable, Generator, Iterator, Mapping
 
 import numpy as np
 
 from vilain_tamp.contract.budgets import COLLISION_QUERIES, STAGE_ATTEMPTS, WALL_CLOCK_LIMIT
-from vilain_tamp.contract.failures import Failure, Phase, wall_hit
+from vilain_tamp.contract.failures import Failure, FailureKind, Phase, wall_hit
 
 
 class BudgetExceeded(Exception):
@@ -237,7 +237,7 @@ class Stage:
             yield from child.walk()
 
     # -- planning ---------------------------------------------------------------------
-    def expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+    def expand(self, state: InterfaceState, ctx: SearchContext) -> Generator[Outcome, None, None]:
         self.calls += 1
         ctx.spend()
         for outcome in self._expand(state, ctx):
@@ -257,7 +257,7 @@ class Stage:
             stage = stage.parent
         return None
 
-    def fail(self, kind: str, comment: str, **fields: Any) -> None:
+    def fail(self, kind: FailureKind | str, comment: str, **fields: Any) -> None:
         """Record one failed attempt of this stage (with its phase, and its first colliding pair
         and the location whose wall that pair touches in symbols, when the stage has a world)."""
         fields.setdefault("phase", self.action_phase)
@@ -266,7 +266,7 @@ class Stage:
             fields["parts"] = self.world.parts(pairs[0])
             fields.setdefault("location", wall_hit(fields["parts"]))
         self.failures.append(
-            Failure(stage_path=self.path, kind=kind, comment=comment, stage_type=self.type_name, **fields)
+            Failure(stage_path=self.path, kind=FailureKind(kind), comment=comment, stage_type=self.type_name, **fields)
         )
 
     def reset(self) -> None:

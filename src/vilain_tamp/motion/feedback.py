@@ -186,7 +186,7 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         summary=render_summary(failed),
         trace=render_trace(steps, step.index),
         message="\n".join(lines),
-        failures=failures,
+        failures=tuple(failures),
         failed_step=step.index,
         failed_action=step.action,
         robot=(reason.robot if reason and reason.robot else robot),
@@ -213,7 +213,7 @@ def validation_feedback(violations: Sequence[Failure], steps: Sequence[StepRef])
         lines.append(f"({len(violations) - 1} more violation{'s' if len(violations) > 2 else ''} found.)")
     return Feedback(
         source=FeedbackSource.MOTION, kind=FeedbackKind.VALIDATION, summary="", trace=render_trace(steps, index), message="\n".join(lines),
-        failures=list(violations), failed_step=index, failed_action=step.action if step else None,
+        failures=tuple(violations), failed_step=index, failed_action=step.action if step else None,
         robot=first.robot, objects=tuple(step.args[1:]) if step else (), reason=FailureKind.VALIDATION,
         collision=first.collisions[0] if first.collisions else None, parts=first.parts,
     )

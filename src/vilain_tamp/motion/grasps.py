@@ -162,7 +162,8 @@ def _tilt_about(R: np.ndarray, axis: np.ndarray, angle: float) -> np.ndarray:
     axis = axis / np.linalg.norm(axis)
     K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
     rot = np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * (K @ K)
-    return rot @ R
+    tilted: np.ndarray = rot @ R
+    return tilted
 
 
 def place_positions(location: Location, item: Item, rings: int = 2) -> Iterator[tuple[float, float]]:
@@ -182,4 +183,5 @@ def place_positions(location: Location, item: Item, rings: int = 2) -> Iterator[
 
 def approach_offset(tcp: np.ndarray, distance: float) -> np.ndarray:
     """The TCP pose `distance` back along its approach axis (the pre-grasp)."""
-    return tcp @ translation((0.0, 0.0, -distance))
+    backed_off: np.ndarray = tcp @ translation((0.0, 0.0, -distance))
+    return backed_off

@@ -9,7 +9,8 @@ is the fallback, its path then shortened deterministically and re-checked densel
 
 from __future__ import annotations
 
-from typing import Callable, Sequence
+from types import ModuleType
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -236,7 +237,7 @@ def plan_rrt_connect(
     setup = og.SimpleSetup(space)
     checks = 0
 
-    def counted(s) -> bool:
+    def counted(s: Any) -> bool:  # an OMPL state (OMPL's bindings have no types)
         nonlocal checks
         checks += 1
         return bool(is_valid(np.array([s[i] for i in range(dim)])))
@@ -263,10 +264,10 @@ def plan_rrt_connect(
     return path
 
 
-_OMPL_MODULES = None
+_OMPL_MODULES: tuple[ModuleType, ModuleType, ModuleType] | None = None
 
 
-def _ompl():
+def _ompl() -> tuple[ModuleType, ModuleType, ModuleType] | None:
     """Import OMPL once, with its console output off (failures are reported as data instead)."""
     global _OMPL_MODULES
     if _OMPL_MODULES is None:

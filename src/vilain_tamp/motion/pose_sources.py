@@ -10,17 +10,20 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter
-from typing import Iterator
+from typing import Iterator, Sequence
 
 import numpy as np
 
-from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, Stage
+from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, is_elongated, top_grasps
 from vilain_tamp.motion.placement import judge_release
 from vilain_tamp.motion.room import Spot, footprint_at, free_spots
+from vilain_tamp.motion.skill_stages import SkillPoseSource
+from vilain_tamp.motion.stages import PoseSource
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.pose import inverse, rot_z
 from vilain_tamp.world.scene.types import Item
+from vilain_tamp.world.state import WorldState
 
 SLICE_CLEARANCE = 0.02  # m, blade above the food at the skill's start
 #: m, least distance along an elongated food between the holding TCP and the cut: the 2F-85's
@@ -33,7 +36,7 @@ ROUND_TURNS = TURNS + (2 * math.pi / 3, -2 * math.pi / 3, 5 * math.pi / 6, -5 * 
 
 
 def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near: str | None = None,
-                 chords: tuple[float, ...] = (0.0,)):
+                 chords: tuple[float, ...] = (0.0,)) -> PoseSource:
     """Grasp poses of `obj`, best first; with `near` (a robot), grasp points on that robot's side
     of the object come first (a fixture hold leaves the far side to the other arm's knife)."""
     def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
@@ -52,7 +55,7 @@ def grasp_source(obj: str, offsets: tuple[float, ...] = (0.0, 0.25, -0.25), near
     return source
 
 
-def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
+def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None) -> PoseSource:
     """Poses of the TCP that let the held object go where physics says it comes to rest in
     `location` (motion/placement.py), in the outline rule's order (or at `exact_pose`)."""
     def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, str, float]]:
@@ -70,7 +73,7 @@ def place_source(obj: str, location: str, exact_pose: np.ndarray | None = None):
     return source
 
 
-def _release_poses(world: MotionWorld, ws, obj: str, location: str) -> Iterator[tuple[Spot, np.ndarray]]:
+def _release_poses(world: MotionWorld, ws: WorldState, obj: str, location: str) -> Iterator[tuple[Spot, np.ndarray]]:
     """The outline rule's spots for the held `obj` on `location`, best first, each with the pose
     (world) the object is let go at: 2 mm above where it would stand."""
     loc = world.scene.location(location)
@@ -87,20 +90,20 @@ def _release_poses(world: MotionWorld, ws, obj: str, location: str) -> Iterator[
         yield spot, T
 
 
-def _turns(item: Item, others: list[Item] = ()) -> tuple[float, ...]:
+def _turns(item: Item, others: Sequence[Item] = ()) -> tuple[float, ...]:
     """Yaw changes a place tries: a round item may be turned freely about z (which swings a tilted
     grasp towards the arm), anything else by a few turns; beside objects already there, also the
     turns that lie it parallel to each of them (servings side by side)."""
     round_item = item.shape in ("sphere", "ellipsoid") and abs(item.size[0] - item.size[1]) < 1e-6
     turns = ROUND_TURNS if round_item else TURNS
-    beside = []
+    beside: list[float] = []
     for other in others:
         parallel = math.remainder(other.pose.yaw - item.pose.yaw, math.pi)
         beside += [t for t in (parallel, parallel + math.pi) if all(abs(math.remainder(t - u, 2 * math.pi)) > 1e-3 for u in turns + tuple(beside))]
     return turns + tuple(beside)
 
 
-def _others_on(world: MotionWorld, ws, location: str, obj: str) -> list[Item]:
+def _others_on(world: MotionWorld, ws: WorldState, location: str, obj: str) -> list[Item]:
     """The objects standing on `location` now, other than `obj`."""
     return [world.item_now(ws, name) for name in ws.objects_on(location) if name != obj]
 
@@ -109,7 +112,7 @@ def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
     """Before any pose or IK is tried: does the held object come to rest in `location` at one of
     the first MAX_CHECKED spots the outline rule proposes (judged by physics)? If not, the failure
     is the physical cause most of them show (slides off, rests on the rim, falls out, no room)."""
-    def check(stage: Stage, state: InterfaceState, ctx) -> Iterator[Outcome]:
+    def check(stage: Stage, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         ws = state.world
         if ws.attachments.get(obj) is None:
             return
@@ -138,7 +141,7 @@ def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
     return FunctionStage("check fit", check, type_name="CheckFit")
 
 
-def _cut_points(item: Item, holder_xy: list[np.ndarray]):
+def _cut_points(item: Item, holder_xy: list[np.ndarray]) -> Iterator[tuple[np.ndarray, np.ndarray, str]]:
     """Where the blade goes down, as (point, cut axis, label), best first.
 
     Elongated foods (cucumber, carrot): across the long axis at 30% and 15% of the length either
@@ -171,7 +174,7 @@ def _cut_points(item: Item, holder_xy: list[np.ndarray]):
             yield centre + axis * offset, axis, f"cut {100 * offset:.1f} cm off the middle, away from the holder"
 
 
-def slice_source(robot: str, tool: str, food: str):
+def slice_source(robot: str, tool: str, food: str) -> SkillPoseSource:
     """Start and end TCP poses of the slicing skill: blade across the food, away from the fixture.
 
     Per shape (the fixture hold comes from motion/grasps.py `top_grasps`, the cut from `_cut_points`):
@@ -183,7 +186,7 @@ def slice_source(robot: str, tool: str, food: str):
     The blade starts SLICE_CLEARANCE above the food and ends 3 mm above its support; the slices
     (discs the food's width, world/model/__init__.py) appear where the food stood.
     """
-    def source(state: InterfaceState, world: MotionWorld):
+    def source(state: InterfaceState, world: MotionWorld) -> Iterator[tuple[np.ndarray, np.ndarray, str]]:
         ws = state.world
         attachment = ws.attachments.get(tool)
         if attachment is None or not ws.is_present(food):
@@ -200,7 +203,7 @@ def slice_source(robot: str, tool: str, food: str):
         tcp_from_knife = inverse(attachment.tcp_T_object)
         for point, axis, where in _cut_points(item, holder_xy):
             across = math.atan2(axis[1], axis[0]) + math.pi / 2
-            for j, heading in enumerate((across, across + math.pi)):
+            for heading in (across, across + math.pi):
                 R = rot_z(heading)[:3, :3]
                 start = np.eye(4)
                 start[:3, :3] = R

@@ -5,20 +5,22 @@ depends on (`culprit`, for backjumps). Each is a plain function the action conta
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
-from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind, Phase
+from vilain_tamp.contract.failures import PLACEMENT_KINDS, Failure, FailureKind, Phase
 from vilain_tamp.contract.skills import Role
-from vilain_tamp.motion.containers import StepRef
+from vilain_tamp.motion.containers import Culprit, Hopeless, StepRef
 from vilain_tamp.motion.core import InterfaceState
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.world.state import WorldState
 
 
-def state_signature(state: InterfaceState):
+def state_signature(state: InterfaceState) -> int:
     """A hashable summary of the planning scene (rounded), to recognise a situation seen before."""
     ws = state.world
-    parts: list = []
+    parts: list[object] = []
     for robot in sorted(ws.joints):
         parts.append(np.round(ws.joints[robot], 5).tobytes())
         parts.append(round(ws.grippers[robot], 4))
@@ -31,13 +33,13 @@ def state_signature(state: InterfaceState):
     return hash(tuple(parts))
 
 
-def unreachable_where_it_stood(start: WorldState, obj: str):
+def unreachable_where_it_stood(start: WorldState, obj: str) -> Hopeless:
     """`hopeless` test: only IK-reachability failures, and the object still stands where it began.
 
     An empty IK answer depends on the target pose alone, and the target follows from the
     object's pose; if no earlier action moved the object, no earlier choice can change it.
     """
-    def hopeless(state: InterfaceState, failures) -> bool:
+    def hopeless(state: InterfaceState, failures: Sequence[Failure]) -> bool:
         if any(f.kind != "no_ik" for f in failures):
             return False
         ws = state.world
@@ -47,7 +49,7 @@ def unreachable_where_it_stood(start: WorldState, obj: str):
     return hopeless
 
 
-def grasp_culprit(steps: list[StepRef], position: int):
+def grasp_culprit(steps: list[StepRef], position: int) -> Culprit:
     """`culprit` test: an IK-only failure on a held object depends only on how it was grasped.
 
     Returns the index of the action that grasped the object (a skill that declares `grasps`),
@@ -59,7 +61,7 @@ def grasp_culprit(steps: list[StepRef], position: int):
     obj = steps[position].args[1] if len(steps[position].args) > 1 else None
     grabbers = [i for i in range(position) if _grasped(steps[i]) == obj and obj is not None]
 
-    def culprit(state: InterfaceState, failures) -> int | None:
+    def culprit(state: InterfaceState, failures: Sequence[Failure]) -> int | None:
         if obj is None or not grabbers or any(f.kind != "no_ik" for f in failures):
             return None
         if state.world.attached_to(obj) is None:
@@ -83,7 +85,7 @@ def _role(step: StepRef) -> Role | None:
     return spec.role if spec is not None else None
 
 
-def hold_culprit(steps: list[StepRef], position: int):
+def hold_culprit(steps: list[StepRef], position: int) -> Culprit:
     """`culprit` test of a slice: a cut that collides with the arm holding the food down, in every
     pose tried, is the fixture's doing.
 
@@ -103,7 +105,7 @@ def hold_culprit(steps: list[StepRef], position: int):
     food = step.args[cut] if len(step.args) > cut else None
     holds = [i for i in range(position) if _role(steps[i]) is Role.HOLD and steps[i].args[1:2] == (food,)]
 
-    def culprit(state: InterfaceState, failures) -> int | None:
+    def culprit(state: InterfaceState, failures: Sequence[Failure]) -> int | None:
         if food is None or not holds or not failures:
             return None
         holder = state.world.fixtured_by(food) if state.world.is_present(food) else None
@@ -126,23 +128,23 @@ def hold_culprit(steps: list[StepRef], position: int):
 UNFIXABLE_KINDS = frozenset({FailureKind.STATE_MISMATCH}) | PLACEMENT_KINDS
 
 
-def unfixable_or(other):
+def unfixable_or(other: Hopeless | None) -> Hopeless:
     """`hopeless` test: a step that contradicts the world, or an object that fits the target in
     no orientation, cannot be fixed by backtracking; otherwise ask `other`."""
-    def hopeless(state: InterfaceState, failures) -> bool:
+    def hopeless(state: InterfaceState, failures: Sequence[Failure]) -> bool:
         if any(f.kind in UNFIXABLE_KINDS for f in failures):
             return True
         return bool(other is not None and other(state, failures))
     return hopeless
 
 
-def destination_unreachable():
+def destination_unreachable() -> Hopeless:
     """`hopeless` test for actions that grasp and place in one go (serve_food).
 
     If only the placing phase failed, and only for lack of IK, the destination is out of reach
     for every grasp this action itself chose; nothing an earlier action does changes that.
     """
-    def hopeless(state: InterfaceState, failures) -> bool:
+    def hopeless(state: InterfaceState, failures: Sequence[Failure]) -> bool:
         placing = [f for f in failures if f.phase is Phase.PLACE]
         later = [f for f in failures if f.phase in _AFTER_PLACE]
         return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later

@@ -39,7 +39,7 @@ class UnknownSkill(KeyError):
         return str(self.args[0]) if self.args else "unknown skill"
 
 
-@dataclass(frozen=True, init=False)
+@dataclass(frozen=True, init=False, kw_only=True)  # kw_only: its fields follow the declaration's defaults
 class SkillSpec(SkillDeclaration):
     """Everything about one domain action, declared once: its `SkillDeclaration` (every index
     counts the step's arguments, the robot being 0; see contract/skills.py) and `build`, the

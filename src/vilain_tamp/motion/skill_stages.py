@@ -5,7 +5,7 @@ checked by the same validator as every other motion.
 
 from __future__ import annotations
 
-from typing import Callable, Iterator
+from typing import Callable, Iterable, Iterator
 
 import numpy as np
 
@@ -13,6 +13,9 @@ from vilain_tamp.contract.failures import collision_comment
 from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.motion.stages import SceneEdit, _cost, _nearest_ik, segment
 from vilain_tamp.motion.world_view import MotionWorld
+
+#: `poses(state, world)`: the skill's (start TCP, end TCP, label) candidates, best first
+SkillPoseSource = Callable[[InterfaceState, MotionWorld], Iterable[tuple[np.ndarray, np.ndarray, str]]]
 
 
 class SkillPoses(Stage):
@@ -25,7 +28,7 @@ class SkillPoses(Stage):
 
     type_name = "SkillPoses"
 
-    def __init__(self, name: str, world: MotionWorld, robot: str, poses: Callable, objects: tuple[str, ...],
+    def __init__(self, name: str, world: MotionWorld, robot: str, poses: SkillPoseSource, objects: tuple[str, ...],
                  edit: SceneEdit | None = None, max_solutions: int = 2) -> None:
         super().__init__(name)
         self.world, self.robot, self.poses, self.objects, self.edit = world, robot, poses, objects, edit

@@ -21,7 +21,8 @@ from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, Sea
 from vilain_tamp.motion.grasps import approach_offset
 from vilain_tamp.motion.planners import plan_rrt_connect
 from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.world.events import diff_states
+from vilain_tamp.world.events import SceneEvent, diff_states
+from vilain_tamp.world.kinematics import UR5eKinematics
 from vilain_tamp.world.state import WorldState
 
 #: Largest joint jump (rad) allowed between two IK steps of a straight-line move.
@@ -44,11 +45,20 @@ def _cost(q0: np.ndarray, q1: np.ndarray) -> float:
 
 def allowed_pairs(world: WorldState) -> tuple[tuple[str, str], ...]:
     """The extra contacts allowed in a planning scene, sorted (what a segment records)."""
-    return tuple(sorted(tuple(sorted(pair)) if len(pair) == 2 else (next(iter(pair)),) * 2 for pair in world.allowed))
+    return tuple(sorted(_as_pair(pair) for pair in world.allowed))
 
 
-def segment(stage_path: tuple[str, ...], kind: str, robot: str | None, path, world: WorldState, comment: str = "",
-            events: tuple = ()) -> Segment:
+def _as_pair(pair: frozenset[str]) -> tuple[str, str]:
+    """An allowed contact as a sorted pair (a body allowed to touch itself: the body twice)."""
+    if len(pair) == 2:
+        first, second = sorted(pair)
+        return first, second
+    body = next(iter(pair))
+    return body, body
+
+
+def segment(stage_path: tuple[str, ...], kind: str, robot: str | None, path: Iterable[np.ndarray], world: WorldState,
+            comment: str = "", events: tuple[SceneEvent, ...] = ()) -> Segment:
     """A trajectory piece with the contacts it was checked with (and the scene events it causes)."""
     return Segment(stage_path, kind, robot, tuple(np.array(q) for q in path), comment, context=world,
                    allowed=allowed_pairs(world), events=events)
@@ -139,7 +149,7 @@ def _back_off(tcp: np.ndarray, distance: float, world_z: bool) -> np.ndarray:
     return out
 
 
-def _nearest_ik(kin, T: np.ndarray, q_ref: np.ndarray, max_jump: float | None = None) -> np.ndarray | None:
+def _nearest_ik(kin: UR5eKinematics, T: np.ndarray, q_ref: np.ndarray, max_jump: float | None = None) -> np.ndarray | None:
     solutions = kin.ik(T, q_ref=q_ref)
     if not solutions:
         return None

@@ -20,7 +20,7 @@ kind `validation`, never as a success.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, Callable, Sequence, TypeVar
 
 import numpy as np
 
@@ -28,7 +28,7 @@ from vilain_tamp.contract.failures import Failure, FailureKind, collision_commen
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import Segment
 from vilain_tamp.motion.placement import judge_release
-from vilain_tamp.motion.planners import first_blocked, first_invalid
+from vilain_tamp.motion.planners import Resolution, first_blocked, first_invalid
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.world_view import MotionWorld
 from vilain_tamp.world.events import SceneEvent, apply_events
@@ -36,6 +36,8 @@ from vilain_tamp.world.state import WorldState
 
 #: how far (rad) a motion may start from where the replayed arm stands
 CONTINUITY_TOLERANCE = 1e-5
+
+_Answer = TypeVar("_Answer")
 
 
 @dataclass(frozen=True)
@@ -141,8 +143,16 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
     checks = covered = 0
     violations: list[Failure] = []
 
-    def violation(seg: Segment, comment: str, pairs: tuple = (), config: Sequence[float] | None = None,
-                  **details) -> None:
+    def counted(query: Callable[[np.ndarray], _Answer]) -> Callable[[np.ndarray], _Answer]:
+        """`query`, counting each configuration it answers in `checks`."""
+        def answer(q: np.ndarray) -> _Answer:
+            nonlocal checks
+            checks += 1
+            return query(q)
+        return answer
+
+    def violation(seg: Segment, comment: str, pairs: tuple[tuple[str, str], ...] = (),
+                  config: Sequence[float] | None = None, **details: Any) -> None:
         parts = world.parts(pairs[0]) if pairs else None
         violations.append(Failure(stage_path=seg.stage_path, kind=FailureKind.VALIDATION, comment=comment,
                                   robot=seg.robot, collisions=pairs, stage_type="Replay", details=details,
@@ -190,29 +200,27 @@ def replay_solution(world: MotionWorld, start: WorldState, segments: Sequence[Se
             violation(seg, f"the motion starts {jump:.4f} rad away from where {robot} stands", segment=index, jump=jump)
         resolution = world.resolution(scoped, robot, max_travel)
         if angle_step is not None:
-            coarse = resolution
-
-            def resolution(q0, q1, coarse=coarse):  # noqa: E306 - both bounds hold
-                return max(coarse(q0, q1), int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / angle_step)))
+            resolution = _capped(resolution, angle_step)
         path = [np.asarray(q, float) for q in seg.waypoints]
         covered += 1 + sum(max(1, int(resolution(qa, qb))) for qa, qb in zip(path, path[1:]))
-        query = world.validity(scoped, robot) if exhaustive else world.clearance(scoped, robot)
-
-        def counted(q: np.ndarray, query=query):
-            nonlocal checks
-            checks += 1
-            return query(q)
-
         if exhaustive:
-            bad = first_invalid(path, counted, resolution)
+            bad = first_invalid(path, counted(world.validity(scoped, robot)), resolution)
         else:
-            bad = first_blocked(path, counted, resolution, world.travel(scoped, robot))
+            bad = first_blocked(path, counted(world.clearance(scoped, robot)), resolution, world.travel(scoped, robot))
         if bad is not None:
             pairs = world.colliding_pairs(scoped.with_joints(robot, bad))
             violation(seg, collision_comment(pairs) + " (found by the dense replay)", pairs, segment=index,
                       config=[round(float(v), 6) for v in bad])
         state = state.with_joints(robot, path[-1])
     return ReplayReport(tuple(violations), checks, state, covered)
+
+
+def _capped(coarse: Resolution, angle_step: float) -> Resolution:
+    """`coarse`, with as many more sub-steps as it takes for no joint to turn more than `angle_step`
+    (rad) between two checks: both bounds hold."""
+    def steps(q0: np.ndarray, q1: np.ndarray) -> int:
+        return max(coarse(q0, q1), int(np.ceil(np.max(np.abs(np.asarray(q1) - np.asarray(q0))) / angle_step)))
+    return steps
 
 
 def _release_unstable(world: MotionWorld, state: WorldState, event: SceneEvent) -> str | None:
@@ -251,6 +259,6 @@ def _with_allowed(state: WorldState, pairs: Sequence[Sequence[str]]) -> WorldSta
     for pair in list(state.allowed):
         names = sorted(pair)
         state = state.without_allowed(names[0], names[-1])
-    for pair in pairs:
-        state = state.with_allowed(pair[0], pair[-1])
+    for contact in pairs:
+        state = state.with_allowed(contact[0], contact[-1])
     return state

@@ -6,7 +6,7 @@ logic: "IK of this pose", "is this configuration free", "which pairs collide".
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
+from typing import Callable, Iterable, NamedTuple
 
 import numpy as np
 
@@ -49,7 +49,8 @@ class MotionWorld:
         self.checker = checker if checker is not None else CollisionChecker(model)
         self.scene = model.scene
         self.max_travel = float(max_travel)
-        self._arms: dict = {}
+        #: (robot, what it holds: (name, grasp bytes) pairs) -> lever arms by link
+        self._arms: dict[tuple[str, tuple[tuple[str, bytes], ...]], np.ndarray] = {}
 
     def kinematics(self, robot: str) -> UR5eKinematics:
         return self.model.kinematics(robot)
@@ -107,7 +108,8 @@ class MotionWorld:
 
     def lever_arms(self, state: WorldState, robot: str) -> np.ndarray:
         """Per-joint lever arms of `robot` with what it holds in `state` (cached per grasp)."""
-        return self.lever_arms_by_link(state, robot).max(axis=0)
+        arms: np.ndarray = self.lever_arms_by_link(state, robot).max(axis=0)
+        return arms
 
     def lever_arms_by_link(self, state: WorldState, robot: str) -> np.ndarray:
         """world/sweep.py `lever_arms_by_link` of `robot` with what it holds (cached per grasp)."""
@@ -130,7 +132,7 @@ class MotionWorld:
 
         return steps
 
-    def first_collision(self, state: WorldState, robot: str, path) -> PathCollision | None:
+    def first_collision(self, state: WorldState, robot: str, path: Iterable[np.ndarray]) -> PathCollision | None:
         """The one path validator: the first colliding configuration of `robot` along `path`
         (checked at `resolution`, walked by clearance) with its colliding pairs and the step of
         the path it lies on, or None if the path is free."""
