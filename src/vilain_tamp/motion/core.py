@@ -259,7 +259,8 @@ class Stage:
 
     def fail(self, kind: FailureKind | str, comment: str, **fields: Any) -> None:
         """Record one failed attempt of this stage (with its phase, and its first colliding pair
-        and the location whose wall that pair touches in symbols, when the stage has a world)."""
+        and the location whose wall that pair touches in symbols, when the stage has a world).
+        `kind` may be given by its name ("no_ik"); a name that is no FailureKind is a ValueError."""
         fields.setdefault("phase", self.action_phase)
         pairs = fields.get("collisions") or ()
         if pairs and "parts" not in fields and self.world is not None:
