@@ -85,7 +85,8 @@ def test_the_held_out_families_are_not_in_the_corpus() -> None:
 def test_draw_gives_different_families(kind: str) -> None:
     import numpy as np
 
-    problem = next(p for p in list_problems() if Task.of_goal(str(l) for l in p.ground_truth().goal).kind == kind)
+    problem = next(p for p in list_problems()
+                   if Task.of_goal(str(literal) for literal in p.ground_truth().goal).kind == kind)
     setting = Setting.of_scene(problem.scene(), _knowledge(), problem.robots)
     task = Task.of_goal(str(literal) for literal in problem.ground_truth().goal)
     drawn = draw(task, setting, np.random.default_rng(3))

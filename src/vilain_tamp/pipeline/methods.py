@@ -283,7 +283,8 @@ def run_with(
     return record
 
 
-def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int, on_photo: bool = False):
+def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int, on_photo: bool = False
+               ) -> Callable[[Sequence[tuple[str, Sequence[float]]] | None], EpisodeSpec] | None:
     """With `--poses perceived`: boxes (None: the scene's own) -> the spec planning on the poses
     perceived from them, noise added as set; None for the truth. `on_photo`: the model's boxes are
     on the problem's photo, placed by the camera fitted to it."""
@@ -291,7 +292,7 @@ def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int, on_photo:
         return None
     from vilain_tamp.pipeline.perception import with_poses
 
-    def perceive(boxes):
+    def perceive(boxes: Sequence[tuple[str, Sequence[float]]] | None) -> EpisodeSpec:
         return with_poses(spec, settings.poses, box_noise=settings.box_noise, seed=seed, boxes=boxes,
                           on_photo=on_photo)
 
@@ -308,10 +309,10 @@ def unread_instruction(settings: MethodSettings, spec: EpisodeSpec, max_cp: int,
     it unrun for every resume to retry. `vilain-tamp run` still answers a user's unreadable
     instruction with exit 2."""
     from vilain_tamp.contract.failures import FailureKind
-    from vilain_tamp.contract.feedback import Feedback
+    from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 
     message = " ".join(str(error).split())
-    feedback = Feedback(source="interpreter", kind="error", summary="", trace="",
+    feedback = Feedback(source=FeedbackSource.INTERPRETER, kind=FeedbackKind.ERROR, summary="", trace="",
                         message=f"The interpreter could not read the instruction, so no problem was written: {message}",
                         reason=FailureKind.UNREAD_INSTRUCTION)
     return EpisodeRecord.from_attempts(spec, [Attempt.unplanned(0, feedback, message)], interpreter=settings.interpreter,

@@ -54,7 +54,7 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
     scene = spec.scene
     model = build_model(scene)
     frame = render(model, initial_state(model, scene), size=PERCEIVE_SIZE)
-    chosen = list(frame.boxes if boxes is None else boxes)
+    chosen: Sequence[tuple[str, Sequence[float]]] = list(frame.boxes if boxes is None else boxes)
     if box_noise > 0:
         chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
     planning = perceived_scene(scene, chosen, frame.depth, CameraGeometry.of(model, PERCEIVE_SIZE))

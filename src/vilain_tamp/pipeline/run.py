@@ -17,7 +17,7 @@ import time
 from dataclasses import dataclass, replace
 from typing import Any, Callable
 
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.stats import Stats
 from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.errors import InputError
@@ -57,8 +57,8 @@ class GivenProblem:
 def _interpreter_feedback(proposal: Proposal) -> Feedback:
     """An interpreter that could not produce a problem reports it as task-planner feedback."""
     return Feedback(
-        source="task_planner",
-        kind="invalid_problem",
+        source=FeedbackSource.TASK_PLANNER,
+        kind=FeedbackKind.INVALID_PROBLEM,
         summary=f"The interpreter produced no usable problem: {proposal.error}",
         trace="",
         message=f"Task planning has failed: no valid PDDL problem was produced ({proposal.error}).",
@@ -191,7 +191,7 @@ def _attempt(done: Round[TampResult]) -> Attempt:
         feedback=result.feedback,
         notes=list(proposal.notes),
         interpreter_error=proposal.error,
-        model_calls=list(proposal.model_calls),
+        model_calls=[dict(call) for call in proposal.model_calls],
         time={
             "model_s": round(proposal.model_time_s, 6),
             "task_planning_s": float(result.stats.task_planning_s) if problem else 0.0,
@@ -284,7 +284,7 @@ def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec,
 def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
                   protocol: Protocol) -> TampResult:
     if proposal.error and (protocol.unusable_fails or not proposal.plan):
-        fb = Feedback("task_planner", "invalid_plan", f"No usable plan: {proposal.error}", "",
+        fb = Feedback(FeedbackSource.TASK_PLANNER, FeedbackKind.INVALID_PLAN, f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
         return TampResult(False, (), (), fb)
     steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.plan or ()]

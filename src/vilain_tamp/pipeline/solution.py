@@ -45,7 +45,7 @@ def _matrix(T: np.ndarray) -> list[list[float]]:
     return [[round(float(v), 6) for v in row] for row in np.asarray(T, float)]
 
 
-def _joints(q: Sequence[float]) -> list[float]:
+def _joints(q: Sequence[float] | np.ndarray) -> list[float]:
     return [round(float(v), 6) for v in q]
 
 

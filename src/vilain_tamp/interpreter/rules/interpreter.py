@@ -71,7 +71,7 @@ class RulesInterpreter(Interpreter):
             robots = goal.robots
             objects = scene_objects(scene, robots)
             init = scene_facts(scene, robots)
-        problem = Problem(_problem_name(scene.name), self.domain.name, objects, init, goal.literals)
+        problem = Problem(_problem_name(scene.name), self.domain.name, objects, frozenset(init), goal.literals)
         text = write_problem(problem)
         notes = [
             f"objects from scene {scene.name!r}: {len(objects)} ({', '.join(objects)})",

@@ -154,7 +154,7 @@ class _Lexicon:
 def _name_forms(name: str) -> list[tuple[str, ...]]:
     """The word sequences that spell an object name: plate2, 'plate 2', 'plate two', 'plate number 2'."""
     lowered = name.lower()
-    forms = [(lowered,)]
+    forms: list[tuple[str, ...]] = [(lowered,)]
     parts = tuple(part for part in lowered.split("_") if part)
     if len(parts) > 1:
         forms.append(parts)
@@ -261,7 +261,7 @@ def _fresh_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None
             lexicon.add(words, _Entry("object", (target,), target))
     # Categories from the knowledge ("fruit", "vegetables") and the domain's types ("food").
     categories: dict[str, list[str]] = {}
-    for name, kind in objects.items():
+    for name in objects:
         category = _category_of(name, knowledge)
         if category:
             categories.setdefault(category, []).append(name)
@@ -280,12 +280,12 @@ def _fresh_lexicon(objects: Mapping[str, str], knowledge: DomainKnowledge | None
         for plural in _plurals(word):
             lexicon.add((plural,), _Entry("category", tuple(names), label, True))
     # Modifiers: words of the descriptions of present objects ("long", "orange", "deep").
-    words: set[str] = set()
+    description_words: set[str] = set()
     for name in objects:
         described = _description_words(name, knowledge)
         lexicon.descriptions[name] = described
-        words |= described
+        description_words |= described
     lexicon.modifiers = frozenset(
-        word for word in words if word.isalpha() and len(word) > 2 and word not in _NOT_MODIFIERS
+        word for word in description_words if word.isalpha() and len(word) > 2 and word not in _NOT_MODIFIERS
     )
     return lexicon

@@ -49,7 +49,8 @@ def clip(text: str, limit: int = MAX_SHOWN_CHARS, what: str = "text") -> str:
     return f"{text[:limit]}\n... ({len(text) - limit:,} more characters of the {what} left out)"
 
 
-def render_rounds(history: History, template: str, show, limit: int = MAX_ROUNDS_CHARS) -> str:
+def render_rounds(history: History, template: str, show: Callable[[str], str],
+                  limit: int = MAX_ROUNDS_CHARS) -> str:
     """Earlier rounds, oldest first: the feedback of each and the revision that answered it.
 
     Each feedback and revision is clipped; when the rounds together pass `limit`, the oldest are

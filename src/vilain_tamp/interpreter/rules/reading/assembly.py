@@ -58,7 +58,7 @@ def read_clause(units: list[Unit], time: float, end: int, view: SceneView, memor
     context = ClauseContext(view, memory, notes)
     kind = "statement" if shape.statement and not sub else _kind(shape, view)
     if shape.negated and kind not in (KEEP, MOVE, PICK):
-        main = shape.main
+        main = shape.main_of()  # "not" went with the verb
         raise InstructionError(f"the reader cannot follow '{shape.negations[-1].text} {main.text}': say what should "
                                "happen instead", words=main.text)
     _resolve_all(shape, kind, context)
@@ -78,12 +78,13 @@ def _kind(shape: Shape, view: SceneView) -> str:
     main = shape.main
     if main is None:
         return "bare"
-    if main.verb.frame == HOLD or (main.verb.causative and any(
+    verb = main.verb_of()
+    if verb.frame == HOLD or (verb.causative and any(
             mention.names_locations(view.objects) for group in shape.subject for mention in group.items)):
         return HOLD
-    if main.verb.frame == KEEP or (shape.negated and main.verb.lemma in KEEPING_LEMMAS):
+    if verb.frame == KEEP or (shape.negated and verb.lemma in KEEPING_LEMMAS):
         return KEEP
-    return main.verb.frame
+    return verb.frame
 
 
 def _item_role(kind: str, subject: bool) -> str:
@@ -102,10 +103,10 @@ def _resolve_all(shape: Shape, kind: str, context: ClauseContext) -> None:
     """Resolve every mention of the clause in the order of the text, keeping `Memory` current."""
     jobs: list[tuple[Mention, str, Group | None]] = []
     for subject, groups in ((True, shape.subject), (False, shape.groups)):
-        for group in groups:
-            jobs += [(mention, LOCATION if mention is shape.free else _item_role(kind, subject), group)
-                     for mention in group.items]
-            jobs += [(place.mention, LOCATION, group) for place in group.places]
+        for listed in groups:
+            jobs += [(mention, LOCATION if mention is shape.free else _item_role(kind, subject), listed)
+                     for mention in listed.items]
+            jobs += [(place.mention, LOCATION, listed) for place in listed.places]
     jobs += [(place.mention, LOCATION, None) for place in shape.negated_places]
     jobs += [(mention, ANY, None) for mention in shape.withs]
     jobs += [(mention, ITEM, None) for mention in shape.beneficiaries]
@@ -150,9 +151,9 @@ def _check_leftovers(shape: Shape, frames: list[Frame], context: ClauseContext) 
                                    for frame in frames):
         marker = next(marker for marker in shape.markers if marker.kind == RESULT)
         raise Unplaced(marker.start, EXPECT_GAP)
-    if shape.withs and (shape.main is None or shape.main.verb.frame != SLICE):
+    if shape.withs and (shape.main is None or shape.main.verb_of().frame != SLICE):
         raise Unplaced(shape.withs[0].start - 1, EXPECT_GAP)
-    if shape.beneficiaries and (shape.main is None or shape.main.verb.frame != CLEAR):
+    if shape.beneficiaries and (shape.main is None or shape.main.verb_of().frame != CLEAR):
         raise Unplaced(shape.beneficiaries[0].start - 1, EXPECT_GAP)
 
 

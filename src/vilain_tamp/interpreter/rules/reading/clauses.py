@@ -62,7 +62,7 @@ class Clause:
     def causative(self) -> bool:
         """"get the apple cut": the verb after the object is the action, not a new request."""
         verbs = [unit for unit in self.units if unit.kind == VERB]
-        return len(verbs) == 1 and verbs[0].verb.causative and not any(unit.kind == DEST for unit in self.units)
+        return len(verbs) == 1 and verbs[0].verb_of().causative and not any(unit.kind == DEST for unit in self.units)
 
     def has_mention_after_verb(self) -> bool:
         seen_verb = False
@@ -101,7 +101,7 @@ def _starts_request(units: list[Unit], at: int, current: Clause, joiner: Unit) -
     if unit.kind in (ORDER_WORD, SUB, EXIST):
         return True
     if unit.kind == VERB:
-        if unit.verb.form == PARTICIPLE and joiner.kind == COMMA and current.has_verb():
+        if unit.verb_of().form == PARTICIPLE and joiner.kind == COMMA and current.has_verb():
             return False  # "serve the apple, sliced, on the plate"
         if joiner.kind == AND and current.has_verb() and not current.has_mention_after_verb() and ahead == at:
             return False  # "slice and serve the cucumber": two verbs, one object
@@ -143,9 +143,9 @@ def split(units: list[Unit]) -> list[Clause]:
             current.sub, current.fronted = True, fronted
         elif unit.kind in _JOINERS and _starts_request(units, at + 1, current, unit):
             close("and")
-        elif unit.kind == VERB and unit.verb.form in (BASE, GERUND) and current.has_mention_after_verb() and \
+        elif unit.kind == VERB and unit.verb_of().form in (BASE, GERUND) and current.has_mention_after_verb() and \
                 units[at - 1].kind != BY and not current.causative():
-            negations = []  # "... without moving the knife": the "not" goes with the new request
+            negations: list[Unit] = []  # "... without moving the knife": the "not" goes with the new request
             while current.units and current.units[-1].kind == NOT:
                 negations.insert(0, current.units.pop())
             close("and")  # two requests side by side: "after slicing the apple serve it"

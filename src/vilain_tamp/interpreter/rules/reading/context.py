@@ -95,8 +95,8 @@ def theme(shape: Shape, context: ClauseContext) -> list[Group]:
     (ellipsis: "... sliced and served in the bowl"). Places said apart ("on the plate, put the
     apple") join the one group that has none."""
     main = shape.main
-    subject_theme = main is None or main.verb.intransitive or main.verb.form == PARTICIPLE or (
-        main.verb.form == GERUND and shape.declarative)
+    subject_theme = main is None or main.verb_of().intransitive or main.verb_of().form == PARTICIPLE or (
+        main.verb_of().form == GERUND and shape.declarative)
     before = [group for group in shape.subject if group.items]
     after = [group for group in shape.groups if group.items]
     groups = before + after if subject_theme and before else after or before

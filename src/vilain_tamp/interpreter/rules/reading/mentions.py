@@ -193,7 +193,9 @@ def read_mention(words: list[str], at: int, lexicon: _Lexicon, objects: Mapping[
     if found is None:
         if _one(words, end) and (end > head_start or det.any):
             modifiers = tuple(words[head_start:end])
-            mention = Mention(start, end + 1, text(end + 1), det, pronoun="one", **_split_modifiers(modifiers))
+            rest, sides, sliced_word = _split_modifiers(modifiers)
+            mention = Mention(start, end + 1, text(end + 1), det, pronoun="one", modifiers=rest, sides=sides,
+                              sliced=sliced_word)
             return _tail(words, mention, lexicon, objects)
         if det.any and (det.plural or words[at - 1] in ("those", "these")) and not (end > head_start):
             return Mention(start, at, text(at), det, pronoun="it")  # "both", "all of them" read above; "those"
@@ -207,21 +209,21 @@ def read_mention(words: list[str], at: int, lexicon: _Lexicon, objects: Mapping[
     if at < len(words) and words[at] in SLICE_NOUNS:  # "the cucumber slices"
         at += 1
         sliced = True
-    split = _split_modifiers(modifiers)
-    split["sliced"] = split["sliced"] or sliced
-    mention = Mention(start, at, text(at), det, head=entry, **split)
+    rest, sides, sliced_word = _split_modifiers(modifiers)
+    mention = Mention(start, at, text(at), det, head=entry, modifiers=rest, sides=sides, sliced=sliced_word or sliced)
     return _tail(words, mention, lexicon, objects)
 
 
-def _split_modifiers(modifiers: tuple[str, ...]) -> dict:
+def _split_modifiers(modifiers: tuple[str, ...]) -> tuple[tuple[str, ...], tuple[str, ...], bool]:
+    """The modifiers other than sides, the sides they name, and whether one says "sliced"."""
     sides = tuple(POSITIONS[word] for word in modifiers if word in POSITIONS)
     rest = tuple(word for word in modifiers if word not in POSITIONS and word not in SIDE_TAILS)
-    return {"modifiers": rest, "sides": sides, "sliced": any(word in SLICED_WORDS for word in rest)}
+    return rest, sides, any(word in SLICED_WORDS for word in rest)
 
 
 def _several(mention: Mention, lexicon: _Lexicon, objects: Mapping[str, str]) -> bool:
     """A place phrase that may mean more than one location ("the plate" beside plate2, "a bowl")."""
-    if not mention.names_locations(objects):
+    if mention.head is None or not mention.names_locations(objects):
         return False
     names = mention.head.names
     if mention.head.kind != "object":

@@ -72,7 +72,9 @@ def read(instruction: str, objects: Mapping[str, str], knowledge: DomainKnowledg
     try:
         units, constraints = _prepare(chunk(words, lexicon, objects))
         clauses = split(units)
-        memory, notes, frames = Memory(), [], []
+        memory = Memory()
+        notes: list[str] = []
+        frames: list[Frame] = []
         for index, clause in enumerate(clauses):
             end = clause.units[-1].end if index + 1 < len(clauses) else len(tokens)
             frames += read_clause(clause.units, clause.time, end, view, memory, notes, clause.sub)
@@ -96,7 +98,7 @@ def _prepare(units: list[Unit]) -> tuple[list[Unit], list[ArmConstraint]]:
         if unit.kind == FILLER:
             at += 1
         elif unit.kind == ARMS:
-            constraints.append(unit.arms)
+            constraints.append(unit.arms_of())
             at += 1
         elif unit.kind == ASIDE:
             at = _aside(units, at, kept)
@@ -122,7 +124,7 @@ def _aside(units: list[Unit], at: int, kept: list[Unit]) -> int:
     if opening.value == DASH and end >= len(units) and inside[0].kind != MENTION:
         raise Unplaced(opening.start, _EXPECT_ASIDE)
     if len(inside) == 1 and inside[0].kind == MENTION and kept and kept[-1].kind == MENTION:
-        merged = _merge(kept[-1].mention, inside[0].mention)
+        merged = _merge(kept[-1].mention_of(), inside[0].mention_of())
         if merged is not None:
             previous = kept[-1]
             kept[-1] = replace(previous, end=inside[0].end, mention=merged)

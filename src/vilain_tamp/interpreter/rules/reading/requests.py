@@ -56,12 +56,13 @@ def slice_frames(shape: Shape, time: float, context: ClauseContext) -> list[Fram
     if not groups:
         raise Unplaced(shape.end, "object:food")
     frames: list[Frame] = []
-    end_state = shape.main.verb.form == PARTICIPLE  # "should end up sliced on the plate", not "slice it on ..."
+    main = shape.main_of()  # a slicing: the kind came from the verb
+    end_state = main.verb_of().form == PARTICIPLE  # "should end up sliced on the plate", not "slice it on ..."
     later = [verb for verb in shape.verbs[1:]]
     for group in groups:
         foods = items_of(group, context, FOOD)
         check_sources(group, context)
-        frames.append(Slice(time, text_of(group) or shape.main.text, foods))
+        frames.append(Slice(time, text_of(group) or main.text, foods))
         for place in group.dests:
             where = one_place(place, context)
             if later:
@@ -73,15 +74,15 @@ def slice_frames(shape: Shape, time: float, context: ClauseContext) -> list[Fram
                 frames.append(Serve(time + 0.01, place.mention.text, foods, where))
             else:
                 raise InstructionError(
-                    f"'{shape.main.text} ... {place.prep} {place.mention.text}': slicing is done on the cutting board; to "
+                    f"'{main.text} ... {place.prep} {place.mention.text}': slicing is done on the cutting board; to "
                     f"put the slices {place.prep} the {where}, say e.g. 'slice the {foods[0]} and serve it {place.prep} "
                     f"the {where}'", words=place.mention.text)
         for verb in later:
-            where = destination(group, foods, context)
-            if where is None:
+            later_place = destination(group, foods, context)
+            if later_place is None:
                 raise Unplaced(shape.end, EXPECT_DEST)
-            frames.append(Serve(time + 0.01, verb.text, foods, where) if verb.verb.frame == SERVE
-                          else Move(time + 0.01, verb.text, foods, where, frozenset(foods)))
+            frames.append(Serve(time + 0.01, verb.text, foods, later_place) if verb.verb_of().frame == SERVE
+                          else Move(time + 0.01, verb.text, foods, later_place, frozenset(foods)))
     _with_tools(shape, context)
     context.memory.sliced = [name for frame in frames if isinstance(frame, Slice) for name in frame.foods]
     return frames
@@ -143,12 +144,13 @@ def evict_frames(shape: Shape, time: float, context: ClauseContext) -> list[Fram
 
 def keep_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame]:
     """"do not move the apple", "without touching the apple": it stays where it is."""
+    main = shape.main_of()  # a keeping: the kind came from the verb
     if not shape.negated:
-        raise Unplaced(shape.main.start, EXPECT_ACTION)
+        raise Unplaced(main.start, EXPECT_ACTION)
 
     def keep(group: Group) -> Frame:
         if group.dests:
-            raise InstructionError(f"'{shape.negations[-1].text} {shape.main.text} ... {group.dests[0].mention.text}': "
+            raise InstructionError(f"'{shape.negations[-1].text} {main.text} ... {group.dests[0].mention.text}': "
                                    "the reader cannot make a goal of where something must not go; say where it "
                                    "should be", words=group.dests[0].mention.text)
         return Keep(time, text_of(group), items_of(group, context, ITEM))
@@ -159,8 +161,9 @@ def keep_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame
 def move_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame]:
     main = shape.main
     if shape.negated:
-        raise InstructionError(f"the reader cannot follow '{shape.negations[-1].text} {main.text}': say what should "
-                               "happen instead", words=main.text)
+        negated = shape.main_of()  # "not" went with the verb
+        raise InstructionError(f"the reader cannot follow '{shape.negations[-1].text} {negated.text}': say what should "
+                               "happen instead", words=negated.text)
     frames: list[Frame] = []
     if shape.free is not None:
         place = context.get(shape.free)
@@ -191,7 +194,7 @@ def move_frames(shape: Shape, time: float, context: ClauseContext) -> list[Frame
         elif main is None and sliced_of(group, shape, context):
             frames.append(Slice(time, text, items))
             context.memory.sliced = list(items)
-        elif main is not None and (main.verb.frame == PICK or main.verb.causative):
+        elif main is not None and (main.verb_of().frame == PICK or main.verb_of().causative):
             context.note(f"'{main.text} {text}' says what to take but gives no goal by itself")
         elif main is None:
             raise Unplaced(shape.end, EXPECT_ACTION if not shape.declarative else "where it should end up ('on', "

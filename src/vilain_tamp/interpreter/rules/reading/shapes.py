@@ -110,6 +110,12 @@ class Shape:
     def main(self) -> Unit | None:
         return self.verbs[0] if self.verbs else None
 
+    def main_of(self) -> Unit:
+        """The main verb of a clause known to have one (its kind came from the verb, or "not" went with it)."""
+        if not self.verbs:
+            raise ValueError("the clause has no verb")
+        return self.verbs[0]
+
     @property
     def statement(self) -> bool:
         """Says how things are, not how they should be: "the tomato is on the plate", "the plate holds
@@ -121,9 +127,10 @@ class Shape:
         main = self.main
         if main is None:
             return bool(self.glue)
-        if main.verb.form == PARTICIPLE:
+        verb = main.verb_of()
+        if verb.form == PARTICIPLE:
             return bool(self.glue)
-        return main.verb.lemma in STATE_VERBS and main.text not in (main.verb.lemma,) and not self.glue
+        return verb.lemma in STATE_VERBS and main.text not in (verb.lemma,) and not self.glue
 
     def kinds(self) -> set[str]:
         return {marker.kind for marker in self.markers}
@@ -138,7 +145,7 @@ def _expected(shape: Shape, unit: Unit, previous: Unit | None) -> str:
         if previous is not None and previous.kind in (DEST, SOURCE):
             role = LOCATION
         elif shape.main is not None:
-            role = FOOD if shape.main.verb.frame in (SLICE, SERVE) else ITEM
+            role = FOOD if shape.main.verb_of().frame in (SLICE, SERVE) else ITEM
         else:
             role = ANY
         return "object:" + role
@@ -150,7 +157,7 @@ def _expected(shape: Shape, unit: Unit, previous: Unit | None) -> str:
         if not shape.subject and not shape.groups:
             return EXPECT_ACTION
         return EXPECT_STATE if shape.declarative else EXPECT_MODAL
-    if shape.groups and not shape.groups[-1].dests and shape.main.verb.frame == MOVE:
+    if shape.groups and not shape.groups[-1].dests and shape.main.verb_of().frame == MOVE:
         return EXPECT_DEST
     return EXPECT_GAP
 
@@ -200,13 +207,13 @@ def shape_of(units: list[Unit], end: int) -> Shape:
                 raise Unplaced(where, "object:location" if kind in (DEST, SOURCE) else "object:any")
             at += 1
             if kind == FOR:
-                shape.beneficiaries.append(following.mention)
+                shape.beneficiaries.append(following.mention_of())
             elif kind == WITH:
                 if shape.free is not None:
                     raise Unplaced(unit.start, EXPECT_BY)
-                shape.withs.append(following.mention)
+                shape.withs.append(following.mention_of())
             else:
-                place = Place(kind, following.mention, unit.text)
+                place = Place(kind, following.mention_of(), unit.text)
                 if shape.negations and shape.negations[-1].end == unit.start:
                     shape.negated_places.append(place)
                 else:
@@ -217,7 +224,7 @@ def shape_of(units: list[Unit], end: int) -> Shape:
             continue
         elif kind == BY:
             rest = units[at + 1:]
-            if not rest or rest[0].kind != VERB or rest[0].verb.form != GERUND:
+            if not rest or rest[0].kind != VERB or rest[0].verb_of().form != GERUND:
                 raise Unplaced(rest[0].start if rest else end, EXPECT_GERUND)
             shape.means = rest
             break
@@ -253,14 +260,14 @@ def _last_mention(shape: Shape) -> Mention | None:
 
 
 def _verb(shape: Shape, unit: Unit, joined: bool, previous: Unit | None) -> None:
-    verb = unit.verb
+    verb = unit.verb_of()
     if not shape.verbs:
         shape.verbs.append(unit)
         shape.negated = bool(shape.negations) and shape.negations[-1].end <= unit.start
         if not shape.cleft:  # after "is where", the subject is already the place
             shape.subject, shape.groups = shape.groups, []
         return
-    main = shape.verbs[-1].verb
+    main = shape.verbs[-1].verb_of()
     objects = any(group.items for group in shape.groups)
     if main.causative and objects and not any(group.places for group in shape.groups) and (
             verb.form == PARTICIPLE or unit.text in _AMBIGUOUS_PARTICIPLES):
@@ -278,31 +285,32 @@ def _verb(shape: Shape, unit: Unit, joined: bool, previous: Unit | None) -> None
 
 
 def _mention(shape: Shape, unit: Unit, joined: bool) -> None:
-    if unit.mention.pronoun == "there" and ((shape.groups and shape.groups[-1].items) or (
+    mention = unit.mention_of()
+    if mention.pronoun == "there" and ((shape.groups and shape.groups[-1].items) or (
             not shape.groups and shape.subject and shape.main is not None)):
-        _place(shape, Place(DEST, unit.mention, ""))  # "put the apple there"
+        _place(shape, Place(DEST, mention, ""))  # "put the apple there"
         return
     groups = shape.groups
     if not groups:
-        groups.append(Group([unit.mention]))
+        groups.append(Group([mention]))
         return
     last = groups[-1]
     if last.places:
         if not joined and last.items:
             raise Unplaced(unit.start, EXPECT_GAP)
         if last.items:
-            groups.append(Group([unit.mention]))
+            groups.append(Group([mention]))
         else:
-            last.items.append(unit.mention)  # "on the plate, put the apple": the place came first
+            last.items.append(mention)  # "on the plate, put the apple": the place came first
         return
     if last.items and not joined:
         raise Unplaced(unit.start, EXPECT_GAP)
-    last.items.append(unit.mention)
+    last.items.append(mention)
 
 
 def _place(shape: Shape, place: Place) -> None:
     if not shape.groups and shape.subject and shape.subject[-1].items and shape.main is not None \
-            and shape.main.verb.intransitive:
+            and shape.main.verb_of().intransitive:
         shape.subject[-1].places.append(place)  # "the carrot goes on the plate"
         return
     if not shape.groups:

@@ -46,7 +46,7 @@ def statement_frames(shape: Shape, time: float, context: ClauseContext) -> list[
         if located and not places:
             places = [context.get(located[0]).names[0]]
         pairs += [(name, where, text_of(group)) for name in items for where in places]
-    if shape.main is not None and shape.main.verb.frame == SLICE or not pairs and shape.free is None:
+    if shape.main is not None and shape.main.verb_of().frame == SLICE or not pairs and shape.free is None:
         raise InstructionError(f"'{shape.main.text if shape.main else text_of(shape.all_groups()[0])}': the reader takes "
                                "requests, not statements of how things are; say what should happen ('slice the "
                                "carrot', 'put the apple on the plate')", words=shape.main.text if shape.main else None)

@@ -68,6 +68,24 @@ class Unit:
     value: str = ""
     arms: ArmConstraint | None = None
 
+    def verb_of(self) -> Verb:
+        """The verb of a VERB unit (chunk() gives each one its verb); a unit of another kind has none."""
+        if self.verb is None:
+            raise ValueError(f"the {self.kind} unit '{self.text}' has no verb")
+        return self.verb
+
+    def arms_of(self) -> ArmConstraint:
+        """The constraint of an ARMS unit (chunk() gives each one its constraint); a unit of another kind has none."""
+        if self.arms is None:
+            raise ValueError(f"the {self.kind} unit '{self.text}' has no arm constraint")
+        return self.arms
+
+    def mention_of(self) -> Mention:
+        """The mention of a MENTION unit (chunk() gives each one its mention); a unit of another kind has none."""
+        if self.mention is None:
+            raise ValueError(f"the {self.kind} unit '{self.text}' has no mention")
+        return self.mention
+
 
 def _table() -> dict[tuple[str, ...], tuple[str, str]]:
     table: dict[tuple[str, ...], tuple[str, str]] = {}
@@ -162,9 +180,10 @@ def chunk(words: list[str], lexicon: _Lexicon, objects: Mapping[str, str]) -> li
     at = 0
     robots = lexicon.robots
 
-    def add(kind: str, end: int, **fields) -> None:
+    def add(kind: str, end: int, *, verb: Verb | None = None, mention: Mention | None = None, value: str = "",
+            arms: ArmConstraint | None = None) -> None:
         nonlocal at
-        units.append(Unit(kind, at, end, " ".join(words[at:end]), **fields))
+        units.append(Unit(kind, at, end, " ".join(words[at:end]), verb=verb, mention=mention, value=value, arms=arms))
         at = end
 
     while at < len(words):

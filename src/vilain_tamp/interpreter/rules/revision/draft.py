@@ -112,7 +112,7 @@ def drop_objects(draft: Draft, problem: Problem, names: Iterable[str], why: str)
     """
     unknown = list(dict.fromkeys(names))
     gone = set(unknown)
-    init = {atom for atom in problem.init if not gone & set(atom.args)}
+    init = frozenset(atom for atom in problem.init if not gone & set(atom.args))
     goal = tuple(literal for literal in problem.goal if not gone & set(literal.atom.args))
     objects = {name: kind for name, kind in problem.objects.items() if name not in gone}
     replace_problem(draft, Problem(problem.name, problem.domain_name, objects, init, goal, problem.requirements))

@@ -206,7 +206,7 @@ def add_reach_fact(draft: Draft, feedback: Feedback, chain: Sequence[str], domai
     hit = feedback.reason in _HIT_REASONS and (feedback.reason is FailureKind.COLLISION or feedback.collision is not None)
     collision = read_collision(feedback, problem, domain, held) if hit else None
     other = collision.other_arm(robot) if collision is not None else None
-    if _role(action) is not None and other is not None:
+    if action is not None and collision is not None and other is not None and _role(action) is not None:
         _swap_roles(draft, feedback, problem, chain, domain, action, robot, other, args, collision, where)
         return
     pairs, why = _candidate_pairs(action, feedback, step, collision.wall_of if collision else None)

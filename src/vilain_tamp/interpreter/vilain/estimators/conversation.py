@@ -129,6 +129,12 @@ class Exchange(Generic[T]):
     def ok(self) -> bool:
         return self.error is None
 
+    def rejection(self) -> AnswerError:
+        """Why the last answer was rejected, for an exchange that accepted none."""
+        if self.error is None:
+            raise ValueError(f"the exchange accepted an answer in round {self.rounds}: nothing was rejected")
+        return self.error
+
 
 def converse(
     speaker: Speaker,
@@ -185,7 +191,8 @@ def converse(
                     prompt_templates=versions,
                 )
             )
-            raise ledger.attach_to(failure)
+            ledger.attach_to(failure)
+            raise  # the model's error itself, with the calls made before it
         answer = response.text
         try:
             value = read(answer)

@@ -114,5 +114,5 @@ class GoalEstimator:
             None,
             best_section(exchange.answer, ":goal", exchange.error, self._section),
             exchange.error,
-            [f"goal estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}"],
+            [f"goal estimator: no usable answer after {exchange.rounds} rounds: {exchange.rejection().reason}"],
         )

@@ -162,5 +162,6 @@ class InitialStateEstimator:
             None,
             best_section(exchange.answer, ":init", exchange.error, self._section),
             exchange.error,
-            [f"initial-state estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}"],
+            [f"initial-state estimator: no usable answer after {exchange.rounds} rounds: "
+             f"{exchange.rejection().reason}"],
         )

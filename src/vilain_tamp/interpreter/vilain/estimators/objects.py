@@ -15,6 +15,7 @@ plate" of an instruction and plate2 of the problem mean the same object.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from vilain_tamp.interpreter.vilain.answers.boxes import (
@@ -102,14 +103,14 @@ def with_places(objects: list[SceneObject]) -> list[SceneObject]:
     """`objects` with the place words of those that share a label, numbered left to right by box."""
     from dataclasses import replace
 
-    boxed: dict[str, list[SceneObject]] = {}
+    boxed: dict[str, list[tuple[SceneObject, tuple[float, float, float, float]]]] = {}
     for obj in objects:
         if obj.box is not None:
-            boxed.setdefault(obj.label, []).append(obj)
+            boxed.setdefault(obj.label, []).append((obj, obj.box))
     places: dict[str, str] = {}
     for label, same in boxed.items():
-        ordered = sorted(same, key=lambda o: ((o.box[0] + o.box[2]) / 2, (o.box[1] + o.box[3]) / 2))
-        for number, obj in enumerate(ordered, start=1):
+        ordered = sorted(same, key=lambda pair: ((pair[1][0] + pair[1][2]) / 2, (pair[1][1] + pair[1][3]) / 2))
+        for number, (obj, _box) in enumerate(ordered, start=1):
             places[obj.name] = place_words(number, len(ordered), label)
     return [replace(obj, where=places.get(obj.name, obj.where)) for obj in objects]
 
@@ -184,7 +185,8 @@ class ObjectEstimator:
         labels = self.labels(knowledge)
         return render(PROMPTS[self.box_format], labels="\n".join(f"- {name}: {knowledge.objects[name].description}" for name in labels))
 
-    def _reader(self, labels: dict[str, str], ignorable: set[str], model_input: tuple[int, int]):
+    def _reader(self, labels: dict[str, str], ignorable: set[str],
+                model_input: tuple[int, int]) -> Callable[[str], tuple[list[LabelledBox], list[str], str]]:
         index = names.index(labels)
         ignorable_keys = {name.lower() for name in ignorable}
 
@@ -264,7 +266,8 @@ class ObjectEstimator:
         ]
         shown_input = model_input if self.box_format != "normalised" else None
         if exchange.value is None:
-            notes.append(f"object estimator: no usable answer after {exchange.rounds} rounds: {exchange.error.reason}")
+            notes.append(f"object estimator: no usable answer after {exchange.rounds} rounds: "
+                         f"{exchange.rejection().reason}")
             return ObjectEstimate(self._ordered(fixed_objects), notes, exchange.error, exchange.answer,
                                   image_size=sent, model_input=shown_input)
         boxes, ignored, box_format = exchange.value
