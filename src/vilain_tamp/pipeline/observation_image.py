@@ -74,7 +74,7 @@ def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None 
     data, boxes = render_with_boxes(spec.scene)
     items = set(spec.scene.item_names)
     fixed = tuple((name, tuple(float(v) for v in box)) for name, box in boxes if name not in items)
-    return ShownImage(data, "render", image_size(data), fixed_boxes=fixed)  # type: ignore[arg-type]
+    return ShownImage(data, "render", image_size(data), fixed_boxes=fixed)  # type: ignore[arg-type]  # 4 values a box
 
 
 def _within_limits(data: bytes, size: tuple[int, int]) -> tuple[bytes, str]:

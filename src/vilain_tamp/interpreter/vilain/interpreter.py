@@ -97,7 +97,8 @@ class ViLaInInterpreter(Interpreter):
         self.objects = ObjectEstimator(detector_speaker, self.domain, fixed_locations=fixed_locations, retries=retries,
                                        box_format=box_format)
         self.initial_state = InitialStateEstimator(speaker, self.domain, examples=self.examples, retries=retries,
-                                                   style=style, fixed_boxes=boxes)  # type: ignore[arg-type]
+                                                   style=style,
+                                                   fixed_boxes=boxes)  # type: ignore[arg-type]  # 4 values a box
         self.goal = GoalEstimator(speaker, self.domain, examples=self.examples, retries=retries, style=style)
         self.reviser = Reviser(speaker, self.domain, retries=retries, style=style)
 

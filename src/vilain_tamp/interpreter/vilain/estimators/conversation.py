@@ -74,8 +74,8 @@ class CallLedger:
 
     def attach_to(self, error: ModelError) -> ModelError:
         """Let whoever catches the error account for the calls made before it."""
-        error.model_calls = self.dicts()  # type: ignore[attr-defined]
-        error.model_time_s = self.time_s  # type: ignore[attr-defined]
+        error.model_calls = self.dicts()  # type: ignore[attr-defined]  # not declared by ModelError
+        error.model_time_s = self.time_s  # type: ignore[attr-defined]  # (read with getattr)
         return error
 
 
