@@ -74,8 +74,8 @@ class CallLedger:
 
     def attach_to(self, error: ModelError) -> ModelError:
         """Let whoever catches the error account for the calls made before it."""
-        error.model_calls = self.dicts()  # type: ignore[attr-defined]
-        error.model_time_s = self.time_s  # type: ignore[attr-defined]
+        error.model_calls = self.dicts()  # type: ignore[attr-defined]  # not declared by ModelError
+        error.model_time_s = self.time_s  # type: ignore[attr-defined]  # (read with getattr)
         return error
 
 
@@ -128,6 +128,12 @@ class Exchange(Generic[T]):
     @property
     def ok(self) -> bool:
         return self.error is None
+
+    def rejection(self) -> AnswerError:
+        """Why the last answer was rejected, for an exchange that accepted none."""
+        if self.error is None:
+            raise ValueError(f"the exchange accepted an answer in round {self.rounds}: nothing was rejected")
+        return self.error
 
 
 def converse(
@@ -185,7 +191,8 @@ def converse(
                     prompt_templates=versions,
                 )
             )
-            raise ledger.attach_to(failure)
+            ledger.attach_to(failure)
+            raise  # the model's error itself, with the calls made before it
         answer = response.text
         try:
             value = read(answer)
