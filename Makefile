@@ -24,6 +24,8 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(COMPILE)
+	$(VENV)/bin/ruff check src tests benchmarks scripts  # lint and import order ([tool.ruff])
+	$(VENV)/bin/mypy  # the types ([tool.mypy]: strict on contract, symbolic, motion)
 	$(VENV)/bin/python -m pytest -q -n 2  # two workers: the machines have two cores
 
 # The newest releases pyproject.toml allows, in their own environment (never .venv): what a new

@@ -340,3 +340,21 @@ def test_layers_do_not_import_the_libraries_they_must_not_know() -> None:
         if imp.target in MUST_NOT_IMPORT.get(_package(imp.source), set())
     }
     assert not wrong, "libraries a layer must not know about (DESIGN.md section 2):\n" + "\n".join(sorted(wrong))
+
+
+# ------------------------------------------------------------------------------------- type checker
+
+
+def test_every_type_ignore_names_its_error_and_says_why() -> None:
+    """`make test` runs mypy; a silenced error must say which (`[code]`) and why, on the line, so a
+    reader can tell a limit of a library's types from a bug being hidden."""
+    import re
+
+    pattern = re.compile(r"#\s*type:\s*ignore(?P<rest>.*)$")
+    bare = []
+    for module, path in MODULES.items():
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            found = pattern.search(line)
+            if found and not re.match(r"\[[-a-z, ]+\]\s+#\s*\S", found.group("rest")):
+                bare.append(f"{_show(module)}:{number}: {line.strip()}")
+    assert not bare, "type: ignore without [code] and a reason after it:\n" + "\n".join(bare)

@@ -309,7 +309,9 @@ def _camera(value: object, path: Path) -> dict | None:
         PhotoCamera.from_record(value)
     except ValueError as error:
         raise InputError(f"'observation_camera' is malformed: {error}", where=str(path)) from None
-    return value  # type: ignore[return-value]
+    if not isinstance(value, dict):  # from_record accepted it, so it is one; said for the type checker
+        raise InputError("'observation_camera' must be an object", where=str(path))
+    return value
 
 
 def _size(value: object, path: Path) -> tuple[int, int] | None:

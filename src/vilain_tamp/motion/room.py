@@ -49,7 +49,8 @@ def footprint_at(item: Item, xyz: tuple[float, float, float], dyaw: float) -> np
     if (item.shape == "sphere" or upright) and not item.parts:
         angles = np.linspace(0.0, 2 * math.pi, 24, endpoint=False)
         return np.column_stack([xyz[0] + sx / 2 * np.cos(angles), xyz[1] + sx / 2 * np.sin(angles)])
-    return replace(item, pose=Pose(tuple(float(v) for v in xyz), item.pose.yaw + dyaw)).corners()[:, :2]  # type: ignore[arg-type]
+    x, y, z = (float(v) for v in xyz)
+    return replace(item, pose=Pose((x, y, z), item.pose.yaw + dyaw)).corners()[:, :2]
 
 
 def convex_hull(points: np.ndarray) -> np.ndarray:

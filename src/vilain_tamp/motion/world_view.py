@@ -146,7 +146,8 @@ class MotionWorld:
     def item_now(self, state: WorldState, name: str) -> Item:
         """The scene record of an object with its pose in `state` (slices get a synthetic record)."""
         T = state.object_pose(name)
-        pose = Pose(tuple(float(v) for v in T[:3, 3]), yaw_of(T))  # type: ignore[arg-type]
+        x, y, z = (float(v) for v in T[:3, 3])
+        pose = Pose((x, y, z), yaw_of(T))
         if self.scene.has(name):
             record = self.scene.item(name)
             return Item(record.name, record.kind, record.shape, record.size, record.rgba, pose, record.on, record.parts)

@@ -183,7 +183,8 @@ def _simulate(location: Location, bodies: Sequence[Body]) -> Rest:
             touches[index].add(what)
             if what == "wall":
                 z = float(contact.pos[2])
-                rim[index] = z if rim[index] is None else max(z, rim[index])  # type: ignore[type-var]
+                highest = rim[index]
+                rim[index] = z if highest is None else max(z, highest)
     poses = []
     for b in c.body_ids:
         T = np.eye(4)
