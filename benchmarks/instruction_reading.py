@@ -19,7 +19,7 @@ import time
 
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.contract.environment_probe import current_environment
-from vilain_tamp.interpreter import lexicon
+from vilain_tamp.interpreter.rules import lexicon
 from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules.phrasing import Setting, Task, phrasings
 from vilain_tamp.symbolic import load_knowledge

@@ -100,8 +100,10 @@ def test_a_fingerprint_holds_no_host_user_path_or_key() -> None:
 
 
 def test_every_benchmark_prints_the_environment() -> None:
-    scripts = sorted(BENCHMARKS.glob("*.py"))
-    assert scripts
+    """Every benchmark script (one with a `main`, as `make bench` runs them; bench_mode.py is
+    their shared helper) prints its environment."""
+    scripts = sorted(path for path in BENCHMARKS.glob("*.py") if "\ndef main" in path.read_text())
+    assert len(scripts) > 5
     line = 'print(f"environment: {current_environment().describe()}")'
     silent = [script.name for script in scripts if line not in script.read_text()]
     assert not silent, f"benchmarks that do not print their environment first: {silent}"

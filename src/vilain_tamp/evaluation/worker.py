@@ -26,7 +26,7 @@ from vilain_tamp.evaluation.execution_sweep import execute_verified
 from vilain_tamp.evaluation.grid import EpisodeJob
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.execution import executor as _executor  # noqa: F401  (warm import, for --execute)
-from vilain_tamp.interpreter import rules as _rules  # noqa: F401  (warm import)
+from vilain_tamp.interpreter.rules import interpreter as _rules, reviser as _rules_reviser  # noqa: F401  (warm import)
 from vilain_tamp.interpreter.rules.lexicon import InstructionError
 from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: F401
 from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: F401
