@@ -29,7 +29,7 @@ from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.symbolic import plan_cache
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.tamp.reachability import ground_truth_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, solve
 from vilain_tamp.world.scene.reader import parse

@@ -195,10 +195,20 @@ def _cycle(edges: dict[str, set[str]]) -> list[str] | None:
 
 
 def _graph(kinds: set[str]) -> dict[str, set[str]]:
+    """Module -> the modules it imports. Importing `p.q.m` from outside the package `p.q` first runs
+    `p.q`'s `__init__` (and `p`'s), so that is an edge too: a package face that imports a module
+    which imports back into the importer closes a cycle Python meets only in that import order
+    (from inside the package the face has already run, so no edge)."""
     edges: dict[str, set[str]] = {}
     for imp in OWN_IMPORTS:
         if imp.where in kinds:
             edges.setdefault(imp.source, set()).add(imp.target)
+            parts = imp.target.split(".")
+            for k in range(2, len(parts)):
+                parent = ".".join(parts[:k])
+                inside = imp.source == parent or imp.source.startswith(parent + ".")
+                if parent in MODULES and parent != imp.target and not inside and parent != PACKAGE:
+                    edges[imp.source].add(parent)
     return edges
 
 

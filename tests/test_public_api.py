@@ -99,8 +99,12 @@ def test_public_functions_and_classes_have_docstrings() -> None:
 
 # ------------------------------------------------------------------------------ what it costs
 def test_every_package_imports_on_its_own() -> None:
-    """In a fresh interpreter each, so an import cycle cannot hide behind an earlier import."""
-    runs = {package: _python(f"import {package}") for package in PACKAGES}
+    """In a fresh interpreter each, every public name reached first thing, so an import cycle cannot
+    hide behind an earlier import (`from vilain_tamp.symbolic import validate_problem` once met
+    one through the problem package's face)."""
+    code = "import importlib, sys; p = importlib.import_module(sys.argv[1]); [getattr(p, n) for n in getattr(p, '__all__', ())]"
+    runs = {package: subprocess.Popen([sys.executable, "-c", code, package], stdout=subprocess.PIPE,
+                                      stderr=subprocess.PIPE, text=True) for package in PACKAGES}
     failed = {}
     for package, process in runs.items():
         _, err = process.communicate(timeout=120)

@@ -20,7 +20,7 @@ if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.symbolic.issues import Issue
     from vilain_tamp.symbolic.planner import PlannerResult
     from vilain_tamp.symbolic.plans import PlanStep
-    from vilain_tamp.symbolic.problem import Problem
+    from vilain_tamp.symbolic.problem.value import Problem
     from vilain_tamp.tamp.solve import TampBudget
     from vilain_tamp.world.camera import Observation
     from vilain_tamp.world.scene.types import Scene
@@ -86,7 +86,7 @@ def load_scene(scene: SceneLike) -> Scene:
 
 def _problem_input(problem: ProblemLike) -> tuple[Problem | str, str | None]:
     """A `Problem` as is, or the PDDL text of text / a file / a built-in example, with its source."""
-    from vilain_tamp.symbolic.problem import Problem
+    from vilain_tamp.symbolic.problem.value import Problem
 
     if isinstance(problem, Problem):
         return problem, None
@@ -115,7 +115,8 @@ def parse_problem(problem: ProblemLike, domain: Domain | None = None) -> Problem
     Raises `ProblemError` (an `InputError`) listing every issue with its line and column;
     `vilain_tamp.symbolic.validate_problem` returns the issues instead of raising.
     """
-    from vilain_tamp.symbolic.problem import Problem, parse_problem as read_problem
+    from vilain_tamp.symbolic.problem.parse import parse_problem as read_problem
+    from vilain_tamp.symbolic.problem.value import Problem
 
     value, source = _problem_input(problem)
     if isinstance(value, Problem):
@@ -202,7 +203,8 @@ def solve(
     wall-clock safety limit. `budget` (a `TampBudget`) replaces `seed`, `motion_time_s`,
     `motion_queries` and `task_time_limit_s` when given.
     """
-    from vilain_tamp.symbolic.problem import Problem, parse_problem as read_problem
+    from vilain_tamp.symbolic.problem.parse import parse_problem as read_problem
+    from vilain_tamp.symbolic.problem.value import Problem
     from vilain_tamp.tamp.solve import TampBudget, solve as tamp_solve
 
     the_scene = load_scene(scene)

@@ -179,11 +179,14 @@ def evaluate(
                                                          if from_recorded_failures else ""))
     from vilain_tamp.evaluation.results_file import SweepLock
     from vilain_tamp.evaluation.runner import check_backend
-    from vilain_tamp.evaluation.sweep_pins import pin_protocol
+    from vilain_tamp.evaluation.sweep_pins import pin_sweep
 
     check_backend(backend, address)  # before anything is written
     with SweepLock(folder):
-        pin_protocol(folder, protocol, from_recorded_failures, resume, icl_source)
+        # the API asks the model as the CLI's defaults do (true poses, project prompts): pinned all the
+        # same, so that a resume through the API of a CLI sweep that asked otherwise is refused
+        pin_sweep(folder, resume=resume, protocol=protocol, from_recorded_failures=from_recorded_failures,
+                  icl_source=icl_source)
     local = backend == "local"
     outcome = run_sweep(jobs, folder, workers=workers or default_workers() if local else workers, resume=resume,
                         show_progress=show_progress, backend=backend, address=address,

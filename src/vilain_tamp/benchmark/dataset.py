@@ -26,7 +26,7 @@ from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:
     from vilain_tamp.symbolic.domain import Domain
-    from vilain_tamp.symbolic.problem import Problem
+    from vilain_tamp.symbolic.problem.value import Problem
     from vilain_tamp.world.scene.types import Scene
 
 TASKS = ("pick_and_place", "pick_obstacle_dual", "pick_obstacle_single", "slice_food", "slice_and_serve")
@@ -155,7 +155,7 @@ class BenchmarkProblem:
 
     def ground_truth(self, domain: Domain | None = None) -> Problem:
         from vilain_tamp.symbolic.domain import load_domain
-        from vilain_tamp.symbolic.problem import parse_problem
+        from vilain_tamp.symbolic.problem.parse import parse_problem
 
         parsed = parse_problem(self.problem_path.read_text(encoding="utf-8"), domain or load_domain())
         if parsed.problem is None:  # a broken benchmark file is our bug, not the user's input

@@ -275,15 +275,11 @@ def _eval(args: argparse.Namespace, out: Path) -> int:
 def _pin_poses(args: argparse.Namespace, out: Path) -> None:
     """A sweep plans on one kind of poses, asks its model one way and runs one protocol:
     DIR/poses.json, DIR/asking.json and DIR/protocol.json say which, and a resume must ask the same."""
-    from vilain_tamp.evaluation.sweep_pins import pin_protocol, pin_setting
+    from vilain_tamp.evaluation.sweep_pins import pin_sweep
 
-    pin_setting(out / "poses.json", {"poses": args.poses, "box_noise": float(args.box_noise or 0.0)},
-                {"poses": "truth", "box_noise": 0.0}, "--poses/--box-noise", args.resume)
-    pin_setting(out / "asking.json", {"observation": args.observation, "prompt_style": args.prompt_style,
-                                      "box_format": args.box_format},
-                {"observation": None, "prompt_style": "project", "box_format": None},
-                "--observation/--prompt-style/--box-format", args.resume)
-    pin_protocol(out, args.protocol, args.from_recorded_failures, args.resume, args.icl_source)
+    pin_sweep(out, resume=args.resume, poses=args.poses, box_noise=args.box_noise, observation=args.observation,
+              prompt_style=args.prompt_style, box_format=args.box_format, protocol=args.protocol,
+              from_recorded_failures=args.from_recorded_failures, icl_source=args.icl_source)
 
 
 def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None, benchmark: str | None) -> int:

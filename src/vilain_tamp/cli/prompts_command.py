@@ -115,7 +115,7 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int, style: str = "proje
     from vilain_tamp.pipeline.icl import icl_pairs
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.knowledge import load_knowledge
-    from vilain_tamp.symbolic.problem import write_problem
+    from vilain_tamp.symbolic.problem.writer import write_problem
     from vilain_tamp.world.camera import DEFAULT_SIZE
 
     domain, knowledge = load_domain(), load_knowledge()

@@ -22,7 +22,8 @@ from vilain_tamp.interpreter.corrective import Policy, corrective_loop
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
-from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.tamp.reachability import ground_truth_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene.io import dumps

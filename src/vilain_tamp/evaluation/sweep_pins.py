@@ -14,7 +14,7 @@ from typing import Any
 
 from vilain_tamp.errors import InputError
 
-__all__ = ["PROTOCOL_FILE", "pin_protocol", "pin_setting"]
+__all__ = ["PROTOCOL_FILE", "pin_protocol", "pin_setting", "pin_sweep"]
 
 PROTOCOL_FILE = "protocol.json"
 
@@ -46,3 +46,16 @@ def pin_protocol(out: Path, protocol: str, from_recorded_failures: bool, resume:
                                       "icl_source": icl_source},
                 {"protocol": "robust", "from_recorded_failures": False, "icl_source": "same"},
                 "--protocol, --from-recorded-failures and --icl-source", resume)
+
+
+def pin_sweep(out: Path, *, resume: bool, poses: str = "truth", box_noise: float = 0.0, observation: str | None = None,
+              prompt_style: str = "project", box_format: str | None = None, protocol: str = "robust",
+              from_recorded_failures: bool = False, icl_source: str = "same") -> None:
+    """Everything a sweep pins, as the CLI and the API both ask it: the poses (DIR/poses.json), how
+    the model is asked (DIR/asking.json) and the protocol (DIR/protocol.json)."""
+    pin_setting(out / "poses.json", {"poses": poses, "box_noise": float(box_noise or 0.0)},
+                {"poses": "truth", "box_noise": 0.0}, "--poses/--box-noise", resume)
+    pin_setting(out / "asking.json", {"observation": observation, "prompt_style": prompt_style, "box_format": box_format},
+                {"observation": None, "prompt_style": "project", "box_format": None},
+                "--observation/--prompt-style/--box-format", resume)
+    pin_protocol(out, protocol, from_recorded_failures, resume, icl_source)

@@ -56,7 +56,7 @@ def judge_release(world: MotionWorld, state: WorldState, obj: str, location: str
     others = [name for name in state.objects_on(location) if name != obj and state.is_present(name)]
     bodies = [body_of(world, obj, pose)] + [body_of(world, n, state.object_pose(n)) for n in others]
     loc = world.scene.location(location)
-    return _verdict(loc, [b.label() for b in bodies], settle(loc, bodies))
+    return _verdict(loc, [b.label() for b in bodies], settle(loc, bodies), many=bodies[0].slices)
 
 
 def judge_resting(world: MotionWorld, state: WorldState, location: str) -> Verdict | None:
@@ -76,18 +76,18 @@ def judge_resting(world: MotionWorld, state: WorldState, location: str) -> Verdi
         seen = replace(rest, names=tuple(rest.names[j] for j in order), poses=tuple(rest.poses[j] for j in order),
                        touches=tuple(rest.touches[j] for j in order),
                        rim_contact=tuple(rest.rim_contact[j] for j in order))
-        verdict = _verdict(loc, [bodies[j].label() for j in order], seen, alone=False)
+        verdict = _verdict(loc, [bodies[j].label() for j in order], seen, alone=False, many=bodies[k].slices)
         if not verdict.stable:
             return verdict
     return Verdict(None, f"everything on the {location} rests there", rest.poses[0], rest.seconds)
 
 
-def _verdict(loc: Location, labels: Sequence[str], rest: Rest, alone: bool = True) -> Verdict:
+def _verdict(loc: Location, labels: Sequence[str], rest: Rest, alone: bool = True, many: bool = False) -> Verdict:
     """The cause (None: it rests there) from how the simulation ended; `labels` name the bodies as
-    the problem does, the released one first (`alone` False: all were there before, none released)."""
+    the problem does, the released one first (`alone` False: all were there before, none released;
+    `many`: the first is a pile of slices, said in the plural)."""
     touches, pose = rest.touches[0], rest.poses[0]
     thing, others = f"the {labels[0]}", list(labels[1:])
-    many = labels[0].endswith("slices")
 
     def verb(one: str, more: str) -> str:
         return more if many else one

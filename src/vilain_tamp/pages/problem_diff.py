@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import sorted_atoms
-from vilain_tamp.symbolic.problem import parse_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
 
 __all__ = ["FactChange", "ProblemDiff", "diff_problems", "problem_facts"]
 

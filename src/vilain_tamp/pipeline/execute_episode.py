@@ -32,7 +32,7 @@ def plan_from_record(record: EpisodeRecord, source: str = "episode",
     the benchmark's ground truth when the record names its problem, else the final problem's."""
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.plans import parse_plan_text
-    from vilain_tamp.symbolic.problem import parse_problem
+    from vilain_tamp.symbolic.problem.parse import parse_problem
     from vilain_tamp.world.scene.reader import parse as parse_scene
 
     if not record.plan_found or not record.scene:

@@ -70,7 +70,7 @@ def correct_after_execution(spec: EpisodeSpec, settings: MethodSettings, executi
     source = f"{spec.scene_source or scene.name}, as observed after step {failure.position}"
     # the world as observed now, not the problem's photo: the model is shown its render
     again = replace(spec, scene=world, ground_truth=None, scene_source=source, photo=None)
-    record = run_with(settings, again, max_cp=budget_left - 1, seed=seed, budget=budget, image_png=image,
+    record = run_with(replace(settings, observation="render"), again, max_cp=budget_left - 1, seed=seed, budget=budget, image_png=image,
                       image_source="render")
     verdict = "found a verified plan" if record.success else "found no verified plan"
     return Correction(failure.position, cause, record,

@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import io
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -69,8 +70,9 @@ def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None 
         size = image_size(data)
         sent, resized = _within_limits(data, size)
         return ShownImage(sent, "photo", image_size(sent), str(path), size, resized, spec.photo.fixed_boxes)
-    if given is not None:
-        return ShownImage(given, given_source if given_source in ("render", "given") else "given", image_size(given))
+    if given is not None and given_source != "render":
+        return ShownImage(given, "given", image_size(given))
+    # the scene's render (the caller's, when it made one: the same bytes), with the fixed objects' boxes
     data, boxes = render_with_boxes(spec.scene)
     items = set(spec.scene.item_names)
     fixed = tuple((name, tuple(float(v) for v in box)) for name, box in boxes if name not in items)
@@ -97,7 +99,14 @@ def _within_limits(data: bytes, size: tuple[int, int]) -> tuple[bytes, str]:
 
 
 def render_with_boxes(scene: Any) -> tuple[bytes, list[tuple[str, list[float]]]]:
-    """The front camera's image of a scene as PNG bytes, and the visible objects' boxes in it."""
+    """The front camera's image of a scene as PNG bytes, and the visible objects' boxes in it (the
+    last few scenes' kept, so a caller's render and the boxes shown with it cost one render)."""
+    data, boxes = _rendered(scene)
+    return data, [(name, list(box)) for name, box in boxes]
+
+
+@lru_cache(maxsize=4)
+def _rendered(scene: Any) -> tuple[bytes, tuple[tuple[str, tuple[float, ...]], ...]]:
     from PIL import Image
 
     from vilain_tamp.world.camera import render
@@ -108,4 +117,4 @@ def render_with_boxes(scene: Any) -> tuple[bytes, list[tuple[str, list[float]]]]
     frame = render(model, initial_state(model, scene))
     buffer = io.BytesIO()
     Image.fromarray(frame.rgb).save(buffer, format="PNG")
-    return buffer.getvalue(), [(str(name), list(box)) for name, box in frame.boxes]
+    return buffer.getvalue(), tuple((str(name), tuple(float(v) for v in box)) for name, box in frame.boxes)

@@ -11,7 +11,8 @@ Misreads are what a person must never meet, so sweeps count them apart from refu
 from __future__ import annotations
 
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.problem import Problem, parse_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 __all__ = ["READINGS", "RIGHT", "REFUSED", "WRONG", "instruction_read"]
 

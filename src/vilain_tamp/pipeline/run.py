@@ -38,7 +38,7 @@ from vilain_tamp.symbolic.compare import compare_problems
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.plans import PlanStep, validate_plan
-from vilain_tamp.symbolic.problem import parse_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, realise_plan, solve
 from vilain_tamp.world.scene.io import to_dict as scene_to_dict
 

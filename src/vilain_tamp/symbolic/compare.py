@@ -14,7 +14,7 @@ from typing import Any, Hashable, Iterable, Sequence, TypeVar
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import sorted_atoms
 from vilain_tamp.symbolic.plans import PlanStep, PlanValidation, validate_plan
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 T = TypeVar("T")
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain, load_domain
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.symbolic.validate import validate_problem
 
 

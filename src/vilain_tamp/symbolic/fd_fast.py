@@ -24,7 +24,7 @@ from types import ModuleType
 from typing import Any
 
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 # A bound on the candidate action instances (the product of each parameter's domain, summed over
 # the actions). Well above any kitchen problem (the 8-food family has a few thousand) and small

@@ -38,7 +38,8 @@ from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.planner_result import PlannerResult
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text, validate_plan
-from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.symbolic.search_choice import (
     AUTO_SEARCH,
     OPTIMAL_SEARCH,

@@ -18,7 +18,7 @@ from vilain_tamp.symbolic.domain import ActionSchema, Domain
 from vilain_tamp.symbolic.guard import check_text
 from vilain_tamp.symbolic.issues import Issue, shorten
 from vilain_tamp.symbolic.logic import Atom, Literal
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ so the same problem always gets the same search and the same plan.
 
 from __future__ import annotations
 
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 __all__ = ["AUTO_SEARCH", "OPTIMAL_SEARCH", "OPTIMAL_UP_TO_GOALS", "SATISFICING_SEARCH", "resolve_search"]
 

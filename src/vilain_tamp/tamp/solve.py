@@ -28,7 +28,8 @@ from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as plan_symbolically
 from vilain_tamp.symbolic.planner_result import PlannerResult
 from vilain_tamp.symbolic.plans import PlanStep
-from vilain_tamp.symbolic.problem import Problem, parse_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.tamp.end_state import goal_violations
 from vilain_tamp.tamp.task_feedback import task_planner_feedback, undeclared_skill_feedback, unknown_objects_feedback
 from vilain_tamp.world.model.kitchen import build_model

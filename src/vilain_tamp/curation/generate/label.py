@@ -23,7 +23,8 @@ from vilain_tamp.contract.feedback import FeedbackSource
 from vilain_tamp.curation.build import ground_truth, verify
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.plans import PlanStep, validate_plan
-from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.tamp.solve import TampBudget, TampResult, solve
 from vilain_tamp.world.scene.types import Scene
 

@@ -20,7 +20,7 @@ from vilain_tamp.benchmark.spec import ProblemSpec
 from vilain_tamp.curation.build import scene_for
 from vilain_tamp.curation.generate.label import Label, label_spec
 from vilain_tamp.symbolic.domain import load_domain
-from vilain_tamp.symbolic.problem import write_problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.tamp.solve import TampBudget
 from vilain_tamp.workers import fresh_process_pool, stop_pool
 

@@ -21,7 +21,9 @@ from vilain_tamp.curation.importer.pddl import Translation, TranslationFailed, t
 from vilain_tamp.curation.importer.report import Change, ImportIssue, RecordedFailure
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
-from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 
 FOLDER = "recorded_failures"
 

@@ -64,7 +64,9 @@ from vilain_tamp.curation.importer.scene import (
 from vilain_tamp.curation.importer.sizes import UNKNOWN_HEIGHT, CameraFit, SizeEstimate, estimate_food, fit_camera
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic.domain import Domain, load_domain
-from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.world.scene.io import dumps
 from vilain_tamp.world.scene.types import Scene
 

@@ -22,7 +22,9 @@ from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules.reviser import revise_problem
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
-from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.tamp.facts import scene_facts, scene_image_places, scene_objects, scene_workspaces
 
 __all__ = ["RulesInterpreter"]

@@ -49,7 +49,9 @@ from vilain_tamp.interpreter.rules.revision.state import correct_state
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom
-from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 from vilain_tamp.symbolic.sexpr import Node, SList, Symbol, read
 
 __all__ = ["Edit", "revise_problem", "REACH_REASONS"]

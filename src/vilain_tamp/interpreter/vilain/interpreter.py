@@ -37,7 +37,8 @@ from vilain_tamp.models.base import ChatModel
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.names import is_name
-from vilain_tamp.symbolic.problem import Problem, write_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 
 
 class ViLaInInterpreter(Interpreter):

@@ -32,7 +32,8 @@ from vilain_tamp.interpreter.vilain.estimators.prompting import (
 from vilain_tamp.models.base import ChatMessage
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
-from vilain_tamp.symbolic.problem import parse_problem, write_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 
 PURPOSE = "reviser"
 EXPECTED = "Answer again with only the complete revised problem, (define (problem ...) ...), and nothing else."

@@ -12,7 +12,9 @@ from typing import Iterable, Sequence
 
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
-from vilain_tamp.symbolic.problem import Problem, parse_problem, write_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
+from vilain_tamp.symbolic.problem.writer import write_problem
 
 __all__ = [
     "CAN_NOT_REACH",

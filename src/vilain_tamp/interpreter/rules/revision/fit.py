@@ -31,7 +31,7 @@ from vilain_tamp.interpreter.rules.revision.reach import add_first_reach_fact
 from vilain_tamp.interpreter.rules.revision.wording import family_of, location_words
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom, Literal
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 __all__ = ["Fit", "read_fit", "revise_for_fit"]
 

@@ -40,7 +40,7 @@ from vilain_tamp.interpreter.rules.revision.draft import (
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 __all__ = ["REACH_REASONS", "Collision", "add_first_reach_fact", "add_reach_fact", "reach_pairs", "read_collision",
            "robot_of"]

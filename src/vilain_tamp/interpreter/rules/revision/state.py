@@ -25,7 +25,7 @@ from vilain_tamp.interpreter.rules.revision.reach import (
 )
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 __all__ = ["Mismatch", "correct_state", "read_mismatch"]
 

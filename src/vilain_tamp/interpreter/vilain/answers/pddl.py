@@ -20,7 +20,7 @@ from vilain_tamp.interpreter.vilain.answers.text import (
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.issues import INTERNAL_ERROR, shorten
 from vilain_tamp.symbolic.logic import Atom, Literal
-from vilain_tamp.symbolic.problem import Problem
+from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.symbolic.sexpr import SList, Symbol, read, source_of
 from vilain_tamp.symbolic.validate import validate_problem
 
@@ -160,8 +160,9 @@ def last_block(text: str, head: str) -> str:
     opening = re.compile(r"\(\s*" + re.escape(head) + r"(?![A-Za-z0-9_\-])", re.IGNORECASE)
     complete: list[str] = []
     unclosed = 0
+    closes = _closings(body)
     for match in opening.finditer(body):
-        end = _closing(body, match.start())
+        end = closes.get(match.start())
         if end is None:
             unclosed += 1
         else:
@@ -172,22 +173,23 @@ def last_block(text: str, head: str) -> str:
     return complete[-1]
 
 
-def _closing(text: str, start: int) -> int | None:
-    """The index of the parenthesis that closes the one at `start`, or None."""
-    depth = 0
-    i = start
+def _closings(text: str) -> dict[int, int]:
+    """Each parenthesis that opens, by index, with the index of the one that closes it, in one pass
+    (an answer at the length limit with thousands of unclosed blocks is still read in linear time).
+    Parentheses in a `;` comment, which runs to the end of its line, do not count."""
+    closes: dict[int, int] = {}
+    open_at: list[int] = []
+    i = 0
     while i < len(text):
         char = text[i]
         if char == ";":
             newline = text.find("\n", i)
             if newline < 0:
-                return None
+                break
             i = newline
         elif char == "(":
-            depth += 1
-        elif char == ")":
-            depth -= 1
-            if depth == 0:
-                return i
+            open_at.append(i)
+        elif char == ")" and open_at:
+            closes[open_at.pop()] = i
         i += 1
-    return None
+    return closes

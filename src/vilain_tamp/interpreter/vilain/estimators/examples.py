@@ -16,7 +16,8 @@ from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.vilain.answers.pddl import goal_text, init_text
 from vilain_tamp.interpreter.vilain.estimators.prompting import describe_objects, render
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.problem import Problem, parse_problem
+from vilain_tamp.symbolic.problem.parse import parse_problem
+from vilain_tamp.symbolic.problem.value import Problem
 
 
 @dataclass(frozen=True)
