@@ -79,3 +79,17 @@ def test_a_sweep_from_recorded_failures_counts_the_repairs(tmp_path: Path, capsy
     code, _, err = run_eval(capsys, "--benchmark", str(bench), "--tasks", "all", "--from-recorded-failures",
                             "--methods", "baseline", "--interpreter", "vilain", "--out", str(tmp_path / "no"))
     assert code == 2 and "the baseline writes plans, not problems" in err
+
+
+def test_settings_the_problems_cannot_serve_are_refused_before_anything_runs(tmp_path: Path, capsys) -> None:
+    """Not one error line an episode: the packaged problems have no photo, and a benchmark without
+    the task named cannot give in-context examples from it. Nothing is written."""
+    endpoint = ("--interpreter", "vilain", "--model", "fake-vlm", "--base-url", "http://127.0.0.1:9/v1")
+    code, _, err = run_eval(capsys, "--tasks", "pick_and_place", "--problems", "1", *endpoint, "--observation", "photo",
+                            "--out", str(tmp_path / "photo"))
+    assert code == 2 and "--observation photo: 1 problem(s) swept have no photo" in err
+    bench = with_recorded_failure(tmp_path / "bench", "pick_obstacle_dual", 1, ("(isNotFree plate)",))
+    code, _, err = run_eval(capsys, "--benchmark", str(bench), "--tasks", "pick_obstacle_dual", *endpoint, "--icl", "1",
+                            "--icl-source", "reachability", "--out", str(tmp_path / "icl"))
+    assert code == 2 and "--icl-source reachability: the benchmark swept has no reachability problems" in err
+    assert not (tmp_path / "photo").exists() and not (tmp_path / "icl").exists()

@@ -177,8 +177,11 @@ def evaluate(
     if not jobs:
         raise InputError("the sweep has no episodes" + (" (no problem swept has recorded failures)"
                                                          if from_recorded_failures else ""))
+    from vilain_tamp.evaluation.grid import refuse_unservable
     from vilain_tamp.evaluation.results_file import SweepLock
     from vilain_tamp.evaluation.runner import check_backend
+
+    refuse_unservable(jobs)
     from vilain_tamp.evaluation.sweep_pins import pin_sweep
 
     check_backend(backend, address)  # before anything is written

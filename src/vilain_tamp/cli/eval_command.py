@@ -249,7 +249,7 @@ def run_eval(args: argparse.Namespace) -> int:
 
 
 def _eval(args: argparse.Namespace, out: Path) -> int:
-    from vilain_tamp.evaluation.grid import expand
+    from vilain_tamp.evaluation.grid import expand, refuse_unservable
     from vilain_tamp.evaluation.results_file import SweepLock
     from vilain_tamp.evaluation.runner import default_workers
 
@@ -266,6 +266,7 @@ def _eval(args: argparse.Namespace, out: Path) -> int:
                          "failure_problems/: `vilain-tamp dataset import`, then --benchmark DIR)")
     if not jobs:
         raise InputError("the sweep has no episodes")
+    refuse_unservable(jobs)
     workers = args.workers if args.backend == "ray" else args.workers or default_workers()  # Ray: the cluster's
     with SweepLock(out):  # held through the rebuild; run_sweep takes it too (re-entrant)
         _pin_poses(args, out)

@@ -15,13 +15,15 @@ of them (the key's `start`), and leaves out the problems that have none.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Sequence
 
-from vilain_tamp.benchmark.dataset import BenchmarkProblem, list_problems
+from vilain_tamp.benchmark.dataset import BenchmarkProblem, list_problems, load_problem
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation.execution_sweep import ExecutionSweep
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.evaluation.model_study import model_of
+from vilain_tamp.pipeline.icl import ICL_SOURCES
 from vilain_tamp.pipeline.methods import MethodSettings
 
 
@@ -99,3 +101,21 @@ def expand(grid: SweepGrid) -> list[EpisodeJob]:
                                                    grid.benchmark, grid.execution, problem.label,
                                                    grid.motion_queries))
     return sorted(jobs, key=lambda job: job.key.sort_key())
+
+
+def refuse_unservable(jobs: Sequence[EpisodeJob]) -> None:
+    """`InputError` before anything runs when a setting cannot be served for the problems swept
+    (else every episode would end as an error line): a model asked to see the photo of problems
+    that have none, or in-context examples from a task the benchmark swept does not hold."""
+    without_photo = sorted({f"{job.key.task}/{job.key.problem:02d}" for job in jobs
+                            if job.settings.observation == "photo" and job.settings.needs_model()
+                            and load_problem(job.key.task, job.key.problem, job.benchmark).photo() is None})
+    if without_photo:
+        raise InputError(f"--observation photo: {len(without_photo)} problem(s) swept have no photo kept with them "
+                         f"({', '.join(without_photo[:3])}{', ...' if len(without_photo) > 3 else ''}); only imported "
+                         "problems of the authors' dataset do: use --observation render, or sweep those")
+    for source, benchmark in sorted({(job.settings.icl_source, job.benchmark or "") for job in jobs
+                                     if job.key.icl > 0 and job.settings.icl_source not in ICL_SOURCES}):
+        if not list_problems(source, benchmark or None):
+            raise InputError(f"--icl-source {source}: the benchmark swept has no {source} problems to take "
+                             "in-context examples from")
