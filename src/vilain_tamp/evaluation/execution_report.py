@@ -14,17 +14,13 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from vilain_tamp.evaluation.execution_summary import OVERALL, ExecutionRow
-from vilain_tamp.evaluation.labels import cp_label, method_label, task_label
+from vilain_tamp.evaluation.labels import cp_label, method_label, percent, task_label
 
 FIGURE = "execution_vs_disturbance.png"
 MODE_STYLES: dict[str, dict[str, Any]] = {"adaptive": dict(linestyle="-", marker="o"), "open-loop": dict(linestyle="--", marker="s")}
 KIND_LABELS = {"slice_shift": "slice displacement (m)", "pose_noise": "start pose noise SD (m)",
                "obs_noise": "depth noise SD (m)", "grasp_slip": "grasp slip probability",
                "move": "object moved between actions (m)"}
-
-
-def _pct(value: float) -> str:
-    return f"{100 * value:.1f}"
 
 
 def _setting(row: ExecutionRow, show: bool) -> str:
@@ -79,9 +75,9 @@ def _paragraph(rows: list[ExecutionRow]) -> str:
         other = next((o for o in overall if o.mode == "open-loop" and o.disturb == r.disturb
                       and (o.method, o.interpreter, o.max_cp, o.icl) == (r.method, r.interpreter, r.max_cp, r.icl)), None)
         where = ", ".join(p for p in (_setting(r, show), f"disturbance {r.disturb}") if p)
-        text = f"{where}: adaptive {_pct(r.success_rate)}% of {r.executed} executions"
+        text = f"{where}: adaptive {percent(r.success_rate)}% of {r.executed} executions"
         if other is not None:
-            text += (f", open-loop {_pct(other.success_rate)}%; open-loop failed {r.open_loop_failures} times and "
+            text += (f", open-loop {percent(other.success_rate)}%; open-loop failed {r.open_loop_failures} times and "
                      f"adaptive execution recovered {r.recovered} of them ({r.replans_mean:.2f} replans per adaptive "
                      "execution)")
         parts.append(text)
@@ -114,8 +110,8 @@ def execution_section(rows: list[ExecutionRow], figure: Path | None) -> list[str
         recovered = f"{r.recovered}/{r.open_loop_failures}" if r.open_loop_failures is not None else "–"
         failures = ", ".join(f"{k} ×{n}" for k, n in r.failure_reasons.items()) or "–"
         out.append(f"| {task_label(r.task)} | {method_label(r.method, r.interpreter, r.icl, False)}, "
-                   f"{cp_label(r.max_cp)} | {r.mode} | {r.disturb} | {r.executed}/{r.n} | {_pct(r.success_rate)} | "
-                   f"{_pct(r.success_rate_all)} | {recovered} | {r.replans_mean:.2f} | {r.replans_failed} | "
+                   f"{cp_label(r.max_cp)} | {r.mode} | {r.disturb} | {r.executed}/{r.n} | {percent(r.success_rate)} | "
+                   f"{percent(r.success_rate_all)} | {recovered} | {r.replans_mean:.2f} | {r.replans_failed} | "
                    f"{r.sim_time_mean_s:.1f} | {r.wall_time_mean_s:.1f} | {failures} |")
     return out + ["", "Recovered: of the executed episodes where open-loop execution failed under the same "
                   "disturbance, those adaptive execution completed.", ""]

@@ -24,6 +24,11 @@ def task_label(task: str) -> str:
     return TASK_LABELS.get(task, task)
 
 
+def percent(value: float) -> str:
+    """A fraction as the tables write it: 0.905 -> "90.5"."""
+    return f"{100 * value:.1f}"
+
+
 RULES_LABEL = "rules, true state"
 
 

@@ -6,12 +6,8 @@ computed from the summary alone, like the rest of the report.
 
 from __future__ import annotations
 
-from vilain_tamp.evaluation.labels import cp_label, method_label, task_label
+from vilain_tamp.evaluation.labels import cp_label, method_label, percent, task_label
 from vilain_tamp.evaluation.summary import OVERALL, Summary, SummaryRow
-
-
-def _pct(value: float) -> str:
-    return f"{100 * value:.1f}"
 
 
 def _setting_label(row: SummaryRow, show_icl: bool) -> str:
@@ -42,7 +38,7 @@ def model_study_section(summary: Summary) -> list[str]:
             row_cells = []
             for column in columns:
                 row = cells.get((task, model, column))
-                row_cells.append(f"{_pct(row.success_rate)} ({row.n})" if row else "–")
+                row_cells.append(f"{percent(row.success_rate)} ({row.n})" if row else "–")
             if any(cell != "–" for cell in row_cells):
                 out.append(f"| {task_label(task)} | `{model}` | " + " | ".join(row_cells) + " |")
     return out + [""]

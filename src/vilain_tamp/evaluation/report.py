@@ -12,7 +12,7 @@ from typing import Any
 
 from vilain_tamp.evaluation.execution_report import execution_section
 from vilain_tamp.evaluation.label_report import label_section
-from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, task_label
+from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, percent, task_label
 from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.plots import combo_label, combo_of, combos, draw_all
 from vilain_tamp.evaluation.reading_report import reading_section
@@ -40,10 +40,6 @@ RULES_NOTE = (
 )
 
 
-def _pct(value: float) -> str:
-    return f"{100 * value:.1f}"
-
-
 def _label(summary: Summary, row: SummaryRow) -> str:
     """The row's method, interpreter, ICL and (in a study of several models) model."""
     return combo_label(summary, combo_of(row))
@@ -57,7 +53,7 @@ def _success_paragraph(summary: Summary) -> str:
     parts = []
     for combo in combos(summary):
         rates = sorted((r.max_cp, r.success_rate) for r in summary.overall_rows() if combo_of(r) == combo)
-        text = ", ".join(f"{_pct(rate)}% with {cp_label(cp)}" for cp, rate in rates)
+        text = ", ".join(f"{percent(rate)}% with {cp_label(cp)}" for cp, rate in rates)
         parts.append(f"{combo_label(summary, combo)}: {text}")
     return (
         "Read it like the paper's main-results figure (Fig. \"Comparison of ViLaIn-TAMP and the baseline\"): "
@@ -78,8 +74,8 @@ def _failure_paragraph(summary: Summary) -> str:
         if total == 0:
             parts.append(f"{name}: no failures")
         else:
-            parts.append(f"{name}: {_pct(total)}% of trials fail, most often {MODE_LABELS[worst]} "
-                         f"({_pct(row.failure_modes[worst])}%)")
+            parts.append(f"{name}: {percent(total)}% of trials fail, most often {MODE_LABELS[worst]} "
+                         f"({percent(row.failure_modes[worst])}%)")
     return (
         "As in the paper's failure-modes figure, each failed trial is counted once, under the mode of its last "
         "attempt, and the bars are rates over all trials (a bar's height is 100% minus the success rate). "
@@ -113,7 +109,7 @@ def _cp_paragraph(summary: Summary) -> str:
     for combo in combos(summary):
         rates = sorted((r.max_cp, r.success_rate) for r in summary.overall_rows() if combo_of(r) == combo)
         parts.append(f"{combo_label(summary, combo)}: "
-                     + " → ".join(f"{_pct(rate)}% (N={cp})" for cp, rate in rates))
+                     + " → ".join(f"{percent(rate)}% (N={cp})" for cp, rate in rates))
     return (
         "The paper's corrective-planning figure plots success against N_CP,max ∈ {0, 1, 3}: ViLaIn-TAMP-No-CP "
         "averages 45% and every extra round of feedback-driven revision helps. Each line here is a task, the "
@@ -134,7 +130,7 @@ def _metrics_table(summary: Summary, method: str, interpreter: str, max_cp: int,
         cells = [task_label(task)]
         for icl in icls:
             row = rows.get((task, icl))
-            cells += ([_pct(row.success_rate), f"{row.tp_mean:.2f}", f"{row.mp_mean:.2f}", f"{row.time_mean_s:.2f}",
+            cells += ([percent(row.success_rate), f"{row.tp_mean:.2f}", f"{row.mp_mean:.2f}", f"{row.time_mean_s:.2f}",
                        f"{row.time_sd_s:.2f}", str(row.n)] if row else ["–"] * 6)
         lines.append("| " + " | ".join(cells) + " |")
     return lines
@@ -182,8 +178,8 @@ def _quality_section(summary: Summary) -> list[str]:
         f1 = [f"{q[k]:.3f}" if isinstance(q.get(k), float) else "–" for k in ("objects_f1", "init_f1", "goal_f1")]
         setting = f"{_label(summary, r)}, {cp_label(r.max_cp)}"
         out.append(f"| {task_label(r.task)} | {setting} | {q.get('n')} | " + " | ".join(f1)
-                   + f" | {_pct(q.get('exact_rate', 0.0))}% | "
-                   f"{_pct(q.get('plan_solves_ground_truth_rate', 0.0))}% |")
+                   + f" | {percent(q.get('exact_rate', 0.0))}% | "
+                   f"{percent(q.get('plan_solves_ground_truth_rate', 0.0))}% |")
     return out + [""]
 
 

@@ -30,6 +30,7 @@ from vilain_tamp.world.model.geoms import lighter
 from vilain_tamp.world.model.items import slices_shape, slices_size
 from vilain_tamp.world.model.kitchen import KitchenModel, MovableObject, compose_spec
 from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.pose import read_only
 from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["ArmGains", "PhysicsModel", "build_physics_model", "ARM_GAINS", "FINGER_KP", "FINGER_FORCE", "FRICTION",
@@ -65,12 +66,6 @@ FINGER_KV = 15.0  # N s/m
 #: force limit per finger (N): a Robotiq 2F-85 grips with 20 to 235 N; we stay at the gentle end
 FINGER_FORCE = 30.0
 CUT_BIT = 2  # contype/conaffinity bit of a knife while it cuts (it then meets only the workspace)
-
-
-def _frozen(T: np.ndarray) -> np.ndarray:
-    T = np.array(T, dtype=float)
-    T.setflags(write=False)
-    return T
 
 
 @dataclass
@@ -149,7 +144,7 @@ def build_physics_model(scene: Scene) -> PhysicsModel:
     for item in scene.items:
         body_id = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, item.name)
         objects[item.name] = MovableObject(item.name, item.kind, item.shape, item.size, item.rgba, None, body_id,
-                                           int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), _frozen(parked[item.name]))
+                                           int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), read_only(parked[item.name]))
     for item in scene.items:
         if item.kind != "food":
             continue
@@ -157,7 +152,7 @@ def build_physics_model(scene: Scene) -> PhysicsModel:
         body_id = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, name)
         objects[name] = MovableObject(name, "slices", slices_shape(item), slices_size(item),
                                       lighter(item.rgba, 0.45), item.name, body_id,
-                                      int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), _frozen(parked[name]))
+                                      int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), read_only(parked[name]))
     kitchen = KitchenModel(scene, mj, objects)
     arm, fingers, finger_geoms = {}, {}, {}
     for robot in scene.robot_names:

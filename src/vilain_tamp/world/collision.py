@@ -35,6 +35,7 @@ from vilain_tamp.world.clearance import (
 from vilain_tamp.world.mjsync import ArmMotion, StateWriter
 from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.model.robots import default_allowed_link_pairs
+from vilain_tamp.world.pose import read_only
 from vilain_tamp.world.state import WorldState
 
 __all__ = ["AllowedCollisionMatrix", "CollisionChecker", "CollisionPair"]
@@ -156,11 +157,6 @@ def state_allowed_pairs(state: WorldState) -> list[tuple[str, str]]:
 ROW_IDS = np.arange(6)[:, None]
 
 
-def _frozen(values: np.ndarray) -> np.ndarray:
-    values.setflags(write=False)
-    return values
-
-
 class CollisionChecker:
     """Collision and distance queries for states of one KitchenModel (owns a private MjData).
 
@@ -245,9 +241,9 @@ class CollisionChecker:
         data = self._d
         # every answer is a lower bound less SLACK, the margins too (MuJoCo's tolerances also
         # decide whether a pair counts as closer than its margin); read-only, as they are shared
-        far = _frozen(np.maximum(inflated.margins - SLACK, 0.0) if walkable else np.zeros(6))
+        far = read_only(np.maximum(inflated.margins - SLACK, 0.0) if walkable else np.zeros(6))
         far_column = far[:, None] + SLACK
-        collision = _frozen(np.full(6, -1.0))
+        collision = read_only(np.full(6, -1.0))
 
         def clearance(q: np.ndarray) -> np.ndarray:
             q = _joint_values(q, robot)

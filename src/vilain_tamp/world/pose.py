@@ -30,6 +30,7 @@ __all__ = [
     "matrix_from_quat",
     "yaw_of",
     "look_at",
+    "read_only",
 ]
 
 #: A vector or joint configuration: a sequence of numbers or a numpy array (both are read by index).
@@ -179,3 +180,10 @@ def look_at(eye: Floats, target: Floats, up: Floats = (0.0, 0.0, 1.0)) -> np.nda
     true_up = np.cross(right, forward)
     R = np.column_stack([right, true_up, -forward])
     return from_rotation(R, eye_v)
+
+
+def read_only(T: Floats | np.ndarray) -> np.ndarray:
+    """A float copy that cannot be written to: poses shared by frozen records stay as they were made."""
+    out = np.array(T, dtype=float)
+    out.setflags(write=False)
+    return out

@@ -36,7 +36,7 @@ class _Keep:
 KEEP: Any = _Keep()  # "leave the support as it is" marker for `with_object_pose`
 
 
-def _frozen(array: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
+def _checked_array(array: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
     out = np.array(array, dtype=float)
     if out.shape != shape:
         raise ValueError(f"{what}: expected shape {shape}, got {out.shape}")
@@ -144,7 +144,7 @@ class WorldState:
         if robot not in self.joints:
             raise KeyError(f"no robot {robot!r}")
         joints = dict(self.joints)
-        joints[robot] = _frozen(q, (6,), f"joint values of {robot}")
+        joints[robot] = _checked_array(q, (6,), f"joint values of {robot}")
         return self._evolve(True, True, joints=MappingProxyType(joints))
 
     def with_gripper(self, robot: str, opening: float) -> "WorldState":
@@ -164,7 +164,7 @@ class WorldState:
         if name in self.attachments:
             raise ValueError(f"{name!r} is held by {self.attachments[name].robot}; detach it first")
         poses = dict(self.poses)
-        poses[name] = _frozen(pose, (4, 4), f"pose of {name}")
+        poses[name] = _checked_array(pose, (4, 4), f"pose of {name}")
         supports = self._supports_with(name, on)
         return self._evolve(False, on is KEEP, poses=MappingProxyType(poses), supports=supports)
 
@@ -179,7 +179,7 @@ class WorldState:
             raise ValueError(f"{name!r} is fixtured by {self.fixtured[name]}")
         relative = inverse(self.tcp_pose(robot)) @ self.poses[name]
         attachments = dict(self.attachments)
-        attachments[name] = Attachment(robot, _frozen(relative, (4, 4), f"grasp of {name}"))
+        attachments[name] = Attachment(robot, _checked_array(relative, (4, 4), f"grasp of {name}"))
         poses = dict(self.poses)
         del poses[name]
         supports = dict(self.supports)
@@ -196,7 +196,7 @@ class WorldState:
         attachments = dict(self.attachments)
         del attachments[name]
         poses = dict(self.poses)
-        poses[name] = _frozen(pose, (4, 4), f"pose of {name}")
+        poses[name] = _checked_array(pose, (4, 4), f"pose of {name}")
         supports = self._supports_with(name, on)
         return self._evolve(
             False, False, poses=MappingProxyType(poses), supports=supports, attachments=MappingProxyType(attachments)
@@ -209,7 +209,7 @@ class WorldState:
         if name in self.present:
             raise ValueError(f"{name!r} is already present")
         poses = dict(self.poses)
-        poses[name] = _frozen(pose, (4, 4), f"pose of {name}")
+        poses[name] = _checked_array(pose, (4, 4), f"pose of {name}")
         supports = self._supports_with(name, on)
         return self._evolve(
             False, False, poses=MappingProxyType(poses), supports=supports, present=self.present | {name}

@@ -39,7 +39,7 @@ from vilain_tamp.world.model.locations import HOLDER_FLOOR, HOLDER_SLOT, add_fix
 from vilain_tamp.world.model.names import slices_name, wall_name
 from vilain_tamp.world.model.robots import add_default_excludes, add_robot, default_allowed_link_pairs
 from vilain_tamp.world.model.scenery import CAMERA_EYE, CAMERA_FOVY, CAMERA_NAME, CAMERA_TARGET, add_camera, add_decor
-from vilain_tamp.world.pose import from_xyz_yaw
+from vilain_tamp.world.pose import from_xyz_yaw, read_only
 from vilain_tamp.world.scene.types import Scene
 
 __all__ = [
@@ -227,7 +227,7 @@ def build_model(scene: Scene) -> KitchenModel:
     for item in scene.items:
         body_id = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, item.name)
         objects[item.name] = MovableObject(
-            item.name, item.kind, item.shape, item.size, item.rgba, None, body_id, int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), _frozen(parked[item.name])
+            item.name, item.kind, item.shape, item.size, item.rgba, None, body_id, int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), read_only(parked[item.name])
         )
     for item in scene.items:
         if item.kind != "food":
@@ -236,15 +236,9 @@ def build_model(scene: Scene) -> KitchenModel:
         body_id = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_BODY, name)
         objects[name] = MovableObject(
             name, "slices", slices_shape(item), slices_size(item), lighter(item.rgba, 0.45), item.name, body_id,
-            int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), _frozen(parked[name]),
+            int(mj.jnt_qposadr[mj.body_jntadr[body_id]]), read_only(parked[name]),
         )
     return KitchenModel(scene, mj, objects)
-
-
-def _frozen(T: np.ndarray) -> np.ndarray:
-    T = np.array(T, dtype=float)
-    T.setflags(write=False)
-    return T
 
 
 def compose_spec(scene: Scene) -> tuple[mujoco.MjSpec, dict[str, np.ndarray]]:
