@@ -310,10 +310,7 @@ def _plan_edits(text: str, issues: Sequence[Issue], domain: Domain) -> tuple[lis
             if isinstance(head, Symbol) and domain.predicate_name(head.text) == reach:
                 dropped = _fact_to_drop(ancestors, node)
                 if dropped is not None:
-                    target, section = dropped
-                    snippet = " ".join(text[target.start : target.end].split())
-                    edits.append(_drop(text, target, f"removed {snippet} from {section} ({where}): {reach} takes "
-                                                         "three arguments (robot item location)"))
+                    edits.append(_drop_fact(text, dropped, where, f"{reach} takes three arguments (robot item location)"))
                     continue
             unfixed.append(f"not fixed ({where}): {issue.message}")
             continue
@@ -321,10 +318,7 @@ def _plan_edits(text: str, issues: Sequence[Issue], domain: Domain) -> tuple[lis
             fact = ancestors[-1] if ancestors else None
             dropped = _fact_to_drop(ancestors[:-1], fact) if fact is not None else None
             if dropped is not None:
-                target, section = dropped
-                snippet = " ".join(text[target.start : target.end].split())
-                edits.append(_drop(text, target, f"removed {snippet} from {section} ({where}): '{node.text}' is not "
-                                                     "an object of the problem"))
+                edits.append(_drop_fact(text, dropped, where, f"'{node.text}' is not an object of the problem"))
                 continue
             unfixed.append(f"not fixed ({where}): {issue.message}")
             continue
@@ -336,6 +330,13 @@ def _plan_edits(text: str, issues: Sequence[Issue], domain: Domain) -> tuple[lis
             continue
         unfixed.append(f"not fixed ({where}): {issue.kind}: {issue.message}")
     return _without_overlaps(edits), unfixed
+
+
+def _drop_fact(text: str, dropped: tuple[SList, str], where: str, why: str) -> _Edit:
+    """Delete a fact found by `_fact_to_drop`, noting what it was, from which section and why."""
+    target, section = dropped
+    snippet = " ".join(text[target.start : target.end].split())
+    return _drop(text, target, f"removed {snippet} from {section} ({where}): {why}")
 
 
 def _drop(text: str, node: SList, note: str) -> _Edit:

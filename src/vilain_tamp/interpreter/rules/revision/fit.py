@@ -27,7 +27,7 @@ from typing import Sequence
 from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.interpreter.rules.revision.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
-from vilain_tamp.interpreter.rules.revision.reach import add_first_reach_fact
+from vilain_tamp.interpreter.rules.revision.reach import add_reach_facts
 from vilain_tamp.interpreter.rules.revision.wording import family_of, location_words
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom, Literal
@@ -168,12 +168,8 @@ def _keep(draft: Draft, why: str) -> None:
 def _forbid(draft: Draft, problem: Problem, chain: Sequence[str], domain: Domain, fit: Fit) -> None:
     """The goal does not ask for the object there: no arm may put it there."""
     because = f"{fit.sizes()}, and the goal does not ask for it there, so no arm may put it there"
-    current, added = problem, []
-    for robot in problem.objects_of_type(domain, "robot"):
-        fact = add_first_reach_fact(draft, current, chain, domain, robot, [(fit.obj, fit.location)], because)
-        if fact is not None:
-            current = current.with_init_added([fact])
-            added.append(fact)
+    added = add_reach_facts(draft, problem, chain, domain,
+                            [(robot, [(fit.obj, fit.location)], because) for robot in problem.objects_of_type(domain, "robot")])
     if not added:
         draft.notes.append(
             f"{fit.sizes()}; every ({CAN_NOT_REACH} <arm> {fit.obj} {fit.location}) fact is already in the problem "

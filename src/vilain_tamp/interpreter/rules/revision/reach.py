@@ -152,6 +152,19 @@ def robot_of(feedback: Feedback, problem: Problem, domain: Domain) -> str | None
     return None
 
 
+def add_reach_facts(draft: Draft, problem: Problem, chain: Sequence[str], domain: Domain,
+                    requests: Iterable[tuple[str, Sequence[tuple[str, str]], str]]) -> list[Atom]:
+    """`add_first_reach_fact` for each (robot, pairs, because) in turn, each seeing the facts the
+    earlier ones added; the facts added (empty: the caller notes that nothing was)."""
+    current, added = problem, []
+    for robot, pairs, because in requests:
+        fact = add_first_reach_fact(draft, current, chain, domain, robot, pairs, because)
+        if fact is not None:
+            current = current.with_init_added([fact])
+            added.append(fact)
+    return added
+
+
 def add_first_reach_fact(draft: Draft, problem: Problem, chain: Sequence[str], domain: Domain, robot: str,
                          pairs: Iterable[tuple[str, str]], because: str) -> Atom | None:
     """Add the first `CanNotReach robot obj loc` of `pairs` that the problem lacks and no revision withdrew.
@@ -304,14 +317,10 @@ def _swap_roles(draft: Draft, feedback: Feedback, problem: Problem, chain: Seque
                else "the hold is the motion planner's choice, which no fact changes") + "; nothing is added"
         )
         return
-    current, added = problem, []
-    for tool, place in tools:
-        because = (f"{hit}, so the arms swap roles: {cutter} is taken not to take the {tool} from the {place}, so "
-                   f"{holder} slices the {food} and {cutter} holds it down on the {workspace}")
-        fact = add_first_reach_fact(draft, current, chain, domain, cutter, [(tool, place)], because)
-        if fact is not None:
-            current = current.with_init_added([fact])
-            added.append(fact)
+    added = add_reach_facts(draft, problem, chain, domain, [
+        (cutter, [(tool, place)], f"{hit}, so the arms swap roles: {cutter} is taken not to take the {tool} from the "
+                                  f"{place}, so {holder} slices the {food} and {cutter} holds it down on the {workspace}")
+        for tool, place in tools])
     if not added:
         draft.notes.append(
             f"every CanNotReach fact that would keep {cutter} from the tools after the failure of {action} by {robot} is "
