@@ -32,7 +32,7 @@ def main() -> None:
         without = run_with(MethodSettings(), spec, max_cp=0, seed=0)
         results[(problem.task, 3)].append(with_cp.success)
         results[(problem.task, 0)].append(without.success)
-        times += [with_cp.time["total_s"], without.time["total_s"]]
+        times += [with_cp.time.total_s or 0.0, without.time.total_s or 0.0]
         if with_cp.success and not without.success:
             needs_correction.append(f"{problem.id} ({len(with_cp.attempts) - 1} correction(s))")
     print(f"{'task':22s} {'SR cp=3':>8s} {'SR cp=0':>8s}")

@@ -116,3 +116,19 @@ def test_a_skill_declaration_counts_every_index_with_the_robot_at_zero():
     with pytest.raises(ValueError, match="implicated index 0"):
         SkillDeclaration("pick", ("robot", "object", "location"), "pick the {1}", implicated=((0, 1),))
     assert SkillDeclaration("fixture", ("robot", "food", "ws"), "fixture the {1}", role="hold").role is Role.HOLD
+
+
+def test_times_write_the_keys_episode_json_always_had_and_refuse_what_is_not_seconds():
+    from vilain_tamp.contract.stats import Times
+
+    attempt = Times(model_s=1.5, task_planning_s=0.25, motion_planning_s=2.0)
+    assert attempt.to_dict() == {"model_s": 1.5, "task_planning_s": 0.25, "motion_planning_s": 2.0}
+    episode = Times.summed([attempt, Times(model_s=0.5)], total_s=4.1234567)
+    assert list(episode.to_dict()) == ["total_s", "model_s", "task_planning_s", "motion_planning_s"]
+    assert episode == Times(2.0, 0.25, 2.0, 4.123457)
+    assert Times.from_dict(json.loads(json.dumps(episode.to_dict()))) == episode
+    assert Times.from_dict({"model_s": 1, "later_field_s": 3}) == Times(model_s=1.0)  # unknown keys: another version's
+    with pytest.raises(ValueError, match=r"'attempt.time.model_s' must be a number of seconds, got 'fast'"):
+        Times.from_dict({"model_s": "fast"}, "attempt.time")
+    with pytest.raises(ValueError, match="'time' must be an object of seconds, got list"):
+        Times.from_dict([1.0])

@@ -10,15 +10,16 @@ from pathlib import Path
 import pytest
 
 from vilain_tamp.contract.environment_probe import current_environment
+from vilain_tamp.contract.stats import Times
 from vilain_tamp.pipeline.episode import EpisodeRecord
 
-NO_TIME = {"total_s": 0.0, "model_s": 0.0, "task_planning_s": 0.0, "motion_planning_s": 0.0}
+NO_TIME = Times(total_s=0.0)
 
 
 def _record() -> EpisodeRecord:
     return EpisodeRecord(instruction="Put the apple on the plate.", interpreter="rules", method="vilain-tamp", max_cp=0,
                          seed=0, success=False, plan_found=False, goal_reached_on_ground_truth=None, plan=[],
-                         attempts=[], tp_attempts=0, mp_attempts=0, time=dict(NO_TIME))
+                         attempts=[], tp_attempts=0, mp_attempts=0, time=NO_TIME)
 
 
 def _validator():

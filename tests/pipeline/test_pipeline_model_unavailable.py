@@ -52,7 +52,7 @@ def test_an_unreachable_endpoint_ends_the_episode_as_model_unavailable(spec, tmp
     assert record.stop.kind == MODEL_UNAVAILABLE and record.stop.error_kind == "endpoint"
     assert record.stop.purpose == "object_estimator" and base_url in record.stop.message
     assert record.error == record.stop.message
-    assert record.time["total_s"] > 0 and record.time["model_s"] > 0  # the time spent is kept
+    assert (record.time.total_s or 0.0) > 0 and record.time.model_s > 0  # the time spent is kept
     (only,) = record.attempts
     assert only.feedback.source == "model" and only.feedback.kind == MODEL_UNAVAILABLE
     assert only.model_calls and only.model_calls[-1]["error_kind"] == "endpoint"
@@ -83,7 +83,7 @@ def test_an_outage_during_corrective_planning_keeps_the_attempts_before_it(spec)
     first, last = record.attempts
     assert first.feedback.source == "motion" and first.stats.mp_attempts >= 1
     assert last.index == 1 and last.feedback.source == "model" and last.model_calls[-1]["error_kind"] == "endpoint"
-    assert record.tp_attempts >= 1 and record.time["motion_planning_s"] > 0
+    assert record.tp_attempts >= 1 and record.time.motion_planning_s > 0
     assert record.model_usage["failed_calls"] == 1
     _assert_valid(record)
 

@@ -188,10 +188,10 @@ def summary(record: EpisodeRecord) -> dict[str, Any]:
         "plan": record.plan,
         "tp_attempts": record.tp_attempts,
         "mp_attempts": record.mp_attempts,
-        "time": record.time,
+        "time": record.time.to_dict(),
         "attempts": [
             {"index": a.index, "success": a.success, "plan": a.plan, "notes": a.notes,
-             "feedback": a.feedback.to_dict() if a.feedback else None, "problem": a.problem_text, "time": a.time}
+             "feedback": a.feedback.to_dict() if a.feedback else None, "problem": a.problem_text, "time": a.time.to_dict()}
             for a in record.attempts
         ],
         "goal_reached_on_ground_truth": record.goal_reached_on_ground_truth,
@@ -323,8 +323,8 @@ def _print_verdict(record: EpisodeRecord) -> None:
         print(f"goal reached on the ground truth: {'yes' if record.goal_reached_on_ground_truth else 'no'}")
     t = record.time
     print(f"success: {'yes' if record.success else 'no'}; attempts: {len(record.attempts)} "
-          f"(#TP {record.tp_attempts}, #MP {record.mp_attempts}); time {t['total_s']:.2f} s "
-          f"(task planning {t['task_planning_s']:.2f} s, motion planning {t['motion_planning_s']:.2f} s); "
+          f"(#TP {record.tp_attempts}, #MP {record.mp_attempts}); time {t.total_s or 0.0:.2f} s "
+          f"(task planning {t.task_planning_s:.2f} s, motion planning {t.motion_planning_s:.2f} s); "
           f"protocol {record.protocol}")
 
 

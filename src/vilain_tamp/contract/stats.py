@@ -13,9 +13,9 @@ there, None is written as null (no limit ended the planner, the search did not s
 from __future__ import annotations
 
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, Sequence
 
-__all__ = ["ActionStats", "Stats"]
+__all__ = ["ActionStats", "Stats", "Times"]
 
 
 @dataclass(frozen=True)
@@ -112,3 +112,47 @@ class Stats:
 
 _NAMES = tuple(f.name for f in fields(Stats) if f.name != "other")
 _GROUP_OF = {member: head for head, members in _GROUPS.items() for member in members}
+
+
+@dataclass(frozen=True)
+class Times:
+    """Where the wall time of an attempt (model, task planning, motion planning) or of a whole
+    episode (the same summed, and `total_s`, its wall time) went, in seconds."""
+
+    model_s: float = 0.0
+    task_planning_s: float = 0.0
+    motion_planning_s: float = 0.0
+    total_s: float | None = None  # an episode's wall time; None for an attempt
+
+    def to_dict(self) -> dict[str, float]:
+        """The JSON form (`time` of an episode record and of its attempts): the total first."""
+        head = {} if self.total_s is None else {"total_s": self.total_s}
+        return {**head, "model_s": self.model_s, "task_planning_s": self.task_planning_s,
+                "motion_planning_s": self.motion_planning_s}
+
+    @staticmethod
+    def from_dict(data: Any, where: str = "time") -> "Times":
+        """The record `to_dict` wrote (a missing time is 0; unknown keys are ignored); anything but
+        an object of numbers is a ValueError naming `where` and the key."""
+        if not isinstance(data, dict):
+            raise ValueError(f"'{where}' must be an object of seconds, got {type(data).__name__}")
+        values: dict[str, float] = {}
+        for name in _TIME_NAMES:
+            value = data.get(name)
+            if value is None:
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(f"'{where}.{name}' must be a number of seconds, got {value!r}")
+            values[name] = float(value)
+        return Times(**values)
+
+    @staticmethod
+    def summed(parts: Sequence["Times"], total_s: float) -> "Times":
+        """An episode's times: its attempts' summed (to the microsecond), and its wall time."""
+        def add(name: str) -> float:
+            return round(sum((getattr(part, name) for part in parts), 0.0), 6)
+
+        return Times(add("model_s"), add("task_planning_s"), add("motion_planning_s"), round(total_s, 6))
+
+
+_TIME_NAMES = ("total_s", "model_s", "task_planning_s", "motion_planning_s")

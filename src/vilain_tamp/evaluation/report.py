@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
 
 from vilain_tamp.evaluation.execution_report import execution_section
 from vilain_tamp.evaluation.label_report import label_section
@@ -16,6 +15,7 @@ from vilain_tamp.evaluation.labels import MODE_LABELS, cp_label, method_label, p
 from vilain_tamp.evaluation.model_report import model_study_section, usage_section
 from vilain_tamp.evaluation.plots import combo_label, combo_of, combos, draw_all
 from vilain_tamp.evaluation.reading_report import reading_section
+from vilain_tamp.evaluation.repairs import RepairRow
 from vilain_tamp.evaluation.summary import OVERALL, Summary, SummaryRow
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
 
@@ -284,7 +284,7 @@ def write_report(summary: Summary, directory: Path, benchmark: str | Path | None
 __all__ = ["REPORT_NAME", "render_report", "write_report"]
 
 
-def repairs_section(rows: list[dict[str, Any]]) -> list[str]:
+def repairs_section(rows: list[RepairRow]) -> list[str]:
     """A table of starts and repairs per task and setting (nothing without recorded-failure starts)."""
     if not rows:
         return []
@@ -294,8 +294,7 @@ def repairs_section(rows: list[dict[str, Any]]) -> list[str]:
            "it is repaired when a verified plan reaching the ground-truth goal is found within N_CP,max revisions.",
            "", "| Task | Setting | problems | starts | repaired |", "|---|---|---|---|---|"]
     for row in rows:
-        task = "all tasks" if row["task"] == "overall" else task_label(row["task"])
-        setting = f"{method_label(row['method'], row['interpreter'], row['icl'], row['icl'] > 0, row.get('model', ''))}, " \
-                  f"{cp_label(row['max_cp'])}"
-        out.append(f"| {task} | {setting} | {row['problems']} | {row['starts']} | {row['repaired']} of {row['starts']} |")
+        task = "all tasks" if row.task == OVERALL else task_label(row.task)
+        setting = f"{method_label(row.method, row.interpreter, row.icl, row.icl > 0, row.model)}, {cp_label(row.max_cp)}"
+        out.append(f"| {task} | {setting} | {row.problems} | {row.starts} | {row.repaired} of {row.starts} |")
     return out + [""]

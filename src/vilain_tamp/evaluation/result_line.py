@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from vilain_tamp.benchmark.dataset import LABELS
+from vilain_tamp.contract.stats import Times
 from vilain_tamp.evaluation.keys import EpisodeKey
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES, failure_mode
 from vilain_tamp.pipeline.protocol import PROTOCOLS
@@ -20,7 +21,6 @@ from vilain_tamp.pipeline.reading import READINGS
 
 QUALITY_PARTS = ("objects", "init", "goal")
 QUALITY_SCORES = ("precision", "recall", "f1")
-TIME_FIELDS = ("total_s", "model_s", "task_planning_s", "motion_planning_s")
 
 
 def failure_mode_of(record: dict[str, Any]) -> str | None:
@@ -50,7 +50,7 @@ class ResultLine:
     mp_attempts: int
     attempts: int
     plan_length: int
-    time: dict[str, float]
+    time: Times
     failure_mode: str | None
     problem_quality: dict[str, Any] | None
     model_usage: dict[str, Any] | None
@@ -70,9 +70,10 @@ class ResultLine:
     def to_dict(self) -> dict[str, Any]:
         data = self.key.to_dict()
         for name in ("seed", "instruction", "paraphrase", "success", "plan_found", "goal_reached_on_ground_truth",
-                     "tp_attempts", "mp_attempts", "attempts", "plan_length", "time", "failure_mode",
+                     "tp_attempts", "mp_attempts", "attempts", "plan_length", "failure_mode",
                      "problem_quality", "model_usage", "error", "episode", "failure_kind"):
             data[name] = getattr(self, name)
+        data["time"] = self.time.to_dict()
         if self.execution is not None:
             data["execution"] = self.execution
         if self.label is not None:
@@ -100,7 +101,7 @@ class ResultLine:
             mp_attempts=int(record["mp_attempts"]),
             attempts=len(record.get("attempts") or []),
             plan_length=len(record.get("plan") or []),
-            time={name: float(record["time"].get(name, 0.0)) for name in TIME_FIELDS},
+            time=Times.from_dict(record["time"]),
             failure_mode=failure_mode_of(record),
             problem_quality=compact_quality(record.get("problem_quality")),
             model_usage=record.get("model_usage"),
@@ -147,7 +148,7 @@ class ResultLine:
             goal_reached_on_ground_truth=data.get("goal_reached_on_ground_truth"),
             tp_attempts=data["tp_attempts"], mp_attempts=data["mp_attempts"],
             attempts=int(data.get("attempts") or 0), plan_length=int(data.get("plan_length") or 0),
-            time={k: float(v) for k, v in time.items() if _is_number(v)}, failure_mode=mode,
+            time=Times.from_dict(time), failure_mode=mode,
             problem_quality=data.get("problem_quality"), model_usage=data.get("model_usage"),
             error=data.get("error"), episode=str(data.get("episode", "")),
             failure_kind=data["failure_kind"] if isinstance(data.get("failure_kind"), str) else None,

@@ -40,7 +40,7 @@ from vilain_tamp.evaluation.execution_summary import ExecutionRow, execution_row
 from vilain_tamp.evaluation.keys import task_rank
 from vilain_tamp.evaluation.label_summary import LabelRow, label_rows, model_unavailable
 from vilain_tamp.evaluation.prices import Prices, cost_of
-from vilain_tamp.evaluation.repairs import repair_rows
+from vilain_tamp.evaluation.repairs import RepairRow, repair_rows
 from vilain_tamp.evaluation.result_line import QUALITY_PARTS, QUALITY_SCORES, ResultLine
 from vilain_tamp.pipeline.failure_modes import FAILURE_MODES
 from vilain_tamp.pipeline.protocol import DEFAULT_PROTOCOL
@@ -122,7 +122,7 @@ class Summary:
     #: several (joined by "+") only in a results file put together by hand
     protocol: str = DEFAULT_PROTOCOL
     #: a sweep started from recorded failures (`eval --from-recorded-failures`): repairs per setting
-    repairs: list[dict[str, Any]] = field(default_factory=list)
+    repairs: list[RepairRow] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         data = {"version": SUMMARY_VERSION, "protocol": self.protocol, "episodes": self.episodes,
@@ -138,7 +138,7 @@ class Summary:
         if self.prices is not None:
             data["prices"] = self.prices
         if self.repairs:
-            data["recorded_failure_repairs"] = self.repairs
+            data["recorded_failure_repairs"] = [row.to_dict() for row in self.repairs]
         return data
 
     def models(self) -> list[str]:
@@ -188,7 +188,7 @@ def _row(task: str, method: str, interpreter: str, max_cp: int, icl: int, model:
          prices: Prices | None = None) -> SummaryRow:
     lines = [line for line in every if not model_unavailable(line)]
     n = len(lines)
-    times = [line.time.get("total_s", 0.0) for line in lines]
+    times = [line.time.total_s or 0.0 for line in lines]
     return SummaryRow(
         task=task, method=method, interpreter=interpreter, max_cp=max_cp, icl=icl, n=n,
         success_rate=_rate(line.success for line in lines),

@@ -162,14 +162,14 @@ def _realised(record: EpisodeRecord, scene: Any, world: Any) -> tuple[Sequence[P
 def _times(record: EpisodeRecord) -> str:
     rows = []
     for a in record.attempts:
-        t, s = a.time or {}, a.stats
+        t, s = a.time, a.stats
         rows.append((f"{a.index + 1} ({attempt_label(a)})", "ok" if a.success else "failed",
-                     *(f"{float(t.get(k, 0.0)):.2f}" for k in ("model_s", "task_planning_s", "motion_planning_s")),
+                     *(f"{v:.2f}" for v in (t.model_s, t.task_planning_s, t.motion_planning_s)),
                      s.tp_attempts, s.mp_attempts, "" if s.stage_attempts is None else s.stage_attempts))
     t = record.time
     rows.append(("all", "success" if record.success else "no success",
-                 *(f"{float(t.get(k, 0.0)):.2f}" for k in ("model_s", "task_planning_s", "motion_planning_s")),
-                 record.tp_attempts, record.mp_attempts, f"total {float(t.get('total_s', 0.0)):.2f} s"))
+                 *(f"{v:.2f}" for v in (t.model_s, t.task_planning_s, t.motion_planning_s)),
+                 record.tp_attempts, record.mp_attempts, f"total {t.total_s or 0.0:.2f} s"))
     html = ('<h2 id="times">Times, attempts and model usage</h2>' + table(
         ["attempt", "result", "model (s)", "task planning (s)", "motion planning (s)", "#TP", "#MP", "stage attempts"], rows))
     usage = record.model_usage

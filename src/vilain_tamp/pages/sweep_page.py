@@ -84,7 +84,7 @@ def _setting(line: ResultLine, show_icl: bool, show_sample: bool) -> str:
 
 def _row(line: ResultLine, href: str, show_icl: bool, show_sample: bool) -> list[Cell]:
     key = line.key
-    total = float(line.time.get("total_s", 0.0))
+    total = line.time.total_s or 0.0
     return [
         Cell(task_label(key.task), f"{_task_rank(key.task)}"),
         Cell(str(key.problem), str(key.problem)),

@@ -25,7 +25,7 @@ from vilain_tamp.contract.environment import EnvironmentFingerprint
 from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.contract.stats import Stats
+from vilain_tamp.contract.stats import Stats, Times
 from vilain_tamp.contract.stop import Stop
 
 RECORD_VERSION = 1
@@ -48,7 +48,7 @@ class Attempt:
     notes: list[str] = field(default_factory=list)
     interpreter_error: str | None = None
     model_calls: list[dict[str, Any]] = field(default_factory=list)
-    time: dict[str, float] = field(default_factory=dict)
+    time: Times = field(default_factory=Times)
     stats: Stats = field(default_factory=Stats)
 
     def to_dict(self) -> dict[str, Any]:
@@ -61,7 +61,7 @@ class Attempt:
             "notes": list(self.notes),
             "interpreter_error": self.interpreter_error,
             "model_calls": copy.deepcopy(self.model_calls),
-            "time": dict(self.time),
+            "time": self.time.to_dict(),
             "stats": self.stats.to_dict(times=False),
         }
 
@@ -71,8 +71,9 @@ class Attempt:
         fields_ = dict(data)
         feedback = data.get("feedback")
         fields_["feedback"] = Feedback.from_dict(feedback) if feedback is not None else None
-        times = {k: v for k, v in (data.get("time") or {}).items() if k in ("task_planning_s", "motion_planning_s")}
-        fields_["stats"] = Stats.from_dict({**(data.get("stats") or {}), **times})
+        fields_["time"] = times = Times.from_dict(data.get("time") or {}, "attempt.time")
+        fields_["stats"] = Stats.from_dict({**(data.get("stats") or {}), "task_planning_s": times.task_planning_s,
+                                            "motion_planning_s": times.motion_planning_s})
         return Attempt(**fields_)
 
     @classmethod
@@ -82,7 +83,7 @@ class Attempt:
         `error`) and what the proposer spent on the way."""
         return cls(index=index, problem_text="", plan=[], success=False, feedback=feedback, interpreter_error=error,
                    model_calls=list(model_calls),
-                   time={"model_s": round(model_s, 6), "task_planning_s": 0.0, "motion_planning_s": 0.0},
+                   time=Times(model_s=round(model_s, 6)),
                    stats=Stats())
 
 
@@ -102,7 +103,7 @@ class EpisodeRecord:
     attempts: list[Attempt]
     tp_attempts: int
     mp_attempts: int
-    time: dict[str, float]
+    time: Times
     task: str | None = None
     problem_id: int | None = None
     robots: list[str] | None = None
@@ -154,9 +155,6 @@ class EpisodeRecord:
         #TP, #MP and the times are summed from the attempts; `total_s` is the episode's wall time."""
         plan_found = plan is not None
 
-        def total(key: str) -> float:
-            return round(sum((a.time[key] for a in attempts), 0.0), 6)
-
         return cls(
             instruction=spec.instruction,
             interpreter=interpreter,
@@ -170,8 +168,7 @@ class EpisodeRecord:
             attempts=attempts,
             tp_attempts=sum(a.stats.tp_attempts for a in attempts),
             mp_attempts=sum(a.stats.mp_attempts for a in attempts),
-            time={"total_s": round(total_s, 6), "model_s": total("model_s"), "task_planning_s": total("task_planning_s"),
-                  "motion_planning_s": total("motion_planning_s")},
+            time=Times.summed([a.time for a in attempts], total_s),
             task=spec.task,
             problem_id=spec.problem_id,
             robots=list(spec.robots) if spec.robots else None,
@@ -190,6 +187,7 @@ class EpisodeRecord:
     def to_dict(self) -> dict[str, Any]:
         records = {"attempts": lambda: [attempt.to_dict() for attempt in self.attempts],
                    "stop": lambda: self.stop.to_dict() if self.stop is not None else None,
+                   "time": self.time.to_dict,
                    "environment": lambda: self.environment.to_dict() if self.environment is not None else None}
         return {f.name: records[f.name]() if f.name in records else copy.deepcopy(getattr(self, f.name))
                 for f in fields(self) if f.metadata.get("json", True)}
@@ -199,6 +197,7 @@ class EpisodeRecord:
         """A record from its JSON form; a malformed `environment` is a ValueError naming the field."""
         fields_ = dict(data)
         fields_["attempts"] = [Attempt.from_dict(a) for a in data.get("attempts", [])]
+        fields_["time"] = Times.from_dict(data.get("time") or {}, "time")
         fields_["stop"] = Stop.from_dict(data["stop"]) if data.get("stop") is not None else None
         environment = data.get("environment")  # absent in records written before it existed: unknown
         fields_["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None

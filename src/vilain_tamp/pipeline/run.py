@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 from typing import Any, Callable
 
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-from vilain_tamp.contract.stats import Stats
+from vilain_tamp.contract.stats import Stats, Times
 from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Observation, Proposal, Proposer
@@ -192,18 +192,16 @@ def _attempt(done: Round[TampResult]) -> Attempt:
         notes=list(proposal.notes),
         interpreter_error=proposal.error,
         model_calls=[dict(call) for call in proposal.model_calls],
-        time={
-            "model_s": round(proposal.model_time_s, 6),
-            "task_planning_s": float(result.stats.task_planning_s) if problem else 0.0,
-            "motion_planning_s": float(result.stats.motion_planning_s),
-        },
+        time=Times(model_s=round(proposal.model_time_s, 6),
+                   task_planning_s=float(result.stats.task_planning_s) if problem else 0.0,
+                   motion_planning_s=float(result.stats.motion_planning_s)),
         stats=result.stats if problem else replace(result.stats, task_planning_s=0.0),
     )
     if done.reused is not None:  # seen before: its answer is known, it was not planned again
         attempt.notes.append(f"the same proposal as attempt {done.reused}: its result is reused, not planned again")
         attempt.stats = replace(attempt.stats, tp_attempts=0, mp_attempts=0, task_planning_s=0.0, motion_planning_s=0.0,
                                 reused_attempt=done.reused)
-        attempt.time = {**attempt.time, "task_planning_s": 0.0, "motion_planning_s": 0.0}
+        attempt.time = Times(model_s=attempt.time.model_s)
     return attempt
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from vilain_tamp.curation.importer.layout import FileRefused, read_text
 from vilain_tamp.curation.importer.pddl import Translation, TranslationFailed, translate_problem
-from vilain_tamp.curation.importer.report import Change, ImportIssue, RecordedFailure
+from vilain_tamp.curation.importer.report import Change, FailureAttachment, ImportIssue
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem.parse import parse_problem
@@ -67,7 +67,7 @@ def _difference(mine: Problem, truth: Problem) -> tuple[tuple[str, ...], tuple[s
 
 
 def attach_failure(root: Path, rel: str, index: int, truth: Translation, name: str,
-                   domain: Domain) -> RecordedFailure | list[ImportIssue]:
+                   domain: Domain) -> FailureAttachment | list[ImportIssue]:
     """The failure file `rel` translated and compared with its ground truth `truth`, or why it cannot be."""
     try:
         translation = translate_problem(read_text(root, rel), rel, domain)
@@ -81,16 +81,16 @@ def attach_failure(root: Path, rel: str, index: int, truth: Translation, name: s
     if not parsed.ok:
         return [ImportIssue(rel, i.kind, i.message, i.line, i.column, "translated") for i in parsed.issues]
     lacks, adds = _difference(problem, authored_problem(truth, name)[0])
-    return RecordedFailure(f"{FOLDER}/{index:02d}.pddl", rel, text, lacks, adds, tuple(translation.changes) + tuple(changes))
+    return FailureAttachment(f"{FOLDER}/{index:02d}.pddl", rel, text, lacks, adds, tuple(translation.changes) + tuple(changes))
 
 
 def attach_failures(root: Path, files: tuple[str, ...], truth: Translation, name: str, domain: Domain,
-                    warnings: list[ImportIssue]) -> list[RecordedFailure]:
+                    warnings: list[ImportIssue]) -> list[FailureAttachment]:
     """A problem's failure files, translated and compared with it; a warning for each that cannot be kept."""
-    out: list[RecordedFailure] = []
+    out: list[FailureAttachment] = []
     for rel in files:
         attached = attach_failure(root, rel, len(out) + 1, truth, name, domain)
-        if isinstance(attached, RecordedFailure):
+        if isinstance(attached, FailureAttachment):
             out.append(attached)
         else:
             warnings.extend(ImportIssue(i.file, i.kind, i.message + "; this recorded failure is not kept", i.line,

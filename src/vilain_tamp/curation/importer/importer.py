@@ -47,10 +47,10 @@ from vilain_tamp.curation.importer.photo import copy_photo, photo_name, usable_p
 from vilain_tamp.curation.importer.report import (
     REPORT_NAME,
     Change,
+    FailureAttachment,
     ImportedProblem,
     ImportIssue,
     ImportReport,
-    RecordedFailure,
     SkippedProblem,
 )
 from vilain_tamp.curation.importer.scene import (
@@ -95,7 +95,7 @@ class _Prepared:
     planner_status: str = ""
     plan_length: int | None = None
     photo: str | None = None  # the authors' photo to keep
-    failures: list[RecordedFailure] = field(default_factory=list)
+    failures: list[FailureAttachment] = field(default_factory=list)
     camera: CameraFit | None = None
     sizes: list[SizeEstimate] = field(default_factory=list)
 

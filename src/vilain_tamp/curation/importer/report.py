@@ -36,7 +36,7 @@ class Change:
 
 
 @dataclass(frozen=True)
-class RecordedFailure:
+class FailureAttachment:
     """A failure file attached to its problem: where it goes, its text, how it differs."""
 
     file: str  # relative to the imported problem's folder
@@ -88,7 +88,7 @@ class ImportedProblem:
     plan_length: int | None = None
     camera: CameraFit | None = None  # fitted to the authors' photo's reference boxes
     sizes: tuple[SizeEstimate, ...] = ()  # every food's size from its box
-    recorded_failures: tuple[RecordedFailure, ...] = ()  # the authors' failure_problems/ files, attached
+    recorded_failures: tuple[FailureAttachment, ...] = ()  # the authors' failure_problems/ files, attached
 
     def to_dict(self) -> dict[str, Any]:
         return {"id": self.id, "source": self.source, "problem_set": self.problem_set,
