@@ -78,3 +78,20 @@ def test_slices_let_go_beside_those_on_a_saucer_fall_onto_the_table_for_want_of_
                             from_xyz_yaw((cx, cy + 0.045, saucer.surface_z + 0.006), 0.0))
     assert verdict.cause is FailureKind.NO_ROOM
     assert verdict.comment.startswith("no room on the plate2 beside the carrot slices")
+
+
+def test_an_apple_let_go_exactly_over_a_tomatos_top_only_balances_there_and_is_refused():
+    """In simulation a sphere let go over the very top of an ellipsoid stays there; let go 3 mm
+    aside it rolls off. A pose that only balances is no place (the real release is never exact)."""
+    scene = load_problem("pick_and_place", 10).scene()
+    world = MotionWorld(build_model(scene))
+    plate = scene.location("plate")
+    tomato, apple = scene.item("tomato").size[2], scene.item("apple").size[2]
+    state = initial_state(world.model).with_object_pose(
+        "tomato", from_xyz_yaw((*plate.centre, plate.surface_z + tomato / 2), 0.0), on="plate")
+    over_the_top = from_xyz_yaw((*plate.centre, plate.surface_z + tomato + apple / 2 + 0.002), 0.0)
+    verdict = judge_release(world, state, "apple", "plate", over_the_top)
+    assert verdict.cause is FailureKind.NOT_AT_REST
+    assert verdict.comment.startswith("the apple does not come to rest on the tomato: it only balances there")
+    beside = from_xyz_yaw((plate.centre[0], plate.centre[1] + 0.075, plate.surface_z + apple / 2 + 0.002), 0.0)
+    assert judge_release(world, state, "apple", "plate", beside).stable  # beside it, on the plate, it rests

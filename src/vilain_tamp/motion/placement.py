@@ -22,10 +22,16 @@ from vilain_tamp.world.scene.types import Location
 from vilain_tamp.world.settle import Body, Rest, settle
 from vilain_tamp.world.state import WorldState
 
-__all__ = ["RIM_BAND", "Verdict", "body_of", "judge_release", "judge_resting"]
+__all__ = ["NUDGE", "RIM_BAND", "Verdict", "body_of", "judge_release", "judge_resting"]
 
 #: a container's wall touched within this of its top (m) carries the object on its rim
 RIM_BAND = 0.006
+#: a release that comes to rest on other objects only (not on the location) is let go again this
+#: far (m) aside, along x and along y: where it then ends elsewhere it only balanced there (an
+#: apple let go exactly over a tomato's top stays on it in simulation, and on no real plate)
+NUDGE = 0.003
+#: ... and it ends "elsewhere" when its resting place moves by more than this beyond the nudge (m)
+BALANCE_SHIFT = 0.005
 CONTAINERS = ("bowl", "tray")
 
 
@@ -56,7 +62,32 @@ def judge_release(world: MotionWorld, state: WorldState, obj: str, location: str
     others = [name for name in state.objects_on(location) if name != obj and state.is_present(name)]
     bodies = [body_of(world, obj, pose)] + [body_of(world, n, state.object_pose(n)) for n in others]
     loc = world.scene.location(location)
-    return _verdict(loc, [b.label() for b in bodies], settle(loc, bodies), many=bodies[0].slices)
+    labels = [b.label() for b in bodies]
+    rest = settle(loc, bodies)
+    verdict = _verdict(loc, labels, rest, many=bodies[0].slices)
+    if verdict.stable and not rest.touches[0] & {"support", "wall"}:
+        return _unless_balanced(loc, bodies, labels, rest, verdict)
+    return verdict
+
+
+def _unless_balanced(loc: Location, bodies: Sequence[Body], labels: Sequence[str], rest: Rest, verdict: Verdict) -> Verdict:
+    """`verdict`, unless the released body, resting on other objects only, ends elsewhere when let
+    go NUDGE aside: then it only balances there, and does not come to rest (NOT_AT_REST)."""
+    released, lies_on = bodies[0], [labels[j] for j in range(1, len(bodies)) if rest.names[j] in rest.touches[0]]
+    for dx, dy in ((NUDGE, 0.0), (0.0, NUDGE)):
+        moved = np.array(released.pose, dtype=float)
+        moved[:2, 3] += (dx, dy)
+        nudged = settle(loc, [replace(released, pose=moved), *bodies[1:]])
+        shift = float(np.linalg.norm(nudged.poses[0][:2, 3] - rest.poses[0][:2, 3]))
+        after = _verdict(loc, labels, nudged, many=released.slices)
+        if after.stable and shift <= NUDGE + BALANCE_SHIFT:
+            continue
+        outcome = after.comment if not after.stable else f"it ends {shift * 100:.0f} cm away"
+        thing = "they only balance" if released.slices else "it only balances"
+        return Verdict(FailureKind.NOT_AT_REST, f"the {labels[0]} {'do' if released.slices else 'does'} not come to rest "
+                       f"on the {', the '.join(lies_on) or 'objects there'}: {thing} there (let go {NUDGE * 1000:.0f} mm "
+                       f"aside, {outcome})", verdict.pose, verdict.seconds + nudged.seconds)
+    return verdict
 
 
 def judge_resting(world: MotionWorld, state: WorldState, location: str) -> Verdict | None:
