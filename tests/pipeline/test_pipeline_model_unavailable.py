@@ -84,7 +84,7 @@ def test_an_outage_during_corrective_planning_keeps_the_attempts_before_it(spec)
     assert first.feedback.source == "motion" and first.stats.mp_attempts >= 1
     assert last.index == 1 and last.feedback.source == "model" and last.model_calls[-1]["error_kind"] == "endpoint"
     assert record.tp_attempts >= 1 and record.time.motion_planning_s > 0
-    assert record.model_usage["failed_calls"] == 1
+    assert record.model_usage.totals.failed_calls == 1
     _assert_valid(record)
 
     # the summary: counted apart, left out of the rates and the paper's four failure modes

@@ -18,6 +18,7 @@ from vilain_tamp.curation.importer.importer import import_dataset
 from vilain_tamp.errors import InputError
 from vilain_tamp.interpreter.vilain.answers.boxes import qwen_input_size
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
+from vilain_tamp.pipeline.model_usage import Prompting
 
 FIXTURE = Path(__file__).resolve().parent.parent / "fixtures" / "vilain_dataset" / "moving"
 INIT = "(:init (HandEmpty a_bot) (HandEmpty b_bot) (At apple tray) (isNotFree tray) (ToolHolder knife_holder) " \
@@ -68,7 +69,7 @@ def test_the_photo_is_sent_and_a_qwen_answer_on_it_names_the_objects(imported, t
     assert "plate2" not in problem
     calls = {call["purpose"]: call for call in first.model_calls}
     assert calls["object_estimator"]["answer_format"] == "qwen"
-    assert record.model_usage["prompting"] == {"prompt_style": "project", "box_format": "qwen"}
+    assert record.model_usage.prompting == Prompting("project", "qwen")
     # the init prompt shows the boxes, normalised again: the apple's pixels of the 1288 x 728 input
     assert "- apple: [0.443, 0.609, 0.480, 0.673]" in "\n".join(init.texts())
     _assert_valid(record)

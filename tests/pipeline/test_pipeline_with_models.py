@@ -57,7 +57,7 @@ def test_a_corrective_round_adds_the_missing_reachability_fact_and_replays_offli
     assert "a_bot failed to equip the knife" in reviser_prompt  # the rendered feedback reached the model
     assert "(CanNotReach a_bot knife knife_holder)" in second.problem_text
     assert any(s.startswith("(equip_tool b_bot") for s in record.plan)
-    assert record.model_usage["calls"] == 4
+    assert record.model_usage.totals.calls == 4
     assert sum(len(a.model_calls) for a in record.attempts) == 4
 
     # the server is gone: replay answers from the cassette and gives the same episode

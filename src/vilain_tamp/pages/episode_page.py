@@ -175,9 +175,9 @@ def _times(record: EpisodeRecord) -> str:
     usage = record.model_usage
     if not usage:
         return html + f'<p class="usage">No model calls ({esc(record.interpreter)} interpreter).</p>'
-    flat = [(k, v) for k, v in usage.items() if not isinstance(v, dict)]
+    flat = [(k, v) for k, v in usage.to_dict().items() if not isinstance(v, dict)]
     html += '<div class="usage">' + table(["model usage", ""], flat)
-    for purpose, values in (usage.get("by_purpose") or {}).items():
+    for purpose, values in usage.totals.by_purpose.items():
         cells = ", ".join(f"{k} {v}" for k, v in values.items()) if isinstance(values, dict) else values
         html += f"<p>{esc(purpose)}: {esc(cells)}</p>"
     return html + "</div>"

@@ -27,6 +27,7 @@ from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.stats import Stats, Times
 from vilain_tamp.contract.stop import Stop
+from vilain_tamp.pipeline.model_usage import ModelUsage
 
 RECORD_VERSION = 1
 
@@ -113,7 +114,7 @@ class EpisodeRecord:
     problem_quality: dict[str, Any] | None = None
     failure_mode: str | None = None
     error: str | None = None  # an input or model error that ended the episode early
-    model_usage: dict[str, Any] | None = None  # calls, tokens and latency totals of model calls
+    model_usage: ModelUsage | None = None  # the models asked, how, and their calls' totals (None: no model)
     #: the image the model was shown (pipeline/observation_image.py): source, file, sha256, sizes,
     #: why it was resized; None without a model
     observation: dict[str, Any] | None = None
@@ -188,6 +189,7 @@ class EpisodeRecord:
         records = {"attempts": lambda: [attempt.to_dict() for attempt in self.attempts],
                    "stop": lambda: self.stop.to_dict() if self.stop is not None else None,
                    "time": self.time.to_dict,
+                   "model_usage": lambda: self.model_usage.to_dict() if self.model_usage is not None else None,
                    "environment": lambda: self.environment.to_dict() if self.environment is not None else None}
         return {f.name: records[f.name]() if f.name in records else copy.deepcopy(getattr(self, f.name))
                 for f in fields(self) if f.metadata.get("json", True)}
@@ -198,6 +200,8 @@ class EpisodeRecord:
         fields_ = dict(data)
         fields_["attempts"] = [Attempt.from_dict(a) for a in data.get("attempts", [])]
         fields_["time"] = Times.from_dict(data.get("time") or {}, "time")
+        usage = data.get("model_usage")
+        fields_["model_usage"] = ModelUsage.from_dict(usage) if usage is not None else None
         fields_["stop"] = Stop.from_dict(data["stop"]) if data.get("stop") is not None else None
         environment = data.get("environment")  # absent in records written before it existed: unknown
         fields_["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None

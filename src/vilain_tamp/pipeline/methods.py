@@ -8,13 +8,14 @@ every command.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import MODEL_UNAVAILABLE
+from vilain_tamp.pipeline.model_usage import ModelUsage, Prompting, Sampling
 from vilain_tamp.pipeline.reading import REFUSED
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
@@ -84,10 +85,10 @@ class MethodSettings:
         if self.method == "baseline" and self.prompt_style != "project":
             raise InputError("--prompt-style authors is ViLaIn's: the baseline asks in the project's style only")
 
-    def prompting(self) -> dict[str, Any]:
-        """How the model is asked, for the record: the prompt style and the box format asked for."""
-        return {"prompt_style": self.prompt_style,
-                "box_format": self.box_format or ("qwen" if self.prompt_style == "authors" else "normalised")}
+    def prompting(self) -> Prompting:
+        """How the model is asked: the prompt style and the box format asked for (by default the
+        style's own: Qwen's pixel boxes for the authors' prompts)."""
+        return Prompting(self.prompt_style, self.box_format or ("qwen" if self.prompt_style == "authors" else "normalised"))
 
 
 def render_observation_png(scene: Any) -> bytes:
@@ -109,9 +110,9 @@ class Models:
     top_p: float | None
     vision: bool  # False: a text-only model, shown the detector's boxes but never the image
 
-    def sampling(self, sample: int) -> dict[str, Any]:
+    def sampling(self, sample: int) -> Sampling:
         """How answers are sampled: what the proposer is given and every record says."""
-        return dict(temperature=self.temperature, top_p=self.top_p, sample=sample)
+        return Sampling(self.temperature, self.top_p, sample)
 
 
 def _models(settings: MethodSettings, log: Any) -> Models:
@@ -164,14 +165,14 @@ def _vilain(setup: Setup) -> Proposer:
 
     m = setup.models
     assert m is not None
-    prompting = setup.settings.prompting()
+    prompting, sampling = setup.settings.prompting(), m.sampling(setup.settings.sample)
     return ViLaInInterpreter(m.model, m.detector, setup.domain, setup.knowledge,
                              icl_examples=[(i, p) for i, p, _ in setup.examples],
                              max_answer_retries=setup.answer_retries, model_name=m.model_name,
                              detector_model_name=m.detector_name, seed=setup.seed, vision=m.vision,
-                             prompt_style=prompting["prompt_style"], box_format=prompting["box_format"],
+                             prompt_style=prompting.prompt_style, box_format=prompting.box_format,
                              fixed_boxes=dict(setup.shown.fixed_boxes) if setup.shown else None,
-                             **m.sampling(setup.settings.sample))
+                             temperature=sampling.temperature, top_p=sampling.top_p, sample=sampling.sample)
 
 
 def _baseline(setup: Setup) -> Proposer:
@@ -179,11 +180,12 @@ def _baseline(setup: Setup) -> Proposer:
 
     m = setup.models
     assert m is not None
+    sampling = m.sampling(setup.settings.sample)
     return BaselinePlanner(m.model, m.detector, setup.domain, setup.knowledge, icl_examples=setup.examples,
                            max_answer_retries=setup.answer_retries, model_name=m.model_name,
                            detector_model_name=m.detector_name, seed=setup.seed,
-                           box_format=setup.settings.prompting()["box_format"],
-                           **m.sampling(setup.settings.sample))
+                           box_format=setup.settings.prompting().box_format,
+                           temperature=sampling.temperature, top_p=sampling.top_p, sample=sampling.sample)
 
 
 @dataclass(frozen=True)
@@ -275,9 +277,8 @@ def run_with(
     except ModelError as error:
         record = _errored(settings, spec, max_cp, seed, str(error))
     # which model answered, how it was sampled and asked: every episode says so (sweeps group by it)
-    record.model_usage = {"model": models.model_name, "detector_model": models.detector_name,
-                          "sampling": models.sampling(settings.sample), "prompting": settings.prompting(),
-                          **asdict(log.totals())}
+    record.model_usage = ModelUsage(models.model_name, models.detector_name, models.sampling(settings.sample),
+                                    settings.prompting(), log.totals())
     record.observation = shown.to_dict()
     record.icl_examples = [problem.id for problem in icl_shown]  # which problems the model was shown, in order
     return record
