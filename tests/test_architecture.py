@@ -44,7 +44,7 @@ MAY_IMPORT: dict[str, set[str]] = {
     "contract": set(),
     "workers": set(),
     "symbolic": set(),
-    "world": set(),
+    "world": set(_CONTRACT),  # a world state is written into records as a contract.WorldSnapshot
     "motion": {"world"} | _CONTRACT,
     "tamp": {"motion", "symbolic", "world"} | _CONTRACT,
     "execution": {"tamp", "motion", "symbolic", "world"} | _CONTRACT,
@@ -55,7 +55,7 @@ MAY_IMPORT: dict[str, set[str]] = {
     "evaluation": {"pipeline"} | _BELOW_PIPELINE,
     # seeing what happened: the episode and sweep pages, failure snapshots; the live 3D viewer
     "pages": {"evaluation", "pipeline"} | _BELOW_PIPELINE,
-    "viewer": {"pages", "pipeline"} | _BELOW_PIPELINE,
+    "viewer": {"pipeline"} | _BELOW_PIPELINE,
     "curation": {"pipeline"} | _BELOW_PIPELINE,
     "api": {"curation", "pages", "viewer", "evaluation", "pipeline"} | _BELOW_PIPELINE,
     # the command is a shell over the API: it reads flags and calls the API (or the pipeline)

@@ -246,3 +246,34 @@ def test_validation_feedback_names_the_step_and_the_first_violation():
         "(1 more violation found.)"]
     assert fb.trace.splitlines()[1].endswith("[FAILURE]") and fb.summary == ""
     assert Feedback.from_dict(json.loads(json.dumps(fb.to_dict()))) == fb
+
+
+# ====================================================================== the moment stored with the failures
+def test_the_feedback_stores_the_world_each_decisive_stage_started_from_once(start):
+    """Pick moves the arm; place's two alternatives both fail from the world pick left (one
+    stored moment, named by all their failures); a stage that failed on some tries only (inside
+    a fallback that then found a way) stores none, and nothing is planned to store them."""
+    from vilain_tamp.motion.containers import Alternatives, Fallbacks
+    from vilain_tamp.motion.feedback import decisive_stages, stage_input
+    from vilain_tamp.motion.planning import searches_started
+
+    moved = start.with_joints("a_bot", [0.3, -1.7, 1.9, -1.6, -1.5, 0.2])
+    pick = FunctionStage("grasp", lambda stage, state, ctx: iter([Outcome(state.with_world(moved))]))
+    tried = Fallbacks("check", [failing("first try", [("no_grasp", RECORDS["no_grasp"])]), passing()])
+    place = Alternatives("place", [failing("lower object", [("collision", RECORDS["collision"])] * 2),
+                                   failing("compute ik", [("no_ik", RECORDS["no_ik"])], "ComputeIK")])
+    root = Task("plan", [ActionContainer(STEPS[0], [pick], "Pick"), ActionContainer(STEPS[1], [tried, place], "Place")])
+    assert not plan_stages(root, InterfaceState(start)).success
+    searches = searches_started()
+    fb = motion_feedback(root, STEPS, start=start)
+    assert searches_started() == searches
+    assert fb.moments == (moved.snapshot(),) and fb.moments != (start.snapshot(),)
+    stored = {"/".join(f.stage_path): f.moment for f in fb.failures}
+    assert stored == {"plan/place_2/check/first try": None, "plan/place_2/place/lower object": 0,
+                      "plan/place_2/place/compute ik": 0}
+    action = root.children[1]
+    assert [s.name for s in decisive_stages(action)] == ["lower object", "compute ik"]
+    assert all(stage_input(s, start) is moved for s in decisive_stages(action))
+    again = Feedback.from_dict(json.loads(json.dumps(fb.to_dict())))
+    assert again.moments == fb.moments and [f.moment for f in again.failures] == [f.moment for f in fb.failures]
+    assert motion_feedback(root, STEPS).moments is None  # no start given: none stored

@@ -223,3 +223,62 @@ def test_failure_records_carry_the_target_pose_of_the_moment(episode: tuple[Path
     collisions = [f for f in failures if f["kind"] == "collision"]
     assert no_ik and all(np.asarray(f["details"]["target_tcp"]).shape == (4, 4) for f in no_ik)
     assert collisions and all(len(f["config"]) == 6 for f in collisions)
+
+
+# ====================================================================== drawn from the record alone
+def _page_of(path: Path) -> tuple[Node, int]:
+    """The page of the record at `path`, read from the file, and the searches made while drawing it."""
+    from vilain_tamp.motion.planning import searches_started
+    from vilain_tamp.pages.episode_page import episode_page_html
+    from vilain_tamp.pipeline.episode import EpisodeRecord
+
+    before = searches_started()
+    html = episode_page_html(EpisodeRecord.read(path), path)
+    return parse(html), searches_started() - before
+
+
+def test_the_failed_attempts_are_drawn_from_the_stored_moments_without_planning(episode: tuple[Path, Node]) -> None:
+    out, _ = episode
+    record = json.loads((out / "episode.json").read_text())
+    for attempt in record["attempts"][:2]:
+        feedback = attempt["feedback"]
+        assert len(feedback["moments"]) >= 1
+        assert {f["moment"] for f in feedback["failures"] if "moment" in f} == set(range(len(feedback["moments"])))
+    dom, searches = _page_of(out / "episode.json")
+    assert searches == 0
+    for index, stage in ((0, "plan/serve_food_7/place_serve_food_7/compute ik"),
+                         (1, "plan/equip_tool_4/grasp_equip_tool_4/compute ik")):
+        figures = attempts(dom)[index].find("figure", "snapshot")
+        assert figures[0].attrs["data-stage"] == stage and "the reason" in figures[0].all_text()
+        assert np.asarray(decode(figures[0].find("img")[0].attrs["src"]).convert("RGB"), dtype=float).std() > 20
+
+
+def test_a_record_written_before_stored_moments_says_so_instead_of_planning(
+        episode: tuple[Path, Node], tmp_path: Path) -> None:
+    out, _ = episode
+    record = json.loads((out / "episode.json").read_text())
+    for attempt in record["attempts"]:
+        if attempt["feedback"]:
+            attempt["feedback"].pop("moments", None)
+            for failure in attempt["feedback"]["failures"]:
+                failure.pop("moment", None)
+    (tmp_path / "trajectories.json").write_bytes((out / "trajectories.json").read_bytes())
+    (tmp_path / "episode.json").write_text(json.dumps(record), encoding="utf-8")
+    dom, searches = _page_of(tmp_path / "episode.json")
+    assert searches == 0
+    for section in attempts(dom)[:2]:
+        assert not section.find("figure", "snapshot")
+        notes = [p.all_text() for p in section.find("p", "muted")]
+        assert "no snapshots: this record predates stored failure moments" in notes
+
+
+def test_a_malformed_stored_moment_is_one_line_saying_where(episode: tuple[Path, Node], tmp_path: Path,
+                                                              capsys: pytest.CaptureFixture) -> None:
+    out, _ = episode
+    record = json.loads((out / "episode.json").read_text())
+    record["attempts"][1]["feedback"]["moments"][0]["joints"]["a_bot"] = [0.0, 1.0]
+    (tmp_path / "episode.json").write_text(json.dumps(record), encoding="utf-8")
+    assert main(["report", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert "attempts[1].feedback.moments[0].joints.a_bot: expected a list of 6 finite numbers, got [0.0, 1.0]" in err

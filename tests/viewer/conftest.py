@@ -51,3 +51,16 @@ def failed_episode_dir(episode_dir: Path, tmp_path_factory: pytest.TempPathFacto
     data["attempts"].append(attempt)
     (directory / "episode.json").write_text(json.dumps(data))
     return directory
+
+
+@pytest.fixture(scope="session")
+def moment_episode_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real failed episode whose record stores its failure moments: pick_obstacle_dual/06 without
+    corrective planning (a few seconds), whose third step, placing the held potato, has no IK."""
+    import vilain_tamp as vt
+
+    directory = tmp_path_factory.mktemp("moment")
+    record = vt.run_episode("pick_obstacle_dual/06", max_cp=0)
+    assert not record.plan_found and record.attempts[0].feedback is not None
+    record.write(directory / "episode.json")
+    return directory

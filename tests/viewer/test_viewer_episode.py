@@ -130,3 +130,39 @@ def test_the_panel_moves_the_scene_along_the_timeline_and_shows_a_failure(failed
         assert np.allclose(frame.position, episode.timeline.positions[controls.frame.value, wrist], atol=1e-6)
     finally:
         server.stop()
+
+
+def test_a_failed_stage_is_shown_in_the_stored_moment_without_planning(moment_episode_dir: Path) -> None:
+    from vilain_tamp.motion.planning import searches_started
+    from vilain_tamp.world.state import WorldState
+
+    before = searches_started()
+    episode = load_episode(moment_episode_dir)
+    stored = [f for f in episode.failures if f.moment is not None]
+    assert stored and all(f.step == 3 for f in stored)
+    failure = stored[0]
+    poses, where, _ = episode.snapshot(failure)
+    assert searches_started() == before  # read, not planned again
+    assert "the world this stage started from (stored with the record)" in where
+    moment = episode.record.attempts[0].feedback.moments[failure.moment]
+    world = WorldState.from_snapshot(moment, episode.model)
+    assert world.attached_to("potato") is not None and episode.start.attached_to("potato") is None
+    potato = episode.body_index("potato")
+    assert not np.allclose(poses.positions[potato], episode.timeline.positions[0, potato])  # held, lifted off the tray
+
+
+def test_a_record_before_stored_moments_says_so(failed_episode_dir: Path) -> None:
+    episode = load_episode(failed_episode_dir)
+    _, where, _ = episode.snapshot(episode.failures[0])
+    assert "this record predates stored failure moments" in where and "before step 2" in where
+
+
+def test_a_stored_moment_of_another_kitchen_is_one_input_error(moment_episode_dir: Path, tmp_path: Path) -> None:
+    import json
+
+    record = json.loads((moment_episode_dir / "episode.json").read_text())
+    record["attempts"][0]["feedback"]["moments"][0]["poses"]["pumpkin"] = [[1.0, 0, 0, 0], [0, 1.0, 0, 0],
+                                                                           [0, 0, 1.0, 0], [0, 0, 0, 1.0]]
+    (tmp_path / "episode.json").write_text(json.dumps(record))
+    with pytest.raises(InputError, match=r"attempt 0: feedback\.moments\[0\]: 'pumpkin' is not a movable object"):
+        load_episode(tmp_path)

@@ -105,10 +105,9 @@ def write_run_key_frames(out: str | Path, record: Any, quiet: bool = False) -> l
     return written
 
 
-def write_tamp_pictures(out: str | Path, scene: Any, result: Any, seed: int, motion_time_s: float,
-                        quiet: bool = False) -> list[Path]:
-    """`tamp --out`: snapshots of the failures (PNG and snapshots.json), or the key frames of a
-    verified plan."""
+def write_tamp_pictures(out: str | Path, scene: Any, result: Any, quiet: bool = False) -> list[Path]:
+    """`tamp --out`: snapshots of the failures (PNG and snapshots.json, drawn from the moments
+    the feedback stores), or the key frames of a verified plan."""
     from vilain_tamp.pages.frames import key_frames, write_key_frames
     from vilain_tamp.pages.snapshots import failure_snapshots, write_snapshots
 
@@ -118,7 +117,7 @@ def write_tamp_pictures(out: str | Path, scene: Any, result: Any, seed: int, mot
             written = write_key_frames(out, key_frames(scene, result.plan, result.trajectories))
             _say(f"wrote {len(written)} key frames to {Path(out) / 'keyframes'}", quiet)
             return written
-        found = failure_snapshots(scene, result.plan, result.feedback, seed, motion_time_s=motion_time_s)
+        found = failure_snapshots(scene, result.feedback)
     except RenderingUnavailable as error:
         _say(f"note: no pictures ({error})", quiet)
         return []

@@ -138,7 +138,9 @@ class Failure:
     `objects` are the symbols the stage acts on (a food's slices are the food); `parts` what the
     bodies of the first colliding pair are; `location` the location the failure concerns (the
     target that the object does not fit, the location whose wall a collision hit); `config` the
-    arm's joint configuration of the moment (where it collided, where a straight move stopped)."""
+    arm's joint configuration of the moment (where it collided, where a straight move stopped);
+    `moment` the index, in its feedback's `moments`, of the world its stage started from (stored
+    for the stages the feedback's summary shows; None for the others)."""
 
     stage_path: tuple[str, ...]
     kind: FailureKind
@@ -152,6 +154,7 @@ class Failure:
     parts: Parts | None = None
     location: str | None = None
     config: tuple[float, ...] | None = field(default=None, compare=False, hash=False)
+    moment: int | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", FailureKind(self.kind))
@@ -175,14 +178,20 @@ class Failure:
             "parts": parts_to_json(self.parts),
             "location": self.location,
             "config": list(self.config) if self.config is not None else None,
+            **({"moment": self.moment} if self.moment is not None else {}),
         }
 
     @staticmethod
-    def from_dict(data: dict[str, Any]) -> "Failure":
-        """The record `to_dict` wrote (ValueError for a kind that is not a FailureKind).
+    def from_dict(data: dict[str, Any], where: str = "failure") -> "Failure":
+        """The record `to_dict` wrote (ValueError for a kind that is not a FailureKind; `where`
+        names the failure in the record for the error).
 
         A record written before failures had `config` kept the configuration in `details`, as
-        `q` (the stages) or `config` (the replay); it is read into `config`."""
+        `q` (the stages) or `config` (the replay); it is read into `config`. `moment` must be an
+        index (whether it names a stored moment, the feedback checks)."""
+        moment = data.get("moment")
+        if moment is not None and (isinstance(moment, bool) or not isinstance(moment, int) or moment < 0):
+            raise ValueError(f"{where}.moment: expected the index of a stored moment (a whole number >= 0), got {moment!r}")
         details = dict(data.get("details", {}))
         config = data.get("config")
         if config is None:
@@ -201,6 +210,7 @@ class Failure:
             parts=parts_from_json(data.get("parts")),
             location=data.get("location"),
             config=tuple(config) if isinstance(config, (list, tuple)) else None,
+            moment=moment,
         )
 
 

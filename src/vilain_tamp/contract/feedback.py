@@ -14,6 +14,7 @@ from enum import StrEnum
 from typing import Any
 
 from vilain_tamp.contract.failures import Failure, FailureKind, Parts, parts_from_json, parts_to_json
+from vilain_tamp.contract.world_snapshot import WorldSnapshot
 
 __all__ = ["Feedback", "FeedbackKind", "FeedbackSource"]
 
@@ -55,7 +56,10 @@ class Feedback:
     typo is an error where it is written, not a silently unmatched branch where it is read. The
     record is frozen: whoever adds to it (`motion.feedback.with_perceived`) makes a new one.
     `collision` is the colliding pair of bodies (for people) and `parts` what those bodies are in
-    the problem's symbols (for the reviser).
+    the problem's symbols (for the reviser). `moments` are the worlds the failed stages the summary
+    shows started from, each stored once and named by its failures' `moment` index, so the episode
+    page and the viewer draw a failure from the record alone; None when none were stored (feedback
+    of other sources, and motion feedback written before moments were stored).
     """
 
     source: FeedbackSource
@@ -72,6 +76,7 @@ class Feedback:
     collision: tuple[str, str] | None = None
     details: dict[str, Any] = field(default_factory=dict)
     parts: Parts | None = None
+    moments: tuple[WorldSnapshot, ...] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "source", FeedbackSource(self.source))
@@ -82,6 +87,8 @@ class Feedback:
             object.__setattr__(self, "reason", FailureKind(self.reason))
         if self.collision is not None:
             object.__setattr__(self, "collision", (str(self.collision[0]), str(self.collision[1])))
+        if self.moments is not None:
+            object.__setattr__(self, "moments", tuple(self.moments))
 
     def render(self) -> str:
         """The whole feedback as one text, section by section, as a model will read it."""
@@ -110,21 +117,30 @@ class Feedback:
             "collision": list(self.collision) if self.collision else None,
             "details": dict(self.details),
             "parts": parts_to_json(self.parts),
+            **({"moments": [m.to_dict() for m in self.moments]} if self.moments is not None else {}),
         }
 
     @staticmethod
-    def from_dict(data: dict[str, Any]) -> "Feedback":
+    def from_dict(data: dict[str, Any], where: str = "feedback") -> "Feedback":
         """The record `to_dict` wrote (ValueError for a source, kind or reason the enums do not have).
 
         Only the readers of records from files call this (pipeline/episode.py, for an episode
-        record's attempts); everything in between passes the `Feedback` itself."""
+        record's attempts); everything in between passes the `Feedback` itself. A stored moment
+        that does not read, or a failure's `moment` that names none, is a ValueError naming the field
+        below `where` (the feedback's place in its record)."""
+        moments = _moments(data.get("moments"), f"{where}.moments")
+        failures = tuple(Failure.from_dict(f, f"{where}.failures[{i}]") for i, f in enumerate(data.get("failures", [])))
+        for i, failure in enumerate(failures):
+            if failure.moment is not None and failure.moment >= len(moments or ()):
+                raise ValueError(f"{where}.failures[{i}].moment: expected the index of one of the {len(moments or ())} "
+                                 f"stored moments, got {failure.moment}")
         return Feedback(
             source=FeedbackSource(data["source"]),
             kind=FeedbackKind(data["kind"]),
             summary=data.get("summary", ""),
             trace=data.get("trace", ""),
             message=data.get("message", ""),
-            failures=tuple(Failure.from_dict(f) for f in data.get("failures", [])),
+            failures=failures,
             failed_step=data.get("failed_step"),
             failed_action=data.get("failed_action"),
             robot=data.get("robot"),
@@ -133,4 +149,13 @@ class Feedback:
             collision=(str(data["collision"][0]), str(data["collision"][1])) if data.get("collision") else None,
             details=dict(data.get("details", {})),
             parts=parts_from_json(data.get("parts")),
+            moments=moments,
         )
+
+
+def _moments(data: Any, where: str) -> tuple[WorldSnapshot, ...] | None:
+    if data is None:
+        return None
+    if not isinstance(data, list):
+        raise ValueError(f"{where}: expected a list of world snapshots, got {type(data).__name__}")
+    return tuple(WorldSnapshot.from_dict(m, f"{where}[{i}]") for i, m in enumerate(data))

@@ -5,6 +5,11 @@
 (c) a synthesized message naming the action, the arm, the objects and the reason.
 The paper's Fig. "Motion Planning Failure Feedback" shows the same three parts. The record
 type, `Feedback`, lives in `vilain_tamp.contract` with the task planner's and execution's.
+
+With the failures the feedback stores the moment: for each stage the summary shows that failed
+itself, the world that stage started from, as a `WorldSnapshot` (each distinct world once, named
+by its failures' `moment` index), so that whoever draws the failure (the episode page, the
+viewer) needs the record only, not another search.
 """
 
 from __future__ import annotations
@@ -15,9 +20,11 @@ from typing import Mapping, Sequence
 
 from vilain_tamp.contract.failures import PLACEMENT_KINDS, Failure, FailureKind, Parts
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-from vilain_tamp.motion.containers import ActionContainer, StepRef
+from vilain_tamp.contract.world_snapshot import WorldSnapshot
+from vilain_tamp.motion.containers import ActionContainer, Serial, StepRef
 from vilain_tamp.motion.core import Stage
 from vilain_tamp.motion.skills import known_skill
+from vilain_tamp.world.state import WorldState
 
 
 def render_trace(steps: Sequence[StepRef], failed_step: int | None) -> str:
@@ -64,6 +71,42 @@ def _summarised(stage: Stage) -> list[Stage]:
         if complete_failures(child):
             shown += _summarised(child)
     return shown
+
+
+def decisive_stages(action: Stage) -> list[Stage]:
+    """The stages whose failures the summary shows: failed themselves, under ancestors that failed
+    completely too (a fallback that failed inside a transit that found a path does not explain
+    the action's failure), in the summary's order."""
+    return [stage for stage in _summarised(action) if stage.failures]
+
+
+def stage_input(stage: Stage, start: WorldState) -> WorldState:
+    """The world the stage was last asked to extend: the last outcome of the stage before it in
+    its serial parent, else what its parent started from (alternatives share their input);
+    `start` is what the root started from."""
+    parent = stage.parent
+    if parent is None:
+        return start
+    if isinstance(parent, Serial):
+        index = parent.children.index(stage)
+        if index > 0 and parent.children[index - 1].solutions:
+            world: WorldState = parent.children[index - 1].solutions[-1].state.world
+            return world
+    return stage_input(parent, start)
+
+
+def _with_moments(failed: Stage, start: WorldState) -> tuple[list[Failure], tuple[WorldSnapshot, ...]]:
+    """The failures below `failed`, those of its decisive stages naming the stored world their
+    stage started from; and those worlds, each distinct one once, in the order first named."""
+    moments: list[WorldSnapshot] = []
+    index_of: dict[int, int] = {}  # id(stage) -> its moment
+    for stage in decisive_stages(failed):
+        snapshot = stage_input(stage, start).snapshot()
+        if snapshot not in moments:
+            moments.append(snapshot)
+        index_of[id(stage)] = moments.index(snapshot)
+    failures = [replace(f, moment=index_of[id(s)]) if id(s) in index_of else f for s in failed.walk() for f in s.failures]
+    return failures, tuple(moments)
 
 
 def choose_reason(failures: Sequence[Failure]) -> Failure | None:
@@ -145,11 +188,13 @@ def failed_action_sentence(step: StepRef) -> str:
 
 
 def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | None = None,
-                    stop_reason: str | None = None) -> Feedback:
+                    stop_reason: str | None = None, start: WorldState | None = None) -> Feedback:
     """Build the three-level feedback for a plan whose stage tree found no solution.
 
     `budget_note` and `stop_reason` say why the search stopped early, if it did (MotionResult's
     `budget_exhausted` and `stop_reason`: a counted budget, or the wall-clock safety limit).
+    `start`, the world the search started from, lets the feedback store the moments of its
+    decisive failures (without it, none are stored).
 
     The failed step is the furthest action the search reached without a solution: every
     action before it had solutions, and none of them could be continued past it.
@@ -164,11 +209,13 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
     if failed is None:
         return Feedback(FeedbackSource.MOTION, FeedbackKind.MOTION_FAILURE, "", "", "Motion planning has failed: the plan has no actions.")
     step = failed.step
-    failures = [f for s in failed.walk() for f in s.failures]
-    # the reason comes from the stages the summary shows: those that failed completely under
-    # ancestors that failed completely too (a fallback that failed inside a transit that found
-    # a path is not why the action failed)
-    decisive = [f for s in _summarised(failed) for f in s.failures]
+    moments: tuple[WorldSnapshot, ...] | None = None
+    if start is not None:
+        failures, moments = _with_moments(failed, start)
+    else:
+        failures = [f for s in failed.walk() for f in s.failures]
+    # the reason comes from the stages the summary shows (decisive_stages)
+    decisive = [f for s in decisive_stages(failed) for f in s.failures]
     reason = choose_reason(decisive or failures)
     collision = (reason.collisions[0] if reason and reason.collisions
                  else top_collision(decisive or failures) if reason and reason.kind is FailureKind.NO_PATH else None)
@@ -196,6 +243,7 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         parts=_parts_of(collision, [reason, *failures] if reason else failures),
         details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {}),
                  **({"stop_reason": stop_reason} if stop_reason else {})},
+        moments=moments,
     )
 
 

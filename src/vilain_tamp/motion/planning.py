@@ -25,6 +25,15 @@ class MotionResult:
     queries: int = 0  # collision queries the search made (0 without a meter)
 
 
+_searches_started = [0]  # plan_stages calls in this process (a list: a module-level counter without `global`)
+
+
+def searches_started() -> int:
+    """How many searches this process has begun: a test reads it to see that drawing a stored
+    failure (the episode page, the viewer) plans nothing."""
+    return _searches_started[0]
+
+
 def plan_stages(
     root: Stage,
     start: InterfaceState,
@@ -40,6 +49,7 @@ def plan_stages(
     The search is bounded by counted work: `max_attempts` stage attempts and, when `meter` counts
     them (the collision checker's `queries`), `max_queries` collision queries; the wall-clock
     limit is a safety net whose hitting the result reports as `stop_reason` "wall_clock_limit"."""
+    _searches_started[0] += 1
     root.reset()
     ctx = SearchContext.create(wall_clock_limit_s, max_attempts, seed, max_queries=max_queries, meter=meter)
     began = time.perf_counter()

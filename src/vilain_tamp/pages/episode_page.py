@@ -214,12 +214,12 @@ def episode_page_html(record: EpisodeRecord, record_path: str | Path | None = No
         if previous is not None and attempt.problem_text and previous.problem_text:
             diff = diff_problems(previous.problem_text, attempt.problem_text, attempt.notes)
         shots = None
-        if world is not None and attempt.feedback and attempt.plan:
+        if world is not None and attempt.feedback:
             say(f"snapshots of attempt {attempt.index + 1}")
             try:
-                shots = failure_snapshots(scene, attempt.plan, attempt.feedback, record.seed, world=world)
-            except (KeyError, ValueError) as error:  # a record the world of today cannot replay: say so
-                shots = Snapshots([], f"no snapshots: planning the failure again failed ({error})")
+                shots = failure_snapshots(scene, attempt.feedback, model=world.model)
+            except ValueError as error:  # a stored moment of another kitchen than the record's scene: say so
+                shots = Snapshots([], f"no snapshots: {error}")
         body.append(attempt_section(attempt, diff, previous.index if previous is not None else None, shots))
         previous = attempt
     if world is not None:

@@ -101,28 +101,20 @@ def trace_html(trace: str) -> str:
 
 
 def snapshots_html(found: Snapshots | None) -> str:
-    """The snapshots as figures (the reason first); the other failed tries folded away."""
+    """The snapshots as figures, the reason first."""
     if found is None:
         return ""
     note = f'<p class="muted">{esc(found.note)}</p>' if found.note else ""
-    if not found.items:
-        return note
 
     def figure(snapshot: Any) -> str:
-        tag = "the reason" if snapshot.reason else ("decisive" if snapshot.decisive else "a failed try")
+        tag = "the reason" if snapshot.reason else "decisive"
         src = data_uri(snapshot.jpeg(), "image/jpeg")
         return (f'<figure class="snapshot" data-kind="{esc(snapshot.kind)}" data-stage="{esc(snapshot.stage)}">'
                 f'<img src="{src}" alt="{esc(snapshot.caption)}" width="{snapshot.rgb.shape[1]}" '
                 f'height="{snapshot.rgb.shape[0]}"><figcaption><b>{esc(tag)}</b>: <code>{esc(snapshot.stage)}</code>, '
                 f'{snapshot.count} × {esc(snapshot.kind)}. {esc(snapshot.comment)}</figcaption></figure>')
 
-    main = [s for s in found.items if s.decisive]
-    rest = [s for s in found.items if not s.decisive]
-    html = note + "".join(figure(s) for s in main)
-    if rest:
-        html += (f"<details><summary>{len(rest)} more snapshot{'s' if len(rest) > 1 else ''} of stages that failed "
-                 f"on some tries only</summary>{''.join(figure(s) for s in rest)}</details>")
-    return html
+    return note + "".join(figure(s) for s in found.items)
 
 
 def _plan_html(plan: Sequence[str], failed_step: int | None) -> str:

@@ -1,12 +1,13 @@
 """Failure snapshots: a picture of the moment each geometric failure happened.
 
-For a motion failure the plan is planned again up to the failed step (pages/moment.py), and
-each failed stage's failures, grouped by kind, become one picture of the world that stage
-started from: the arm in the colliding or last reached configuration with the colliding pair
-tinted and dots where it touches, or see-through ghosts of the gripper (and what it holds) at
-the target poses that have no IK; the arm, the objects and the pair are labelled, and the
-frame is cropped around them. The feedback's reason comes first, then the other stages the
-summary shows, then stages that failed on some tries only. Nothing renders unless asked.
+A motion failure's feedback stores, for each stage its summary shows, the world that stage
+started from (`Feedback.moments`, written where the feedback is built: motion/feedback.py);
+each such stage's failures, grouped by kind, become one picture of that world: the arm in the
+colliding or last reached configuration with the colliding pair tinted and dots where it
+touches, or see-through ghosts of the gripper (and what it holds) at the target poses that have
+no IK; the arm, the objects and the pair are labelled, and the frame is cropped around them. The
+feedback's reason comes first. Everything is drawn from the record: nothing is planned again,
+and a record written before moments were stored says so in a note. Nothing renders unless asked.
 """
 
 from __future__ import annotations
@@ -20,26 +21,24 @@ from typing import Any, Sequence
 import numpy as np
 from PIL import Image
 
-from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT_S
 from vilain_tamp.contract.failures import Failure
-from vilain_tamp.contract.feedback import Feedback, FeedbackSource
-from vilain_tamp.motion.core import Stage
-from vilain_tamp.motion.world_view import MotionWorld
+from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.pages.html import image_bytes
-from vilain_tamp.pages.moment import Replanned, decisive_stages, replan_to_failure, stage_input
 from vilain_tamp.pages.render import GHOST_RGBA, HIT_RGBA, OTHER_HIT_RGBA, Ghost, crop_box, draw_labels, renderer_for
-from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text
+from vilain_tamp.world.model.kitchen import KitchenModel, build_model
 from vilain_tamp.world.model.names import slices_name
 from vilain_tamp.world.pose import inverse
 from vilain_tamp.world.scene.fields import triple
 from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState
 
-__all__ = ["GEOMETRIC_KINDS", "Snapshot", "Snapshots", "failure_snapshots", "write_snapshots"]
+__all__ = ["GEOMETRIC_KINDS", "PREDATES_MOMENTS", "Snapshot", "Snapshots", "failure_snapshots", "write_snapshots"]
 
 #: failure kinds with a geometric cause a picture can show
 GEOMETRIC_KINDS = ("no_ik", "collision", "cartesian_incomplete", "no_path", "skill_pose_infeasible",
                    "state_mismatch", "does_not_fit", "no_place_pose", "no_grasp")
+#: the note of a motion failure whose record holds no moments (written before they were stored)
+PREDATES_MOMENTS = "no snapshots: this record predates stored failure moments"
 RENDER_SIZE = (1280, 720)  # rendered, then cropped and scaled down to the snapshot's size
 MAX_GHOSTS = 8
 FOCUS_RGBA = (1.0, 0.85, 0.0, 0.6)
@@ -58,7 +57,6 @@ class Snapshot:
     count: int
     comment: str
     caption: str
-    decisive: bool
     reason: bool
     rgb: np.ndarray = field(repr=False)
     labels: tuple[str, ...] = ()
@@ -74,77 +72,71 @@ class Snapshot:
 
     def to_dict(self) -> dict[str, Any]:
         return {"step": self.step, "action": self.action, "stage": self.stage, "kind": self.kind, "robot": self.robot,
-                "count": self.count, "comment": self.comment, "caption": self.caption, "decisive": self.decisive,
-                "reason": self.reason, "labels": list(self.labels)}
+                "count": self.count, "comment": self.comment, "caption": self.caption, "reason": self.reason,
+                "labels": list(self.labels)}
 
 
 @dataclass
 class Snapshots:
-    """The snapshots of one feedback, and a note when the moment could not be (fully) recovered."""
+    """The snapshots of one feedback, and a note when they could not (all) be drawn."""
 
     items: list[Snapshot]
     note: str = ""
 
 
-def _steps(plan: Sequence[PlanStep | str]) -> list[PlanStep]:
-    steps = [s for s in plan if isinstance(s, PlanStep)]
-    if len(steps) == len(plan):
-        return steps
-    return parse_plan_text("\n".join(str(s) for s in plan)).steps
+@dataclass(frozen=True)
+class _Group:
+    """The failures of one kind in one decisive stage, and the stored world that stage started from."""
+
+    stage: str
+    kind: str
+    moment: int
+    failures: tuple[Failure, ...]
+    reason: bool = False
 
 
-def failure_snapshots(scene: Scene, plan: Sequence[PlanStep | str], feedback: Feedback | None, seed: int, *,
-                      size: Sequence[int] = (640, 360), limit: int = 6, motion_time_s: float = WALL_CLOCK_LIMIT_S,
-                      world: MotionWorld | None = None) -> Snapshots:
-    """Pictures of the geometric failures behind a motion feedback (empty for any other feedback).
-
-    `world` (a MotionWorld of `scene`) may be shared by the calls of one page."""
-    if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_step is None or not feedback.failures:
+def failure_snapshots(scene: Scene, feedback: Feedback | None, *, size: Sequence[int] = (640, 360), limit: int = 6,
+                      model: KitchenModel | None = None) -> Snapshots:
+    """Pictures of the geometric failures behind a motion feedback, drawn from its stored moments
+    (empty for any other feedback). `model` (the kitchen of `scene`) may be shared by the calls
+    of one page; a moment that does not fit it is a ValueError."""
+    if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_step is None:
         return Snapshots([])
-    if not any(f.kind.value in GEOMETRIC_KINDS for f in feedback.failures):
-        return Snapshots([])
-    steps = _steps(plan)
-    if not 1 <= feedback.failed_step <= len(steps):
-        return Snapshots([], f"the failed step {feedback.failed_step} is not in the plan")
-    again = replan_to_failure(scene, steps, feedback.failed_step, seed, motion_time_s, world)
-    if again.action is None:
-        return Snapshots([], again.note)
-    groups = _groups(again, feedback.reason)
-    text = " ".join((steps[feedback.failed_step - 1].action,) + tuple(steps[feedback.failed_step - 1].args)).lower()
-    items = [_picture(again, stage, kind, failures, decisive, reason, feedback.failed_step, text, size)
-             for stage, kind, failures, decisive, reason in groups[:limit]]
-    return Snapshots(items, _difference(again, feedback))
+    if feedback.kind is not FeedbackKind.MOTION_FAILURE or not any(f.kind.value in GEOMETRIC_KINDS for f in feedback.failures):
+        return Snapshots([])  # the dense replay's violations (VALIDATION) store no moment
+    if feedback.moments is None:
+        return Snapshots([], PREDATES_MOMENTS)
+    model = model or build_model(scene)
+    worlds: dict[int, WorldState] = {}
+    items = []
+    for group in _groups(feedback)[:limit]:
+        if group.moment not in worlds:
+            worlds[group.moment] = WorldState.from_snapshot(feedback.moments[group.moment], model,
+                                                            f"feedback.moments[{group.moment}]")
+        items.append(_picture(worlds[group.moment], group, feedback.failed_step, _step_text(feedback), size))
+    return Snapshots(items)
 
 
-def _groups(again: Replanned, reason: Any) -> list[tuple[Stage, str, list[Failure], bool, bool]]:
-    """(stage, kind, failures, decisive, is the reason) per failed stage and kind, in showing order."""
-    assert again.action is not None
-    decisive = decisive_stages(again.action)
-    others = [s for s in again.action.walk() if s.failures and s not in decisive]
-    reason_kind = getattr(reason, "value", reason)
-    groups = []
-    for stage in decisive + others:
-        kinds: dict[str, list[Failure]] = {}
-        for failure in stage.failures:
-            if failure.kind.value in GEOMETRIC_KINDS:
-                kinds.setdefault(failure.kind.value, []).append(failure)
-        for kind, failures in kinds.items():
-            groups.append((stage, kind, failures, stage in decisive, stage in decisive and kind == reason_kind))
-    first = next((g for g in groups if g[4]), None)
-    if first is not None:  # only the first group of the reason's kind is "the reason"
-        groups = [first] + [(s, k, f, d, False) for s, k, f, d, _ in groups if (s, k) != (first[0], first[1])]
-    return groups
+def _step_text(feedback: Feedback) -> str:
+    """The failed step as text, "serve_food a_bot carrot cutting_board plate2" (the feedback
+    names its action, its arm and its other arguments)."""
+    robot = feedback.details.get("step_robot") or feedback.robot
+    return " ".join([feedback.failed_action or "", *([str(robot)] if robot else []), *feedback.objects]).lower()
 
 
-def _difference(again: Replanned, feedback: Feedback) -> str:
-    """A note when planning again met other failures at the failed step than the record holds."""
-    assert again.action is not None
-    stored = Counter(("/".join(f.stage_path), f.kind.value) for f in feedback.failures)
-    found = Counter(("/".join(f.stage_path), f.kind.value) for s in again.action.walk() for f in s.failures)
-    if stored == found:
-        return ""
-    return (f"planned again with the same seed, step {feedback.failed_step} met {sum(found.values())} failures where "
-            f"the record has {sum(stored.values())}: the pictures show the failures met again")
+def _groups(feedback: Feedback) -> list[_Group]:
+    """One group per decisive stage (its failures name a stored moment) and geometric kind, in
+    the summary's order; the first group of the reason's kind first, as "the reason"."""
+    found: dict[tuple[str, str, int], list[Failure]] = {}
+    for failure in feedback.failures:
+        if failure.moment is not None and failure.kind.value in GEOMETRIC_KINDS:
+            found.setdefault(("/".join(failure.stage_path), failure.kind.value, failure.moment), []).append(failure)
+    groups = [_Group(stage, kind, moment, tuple(failures)) for (stage, kind, moment), failures in found.items()]
+    reason = feedback.reason.value if feedback.reason is not None else None
+    first = next((g for g in groups if g.kind == reason), None)
+    if first is None:
+        return groups
+    return [_Group(first.stage, first.kind, first.moment, first.failures, True)] + [g for g in groups if g is not first]
 
 
 def _chosen(failures: list[Failure]) -> Failure:
@@ -276,23 +268,24 @@ def _framed(renderer: Any, moment: _Moment, size: Sequence[int], caption: str) -
     return draw_labels(np.asarray(image), tags, caption)
 
 
-def _picture(again: Replanned, stage: Stage, kind: str, failures: list[Failure], decisive: bool, reason: bool,
-             step: int, action: str, size: Sequence[int]) -> Snapshot:
-    """The snapshot of one group: its chosen failure, in the arm configuration it recorded."""
+def _picture(start: WorldState, group: _Group, step: int, action: str, size: Sequence[int]) -> Snapshot:
+    """The snapshot of one group: its chosen failure, in the world its stage started from, with
+    the arm in the configuration the failure recorded."""
+    failures = list(group.failures)
     failure = _chosen(failures)
     robot = failure.robot or (action.split()[1] if len(action.split()) > 1 else None)
-    state = stage_input(stage, again.start)
+    state = start
     q = failure.config
     if robot and q is not None and len(q) == 6:
         state = state.with_joints(robot, q)
     renderer = renderer_for(state.model, RENDER_SIZE, shadows=True)
-    targets = _targets(failures if kind == "no_ik" else [failure])
-    moment = _moment(state, robot, kind, failure, targets, renderer)
-    short = _kind_text(kind, robot or "the arm", failure, len(targets), len(moment.ghosts))
+    targets = _targets(failures if group.kind == "no_ik" else [failure])
+    moment = _moment(state, robot, group.kind, failure, targets, renderer)
+    short = _kind_text(group.kind, robot or "the arm", failure, len(targets), len(moment.ghosts))
     caption = f"step {step} {action.split()[0]}: {short}"
     rgb = _framed(renderer, moment, size, caption)
     comment = failure.comment + (f" (and {len(failures) - 1} more)" if len(failures) > 1 else "")
-    return Snapshot(step, action, "/".join(stage.path), kind, robot, len(failures), comment, caption, decisive, reason,
+    return Snapshot(step, action, group.stage, group.kind, robot, len(failures), comment, caption, group.reason,
                     rgb, tuple(text for text, _, _ in moment.tags))
 
 

@@ -66,11 +66,12 @@ class Attempt:
         }
 
     @staticmethod
-    def from_dict(data: dict[str, Any]) -> "Attempt":
-        """An attempt from its JSON form (its stats get the planning times of its `time`)."""
+    def from_dict(data: dict[str, Any], where: str = "attempt") -> "Attempt":
+        """An attempt from its JSON form (its stats get the planning times of its `time`); `where`
+        names it in its record for the errors of its feedback."""
         fields_ = dict(data)
         feedback = data.get("feedback")
-        fields_["feedback"] = Feedback.from_dict(feedback) if feedback is not None else None
+        fields_["feedback"] = Feedback.from_dict(feedback, f"{where}.feedback") if feedback is not None else None
         times = {k: v for k, v in (data.get("time") or {}).items() if k in ("task_planning_s", "motion_planning_s")}
         fields_["stats"] = Stats.from_dict({**(data.get("stats") or {}), **times})
         return Attempt(**fields_)
@@ -198,7 +199,7 @@ class EpisodeRecord:
     def from_dict(data: dict[str, Any]) -> "EpisodeRecord":
         """A record from its JSON form; a malformed `environment` is a ValueError naming the field."""
         fields_ = dict(data)
-        fields_["attempts"] = [Attempt.from_dict(a) for a in data.get("attempts", [])]
+        fields_["attempts"] = [Attempt.from_dict(a, f"attempts[{i}]") for i, a in enumerate(data.get("attempts", []))]
         fields_["stop"] = Stop.from_dict(data["stop"]) if data.get("stop") is not None else None
         environment = data.get("environment")  # absent in records written before it existed: unknown
         fields_["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None

@@ -207,5 +207,5 @@ def realise_plan(
         if violations:
             return TampResult(False, tuple(steps), (), validation_feedback(violations, refs), stats)
         return TampResult(True, tuple(steps), segments, None, stats)
-    feedback = motion_feedback(root, refs, motion.budget_exhausted, motion.stop_reason)
+    feedback = motion_feedback(root, refs, motion.budget_exhausted, motion.stop_reason, start=state)
     return TampResult(False, tuple(steps), (), feedback, stats)

@@ -167,8 +167,6 @@ class ViewerControls:
             if self.playing:
                 self.toggle()
             failure = self.episode.failures[index]
-            self.failure_text.content = (f"Recovering the moment of attempt {failure.attempt}, step {failure.step}: "
-                                         "planning it again with the episode's seed…")
             poses, where, targets = self.episode.snapshot(failure)
             self.scene.show(poses)
             painted = self.scene.highlight(failure.collision_bodies())

@@ -56,7 +56,7 @@ class ViewerEpisode:
     failures_left_out: int
     start: WorldState
     note: str  # what the timeline holds, said in the panel ("no verified plan: the start scene only")
-    _finder: SnapshotFinder | None = field(default=None, repr=False)
+    finder: SnapshotFinder = field(repr=False)
 
     @property
     def name(self) -> str:
@@ -72,10 +72,8 @@ class ViewerEpisode:
 
     def snapshot(self, failure: FailedStage) -> tuple[Poses, str, tuple[np.ndarray, ...]]:
         """The poses to show for a failed stage, where they come from, and its TCP targets with no IK
-        (viewer/snapshot.py; the first call for an attempt plans it again, about one planning call)."""
-        if self._finder is None:
-            self._finder = SnapshotFinder(self.model, self.start, self.record, self.timeline.action_states)
-        found = self._finder.find(failure)
+        (viewer/snapshot.py: the moment the record stores)."""
+        found = self.finder.find(failure)
         writer, data = StateWriter(self.model), mujoco.MjData(self.model.mj)
         return poses_of(self.model, writer, data, found.state, self.timeline.bodies), found.where, found.targets
 
@@ -105,7 +103,8 @@ def load_episode(path: str | Path) -> ViewerEpisode:
             timeline = build_timeline(model, start, plan, [], bodies)
             note = ("no verified plan: the start scene only" if not record.plan
                     else "the record names no trajectories file: the start scene only")
-    except (ValueError, KeyError) as error:  # a trajectories file is input too (a hand edit, another scene)
+        finder = SnapshotFinder(model, start, record, timeline.action_states)
+    except (ValueError, KeyError) as error:  # a trajectories file or a stored moment is input too (a hand edit, another scene)
         raise InputError(f"{source}: {error.args[0] if isinstance(error, KeyError) and error.args else error}") from None
     failures, left_out = failed_stages(record.attempts)
-    return ViewerEpisode(source, record, model, shapes, timeline, failures, left_out, start, note)
+    return ViewerEpisode(source, record, model, shapes, timeline, failures, left_out, start, note, finder)

@@ -35,6 +35,7 @@ class FailedStage:
     repeats: int = 1
     joints: dict[str, tuple[float, ...]] = field(default_factory=dict)  # stored configuration, if any
     target: tuple[tuple[float, ...], ...] | None = None  # the 4 x 4 TCP target that had no IK, if stored
+    moment: int | None = None  # the index of the world its stage started from in the feedback's `moments`, if stored
 
     def label(self, width: int = 96) -> str:
         """One line for a dropdown: attempt, step, stage and comment."""
@@ -90,6 +91,11 @@ def _target(failure: dict[str, Any]) -> tuple[tuple[float, ...], ...] | None:
     return None
 
 
+def _moment(failure: dict[str, Any]) -> int | None:
+    value = failure.get("moment")
+    return value if isinstance(value, int) and not isinstance(value, bool) and value >= 0 else None
+
+
 def _pairs(value: Any) -> tuple[tuple[str, str], ...]:
     pairs = []
     for pair in value or ():
@@ -117,7 +123,8 @@ def _of_attempt(index: int, feedback: dict[str, Any]) -> Iterable[FailedStage]:
         yield FailedStage(index, step, action, stage, str(failure.get("kind") or "failure"),
                           failure.get("robot") if isinstance(failure.get("robot"), str) else None,
                           tuple(str(o) for o in failure.get("objects") or ()), _pairs(failure.get("collisions")),
-                          str(failure.get("comment") or ""), joints=stored_joints(failure), target=_target(failure))
+                          str(failure.get("comment") or ""), joints=stored_joints(failure), target=_target(failure),
+                          moment=_moment(failure))
 
 
 def failed_stages(attempts: Iterable[Any]) -> tuple[list[FailedStage], int]:
@@ -131,7 +138,7 @@ def failed_stages(attempts: Iterable[Any]) -> tuple[list[FailedStage], int]:
             continue
         for entry in _of_attempt(int(data.get("index") or 0), feedback):
             key = (entry.attempt, entry.stage, entry.kind, entry.comment, entry.collisions,
-                   tuple(sorted(entry.joints.items())), entry.target)
+                   tuple(sorted(entry.joints.items())), entry.target, entry.moment)
             seen = merged.get(key)
             merged[key] = entry if seen is None else FailedStage(**{**vars(seen), "repeats": seen.repeats + 1})
     listed = list(merged.values())

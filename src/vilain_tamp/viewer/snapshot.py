@@ -1,32 +1,30 @@
-"""The world at a failed stage, for the viewer: recovered the way the episode page's snapshots are.
+"""The world at a failed stage, for the viewer: the moment its feedback stored, as the page draws it.
 
-A failure stores the failing arm's configuration (`details.q`, or `joints`/`config`) and, for a
-missing IK solution, the target pose (`details.target_tcp`), but not the rest of the world. As
-the episode page does (pages/moment.py), the failed attempt's plan is planned again up to its
-failed step with the episode's seed, and the failed stage's input state is the world it started
-from; the stored configuration is then set on the arm. That costs about one motion-planning
-call, so it happens on selection, once per attempt. When the search does not meet the stage
-again (or the failure is not a motion failure), the world is where the verified plan stands
-before that step if it began with the same steps, else the scene's start; the text says which.
+A motion failure's feedback stores the world each stage of its summary started from
+(`Feedback.moments`, one index per failure, written where the feedback is built); a failure
+stores the failing arm's configuration (`config`, or `details.joints`) and, for a missing IK
+solution, the target pose (`details.target_tcp`). The viewer shows that stored world with the
+stored configuration set on the arm: nothing is planned again. A failure without a stored
+moment (a stage the summary does not show, another feedback, a record written before moments
+were stored) is shown where the verified plan stands before its step if the attempt began with
+the same steps, else at the scene's start; the text says which.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from vilain_tamp.motion.world_view import MotionWorld
-from vilain_tamp.pages.moment import Replanned, replan_to_failure, stage_input
-from vilain_tamp.symbolic.plans import parse_plan_text
+from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
+from vilain_tamp.pipeline.episode import EpisodeRecord
 from vilain_tamp.viewer.failures import FailedStage
 from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.state import WorldState
 
-__all__ = ["MOTION_TIME_S", "SnapshotFinder", "SnapshotPose"]
+__all__ = ["SnapshotFinder", "SnapshotPose"]
 
-MOTION_TIME_S = 30.0  # the sweep's and run's default motion budget: the search replays as recorded
+PREDATES_MOMENTS = "this record predates stored failure moments"
 
 
 @dataclass(frozen=True)
@@ -46,42 +44,41 @@ def _same_prefix(a: list[str], b: list[str], n: int) -> bool:
 
 
 class SnapshotFinder:
-    """Snapshot worlds of one episode's failed stages; remembers each attempt's replanning."""
+    """Snapshot worlds of one episode's failed stages, from its stored moments; a moment that does
+    not fit the model is a ValueError when the finder is made."""
 
-    def __init__(self, model: KitchenModel, start: WorldState, record: Any, action_states: list[WorldState]) -> None:
+    def __init__(self, model: KitchenModel, start: WorldState, record: EpisodeRecord,
+                 action_states: list[WorldState]) -> None:
         self.model, self.start, self.record = model, start, record
         self.action_states = action_states
-        self._world = MotionWorld(model)
-        self._replanned: dict[int, Replanned | None] = {}
+        self._worlds: dict[tuple[int, int], WorldState] = {}
+        for attempt in record.attempts:  # read every stored moment now: one that does not fit is an error at the door
+            for index, snapshot in enumerate(attempt.feedback.moments or () if attempt.feedback else ()):
+                where = f"attempt {attempt.index}: feedback.moments[{index}]"
+                self._worlds[(attempt.index, index)] = WorldState.from_snapshot(snapshot, model, where)
 
     def _attempt_plan(self, attempt: int) -> list[str]:
         return next((list(a.plan) for a in self.record.attempts if a.index == attempt), [])
 
-    def _again(self, failure: FailedStage) -> Replanned | None:
-        if failure.attempt not in self._replanned:
-            plan = self._attempt_plan(failure.attempt)
-            again = None
-            if failure.step and 1 <= failure.step <= len(plan) and failure.stage.startswith("plan/"):
-                steps = parse_plan_text("\n".join(plan)).steps
-                again = replan_to_failure(self.model.scene, steps, failure.step, int(self.record.seed),
-                                          MOTION_TIME_S, self._world)
-            self._replanned[failure.attempt] = again if again is not None and again.action is not None else None
-        return self._replanned[failure.attempt]
+    def _feedback(self, attempt: int) -> Feedback | None:
+        return next((a.feedback for a in self.record.attempts if a.index == attempt), None)
 
     def _base(self, failure: FailedStage) -> tuple[WorldState, str]:
-        again = self._again(failure)
-        if again is not None and again.action is not None:
-            stage = next((s for s in again.action.walk() if "/".join(s.path) == failure.stage), None)
-            if stage is not None:
-                return stage_input(stage, again.start), "the world this stage started from (planned again with the seed)"
+        stored = self._worlds.get((failure.attempt, failure.moment)) if failure.moment is not None else None
+        if stored is not None:
+            return stored, "the world this stage started from (stored with the record)"
+        feedback = self._feedback(failure.attempt)
+        old = (feedback is not None and feedback.source is FeedbackSource.MOTION
+               and feedback.kind is FeedbackKind.MOTION_FAILURE and feedback.moments is None)
+        note = f"{PREDATES_MOMENTS}; " if old else "no stored moment; "
         step = failure.step or 0
         if step > 1 and step - 1 < len(self.action_states) and \
                 _same_prefix(self._attempt_plan(failure.attempt), list(self.record.plan), step - 1):
-            return self.action_states[step - 1], f"where the verified plan stands before step {step}"
-        return self.start, "the scene's start state"
+            return self.action_states[step - 1], f"{note}where the verified plan stands before step {step}"
+        return self.start, f"{note}the scene's start state"
 
     def find(self, failure: FailedStage) -> SnapshotPose:
-        """The snapshot of `failure` (planning its attempt again the first time it is asked)."""
+        """The snapshot of `failure`."""
         state, where = self._base(failure)
         if failure.joints:
             for robot, q in failure.joints.items():

@@ -9,6 +9,9 @@ free (not held) object and what it stands on; for held objects the robot and the
 that robot's TCP frame (so the object follows the arm); which free objects an arm holds down
 (fixtures) on their workspace; which optional objects are present (slices appear after slicing);
 and extra allowed-collision pairs.
+
+A state is written into a record as a `contract.WorldSnapshot` (`snapshot()`) and read back with
+the kitchen model (`from_snapshot`), exactly: the same joints, poses, attachments and collisions.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from vilain_tamp.contract.world_snapshot import HeldObject, Matrix, WorldSnapshot
 from vilain_tamp.world.model.kitchen import KitchenModel
 from vilain_tamp.world.pose import Floats, inverse, to_xyz_quat
 from vilain_tamp.world.robots import GRIPPER_CLOSED, GRIPPER_OPEN
@@ -44,6 +48,10 @@ def _checked_array(array: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
         raise ValueError(f"{what}: expected finite numbers")
     out.setflags(write=False)
     return out
+
+
+def _rows(pose: np.ndarray) -> Matrix:
+    return tuple((float(r[0]), float(r[1]), float(r[2]), float(r[3])) for r in pose)
 
 
 @dataclass(frozen=True)
@@ -283,6 +291,67 @@ class WorldState:
                 raise KeyError(f"{on!r} is not a location, fixture or object to stand on")
             supports[name] = on
         return MappingProxyType(supports)
+
+    # ------------------------------------------------------------------ record boundary
+    def snapshot(self) -> WorldSnapshot:
+        """This state as plain data, for a record (`from_snapshot` reads it back with the model)."""
+        return WorldSnapshot(
+            joints={robot: tuple(float(v) for v in q) for robot, q in self.joints.items()},
+            grippers={robot: float(v) for robot, v in self.grippers.items()},
+            poses={name: _rows(pose) for name, pose in self.poses.items()},
+            supports=dict(self.supports),
+            attachments={name: HeldObject(a.robot, _rows(a.tcp_T_object)) for name, a in self.attachments.items()},
+            present=tuple(sorted(self.present)),
+            allowed=tuple(sorted(tuple(sorted(pair)) for pair in self.allowed)),
+            fixtured=dict(self.fixtured),
+        )
+
+    @staticmethod
+    def from_snapshot(snapshot: WorldSnapshot, model: KitchenModel, where: str = "moment") -> "WorldState":
+        """The state a snapshot of `model`'s kitchen holds; a snapshot of another kitchen (an arm,
+        an object or a support the model does not have, an object both free and held) is a
+        ValueError naming `where`."""
+        robots = set(model.robots)
+        for what, names in (("joints", snapshot.joints), ("grippers", snapshot.grippers)):
+            if set(names) != robots:
+                raise ValueError(f"{where}.{what}: expected the arms {sorted(robots)}, got {sorted(names)}")
+        free, held, present = set(snapshot.poses), set(snapshot.attachments), set(snapshot.present)
+        unknown = sorted((free | held | present | set(snapshot.fixtured)) - set(model.objects))
+        if unknown:
+            raise ValueError(f"{where}: {unknown[0]!r} is not a movable object of this kitchen")
+        if free & held or free | held != present:
+            raise ValueError(f"{where}: expected every present object either posed or held, once "
+                             f"(posed {sorted(free)}, held {sorted(held)}, present {sorted(present)})")
+        for name, on in snapshot.supports.items():
+            if name not in free or (on not in model.support_names() and on not in model.objects):
+                raise ValueError(f"{where}.supports.{name}: expected a free object on a location, fixture or object, "
+                                 f"got {name!r} on {on!r}")
+        for name, robot in [(n, a.robot) for n, a in snapshot.attachments.items()] + list(snapshot.fixtured.items()):
+            if robot not in robots:
+                raise ValueError(f"{where}: {name!r} is held by {robot!r}, which is not an arm of this kitchen")
+        for name in {name for pair in snapshot.allowed for name in pair}:
+            try:
+                model.expand(name)
+            except KeyError:
+                raise ValueError(f"{where}.allowed: {name!r} is not a body, arm or gripper of this kitchen") from None
+        grippers = {}
+        for robot, opening in snapshot.grippers.items():
+            if not GRIPPER_CLOSED - 1e-9 <= opening <= GRIPPER_OPEN + 1e-9:
+                raise ValueError(f"{where}.grippers.{robot}: expected {GRIPPER_CLOSED}..{GRIPPER_OPEN} m, got {opening}")
+            grippers[robot] = opening
+        return WorldState(
+            model=model,
+            joints=MappingProxyType({r: _checked_array(q, (6,), f"{where}.joints.{r}") for r, q in snapshot.joints.items()}),
+            grippers=MappingProxyType(grippers),
+            poses=MappingProxyType({n: _checked_array(p, (4, 4), f"{where}.poses.{n}") for n, p in snapshot.poses.items()}),
+            supports=MappingProxyType(dict(snapshot.supports)),
+            attachments=MappingProxyType({n: Attachment(a.robot, _checked_array(a.tcp_T_object, (4, 4),
+                                                                                f"{where}.attachments.{n}"))
+                                          for n, a in snapshot.attachments.items()}),
+            present=frozenset(present),
+            allowed=frozenset(frozenset(pair) for pair in snapshot.allowed),
+            fixtured=MappingProxyType(dict(snapshot.fixtured)),
+        )
 
     # ------------------------------------------------------------------ MuJoCo boundary
     def objects_qpos(self) -> np.ndarray:
