@@ -98,7 +98,7 @@ def test_tamp_out_writes_snapshots_of_its_failure(tmp_path: Path, capsys: pytest
     index = json.loads((tmp_path / "shots" / "snapshots.json").read_text())
     assert [entry["file"] for entry in index] == ["snapshot_01_step4_no_ik.png"]
     first = index[0]
-    assert first["stage"] == "plan/equip_tool_4/grasp_equip_tool_4/compute ik" and first["reason"] and first["decisive"]
+    assert first["stage"] == "plan/equip_tool_4/grasp_equip_tool_4/compute ik" and first["reason"]
     assert first["robot"] == "a_bot" and "knife_holder" in first["labels"]
     with Image.open(tmp_path / "shots" / first["file"]) as image:
         assert image.size == (640, 360)

@@ -1,6 +1,6 @@
 """The records every layer shares: failures, feedback and their kinds, the phases of an action,
 a TAMP call's statistics, why corrective planning stopped, the inputs of an episode
-(`EpisodeSpec`), as enums and dataclasses with symbolic fields, and the environment fingerprint
+(`EpisodeSpec`), a world state as plain data (`WorldSnapshot`, the moment of a failure), as enums and dataclasses with symbolic fields, and the environment fingerprint
 every record names (`environment_probe.current_environment()` collects this process's).
 
 `motion` writes failures and feedback, `tamp` adds the task planner's, `interpreter` reads them to
@@ -16,6 +16,7 @@ from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.skills import ExecutionClass, Role, SkillDeclaration
 from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.contract.stop import Stop, StopKind
+from vilain_tamp.contract.world_snapshot import HeldObject, WorldSnapshot
 
 __all__ = [
     "ActionStats",
@@ -27,6 +28,7 @@ __all__ = [
     "Feedback",
     "FeedbackKind",
     "FeedbackSource",
+    "HeldObject",
     "Part",
     "Phase",
     "Role",
@@ -34,5 +36,6 @@ __all__ = [
     "Stats",
     "Stop",
     "StopKind",
+    "WorldSnapshot",
     "collision_comment",
 ]
