@@ -8,8 +8,6 @@ endpoint is a real server on 127.0.0.1 (or a closed port there).
 
 from __future__ import annotations
 
-from dataclasses import asdict
-
 import pytest
 
 from tests.pipeline.test_pipeline_with_models import BOXES, GOAL, INIT
@@ -90,7 +88,7 @@ def test_an_outage_during_corrective_planning_keeps_the_attempts_before_it(spec)
     # the summary: counted apart, left out of the rates and the paper's four failure modes
     unavailable = _line(record, 1)
     failed = EpisodeRecord.from_dict({**record.to_dict(), "failure_mode": None, "stop": None, "error": None,
-                                      "attempts": [asdict(first)]})
+                                      "attempts": [first.to_dict()]})
     lines = [unavailable, _line(failed, 2)]
     assert lines[1].failure_mode == "manipulation_planning"
     summary = summarize(lines)
