@@ -67,12 +67,13 @@ class Attempt:
         }
 
     @staticmethod
-    def from_dict(data: dict[str, Any]) -> "Attempt":
-        """An attempt from its JSON form (its stats get the planning times of its `time`)."""
+    def from_dict(data: dict[str, Any], where: str = "attempt") -> "Attempt":
+        """An attempt from its JSON form (its stats get the planning times of its `time`); `where`
+        names it in its record for the errors of its feedback."""
         fields_ = dict(data)
         feedback = data.get("feedback")
-        fields_["feedback"] = Feedback.from_dict(feedback) if feedback is not None else None
-        fields_["time"] = times = Times.from_dict(data.get("time") or {}, "attempt.time")
+        fields_["feedback"] = Feedback.from_dict(feedback, f"{where}.feedback") if feedback is not None else None
+        fields_["time"] = times = Times.from_dict(data.get("time") or {}, f"{where}.time")
         fields_["stats"] = Stats.from_dict({**(data.get("stats") or {}), "task_planning_s": times.task_planning_s,
                                             "motion_planning_s": times.motion_planning_s})
         return Attempt(**fields_)
@@ -198,7 +199,7 @@ class EpisodeRecord:
     def from_dict(data: dict[str, Any]) -> "EpisodeRecord":
         """A record from its JSON form; a malformed `environment` is a ValueError naming the field."""
         fields_ = dict(data)
-        fields_["attempts"] = [Attempt.from_dict(a) for a in data.get("attempts", [])]
+        fields_["attempts"] = [Attempt.from_dict(a, f"attempts[{i}]") for i, a in enumerate(data.get("attempts", []))]
         fields_["time"] = Times.from_dict(data.get("time") or {}, "time")
         usage = data.get("model_usage")
         fields_["model_usage"] = ModelUsage.from_dict(usage) if usage is not None else None
