@@ -28,8 +28,10 @@ SMALL_FUNCTION = 25
 #: From the top: interface (cli, api) -> curation (what writes and labels benchmarks: it runs
 #: the planner and the corrective loop) -> pipeline (evaluation over pipeline) -> interpretation
 #: (interpreter over models) -> execution -> tamp -> motion -> world, and symbolic beside world:
-#: the two foundations import neither each other nor anything above. The packaged benchmark
-#: (`benchmark`: data, and reading it) sits just above the foundations, below the algorithm.
+#: the two foundations import neither each other nor anything above. Perception (what the camera
+#: says about the scene: camera geometry, perceived and observed scenes) sits on the world, below
+#: tamp, execution and the interpreter. The packaged benchmark (`benchmark`: data, and reading it)
+#: sits just above the foundations and perception (a photo's fitted camera), below the algorithm.
 _FOUNDATIONS = {"symbolic", "world"}
 #: The shared records (failures, feedback, their kinds) sit below every layer that writes or reads
 #: them, and import nothing.
@@ -38,19 +40,21 @@ _CONTRACT = {"contract"}
 _WORKERS = {"workers"}
 #: The packaged data: problems, their scenes and ground truths, read from files.
 _DATA = {"benchmark"}
-_BELOW_INTERPRETATION = {"execution", "tamp", "motion"} | _FOUNDATIONS | _CONTRACT | _WORKERS | _DATA
+_PERCEPTION = {"perception"}
+_BELOW_INTERPRETATION = {"execution", "tamp", "motion"} | _PERCEPTION | _FOUNDATIONS | _CONTRACT | _WORKERS | _DATA
 _BELOW_PIPELINE = {"interpreter", "models"} | _BELOW_INTERPRETATION
 MAY_IMPORT: dict[str, set[str]] = {
     "contract": set(),
     "workers": set(),
     "symbolic": set(),
     "world": set(),
+    "perception": {"world"} | _CONTRACT,
     "motion": {"world"} | _CONTRACT,
-    "tamp": {"motion", "symbolic", "world"} | _CONTRACT,
-    "execution": {"tamp", "motion", "symbolic", "world"} | _CONTRACT,
+    "tamp": {"motion", "symbolic", "world"} | _PERCEPTION | _CONTRACT,
+    "execution": {"tamp", "motion", "symbolic", "world"} | _PERCEPTION | _CONTRACT,
     "models": set(),
     "interpreter": {"models"} | _BELOW_INTERPRETATION,
-    "benchmark": _FOUNDATIONS | _CONTRACT,
+    "benchmark": _FOUNDATIONS | _PERCEPTION | _CONTRACT,
     "pipeline": set(_BELOW_PIPELINE),
     "evaluation": {"pipeline"} | _BELOW_PIPELINE,
     # seeing what happened: the episode and sweep pages, failure snapshots; the live 3D viewer
@@ -69,6 +73,7 @@ MUST_NOT_IMPORT: dict[str, set[str]] = {
     "contract": {"mujoco", "ompl", "numpy", "openai", "unified_planning", "up_fast_downward"},  # plain records
     "symbolic": {"mujoco", "ompl", "numpy", "openai"},  # geometry, models
     "world": {"unified_planning", "up_fast_downward", "openai"},  # PDDL, models
+    "perception": {"unified_planning", "up_fast_downward", "openai"},  # PDDL, models
     "motion": {"unified_planning", "up_fast_downward", "openai"},  # PDDL, prompts
     "tamp": {"openai"},  # model backends
     "execution": {"openai"},  # model backends

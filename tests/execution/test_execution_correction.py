@@ -10,7 +10,7 @@ from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.contract import Feedback
 from vilain_tamp.execution.disturb import parse_disturbances
 from vilain_tamp.execution.executor import ExecutionSettings, Executor
-from vilain_tamp.execution.observed_scene import NoSceneForm, observed_scene
+from vilain_tamp.perception.observed_scene import NoSceneForm, observed_scene
 from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.execution_loop import correct_after_execution, corrections_left, needs_task_correction
 from vilain_tamp.pipeline.methods import MethodSettings, run_with

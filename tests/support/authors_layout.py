@@ -1,7 +1,7 @@
 """Boxes and photos in the authors' layout, made from this kitchen (never from their data).
 
 `kitchen_boxes` projects this kitchen's fixed objects, plates and bowls and foods of known sizes
-through our front camera (world/model/scenery.py, world/camera_geometry.py) into boxes normalised
+through our front camera (world/model/scenery.py, perception/camera_geometry.py) into boxes normalised
 to a photo, as `bboxes/*.json` holds them; `write_photo` writes a plain PNG of the photo's size.
 The fixture `tests/fixtures/vilain_dataset/` was made with them (its README says how).
 """

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from vilain_tamp.world.camera_geometry import CameraGeometry
+from vilain_tamp.perception.camera_geometry import CameraGeometry
 from vilain_tamp.world.camera_view import image_place, image_places
 from vilain_tamp.world.model.kitchen import build_model
 from vilain_tamp.world.scene.examples import list_example_scenes, resolve_scene

@@ -110,7 +110,7 @@ class BenchmarkProblem:
     #: the photo's size in pixels, and the fixed objects' boxes on it (normalised), as imported
     observation_size: tuple[int, int] | None = None
     observation_fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    observation_camera: dict | None = None  # the camera fitted to the photo at import (benchmark/photo_camera.py)
+    observation_camera: dict | None = None  # the camera fitted to the photo at import (perception/photo_camera.py)
 
     def photo(self) -> Photo | None:
         """The photo kept with the problem, for an episode to show a model (None without one)."""
@@ -300,10 +300,10 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
 
 
 def _camera(value: object, path: Path) -> dict | None:
-    """`observation_camera`: the camera the import fitted to the photo (benchmark/photo_camera.py), checked, or absent."""
+    """`observation_camera`: the camera the import fitted to the photo (perception/photo_camera.py), checked, or absent."""
     if value is None:
         return None
-    from vilain_tamp.benchmark.photo_camera import PhotoCamera
+    from vilain_tamp.perception.photo_camera import PhotoCamera
 
     try:
         PhotoCamera.from_record(value)

@@ -19,7 +19,7 @@ class Photo:
     path: str
     size: tuple[int, int] | None = None
     fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    #: the camera the import fitted to the photo (benchmark/photo_camera.PhotoCamera.to_record()), which
+    #: the camera the import fitted to the photo (perception/photo_camera.PhotoCamera.to_record()), which
     #: places boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
     camera: dict[str, Any] | None = None
 
@@ -37,7 +37,7 @@ class EpisodeSpec:
     task: str | None = None
     problem_id: int | None = None
     scene_source: str | None = None  # where the scene came from (path or benchmark id)
-    #: the scene TAMP plans on when poses are perceived (a tamp.perceived_scene.PerceivedScene);
+    #: the scene TAMP plans on when poses are perceived (a perception.perceived_scene.PerceivedScene);
     #: None: the true scene's poses. `scene` stays the truth, for the interpreter and judging
     planning: Any | None = None
     #: the photo of the scene kept with the problem (None: only the rendered scene can be shown)

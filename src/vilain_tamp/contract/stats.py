@@ -70,7 +70,7 @@ class Stats:
     replay_checks: int | None = None
     replay_covered: int | None = None
     total_s: float | None = None
-    perceived_poses: tuple[dict[str, Any], ...] | None = None  # tamp/perceived_scene.py poses, as JSON
+    perceived_poses: tuple[dict[str, Any], ...] | None = None  # perception/perceived_scene.py poses, as JSON
     reused_attempt: int | None = None  # the attempt whose result a revision that brought its problem back reused
     other: dict[str, Any] = field(default_factory=dict, compare=False)
 

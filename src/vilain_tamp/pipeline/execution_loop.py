@@ -1,7 +1,7 @@
 """Task-level correction after execution (paper Section V-D): when the motions of a segment cannot
 be replanned from the observed state, the failure goes back to the corrective loop.
 
-The world as last observed becomes a scene (execution/observed_scene.py), and a new episode is
+The world as last observed becomes a scene (perception/observed_scene.py), and a new episode is
 run from the same instruction on it: the interpreter sees the world anew (its objects and facts
 are the observed ones) and Algorithm 1 corrects what the motion level refuses, within what is left
 of the episode's N_CP budget. Each correction is a record of its own; the caller executes its plan.
@@ -13,8 +13,8 @@ from dataclasses import dataclass, replace
 from typing import Any, Callable, Sequence
 
 from vilain_tamp.contract.failures import FailureKind
-from vilain_tamp.execution.observed_scene import NoSceneForm, observed_scene
 from vilain_tamp.execution.records import ExecutionRecord
+from vilain_tamp.perception.observed_scene import NoSceneForm, observed_scene
 from vilain_tamp.pipeline.episode import EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import MethodSettings, render_observation_png, run_with
 from vilain_tamp.tamp.solve import TampBudget

@@ -1,14 +1,14 @@
 """Which poses an episode plans on: the scene file's truth (default) or the camera's perception.
 
 With `poses="perceived"` the planning scene's item positions come from boxes and the rendered
-depth image (tamp/perceived_scene.py); the boxes are the scene's own (those the segmentation of
+depth image (perception/perceived_scene.py); the boxes are the scene's own (those the segmentation of
 the rendered image gives, as the benchmark's boxes.json holds), shifted by `box_noise`
 (normalised image units, seeded) to study how detection error turns into planning failures.
 The interpreter still reads the true scene, so a wrong box shows up as a motion failure.
 
 When the model was shown an imported problem's photo, its boxes are on the photo, not on this
 kitchen's render: they are placed by the camera the importer fitted to that photo
-(pipeline/photo_poses.py), the same camera model that placed the foods at import.
+(perception/photo_poses.py), the same camera model that placed the foods at import.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import EpisodeSpec
 
 if TYPE_CHECKING:
-    from vilain_tamp.tamp.perceived_scene import PerceivedScene
+    from vilain_tamp.perception.perceived_scene import PerceivedScene
 
 POSES = ("truth", "perceived")
 
@@ -45,9 +45,9 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
     camera = spec.photo.camera if on_photo and spec.photo is not None else None
     if boxes is not None and camera is not None:
         return replace(spec, planning=_on_photo(spec, camera, boxes, box_noise, seed))
-    from vilain_tamp.tamp.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceived_scene
+    from vilain_tamp.perception.camera_geometry import CameraGeometry
+    from vilain_tamp.perception.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceived_scene
     from vilain_tamp.world.camera import render
-    from vilain_tamp.world.camera_geometry import CameraGeometry
     from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.state import initial_state
 
@@ -64,9 +64,9 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
 def _on_photo(spec: EpisodeSpec, camera: dict[str, Any], boxes: Sequence[tuple[str, Sequence[float]]],
               box_noise: float, seed: int) -> PerceivedScene:
     """The planning scene with the items where the photo's fitted camera puts their boxes."""
-    from vilain_tamp.benchmark.photo_camera import PhotoCamera
-    from vilain_tamp.pipeline.photo_poses import photo_positions
-    from vilain_tamp.tamp.perceived_scene import noisy_boxes, placed_scene
+    from vilain_tamp.perception.perceived_scene import noisy_boxes, placed_scene
+    from vilain_tamp.perception.photo_camera import PhotoCamera
+    from vilain_tamp.perception.photo_poses import photo_positions
 
     scene = spec.scene
     chosen: Sequence[tuple[str, Sequence[float]]] = list(boxes)

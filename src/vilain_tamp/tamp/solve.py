@@ -125,7 +125,7 @@ def solve(
     """TAMP(P): symbolic plan, then motions for it; feedback from whichever level failed.
 
     `perceived` (name -> "the apple was perceived at ...") is said in motion feedback when the
-    scene's poses came from perception (tamp/perceived_scene.py)."""
+    scene's poses came from perception (perception/perceived_scene.py)."""
     began = time.perf_counter()
     planned = plan_symbolically(domain, problem, time_limit_s=budget.task_time_limit_s,
                                 memory_limit_mb=budget.task_memory_limit_mb, search=budget.search)

@@ -4,7 +4,7 @@ The front camera (CAMERA_NAME) stands at CAMERA_EYE in front of the table and lo
 CAMERA_TARGET. What a person calls "the plate on the right" is right in that image, so the
 words "left" and "right" are read from here: a point's horizontal image coordinate is its
 offset along the camera's right axis divided by its depth along the view direction (a pinhole,
-as world/camera_geometry.py renders it; tests check the two agree). Plain math, so the
+as perception/camera_geometry.py renders it; tests check the two agree). Plain math, so the
 interpreter may use it without knowing MuJoCo.
 """
 

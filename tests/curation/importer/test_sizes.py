@@ -205,7 +205,7 @@ def test_our_camera_is_the_kitchen_models_camera():
     import numpy as np
 
     from vilain_tamp.benchmark.catalogue import scene_dict
-    from vilain_tamp.world.camera_geometry import CameraGeometry
+    from vilain_tamp.perception.camera_geometry import CameraGeometry
     from vilain_tamp.world.model.kitchen import build_model
     from vilain_tamp.world.scene.reader import parse
 

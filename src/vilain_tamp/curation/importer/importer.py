@@ -32,7 +32,6 @@ from pathlib import Path
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, LOCATION_SIZES, location_kind
 from vilain_tamp.benchmark.dataset import ALL_TASKS
-from vilain_tamp.benchmark.photo_camera import PhotoCamera
 from vilain_tamp.curation.importer.failures import attach_failures
 from vilain_tamp.curation.importer.layout import (
     FileRefused,
@@ -63,6 +62,7 @@ from vilain_tamp.curation.importer.scene import (
 )
 from vilain_tamp.curation.importer.sizes import UNKNOWN_HEIGHT, CameraFit, SizeEstimate, estimate_food, fit_camera
 from vilain_tamp.errors import InputError
+from vilain_tamp.perception.photo_camera import PhotoCamera
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.problem.parse import parse_problem
 from vilain_tamp.symbolic.problem.value import Problem
@@ -230,7 +230,7 @@ def _seen(camera: CameraFit | None, sizes: list[SizeEstimate], translation: Tran
 
 
 def _kept_camera(fit: CameraFit) -> dict:
-    """The camera fitted to the photo as the problem keeps it (benchmark/photo_camera.py), with the
+    """The camera fitted to the photo as the problem keeps it (perception/photo_camera.py), with the
     places of the locations whose height the fit knows (not the cutting board's: UNKNOWN_HEIGHT)."""
     geometry = fit.camera()
     places: dict[str, tuple[float, ...]] = {name: xy for name, xy in fit.places.items() if name not in UNKNOWN_HEIGHT}

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vilain_tamp.benchmark.catalogue import FOODS, LOCATION_SIZES
-from vilain_tamp.world.camera_geometry import CameraGeometry
+from vilain_tamp.perception.camera_geometry import CameraGeometry
 from vilain_tamp.world.scene.types import BOWL_FLOOR_FRACTION
 
 

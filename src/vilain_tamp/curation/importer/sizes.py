@@ -4,7 +4,7 @@ The authors' boxes are normalised to their photo (x right, y down); the photo's 
 comes from the header of `observations/problemN.png|jpg` (photo.py), so that a pixel is
 as wide as it is tall (theirs are 1920 x 1080). Everything below is in pixels.
 
-The camera is this kitchen's camera model (world/camera_geometry.py): a pinhole with square
+The camera is this kitchen's camera model (perception/camera_geometry.py): a pinhole with square
 pixels and its principal point at the image centre, in front of the table facing it squarely
 (no roll, no yaw), as our front camera is. Three things are unknown: its height above the table,
 its pitch and its focal length. The references are the fixed objects whose sizes this kitchen
@@ -42,7 +42,7 @@ import numpy as np
 
 from vilain_tamp.benchmark.catalogue import FIXED_LOCATIONS, FOODS, location_kind, surface_of
 from vilain_tamp.curation.importer.shapes import TABLE_Z, Box, box_of, disc_points, food_points, solid_points
-from vilain_tamp.world.camera_geometry import CameraGeometry
+from vilain_tamp.perception.camera_geometry import CameraGeometry
 from vilain_tamp.world.model.scenery import CAMERA_EYE, CAMERA_FOVY, CAMERA_TARGET
 from vilain_tamp.world.pose import look_at
 from vilain_tamp.world.robots import GRIPPER_OPEN

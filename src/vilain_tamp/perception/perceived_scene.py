@@ -2,7 +2,7 @@
 
 By default TAMP plans on the scene file's true poses. With perceived poses (`--poses perceived`)
 each movable item whose name matches a box gets its position from the depth pixels inside that
-box: they are lifted to 3-D points (world/camera_geometry.py), the points of the support (those
+box: they are lifted to 3-D points (perception/camera_geometry.py), the points of the support (those
 not above the surface under them by a margin) are dropped, the median of the rest is the
 centre in x, y, and the item keeps its known size, shape and yaw (the object characteristics)
 and is snapped onto the location whose region holds that centre. A wrong box so becomes a wrong
@@ -17,8 +17,8 @@ from typing import Sequence
 
 import numpy as np
 
+from vilain_tamp.perception.camera_geometry import CameraGeometry
 from vilain_tamp.world.camera import render
-from vilain_tamp.world.camera_geometry import CameraGeometry
 from vilain_tamp.world.model.kitchen import KitchenModel, build_model
 from vilain_tamp.world.scene.types import Item, Location, Pose, Scene
 from vilain_tamp.world.state import initial_state
@@ -170,7 +170,7 @@ def perceived_scene(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], 
 def placed_scene(scene: Scene, positions: dict[str, tuple[float, float, str]], missing: str) -> PerceivedScene:
     """The scene with each item of `positions` (name -> x, y, how it was found) moved there, as
     `perceived_scene` moves them; `missing` says why another keeps its pose ("{name}" is filled in).
-    For positions found another way than the rendered depth (a photo's camera, pipeline/photo_poses.py)."""
+    For positions found another way than the rendered depth (a photo's camera, perception/photo_poses.py)."""
     return _moved(scene, {name: (x, y, 0, how) for name, (x, y, how) in positions.items()}, missing)
 
 

@@ -11,9 +11,9 @@ from pathlib import Path
 import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems
-from vilain_tamp.benchmark.photo_camera import PhotoCamera
 from vilain_tamp.curation.importer.importer import import_dataset
-from vilain_tamp.pipeline.photo_poses import photo_positions
+from vilain_tamp.perception.photo_camera import PhotoCamera
+from vilain_tamp.perception.photo_poses import photo_positions
 
 FIXTURE = Path(__file__).resolve().parent.parent / "fixtures" / "vilain_dataset"
 

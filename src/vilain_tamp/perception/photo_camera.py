@@ -1,11 +1,11 @@
 """The camera an import fitted to a problem's photo, as the problem keeps it (`observation_camera`).
 
-`dataset import` fits this kitchen's pinhole camera model (world/camera_geometry.py) to the fixed
+`dataset import` fits this kitchen's pinhole camera model (perception/camera_geometry.py) to the fixed
 objects' boxes in the authors' photo (curation/importer/sizes.py) and places the foods by it. The
 problem keeps that camera, where it stands and looks and its focal length, with where the fit put
 the locations it could place (`places`, in the fitted camera's world; the plates' and bowls'
 fitted diameters beside them), so that boxes a model later draws on the same photo can be placed
-in this kitchen the same way (pipeline/photo_poses.py). Plain data, read strictly.
+in this kitchen the same way (perception/photo_poses.py). Plain data, read strictly.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 The import fitted this kitchen's pinhole camera model to the authors' photo and placed each food
 by where that camera sees it relative to its location (curation/importer/sizes.py, scene.py); the
-problem keeps that camera (benchmark/photo_camera.py). A box a model returns on the same photo
+problem keeps that camera (perception/photo_camera.py). A box a model returns on the same photo
 goes the same way: the ray through the box's centre meets the height of the food's centre above
 each location the camera placed, which says where on that location, relative to its centre, the
 food stands in the fitted camera's world; the location it stands on is the one it is nearest the
@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
-from vilain_tamp.benchmark.photo_camera import PhotoCamera
+from vilain_tamp.perception.photo_camera import PhotoCamera
 from vilain_tamp.world.scene.types import Item, Location, Scene
 
 #: how far out a food may stand on a location and still be on it (1: at its edge)

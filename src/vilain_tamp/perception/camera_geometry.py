@@ -3,7 +3,7 @@
 The camera renders metric depth along its optical axis (world/camera.py). Lifting pixels to 3-D
 needs the camera's pose (extrinsics) and its vertical field of view (intrinsics, square pixels,
 principal point at the image centre, as MuJoCo renders). Perception of the planning scene
-(tamp/perceived_scene.py) lifts the pixels of a detector's box with it; the executor's
+(perception/perceived_scene.py) lifts the pixels of a detector's box with it; the executor's
 observation (execution/observe.py) uses the same pinhole model.
 """
 

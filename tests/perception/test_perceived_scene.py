@@ -12,10 +12,10 @@ import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.contract.feedback import FeedbackSource
+from vilain_tamp.perception.camera_geometry import CameraGeometry
+from vilain_tamp.perception.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceive
 from vilain_tamp.symbolic.domain import load_domain
-from vilain_tamp.tamp.perceived_scene import PERCEIVE_SIZE, noisy_boxes, perceive
 from vilain_tamp.tamp.solve import TampBudget, solve
-from vilain_tamp.world.camera_geometry import CameraGeometry
 from vilain_tamp.world.model.kitchen import build_model
 from vilain_tamp.world.scene.io import load
 

@@ -1,0 +1,33 @@
+"""Perception: what the camera says about the scene, between the kitchen world and those who plan on it.
+
+Modules (one idea each): `camera_geometry` (the front camera's pinhole model: pixels with depth
+to world points), `perceived_scene` (the planning scene with item positions from boxes and
+depth), `photo_camera` (the camera an import fitted to an authors' photo) and `photo_poses`
+(boxes on that photo placed in this kitchen), `observed_scene` (the world as last observed,
+written as a scene). `perceived_scene` and `observed_scene` share their names with their modules,
+so they are not re-exported here: import them from their modules.
+
+It sits above `world` (rendering stays there) and below `tamp`, `execution` and `interpreter`.
+The names in `__all__` are imported on first use, so `import vilain_tamp.perception` loads
+neither MuJoCo nor NumPy.
+"""
+
+from vilain_tamp import _lazy_exports
+
+_EXPORTS = {
+    "CameraGeometry": ".camera_geometry",
+    "PERCEIVE_SIZE": ".perceived_scene",
+    "PerceivedPose": ".perceived_scene",
+    "PerceivedScene": ".perceived_scene",
+    "noisy_boxes": ".perceived_scene",
+    "perceive": ".perceived_scene",
+    "placed_scene": ".perceived_scene",
+    "PhotoCamera": ".photo_camera",
+    "PhotoPosition": ".photo_poses",
+    "photo_positions": ".photo_poses",
+    "NoSceneForm": ".observed_scene",
+}
+
+__all__ = sorted(_EXPORTS)
+
+__getattr__, __dir__ = _lazy_exports(__name__, _EXPORTS)
