@@ -19,7 +19,7 @@ Algorithm 1). The Python API mirrors the `vilain-tamp` command:
     evaluate(out, ...)                a benchmark sweep with results.jsonl, summary.json, report.md
     list_problems(task, benchmark)    the benchmark problems of the five tasks
     load_benchmark_problem(task, n)   one benchmark problem, also by id ("pick_and_place/01")
-    render(scene, size, annotate)     the front camera's Observation (RGB, depth, boxes)
+    render(scene, size, annotate)     the front camera's CameraFrame (RGB, depth, boxes)
     execute(episode, disturb=...)     the verified plan in MuJoCo physics: an ExecutionRecord
     register_skill(SkillSpec(...))    declare a new skill for an action of your domain
                                       (docs/adding-a-skill.md)
@@ -91,7 +91,7 @@ _EXPORTS = {
     "PlannerResult": ".symbolic.planner",
     "Scene": ".world.scene",
     "SceneError": ".world.scene",
-    "Observation": ".world.camera",
+    "CameraFrame": ".world.camera",
     **{name: ".contract" for name in ("Failure", "FailureKind", "Feedback", "FeedbackKind", "FeedbackSource")},
     "TampBudget": ".tamp.solve",
     # declaring a skill (docs/adding-a-skill.md)

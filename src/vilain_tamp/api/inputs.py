@@ -22,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.symbolic.plans import PlanStep
     from vilain_tamp.symbolic.problem.value import Problem
     from vilain_tamp.tamp.solve import TampBudget
-    from vilain_tamp.world.camera import Observation
+    from vilain_tamp.world.camera import CameraFrame
     from vilain_tamp.world.scene.types import Scene
 
 __all__ = ["ProblemError", "SolveResult", "list_problems", "list_scenes", "load_benchmark_problem", "load_domain", "load_scene", "parse_problem", "plan", "render", "solve"]
@@ -241,8 +241,8 @@ def load_benchmark_problem(task: str, number: int | None = None,
 
 # --------------------------------------------------------------------------- rendering
 def render(scene: SceneLike, *, size: Sequence[int] = (1280, 720), annotate: bool = False,
-           out: str | Path | None = None) -> Observation:
-    """The fixed front camera's observation of a scene's initial state: RGB, depth, labels, boxes.
+           out: str | Path | None = None) -> CameraFrame:
+    """The fixed front camera's frame of a scene's initial state: RGB, depth, labels, boxes.
 
     `out` also writes the RGB image as PNG. Raises `RenderingUnavailable` when no offscreen
     OpenGL library (EGL or OSMesa) can be loaded.
@@ -254,7 +254,7 @@ def render(scene: SceneLike, *, size: Sequence[int] = (1280, 720), annotate: boo
 
     the_scene = load_scene(scene)
     model = build_model(the_scene)
-    observation = camera_render(model, initial_state(model, the_scene), size=size, annotate=annotate)
+    frame = camera_render(model, initial_state(model, the_scene), size=size, annotate=annotate)
     if out is not None:
-        save_png(observation.rgb, out)
-    return observation
+        save_png(frame.rgb, out)
+    return frame

@@ -73,17 +73,17 @@ def run_render(args: argparse.Namespace) -> int:
 
     model = build_model(scene)
     try:
-        observation = render(model, initial_state(model), size=args.size, annotate=args.annotate)
+        frame = render(model, initial_state(model), size=args.size, annotate=args.annotate)
     except RenderingUnavailable as error:
         print(f"vilain-tamp render: error: {error}", file=sys.stderr)
         return 3
     try:
-        save_png(observation.rgb, args.out)
+        save_png(frame.rgb, args.out)
         if args.boxes is not None:
-            save_boxes(observation.boxes, args.boxes)
+            save_boxes(frame.boxes, args.boxes)
     except OSError as error:
         raise InputError(f"cannot write output: {error}") from None
-    print(f"wrote {args.out} ({observation.size[0]}x{observation.size[1]}, {len(observation.boxes)} boxes)")
+    print(f"wrote {args.out} ({frame.size[0]}x{frame.size[1]}, {len(frame.boxes)} boxes)")
     if args.boxes is not None:
         print(f"wrote {args.boxes}")
     return 0

@@ -3,7 +3,7 @@
 Modules (one idea each): `pose` (4x4 transforms), `scene` (scene files), `robots` (what a UR5e
 with gripper is), `kinematics` (closed-form FK/IK), `model` (MjSpec build), `state` (immutable
 WorldState), `collision` (checker and allowed-collision matrix), `gl` (offscreen GL backend),
-`mjsync` (a WorldState written into MuJoCo's MjData), `camera` (observations: RGB, depth,
+`mjsync` (a WorldState written into MuJoCo's MjData), `camera` (camera frames: RGB, depth,
 segmentation, boxes), `annotate` (boxes drawn on images), `events` (scene changes as data),
 `sweep` (how far an arm moves in a joint step).
 
@@ -40,7 +40,7 @@ _EXPORTS = {
     "CollisionChecker": ".collision",
     "CollisionPair": ".collision",
     "Camera": ".camera",
-    "Observation": ".camera",
+    "CameraFrame": ".camera",
     "render": ".camera",
     "save_png": ".camera",
     "save_boxes": ".camera",

@@ -1,4 +1,4 @@
-"""The scene observation: what the fixed kitchen camera sees, with depth, segmentation and boxes.
+"""The camera frame: what the fixed kitchen camera sees, with depth, segmentation and boxes.
 
 The interpreter's object estimator gets `rgb` (and, for evaluation, the ground-truth `boxes`).
 Rendering runs offscreen on the CPU through EGL or OSMesa (see gl.py) from the model's fixed
@@ -30,7 +30,7 @@ from vilain_tamp.world.model.scenery import CAMERA_NAME
 from vilain_tamp.world.state import WorldState
 
 __all__ = [
-    "Observation",
+    "CameraFrame",
     "Camera",
     "render",
     "save_png",
@@ -46,7 +46,7 @@ _MIN_PIXELS = 3  # fewer visible pixels than this and an object counts as not vi
 
 
 @dataclass(frozen=True, eq=False)
-class Observation:
+class CameraFrame:
     """One camera frame: RGB (boxes drawn if asked), metric depth, per-pixel labels, boxes."""
 
     rgb: np.ndarray  # H x W x 3 uint8
@@ -128,7 +128,7 @@ class Camera(HoldsModelWeakly):
         self._near = float(m.vis.map.znear) * extent
         self._far = float(m.vis.map.zfar) * extent
 
-    def render(self, state: WorldState, annotate: bool = False) -> Observation:
+    def render(self, state: WorldState, annotate: bool = False) -> CameraFrame:
         """Render `state`: RGB, depth, segmentation and the visible objects' boxes."""
         m, d = self.model.mj, self._data
         self._gl.make_current()
@@ -160,7 +160,7 @@ class Camera(HoldsModelWeakly):
         boxes = boxes_from_segmentation(segmentation, self.model.labels)
         if annotate:
             rgb = draw_boxes(rgb, boxes)
-        return Observation(rgb, depth, segmentation, self.model.labels, boxes, annotate)
+        return CameraFrame(rgb, depth, segmentation, self.model.labels, boxes, annotate)
 
     def _write(self, state: WorldState, data: mujoco.MjData) -> None:
         """Put what is to be rendered into `data` (the writer is made per call: one kept would hold the model)."""
@@ -193,7 +193,7 @@ class Camera(HoldsModelWeakly):
 _CAMERAS: "weakref.WeakKeyDictionary[KitchenModel, dict[tuple[int, int], Camera]]" = weakref.WeakKeyDictionary()
 
 
-def render(model: KitchenModel, state: WorldState, size: Sequence[int] = DEFAULT_SIZE, annotate: bool = False) -> Observation:
+def render(model: KitchenModel, state: WorldState, size: Sequence[int] = DEFAULT_SIZE, annotate: bool = False) -> CameraFrame:
     """Render `state` from the fixed front camera (renderers are cached per model and size)."""
     key = _check_size(size)
     per_model = _CAMERAS.setdefault(model, {})

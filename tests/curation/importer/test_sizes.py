@@ -71,11 +71,11 @@ def test_sizes_come_back_from_the_rendered_camera_image():
     parsed = parse(scene, "sizes")
     model = build_model(parsed)
     try:
-        observation = render(model, initial_state(model, parsed))
+        frame = render(model, initial_state(model, parsed))
     except RenderingUnavailable as error:
         pytest.skip(str(error))
-    boxes = {name: Box(*box) for name, box in observation.boxes}
-    fit = fit_camera({n: b for n, b in boxes.items() if n not in {f[0] for f in FOODS_SHOWN}}, observation.size)
+    boxes = {name: Box(*box) for name, box in frame.boxes}
+    fit = fit_camera({n: b for n, b in boxes.items() if n not in {f[0] for f in FOODS_SHOWN}}, frame.size)
     assert fit.diameters["plate"] == pytest.approx(0.2, rel=0.03) and fit.diameters["bowl"] == pytest.approx(0.16, rel=0.05)
     for name, food, factor, on, _, _ in FOODS_SHOWN:  # silhouettes as the renderer draws them
         assert estimate_food(fit, name, food, on, boxes[name]).factor == pytest.approx(factor, rel=0.05), name

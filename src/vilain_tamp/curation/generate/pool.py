@@ -68,13 +68,13 @@ def label_job(job: LabelJob) -> Labelled:
         from vilain_tamp.world.state import initial_state
 
         model = build_model(scene)
-        observation = render(model, initial_state(model, scene))
-        boxes = [(name, [float(v) for v in box]) for name, box in observation.boxes]
+        frame = render(model, initial_state(model, scene))
+        boxes = [(name, [float(v) for v in box]) for name, box in frame.boxes]
         if job.observation:
             from PIL import Image
 
             buffer = io.BytesIO()
-            Image.fromarray(observation.rgb).save(buffer, format="PNG")
+            Image.fromarray(frame.rgb).save(buffer, format="PNG")
             png = buffer.getvalue()
     return Labelled(job.number, write_problem(problem), robots, label, boxes if job.render else None, png,
                     time.perf_counter() - began)
