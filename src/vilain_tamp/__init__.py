@@ -92,6 +92,7 @@ _EXPORTS = {
     "Scene": ".world.scene",
     "SceneError": ".world.scene",
     "CameraFrame": ".world.camera",
+    "Observation": ".perception.observation",
     **{name: ".contract" for name in ("Failure", "FailureKind", "Feedback", "FeedbackKind", "FeedbackSource")},
     "TampBudget": ".tamp.solve",
     # declaring a skill (docs/adding-a-skill.md)

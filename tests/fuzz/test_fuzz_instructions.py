@@ -22,9 +22,10 @@ from tests.fuzz.mutations import NASTY_CHARS, mutated_text, nasty_text, pick, to
 from tests.fuzz.seeds import Pool, instructions, problems, scene_names
 from tests.fuzz.tally import examples
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import Observation, Proposal
+from vilain_tamp.interpreter.base import Proposal
 from vilain_tamp.interpreter.rules import lexicon
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge
 from vilain_tamp.symbolic.validate import validate_problem

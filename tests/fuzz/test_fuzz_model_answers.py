@@ -34,7 +34,7 @@ from tests.fuzz.tally import examples
 from tests.support.images import tiny_png
 from tests.support.openai_server import Drop, ErrorReply, FakeOpenAIServer, Garbage, Hang, Malformed, Reply, Trickle
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import History, Observation, Proposal
+from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.vilain.answers import (
     AnswerError,
     check_goal,
@@ -48,6 +48,7 @@ from vilain_tamp.interpreter.vilain.answers import (
 from vilain_tamp.interpreter.vilain.estimators.objects import FIXED_LOCATIONS
 from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
 from vilain_tamp.models import CallLog, ModelConfig, ModelError, build_chat_model
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.domain import load_domain
 from vilain_tamp.symbolic.knowledge import load_knowledge
 from vilain_tamp.symbolic.validate import validate_problem

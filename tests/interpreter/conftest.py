@@ -20,8 +20,8 @@ if str(_ROOT) not in sys.path:
 
 from tests.support.images import tiny_png  # noqa: E402
 from tests.support.openai_server import openai_server_fixture  # noqa: E402
-from vilain_tamp.interpreter.base import Observation  # noqa: E402
 from vilain_tamp.models import ModelConfig, build_chat_model  # noqa: E402
+from vilain_tamp.perception.observation import Observation  # noqa: E402
 from vilain_tamp.symbolic import load_domain, load_knowledge  # noqa: E402
 
 openai_server = openai_server_fixture()

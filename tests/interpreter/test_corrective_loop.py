@@ -7,9 +7,10 @@ from dataclasses import dataclass, field
 import pytest
 
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.base import EpisodeContext, History, Observation, Proposal
+from vilain_tamp.interpreter.base import EpisodeContext, History, Proposal
 from vilain_tamp.interpreter.corrective import PAPER, STOP_EARLY, Policy, corrective_loop
 from vilain_tamp.models.base import ModelError
+from vilain_tamp.perception.observation import Observation
 
 CONTEXT = EpisodeContext("Put the apple on the plate.", Observation(), None)
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems, load_problem
-from vilain_tamp.interpreter.base import Observation
 from vilain_tamp.interpreter.rules.goal import parse_goal
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.interpreter.rules.phrasing import Setting
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic import load_domain, load_knowledge, validate_problem
 
 KNOWLEDGE = load_knowledge()

@@ -18,9 +18,9 @@ import pytest
 
 from tests.interpreter.heldout_phrasings import HELD_OUT
 from vilain_tamp.benchmark.dataset import list_problems
-from vilain_tamp.interpreter.base import Observation
 from vilain_tamp.interpreter.rules.goal import InstructionError
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic import load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.camera_view import image_places
 

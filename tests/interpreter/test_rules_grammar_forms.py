@@ -8,9 +8,9 @@ from __future__ import annotations
 import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
-from vilain_tamp.interpreter.base import Observation
 from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic import load_domain, load_knowledge, validate_problem
 from vilain_tamp.tamp.facts import scene_objects
 

@@ -7,9 +7,10 @@ import sys
 import pytest
 
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import Interpreter, Observation
+from vilain_tamp.interpreter.base import Interpreter
 from vilain_tamp.interpreter.rules.goal import InstructionError
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic import builtin_domain_path, load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.scene.types import Item, Location, Pose, Robot, Scene
 

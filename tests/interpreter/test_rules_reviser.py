@@ -6,9 +6,10 @@ import pytest
 
 from vilain_tamp.contract.failures import Failure, Phase
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.base import History, Observation, Proposal
+from vilain_tamp.interpreter.base import History, Proposal
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
 from vilain_tamp.interpreter.rules.reviser import revise_problem
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic import Atom, load_domain, load_knowledge, validate_problem
 from vilain_tamp.world.scene.types import Item, Location, Pose, Robot, Scene
 

@@ -8,10 +8,11 @@ import pytest
 
 from tests.support.images import tiny_png
 from vilain_tamp.contract.feedback import Feedback
-from vilain_tamp.interpreter.base import History, Observation
+from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.vilain.answers.pddl import last_block
 from vilain_tamp.interpreter.vilain.answers.text import AnswerError
 from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
+from vilain_tamp.perception.observation import Observation
 
 FIXED = {"tray": (0.40, 0.60, 0.60, 0.76), "cutting_board": (0.45, 0.52, 0.58, 0.61), "plate": (0.1, 0.1, 0.2, 0.2)}
 QWEN = ('[{"bbox_2d": [515, 218, 708, 306], "label": "carrot"}, {"bbox_2d": [901, 437, 1095, 582], "label": "plate"},'

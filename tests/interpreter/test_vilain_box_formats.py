@@ -9,10 +9,10 @@ import json
 import pytest
 
 from tests.support.images import tiny_png
-from vilain_tamp.interpreter.base import Observation
 from vilain_tamp.interpreter.vilain.answers.boxes import parse_qwen_boxes, qwen_input_size, read_boxes
 from vilain_tamp.interpreter.vilain.answers.text import AnswerError
 from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
+from vilain_tamp.perception.observation import Observation
 
 PHOTO = (1280, 720)
 

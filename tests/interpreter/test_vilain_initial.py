@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from vilain_tamp.interpreter.base import Observation
 from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic import Atom, load_example_problem, validate_problem
 from vilain_tamp.symbolic.problem import write_problem
 

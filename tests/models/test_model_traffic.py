@@ -46,7 +46,7 @@ def test_the_reviser_keeps_no_oversized_answer_and_sends_a_capped_history(openai
 
     initial = _problem()
     interpreter = ViLaInInterpreter(make_backend(openai_server.base_url), model_name="fake-vlm")
-    from vilain_tamp.interpreter.base import Observation
+    from vilain_tamp.perception.observation import Observation
 
     context = interpreter.resume("Put the apple on the plate.", Observation(), None, initial)
     feedback = Feedback("task_planner", "unsolvable", "", "", "Task planning has failed: the goal is unreachable.")

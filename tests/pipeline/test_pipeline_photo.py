@@ -59,9 +59,10 @@ def test_the_photo_is_sent_and_a_qwen_answer_on_it_names_the_objects(imported, t
     assert detector.images() == [photo] and init.images() == [photo]  # the photo's own bytes, not a render
     assert detector.response_format is None  # a schema would forbid Qwen's native answer
     assert "bbox_2d" in "\n".join(detector.texts())
-    assert record.observation == {"source": "photo", "file": str(imported.observation_path),
-                                  "sha256": hashlib.sha256(photo).hexdigest(), "bytes": len(photo),
-                                  "size": [1280, 720], "original_size": [1280, 720], "resized": None}
+    assert record.observation is not None
+    assert record.observation.to_dict() == {"source": "photo", "file": str(imported.observation_path),
+                                            "sha256": hashlib.sha256(photo).hexdigest(), "bytes": len(photo),
+                                            "size": [1280, 720], "original_size": [1280, 720], "resized": None}
     first = record.attempts[0]
     problem = first.problem_text
     assert "apple - food" in problem and "plate - location" in problem, problem
@@ -79,7 +80,8 @@ def _assert_valid(record) -> None:
     _, validator = _episode_validator()
     errors = [f"{error.json_path}: {error.message}" for error in validator.iter_errors(record.to_dict())]
     assert not errors, errors
-    broken = {**record.to_dict(), "observation": {**record.observation, "source": "camera"}}
+    written = record.to_dict()
+    broken = {**written, "observation": {**written["observation"], "source": "camera"}}
     assert any("observation" in error.json_path for error in validator.iter_errors(broken))
 
 
@@ -96,7 +98,7 @@ def test_render_shows_the_scene_instead_and_a_problem_without_a_photo_has_none(i
         requests = server.chat_requests
     assert (tmp_path / "episode" / "observation.png").read_bytes() == requests[0].images()[0]
     assert requests[0].images() and requests[0].images() != [imported.observation_path.read_bytes()]
-    assert record.observation["source"] == "render" and record.observation["file"] is None
+    assert record.observation is not None and record.observation.kind == "render" and record.observation.file is None
     _assert_valid(record)
     packaged = load_problem("pick_and_place", 1)
     with pytest.raises(InputError, match="no photo"):

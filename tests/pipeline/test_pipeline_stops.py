@@ -40,8 +40,8 @@ def test_a_reviser_may_come_back_to_a_tried_problem_and_go_on_from_there():
     makes the problem unsolvable, so the reviser withdraws that fact (the initial problem again)
     and then blames the cutting board, which works. The loop must let it get there."""
     from vilain_tamp.contract.feedback import Feedback
-    from vilain_tamp.interpreter.base import Observation
     from vilain_tamp.interpreter.corrective import corrective_loop
+    from vilain_tamp.perception.observation import Observation
     from vilain_tamp.pipeline.run import proposal_key
     from vilain_tamp.symbolic.problem import parse_problem
     from vilain_tamp.tamp.solve import TampResult

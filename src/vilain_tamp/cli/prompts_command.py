@@ -106,12 +106,13 @@ def _prompts(name: str, problem: BenchmarkProblem, icl: int, style: str = "proje
     from dataclasses import replace
 
     from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-    from vilain_tamp.interpreter.base import History, Observation
+    from vilain_tamp.interpreter.base import History
     from vilain_tamp.interpreter.baseline import BaselinePlanner
     from vilain_tamp.interpreter.vilain.answers.pddl import init_text
     from vilain_tamp.interpreter.vilain.estimators.prompting import render, template_versions
     from vilain_tamp.interpreter.vilain.interpreter import ViLaInInterpreter
     from vilain_tamp.models.scripted import ScriptedModel
+    from vilain_tamp.perception.observation import Observation
     from vilain_tamp.pipeline.icl import icl_pairs
     from vilain_tamp.symbolic.domain import load_domain
     from vilain_tamp.symbolic.knowledge import load_knowledge

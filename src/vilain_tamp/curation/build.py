@@ -17,9 +17,10 @@ from vilain_tamp.benchmark.dataset import benchmark_dir
 from vilain_tamp.benchmark.spec import ProblemSpec, all_specs
 from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-from vilain_tamp.interpreter.base import Observation, Proposal
+from vilain_tamp.interpreter.base import Proposal
 from vilain_tamp.interpreter.corrective import Policy, corrective_loop
 from vilain_tamp.interpreter.rules.interpreter import RulesInterpreter
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem.value import Problem

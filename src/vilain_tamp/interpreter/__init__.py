@@ -14,7 +14,7 @@ which proposes the action sequence itself. Names are imported on first use, so
 from vilain_tamp import _lazy_exports
 
 _EXPORTS = {
-    **{name: ".base" for name in ("EpisodeContext", "History", "Interpreter", "Observation", "Proposal", "Proposer")},
+    **{name: ".base" for name in ("EpisodeContext", "History", "Interpreter", "Proposal", "Proposer")},
     **{name: ".corrective" for name in ("STOP_EARLY", "Correction", "Policy", "Round", "corrective_loop")},
     "RulesInterpreter": ".rules.interpreter",
     "ViLaInInterpreter": ".vilain.interpreter",

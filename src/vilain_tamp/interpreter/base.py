@@ -1,7 +1,8 @@
 """The proposer interface of Algorithm 1: ViLaIn-INITIAL and ViLaIn-REVISE, and what they answer.
 
-A proposer turns (instruction L, observation S, domain knowledge D) into a first `Proposal`, and
-revises it from the feedback of a failed planning attempt and the earlier rounds (`History`).
+A proposer turns (instruction L, observation S, domain knowledge D) into a first `Proposal` (the
+observation: perception/observation.py), and revises it from the feedback of a failed planning
+attempt and the earlier rounds (`History`).
 A proposal is a PDDL problem text (ViLaIn-TAMP: the rules interpreter and the model-driven
 ViLaIn, both `Interpreter`s) or an action sequence (the VLM-as-a-planner baseline); the
 corrective loop (`interpreter/corrective.py`) and the pipeline only see this. Problems travel as
@@ -16,22 +17,9 @@ from dataclasses import dataclass, field
 from typing import Any, Mapping, Protocol, runtime_checkable
 
 from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.knowledge import DomainKnowledge
 from vilain_tamp.symbolic.plans import PlanStep
-
-
-@dataclass(frozen=True)
-class Observation:
-    """What the interpreter is shown of the scene.
-
-    `image_png` is the camera image (rendered in simulation). `scene` is the description the
-    image was rendered from: the rules interpreter reads it; a model-driven interpreter must
-    not (it looks at the image). `robots` restricts the arms a task may use (None = all).
-    """
-
-    image_png: bytes | None = None
-    scene: Any | None = None  # vilain_tamp.world.scene.Scene; typed loosely to keep layers apart
-    robots: tuple[str, ...] | None = None
 
 
 @dataclass

@@ -18,7 +18,7 @@ from typing import Any, Sequence
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import EpisodeContext, History, Observation, Proposal
+from vilain_tamp.interpreter.base import EpisodeContext, History, Proposal
 from vilain_tamp.interpreter.vilain.answers.plans import PLAN_FORM, PLAN_SCHEMA, parse_plan
 from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, converse, model_speakers
 from vilain_tamp.interpreter.vilain.estimators.examples import parse_examples
@@ -31,6 +31,7 @@ from vilain_tamp.interpreter.vilain.estimators.prompting import (
     render,
 )
 from vilain_tamp.models.base import ChatMessage, ChatModel, ImagePart
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.plans import PlanStep

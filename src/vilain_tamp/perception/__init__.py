@@ -1,6 +1,7 @@
 """Perception: what the camera says about the scene, between the kitchen world and those who plan on it.
 
-Modules (one idea each): `camera_geometry` (the front camera's pinhole model: pixels with depth
+Modules (one idea each): `observation` (what the interpreter is shown: the image, where it came
+from, the scene, the arms), `camera_geometry` (the front camera's pinhole model: pixels with depth
 to world points), `perceived_scene` (the planning scene with item positions from boxes and
 depth), `photo_camera` (the camera an import fitted to an authors' photo) and `photo_poses`
 (boxes on that photo placed in this kitchen), `observed_scene` (the world as last observed,
@@ -15,6 +16,9 @@ neither MuJoCo nor NumPy.
 from vilain_tamp import _lazy_exports
 
 _EXPORTS = {
+    "IMAGE_SOURCES": ".observation",
+    "ImageSource": ".observation",
+    "Observation": ".observation",
     "CameraGeometry": ".camera_geometry",
     "PERCEIVE_SIZE": ".perceived_scene",
     "PerceivedPose": ".perceived_scene",

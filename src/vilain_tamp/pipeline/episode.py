@@ -8,8 +8,8 @@ episode can be executed without planning its motions again. Every record names t
 it was made in (`environment`, contract/environment.py); one read from a file written before
 records did has None there: unknown.
 
-In memory an attempt's feedback is a `Feedback`, its statistics a `Stats` and the record's stop a
-`Stop` (contract/): `to_dict` and `from_dict` (with `write` and `read`) are the only places where
+In memory an attempt's feedback is a `Feedback`, its statistics a `Stats`, the record's stop a
+`Stop` (contract/) and the shown image's source an `ImageSource` (perception/): `to_dict` and `from_dict` (with `write` and `read`) are the only places where
 they are dicts, the file's JSON.
 """
 
@@ -27,6 +27,7 @@ from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.stats import Stats
 from vilain_tamp.contract.stop import Stop
+from vilain_tamp.perception.observation import ImageSource
 
 RECORD_VERSION = 1
 
@@ -113,9 +114,9 @@ class EpisodeRecord:
     failure_mode: str | None = None
     error: str | None = None  # an input or model error that ended the episode early
     model_usage: dict[str, Any] | None = None  # calls, tokens and latency totals of model calls
-    #: the image the model was shown (pipeline/observation_image.py): source, file, sha256, sizes,
-    #: why it was resized; None without a model
-    observation: dict[str, Any] | None = None
+    #: where the image the model was shown came from (perception/observation.py; chosen by
+    #: pipeline/observation_image.py): photo or render, file, sha256, sizes, why it was resized; None without a model
+    observation: ImageSource | None = None
     #: why corrective planning stopped before its budget (None: it did not stop early)
     stop: Stop | None = None
     #: the sidecar file (beside this record) holding the verified solution's trajectories, or null
@@ -190,16 +191,19 @@ class EpisodeRecord:
     def to_dict(self) -> dict[str, Any]:
         records = {"attempts": lambda: [attempt.to_dict() for attempt in self.attempts],
                    "stop": lambda: self.stop.to_dict() if self.stop is not None else None,
+                   "observation": lambda: self.observation.to_dict() if self.observation is not None else None,
                    "environment": lambda: self.environment.to_dict() if self.environment is not None else None}
         return {f.name: records[f.name]() if f.name in records else copy.deepcopy(getattr(self, f.name))
                 for f in fields(self) if f.metadata.get("json", True)}
 
     @staticmethod
     def from_dict(data: dict[str, Any]) -> "EpisodeRecord":
-        """A record from its JSON form; a malformed `environment` is a ValueError naming the field."""
+        """A record from its JSON form; a malformed `environment` or `observation` is a ValueError naming the field."""
         fields_ = dict(data)
         fields_["attempts"] = [Attempt.from_dict(a) for a in data.get("attempts", [])]
         fields_["stop"] = Stop.from_dict(data["stop"]) if data.get("stop") is not None else None
+        observation = data.get("observation")  # absent in records written before models were shown images
+        fields_["observation"] = ImageSource.from_dict(observation) if observation is not None else None
         environment = data.get("environment")  # absent in records written before it existed: unknown
         fields_["environment"] = EnvironmentFingerprint.from_dict(environment) if environment is not None else None
         return EpisodeRecord(**fields_)

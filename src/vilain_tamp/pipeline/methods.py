@@ -265,20 +265,20 @@ def run_with(
     log = CallLog()
     models = _models(settings, log)
     shown = shown_image(spec, settings.observation, image_png, image_source)
-    if perceive is not None and shown.source == "photo":  # the model's boxes are on the photo
+    if perceive is not None and shown.source.kind == "photo":  # the model's boxes are on the photo
         common["perceive"] = _perceiver(spec, settings, seed, on_photo=True)
     icl_shown = icl_problems(spec.task, spec.problem_id, settings.icl, settings.icl_source, spec.benchmark)
     examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain, settings.icl_source, spec.benchmark)
     setup = replace(setup, models=models, examples=examples, shown=shown)
     try:
-        record = run_episode(method.make(setup), spec, image_png=shown.data, **common)
+        record = run_episode(method.make(setup), spec, image_png=shown.data, image_source=shown.source, **common)
     except ModelError as error:
         record = _errored(settings, spec, max_cp, seed, str(error))
     # which model answered, how it was sampled and asked: every episode says so (sweeps group by it)
     record.model_usage = {"model": models.model_name, "detector_model": models.detector_name,
                           "sampling": models.sampling(settings.sample), "prompting": settings.prompting(),
                           **asdict(log.totals())}
-    record.observation = shown.to_dict()
+    record.observation = shown.source
     record.icl_examples = [problem.id for problem in icl_shown]  # which problems the model was shown, in order
     return record
 

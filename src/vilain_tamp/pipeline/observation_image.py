@@ -4,14 +4,13 @@
 photo itself, its bytes as the authors took it; `render` (the default otherwise) the front
 camera's image of the scene file. The photo is sent at its resolution unless it is larger than a
 request may carry (`MAX_IMAGE_BYTES`), when it is scaled down, and the record says so
-(`ShownImage.to_dict`, the episode record's `observation`). With the image go the fixed objects'
+(`ShownImage.source`, the episode record's `observation`: perception/observation.py). With the image go the fixed objects'
 boxes on it (the authors' own for a photo, the rendering's for the scene), which the authors'
 prompting style shows the model.
 """
 
 from __future__ import annotations
 
-import hashlib
 import io
 from dataclasses import dataclass
 from functools import lru_cache
@@ -20,6 +19,7 @@ from typing import Any
 
 from vilain_tamp.contract.episode import EpisodeSpec
 from vilain_tamp.errors import InputError
+from vilain_tamp.perception.observation import ImageSource
 
 OBSERVATIONS = ("photo", "render")
 #: OpenAI's limit on one image of a request (its vision guide: "up to 20MB per image")
@@ -29,20 +29,12 @@ Box = tuple[float, float, float, float]
 
 @dataclass(frozen=True)
 class ShownImage:
-    """The image a model is shown, where it came from and how it was changed on the way."""
+    """The image a model is shown, where it came from and how it was changed on the way (`source`,
+    what the episode record keeps), and the fixed objects' boxes on it."""
 
     data: bytes
-    source: str  # "photo", "render" or "given" (an image the caller passed)
-    size: tuple[int, int]  # as sent
-    file: str | None = None
-    original_size: tuple[int, int] | None = None
-    resized: str = ""  # why it was scaled down ("" when sent as it is)
+    source: ImageSource
     fixed_boxes: tuple[tuple[str, Box], ...] = ()
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"source": self.source, "file": self.file, "sha256": hashlib.sha256(self.data).hexdigest(),
-                "bytes": len(self.data), "size": list(self.size),
-                "original_size": list(self.original_size or self.size), "resized": self.resized or None}
 
 
 def check_observation(observation: str | None) -> None:
@@ -69,14 +61,15 @@ def shown_image(spec: EpisodeSpec, observation: str | None, given: bytes | None 
             raise InputError(f"cannot read the problem's photo: {error.strerror or error}", where=str(path)) from None
         size = image_size(data)
         sent, resized = _within_limits(data, size)
-        return ShownImage(sent, "photo", image_size(sent), str(path), size, resized, spec.photo.fixed_boxes)
+        source = ImageSource.of(sent, "photo", image_size(sent), file=str(path), original_size=size, resized=resized)
+        return ShownImage(sent, source, spec.photo.fixed_boxes)
     if given is not None and given_source != "render":
-        return ShownImage(given, "given", image_size(given))
+        return ShownImage(given, ImageSource.of(given, "given", image_size(given)))
     # the scene's render (the caller's, when it made one: the same bytes), with the fixed objects' boxes
     data, boxes = render_with_boxes(spec.scene)
     items = set(spec.scene.item_names)
     fixed = tuple((name, tuple(float(v) for v in box)) for name, box in boxes if name not in items)
-    return ShownImage(data, "render", image_size(data), fixed_boxes=fixed)  # type: ignore[arg-type]  # 4 values a box
+    return ShownImage(data, ImageSource.of(data, "render", image_size(data)), fixed)  # type: ignore[arg-type]  # 4 values a box
 
 
 def _within_limits(data: bytes, size: tuple[int, int]) -> tuple[bytes, str]:

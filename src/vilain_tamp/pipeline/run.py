@@ -21,10 +21,11 @@ from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.stats import Stats
 from vilain_tamp.contract.stop import Stop, StopKind
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Observation, Proposal, Proposer
+from vilain_tamp.interpreter.base import EpisodeContext, Interpreter, Proposal, Proposer
 from vilain_tamp.interpreter.corrective import Round, corrective_loop
 from vilain_tamp.models.base import ModelError
 from vilain_tamp.motion.feedback import with_perceived
+from vilain_tamp.perception.observation import ImageSource, Observation
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.failure_modes import (
     MODEL_UNAVAILABLE,
@@ -95,6 +96,7 @@ def run_episode(
     domain: Domain | None = None,
     knowledge: DomainKnowledge | None = None,
     image_png: bytes | None = None,
+    image_source: ImageSource | None = None,
     progress: Progress | None = None,
     cache: KitchenCache | None = None,
     perceive: Callable[[Any], EpisodeSpec] | None = None,
@@ -111,7 +113,7 @@ def run_episode(
     domain, knowledge, budget, cache = _defaults(domain, knowledge, budget, cache, seed)
     protocol = protocol or PROTOCOLS[DEFAULT_PROTOCOL]
     began = time.perf_counter()
-    observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots)
+    observation = Observation(image_png=image_png, scene=spec.scene, robots=spec.robots, source=image_source)
     finish: dict[str, Any] = dict(protocol=protocol.name,
                                   initial_problem=initial_problem.source if initial_problem else None)
 

@@ -16,10 +16,11 @@ import re
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Observation, Proposal
+from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Proposal
 from vilain_tamp.interpreter.rules.arm_choice import reach_chooser
 from vilain_tamp.interpreter.rules.goal import InstructionError, parse_goal
 from vilain_tamp.interpreter.rules.reviser import revise_problem
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.problem.parse import parse_problem

@@ -25,7 +25,7 @@ from typing import Mapping, Sequence
 
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
-from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Observation, Proposal
+from vilain_tamp.interpreter.base import EpisodeContext, History, Interpreter, Proposal
 from vilain_tamp.interpreter.vilain.answers.pddl import goal_text, init_text, problem_text
 from vilain_tamp.interpreter.vilain.estimators.conversation import CallLedger, model_speakers
 from vilain_tamp.interpreter.vilain.estimators.examples import parse_examples
@@ -34,6 +34,7 @@ from vilain_tamp.interpreter.vilain.estimators.initial_state import InitialState
 from vilain_tamp.interpreter.vilain.estimators.objects import FIXED_LOCATIONS, ObjectEstimator
 from vilain_tamp.interpreter.vilain.reviser import Reviser
 from vilain_tamp.models.base import ChatModel
+from vilain_tamp.perception.observation import Observation
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.names import is_name
