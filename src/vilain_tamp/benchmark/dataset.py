@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Sequence
 
 from vilain_tamp.contract.episode import EpisodeSpec, Photo
 from vilain_tamp.errors import InputError
+from vilain_tamp.perception.photo_camera import PhotoCamera
 
 if TYPE_CHECKING:
     from vilain_tamp.symbolic.domain import Domain
@@ -110,7 +111,7 @@ class BenchmarkProblem:
     #: the photo's size in pixels, and the fixed objects' boxes on it (normalised), as imported
     observation_size: tuple[int, int] | None = None
     observation_fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    observation_camera: dict | None = None  # the camera fitted to the photo at import (perception/photo_camera.py)
+    observation_camera: PhotoCamera | None = None  # the camera fitted to the photo at import
 
     def photo(self) -> Photo | None:
         """The photo kept with the problem, for an episode to show a model (None without one)."""
@@ -299,19 +300,14 @@ def _read(task: str, directory: Path) -> BenchmarkProblem:
                             _camera(meta.get("observation_camera"), path))
 
 
-def _camera(value: object, path: Path) -> dict | None:
-    """`observation_camera`: the camera the import fitted to the photo (perception/photo_camera.py), checked, or absent."""
+def _camera(value: object, path: Path) -> PhotoCamera | None:
+    """`observation_camera`: the camera the import fitted to the photo (perception/photo_camera.py), read strictly, or absent."""
     if value is None:
         return None
-    from vilain_tamp.perception.photo_camera import PhotoCamera
-
     try:
-        PhotoCamera.from_record(value)
+        return PhotoCamera.from_record(value)
     except ValueError as error:
         raise InputError(f"'observation_camera' is malformed: {error}", where=str(path)) from None
-    if not isinstance(value, dict):  # from_record accepted it, so it is one; said for the type checker
-        raise InputError("'observation_camera' must be an object", where=str(path))
-    return value
 
 
 def _size(value: object, path: Path) -> tuple[int, int] | None:

@@ -19,9 +19,9 @@ class Photo:
     path: str
     size: tuple[int, int] | None = None
     fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    #: the camera the import fitted to the photo (perception/photo_camera.PhotoCamera.to_record()), which
-    #: places boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
-    camera: dict[str, Any] | None = None
+    #: the camera the import fitted to the photo (a perception.photo_camera.PhotoCamera), which places
+    #: boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
+    camera: Any | None = None
 
 
 @dataclass(frozen=True)

@@ -14,13 +14,14 @@ kitchen's render: they are placed by the camera the importer fitted to that phot
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any, Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import EpisodeSpec
 
 if TYPE_CHECKING:
     from vilain_tamp.perception.perceived_scene import PerceivedScene
+    from vilain_tamp.perception.photo_camera import PhotoCamera
 
 POSES = ("truth", "perceived")
 
@@ -61,18 +62,17 @@ def with_poses(spec: EpisodeSpec, poses: str, *, box_noise: float = 0.0, seed: i
     return replace(spec, planning=planning)
 
 
-def _on_photo(spec: EpisodeSpec, camera: dict[str, Any], boxes: Sequence[tuple[str, Sequence[float]]],
+def _on_photo(spec: EpisodeSpec, camera: PhotoCamera, boxes: Sequence[tuple[str, Sequence[float]]],
               box_noise: float, seed: int) -> PerceivedScene:
     """The planning scene with the items where the photo's fitted camera puts their boxes."""
     from vilain_tamp.perception.perceived_scene import noisy_boxes, placed_scene
-    from vilain_tamp.perception.photo_camera import PhotoCamera
     from vilain_tamp.perception.photo_poses import photo_positions
 
     scene = spec.scene
     chosen: Sequence[tuple[str, Sequence[float]]] = list(boxes)
     if box_noise > 0:
         chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
-    found = photo_positions(PhotoCamera.from_record(camera), scene, chosen)
+    found = photo_positions(camera, scene, chosen)
     positions = {p.name: (p.xy[0], p.xy[1], p.note) for p in found if p.xy is not None}
     planning = placed_scene(scene, positions, "no box on the photo the fitted camera could place for {name}")
     unplaced = [f"perceived poses: {p.name}: {p.note}; it keeps its pose from the scene" for p in found if p.xy is None]
