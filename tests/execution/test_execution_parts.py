@@ -121,23 +121,3 @@ def test_the_execute_command_runs_the_plan_of_an_episode_directory(tmp_path, cap
     data = json.loads(capsys.readouterr().out)
     assert data["success"] and data["plan"] == ["(pick a_bot apple tray)", "(place a_bot apple plate)"]
     assert data["goal"][0]["holds"] is True
-
-
-def test_the_physics_camera_sees_every_object_where_the_simulation_has_it():
-    """Perception renders the simulation's own MjData (execution/observe.py PhysicsCamera) and
-    fits each object's pose from depth: at rest, within a centimetre of the simulated pose."""
-    import mujoco
-
-    from vilain_tamp.benchmark.dataset import load_problem
-    from vilain_tamp.execution.observe import Perception
-    from vilain_tamp.execution.physics_model import build_physics_model
-    from vilain_tamp.execution.simulator import Simulator
-
-    physics = build_physics_model(load_problem("pick_and_place", 1).scene())
-    sim = Simulator(physics)
-    mujoco.mj_forward(sim.m, sim.d)
-    record = Perception(physics).observe(sim, "start", {})
-    assert {"apple"} <= set(record.estimates)
-    for name, estimate in record.estimates.items():
-        body = mujoco.mj_name2id(sim.m, mujoco.mjtObj.mjOBJ_BODY, name)
-        assert np.linalg.norm(np.asarray(estimate.xyz)[:2] - sim.d.xpos[body][:2]) < 0.01, name

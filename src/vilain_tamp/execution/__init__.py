@@ -4,8 +4,8 @@
 - `timing`: Ruckig time parameterization within the UR5e's joint limits;
 - `physics_model`: the scene's kitchen with position-controlled arms, actuated fingers, free bodies;
 - `simulator`: stepping, tracking, grippers, the grasp assist (only with both fingers on the object);
-- `observe`: the front camera's depth and labels -> object positions and yaws, with their errors;
-- `belief`: observed and physical world states; `effects`: expected effects and goals judged;
+- `effects`: expected effects and goals judged (what the camera reads and the belief built from it
+  are perception's: perception/pose_reading.py, perception/belief.py);
 - `segmentation`: (A) trackable motions and (B) skills; `executor`: adaptive execution;
 - `disturb`: seeded disturbances; `records`: what an execution did; `video`: MP4 / GIF.
 """

@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from vilain_tamp.contract.failures import FailureKind
-from vilain_tamp.execution.belief import holder_by_touch
 from vilain_tamp.execution.simulator import Simulator
+from vilain_tamp.perception.belief import holder_by_touch
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.plans import PlanStep

@@ -21,11 +21,9 @@ from typing import Callable, Sequence
 import numpy as np
 
 from vilain_tamp.contract.failures import FailureKind
-from vilain_tamp.execution.belief import observed_state, physical_state
 from vilain_tamp.execution.disturb import NO_DISTURBANCES, DisturbanceEvent, Disturbances, gaussian_offset, horizontal
 from vilain_tamp.execution.effects import ExecutionFailure, effect_violations, goal_judgements
 from vilain_tamp.execution.feedback import execution_feedback
-from vilain_tamp.execution.observe import Perception, yaw_of, yaw_period
 from vilain_tamp.execution.physics_model import PhysicsModel, build_physics_model
 from vilain_tamp.execution.records import Deviation, ExecutionRecord, ReplanRecord
 from vilain_tamp.execution.run_action import ActionRunner
@@ -33,11 +31,14 @@ from vilain_tamp.execution.segmentation import TRACKABLE, segment_plan
 from vilain_tamp.execution.simulator import Simulator
 from vilain_tamp.execution.trajectory import ActionProgram, action_programs
 from vilain_tamp.motion.core import Segment
+from vilain_tamp.perception.belief import observed_state, physical_state
+from vilain_tamp.perception.pose_reading import PoseEstimator, yaw_period
 from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.logic import Literal
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.tamp.solve import KitchenCache, TampBudget, realise_plan
 from vilain_tamp.world.model.names import slices_name
+from vilain_tamp.world.pose import yaw_of
 from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState, initial_state
 
@@ -60,12 +61,12 @@ class Executor:
     """Executes plans of one scene (the physics model and the camera are made once)."""
 
     def __init__(self, scene: Scene, domain: Domain | None = None, cache: KitchenCache | None = None,
-                 physics: PhysicsModel | None = None, perception: Perception | None = None) -> None:
+                 physics: PhysicsModel | None = None, perception: PoseEstimator | None = None) -> None:
         self.scene = scene
         self.domain = domain or load_domain()
         self.cache = cache or KitchenCache()
         self.physics = physics or build_physics_model(scene)
-        self.perception = perception or Perception(self.physics)
+        self.perception = perception or PoseEstimator(self.physics)
         self.frame_hook: Callable[[Simulator], None] | None = None
         self.frame_period = math.inf
         self.last_belief: WorldState | None = None

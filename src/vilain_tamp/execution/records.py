@@ -17,7 +17,7 @@ from vilain_tamp.contract.environment_probe import current_environment
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.execution.disturb import DisturbanceEvent
 from vilain_tamp.execution.effects import ExecutionFailure
-from vilain_tamp.execution.observe import ObservationRecord
+from vilain_tamp.perception.pose_reading import PoseReading
 
 __all__ = ["StageRecord", "GraspRecord", "Deviation", "ReplanRecord", "ExecutionRecord"]
 
@@ -93,7 +93,7 @@ class ExecutionRecord:
     replans: list[ReplanRecord] = field(default_factory=list)
     grasps: list[GraspRecord] = field(default_factory=list)
     stages: list[StageRecord] = field(default_factory=list)
-    observations: list[ObservationRecord] = field(default_factory=list)
+    observations: list[PoseReading] = field(default_factory=list)
     disturbance_events: list[DisturbanceEvent] = field(default_factory=list)
     executed_positions: list[int] = field(default_factory=list)
     stopped_at: int | None = None  # the plan step execution halted at, if it halted

@@ -12,9 +12,9 @@ from typing import Sequence
 import numpy as np
 from PIL import Image
 
-from vilain_tamp.execution.observe import PhysicsCamera
 from vilain_tamp.execution.physics_model import PhysicsModel
 from vilain_tamp.execution.simulator import Simulator
+from vilain_tamp.perception.pose_reading import PhysicsCamera
 
 __all__ = ["VideoRecorder", "write_video"]
 

@@ -3,8 +3,8 @@
 The camera renders metric depth along its optical axis (world/camera.py). Lifting pixels to 3-D
 needs the camera's pose (extrinsics) and its vertical field of view (intrinsics, square pixels,
 principal point at the image centre, as MuJoCo renders). Perception of the planning scene
-(perception/perceived_scene.py) lifts the pixels of a detector's box with it; the executor's
-observation (execution/observe.py) uses the same pinhole model.
+(perception/perceived_scene.py) lifts the pixels of a detector's box with it; the poses read
+during execution (perception/pose_reading.py) lift every pixel with it.
 """
 
 from __future__ import annotations

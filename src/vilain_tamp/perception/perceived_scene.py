@@ -132,7 +132,7 @@ def _centre(item: Item, seen_xy: np.ndarray, camera_xy: np.ndarray) -> tuple[flo
 
     The camera sees the near side of a solid, so the median lies short of the middle: it is
     pushed away from the camera by a quarter of the main shape's smaller extent (as
-    execution/observe.py starts its fit). Thin parts (a knife's blade) show few points, so the
+    perception/pose_reading.py starts its fit). Thin parts (a knife's blade) show few points, so the
     median is the main shape's (the grasped handle's) and no part offset is taken back."""
     away = seen_xy - camera_xy
     away = away / max(float(np.linalg.norm(away)), 1e-9)

@@ -1,11 +1,12 @@
-"""Observation through the scene camera: depth + segmentation -> position and yaw of each object.
+"""Poses read through the scene camera during execution: depth + segmentation -> position and yaw of each object.
 
 The fixed front camera (world/camera.py) renders the *simulated* world: RGB, metric depth and
 per-pixel labels. For every movable object seen, its pixels are lifted to 3-D points with the
-camera's intrinsics and pose, and the object's known shape (the collision geoms of its body, as
-a signed distance function) is fitted to them over (x, y, z, yaw) by robust Gauss-Newton. Each
-estimate carries its error against the simulator's true pose, so perception error is measured,
-never assumed away; the executor acts on the estimate, never on the truth.
+camera's intrinsics and pose (perception/camera_geometry.py), and the object's known shape (the
+collision geoms of its body, as a signed distance function) is fitted to them over (x, y, z, yaw)
+by robust Gauss-Newton. Each estimate carries its error against the simulator's true pose, so
+perception error is measured, never assumed away; the executor acts on the estimate, never on the
+truth. The physics model and the simulation are met through the protocols of perception/senses.py.
 """
 
 from __future__ import annotations
@@ -18,13 +19,13 @@ from typing import Mapping, Sequence
 import mujoco
 import numpy as np
 
-from vilain_tamp.execution.physics_model import PhysicsModel
-from vilain_tamp.execution.simulator import Simulator
+from vilain_tamp.perception.camera_geometry import CameraGeometry
+from vilain_tamp.perception.senses import PhysicsScene, Sensors
 from vilain_tamp.world.camera import Camera
 from vilain_tamp.world.model.scenery import CAMERA_NAME
-from vilain_tamp.world.pose import from_xyz_yaw
+from vilain_tamp.world.pose import from_xyz_yaw, yaw_of
 
-__all__ = ["ObjectEstimate", "ObservationRecord", "Perception", "yaw_of", "yaw_period", "OBSERVE_SIZE"]
+__all__ = ["PoseEstimate", "PoseReading", "PoseEstimator", "PhysicsCamera", "yaw_period", "OBSERVE_SIZE"]
 
 OBSERVE_SIZE = (640, 360)
 MIN_PIXELS = 30
@@ -32,16 +33,12 @@ MAX_POINTS = 700
 _HUBER = 0.004  # m
 
 
-def yaw_of(T: np.ndarray) -> float:
-    return math.atan2(T[1, 0], T[0, 0])
-
-
 def _wrap(angle: float, period: float) -> float:
     return (angle + period / 2) % period - period / 2
 
 
 @dataclass
-class ObjectEstimate:
+class PoseEstimate:
     """One object as the camera sees it, and (for the record) how far that is from the truth."""
 
     name: str
@@ -62,13 +59,13 @@ class ObjectEstimate:
 
 
 @dataclass
-class ObservationRecord:
-    """One look through the camera: when, why, what it cost, what it estimated."""
+class PoseReading:
+    """One look through the camera: when, why, what it cost, the poses it estimated, what it did not see."""
 
     label: str
     sim_time: float
     wall_s: float  # wall-clock seconds the look took (a timing: not fixed by the seed)
-    estimates: dict[str, ObjectEstimate] = field(default_factory=dict)
+    estimates: dict[str, PoseEstimate] = field(default_factory=dict)
     unseen: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -94,7 +91,7 @@ class PhysicsCamera(Camera):
     `shadows` is the shadow-map size (0: none) and `samples` the multisampling of this renderer:
     depth and labels need neither, and without them a frame costs a third (CPU rendering)."""
 
-    def __init__(self, physics: PhysicsModel, size: Sequence[int] = OBSERVE_SIZE, shadows: int = 0,
+    def __init__(self, physics: PhysicsScene, size: Sequence[int] = OBSERVE_SIZE, shadows: int = 0,
                  samples: int = 0) -> None:
         quality = physics.mj.vis.quality
         saved = (int(quality.shadowsize), int(quality.offsamples))
@@ -109,7 +106,7 @@ class PhysicsCamera(Camera):
         self._data_writer.write(state, data)
 
 
-def yaw_period(physics: PhysicsModel, name: str) -> float | None:
+def yaw_period(physics: PhysicsScene, name: str) -> float | None:
     """The yaw symmetry of an object's shape (None: yaw is unobservable, as for a ball)."""
     obj = physics.kitchen.objects[name]
     geoms = physics.object_geoms[name]
@@ -160,28 +157,24 @@ def _geom_sdf(kind: int, size: np.ndarray, q: np.ndarray) -> np.ndarray:
     raise ValueError(f"no distance function for geom type {kind}")
 
 
-class Perception:
+class PoseEstimator:
     """Camera + pose fitting for one physics model (reuse it: the renderer costs ~0.1 s to make)."""
 
-    def __init__(self, physics: PhysicsModel, size: Sequence[int] = OBSERVE_SIZE) -> None:
+    def __init__(self, physics: PhysicsScene, size: Sequence[int] = OBSERVE_SIZE) -> None:
         self.physics = physics
         self.camera = PhysicsCamera(physics, size)
+        geometry = CameraGeometry.of(physics.kitchen, (self.camera.width, self.camera.height))
+        self._cam_pos = geometry.position
+        self._cam_rot = geometry.rotation
+        vs, us = np.mgrid[0:geometry.height, 0:geometry.width]
+        self._rays = geometry.rays(us, vs)
         m = physics.mj
-        cam = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, CAMERA_NAME)
-        data = mujoco.MjData(m)
-        mujoco.mj_forward(m, data)
-        self._cam_pos = np.array(data.cam_xpos[cam])
-        self._cam_rot = np.array(data.cam_xmat[cam]).reshape(3, 3)
-        width, height = self.camera.width, self.camera.height
-        f = 0.5 * height / math.tan(math.radians(float(m.cam_fovy[cam])) / 2)
-        u, v = np.meshgrid(np.arange(width) + 0.5, np.arange(height) + 0.5)
-        self._rays = np.stack([(u - width / 2) / f, -(v - height / 2) / f, -np.ones_like(u)], axis=-1)
         self._shapes = {name: _Shape(m, geoms) for name, geoms in physics.object_geoms.items()}
         self._label = {name: physics.kitchen.labels.index(name) for name in physics.kitchen.objects}
 
-    def observe(self, sim: Simulator, label: str, beliefs: Mapping[str, np.ndarray],
+    def observe(self, sim: Sensors, label: str, beliefs: Mapping[str, np.ndarray],
                 names: Sequence[str] | None = None, depth_noise: float = 0.0,
-                rng: np.random.Generator | None = None) -> ObservationRecord:
+                rng: np.random.Generator | None = None) -> PoseReading:
         """Render the simulation and estimate every present object in `names` (default: all present).
 
         `beliefs` are the poses the executor expects (the fit starts there when the points agree);
@@ -192,7 +185,7 @@ class Perception:
         if depth_noise > 0:
             depth = depth + (rng or np.random.default_rng(0)).normal(0.0, depth_noise, depth.shape)
         points_all = self._cam_pos + (self._rays * depth[..., None]) @ self._cam_rot.T
-        record = ObservationRecord(label, sim.time, 0.0)
+        record = PoseReading(label, sim.time, 0.0)
         wanted = sorted(sim.present()) if names is None else [n for n in names if n in sim.present()]
         for name in wanted:
             mask = frame.segmentation == self._label[name]
@@ -209,8 +202,8 @@ class Perception:
             period = yaw_period(self.physics, name)
             error_yaw = None if period is None else abs(_wrap(yaw - yaw_of(truth), period))
             x, y, z = (float(v) for v in xyz)
-            record.estimates[name] = ObjectEstimate(name, count, (x, y, z), float(yaw), rms,
-                                                    float(np.linalg.norm(xyz - truth[:3, 3])), error_yaw)
+            record.estimates[name] = PoseEstimate(name, count, (x, y, z), float(yaw), rms,
+                                                  float(np.linalg.norm(xyz - truth[:3, 3])), error_yaw)
         record.wall_s = time.perf_counter() - began
         return record
 

@@ -9,7 +9,8 @@ supports from geometry. It is the start state a
 replan gets and the state an action's effects are checked on.
 
 `physical_state` is the same construction from the simulator's true poses and contacts, for
-judging the goal on the physical end state.
+judging the goal on the physical end state. The simulation is met through `Sensors`
+(perception/senses.py), which the executor's simulator is.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from vilain_tamp.execution.observe import ObservationRecord
-from vilain_tamp.execution.simulator import Simulator
+from vilain_tamp.perception.pose_reading import PoseReading
+from vilain_tamp.perception.senses import Sensors
 from vilain_tamp.world.pose import inverse
 from vilain_tamp.world.scene.types import Scene
 from vilain_tamp.world.state import WorldState
@@ -36,7 +37,7 @@ IN_HAND_ANGLE = 0.3
 _ABOVE = 0.03  # how far above a location's rim an object's centre may be and still stand in it
 
 
-def holder_by_touch(sim: Simulator, name: str) -> str | None:
+def holder_by_touch(sim: Sensors, name: str) -> str | None:
     """The robot both of whose fingers touch `name` (a grasp or a fixture hold), else None."""
     for robot in sim.robots:
         if all(sim.finger_contacts(robot, name)):
@@ -44,7 +45,7 @@ def holder_by_touch(sim: Simulator, name: str) -> str | None:
     return None
 
 
-def kept_in_hand(expected: WorldState, sim: Simulator, name: str, robot: str) -> bool:
+def kept_in_hand(expected: WorldState, sim: Sensors, name: str, robot: str) -> bool:
     """Whether `name`, which the plan has `robot` hold, still sits where that grasp keeps it
     relative to the TCP (it moved with the hand), though the fingers may have lost touch."""
     attachment = expected.attachments.get(name)
@@ -74,7 +75,7 @@ def support_by_geometry(scene: Scene, pose: np.ndarray) -> str | None:
     return None
 
 
-def support_by_contact(sim: Simulator, name: str) -> str | None:
+def support_by_contact(sim: Sensors, name: str) -> str | None:
     """What the object physically rests on: the location (else fixture) its geoms touch."""
     kitchen = sim.kitchen
     locations = set(loc.name for loc in kitchen.scene.locations)
@@ -95,7 +96,7 @@ def _regrasp(state: WorldState, name: str, robot: str, world_pose: np.ndarray) -
     return state.attach(name, robot)
 
 
-def _build(expected: WorldState, sim: Simulator, poses: Mapping[str, np.ndarray],
+def _build(expected: WorldState, sim: Sensors, poses: Mapping[str, np.ndarray],
            support_of: Callable[[str, np.ndarray], str | None]) -> WorldState:
     state = expected
     for robot in sim.robots:
@@ -122,7 +123,7 @@ def _build(expected: WorldState, sim: Simulator, poses: Mapping[str, np.ndarray]
     return state
 
 
-def observed_state(expected: WorldState, sim: Simulator, observation: ObservationRecord) -> WorldState:
+def observed_state(expected: WorldState, sim: Sensors, observation: PoseReading) -> WorldState:
     """The executor's belief after `observation` (see the module docstring). Objects the camera
     did not see keep the pose the plan expects."""
     scene = expected.model.scene
@@ -161,7 +162,7 @@ def _rest_height(expected: WorldState, name: str, pose: np.ndarray, support: str
     return pose
 
 
-def physical_state(expected: WorldState, sim: Simulator) -> WorldState:
+def physical_state(expected: WorldState, sim: Sensors) -> WorldState:
     """The simulator's true state in the planner's terms (true poses, supports by contact)."""
     poses = {name: sim.object_pose(name) for name in sim.present()}
     return _build(expected, sim, poses, lambda name, pose: support_by_contact(sim, name))
