@@ -29,7 +29,7 @@ from vilain_tamp.execution import executor as _executor  # noqa: F401  (warm imp
 from vilain_tamp.interpreter.rules import interpreter as _rules, reviser as _rules_reviser  # noqa: F401  (warm import)
 from vilain_tamp.interpreter.rules.lexicon import InstructionError
 from vilain_tamp.motion import cooking_skills as _cooking_skills, stages as _stages  # noqa: F401
-from vilain_tamp.pipeline import perception as _perception, run as _run, solution as _solution  # noqa: F401
+from vilain_tamp.pipeline import planning_poses as _planning_poses, run as _run, solution as _solution  # noqa: F401
 from vilain_tamp.pipeline.methods import run_with, unread_instruction
 from vilain_tamp.pipeline.run import GivenProblem
 from vilain_tamp.symbolic import compare as _compare, fd_fast as _fd_fast  # noqa: F401

@@ -199,11 +199,15 @@ def _moved(scene: Scene, seen: dict[str, tuple[float, float, int, str]], missing
 
 
 def perceive(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]] | None = None, *,
-             model: KitchenModel | None = None, size: tuple[int, int] = PERCEIVE_SIZE) -> PerceivedScene:
-    """Render the true scene's depth and perceive it through `boxes` (default: the segmentation's boxes)."""
+             model: KitchenModel | None = None, size: tuple[int, int] = PERCEIVE_SIZE, box_noise: float = 0.0,
+             seed: int = 0) -> PerceivedScene:
+    """Render the true scene's depth and perceive it through `boxes` (default: the segmentation's
+    boxes), the items' boxes first shifted by `box_noise` drawn from `seed` (`noisy_boxes`)."""
     model = model or build_model(scene)
     frame = render(model, initial_state(model, scene), size=size)
-    chosen = frame.boxes if boxes is None else boxes
+    chosen: Sequence[tuple[str, Sequence[float]]] = list(frame.boxes if boxes is None else boxes)
+    if box_noise > 0:
+        chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
     return perceived_scene(scene, chosen, frame.depth, CameraGeometry.of(model, size))
 
 

@@ -16,9 +16,10 @@ height in the authors' photos the fit cannot know), and the note says so.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Sequence
 
+from vilain_tamp.perception.perceived_scene import PerceivedScene, noisy_boxes, placed_scene
 from vilain_tamp.perception.photo_camera import PhotoCamera
 from vilain_tamp.world.scene.types import Item, Location, Scene
 
@@ -57,6 +58,20 @@ def photo_positions(camera: PhotoCamera, scene: Scene,
         out.append(PhotoPosition(item.name, xy, name, f"on {name} as the camera fitted to the photo sees its box "
                                  f"({reach:.2f} of the way from its centre to its edge)"))
     return out
+
+
+def perceived_on_photo(camera: PhotoCamera, scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], *,
+                       box_noise: float = 0.0, seed: int = 0) -> PerceivedScene:
+    """The planning scene with the items where `camera` puts their boxes on its photo (shifted first
+    by `box_noise` drawn from `seed`, as `perceive` shifts them); an item it cannot place keeps its pose."""
+    chosen: Sequence[tuple[str, Sequence[float]]] = list(boxes)
+    if box_noise > 0:
+        chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
+    found = photo_positions(camera, scene, chosen)
+    positions = {p.name: (p.xy[0], p.xy[1], p.note) for p in found if p.xy is not None}
+    planning = placed_scene(scene, positions, "no box on the photo the fitted camera could place for {name}")
+    unplaced = [f"perceived poses: {p.name}: {p.note}; it keeps its pose from the scene" for p in found if p.xy is None]
+    return replace(planning, notes=planning.notes + unplaced)
 
 
 def _on(camera: PhotoCamera, item: Item, location: Location,

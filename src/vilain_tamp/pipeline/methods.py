@@ -73,7 +73,7 @@ class MethodSettings:
 
         protocol_named(self.protocol)
         check_icl_source(self.icl_source)
-        from vilain_tamp.pipeline.perception import check_poses
+        from vilain_tamp.pipeline.planning_poses import check_poses
 
         check_poses(self.poses, self.box_noise)
         check_observation(self.observation)
@@ -290,7 +290,7 @@ def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int, on_photo:
     on the problem's photo, placed by the camera fitted to it."""
     if settings.poses == "truth":
         return None
-    from vilain_tamp.pipeline.perception import with_poses
+    from vilain_tamp.pipeline.planning_poses import with_poses
 
     def perceive(boxes: Sequence[tuple[str, Sequence[float]]] | None) -> EpisodeSpec:
         return with_poses(spec, settings.poses, box_noise=settings.box_noise, seed=seed, boxes=boxes,
