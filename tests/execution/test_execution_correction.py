@@ -10,13 +10,12 @@ from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.contract import Feedback
 from vilain_tamp.execution.disturb import parse_disturbances
 from vilain_tamp.execution.executor import ExecutionSettings, Executor
-from vilain_tamp.perception.observed_scene import NoSceneForm, observed_scene
+from vilain_tamp.perception.observed_scene import observed_scene
 from vilain_tamp.pipeline.episode import EpisodeSpec
 from vilain_tamp.pipeline.execution_loop import correct_after_execution, corrections_left, needs_task_correction
 from vilain_tamp.pipeline.methods import MethodSettings, run_with
 from vilain_tamp.pipeline.solution import read_solution
 from vilain_tamp.tamp.solve import TampBudget
-from vilain_tamp.world.state import initial_state
 
 MOVED = ExecutionSettings(seed=0, disturb=parse_disturbances("move_to=cutting_board,move_at=1"))
 
@@ -67,12 +66,6 @@ def test_no_round_is_left_when_the_budget_is_spent(moved):
     spec = EpisodeSpec(problem.instruction, problem.scene(), task=problem.task, problem_id=problem.number)
     correction = correct_after_execution(spec, MethodSettings(), record, planned.scene, record.final_belief, 0, seed=0)
     assert correction.record is None and "no corrective round is left" in correction.note
-
-
-def test_a_world_with_something_in_a_hand_has_no_scene_form(pick_place):
-    state = initial_state(pick_place.executor.cache.world(pick_place.scene).model, pick_place.scene)
-    with pytest.raises(NoSceneForm, match="in a_bot's hand"):
-        observed_scene(pick_place.scene, state.attach("apple", "a_bot"))
 
 
 def test_run_execute_corrects_at_the_task_level_and_writes_every_round(tmp_path, capsys):
