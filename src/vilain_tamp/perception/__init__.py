@@ -8,8 +8,9 @@ depth), `photo_camera` (the camera an import fitted to an authors' photo) and `p
 pose fitted to the physics camera's depth: a `PoseReading` per look), `belief` (the world state
 the executor believes from it, and the physical one), `senses` (the protocols the physics model
 and the simulator meet, so perception needs nothing of execution), and `observed_scene` (the
-world as last observed, written as a scene). `perceived_scene` and `observed_scene` share their names with their modules,
-so they are not re-exported here: import them from their modules.
+world as last observed, written as a scene). The functions `perceived_scene` and
+`observed_scene` share their names with their modules, so they are not re-exported here: import
+them from their modules.
 
 It sits above `world` (rendering stays there) and below `tamp`, `execution` and `interpreter`.
 The names in `__all__` are imported on first use, so `import vilain_tamp.perception` loads

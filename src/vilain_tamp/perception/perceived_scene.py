@@ -205,16 +205,15 @@ def perceive(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]] | None =
     boxes), the items' boxes first shifted by `box_noise` drawn from `seed` (`noisy_boxes`)."""
     model = model or build_model(scene)
     frame = render(model, initial_state(model, scene), size=size)
-    chosen: Sequence[tuple[str, Sequence[float]]] = list(frame.boxes if boxes is None else boxes)
-    if box_noise > 0:
-        chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
+    chosen = noisy_boxes(frame.boxes if boxes is None else boxes, scene.item_names, box_noise, seed)
     return perceived_scene(scene, chosen, frame.depth, CameraGeometry.of(model, size))
 
 
 def noisy_boxes(boxes: Sequence[tuple[str, Sequence[float]]], names: Sequence[str], sigma: float,
                 seed: int) -> list[tuple[str, list[float]]]:
     """The boxes with each box of `names` shifted by Gaussian noise of `sigma` (normalised units),
-    keeping its size and staying inside the image; drawn from `seed`, in the order of `boxes`."""
+    keeping its size and staying inside the image; drawn from `seed`, in the order of `boxes`
+    (with `sigma` 0 nothing is drawn: the boxes as given)."""
     rng = np.random.default_rng(seed)
     wanted = set(names)
     out: list[tuple[str, list[float]]] = []

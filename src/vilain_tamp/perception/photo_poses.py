@@ -64,10 +64,7 @@ def perceived_on_photo(camera: PhotoCamera, scene: Scene, boxes: Sequence[tuple[
                        box_noise: float = 0.0, seed: int = 0) -> PerceivedScene:
     """The planning scene with the items where `camera` puts their boxes on its photo (shifted first
     by `box_noise` drawn from `seed`, as `perceive` shifts them); an item it cannot place keeps its pose."""
-    chosen: Sequence[tuple[str, Sequence[float]]] = list(boxes)
-    if box_noise > 0:
-        chosen = noisy_boxes(chosen, scene.item_names, box_noise, seed)
-    found = photo_positions(camera, scene, chosen)
+    found = photo_positions(camera, scene, noisy_boxes(boxes, scene.item_names, box_noise, seed))
     positions = {p.name: (p.xy[0], p.xy[1], p.note) for p in found if p.xy is not None}
     planning = placed_scene(scene, positions, "no box on the photo the fitted camera could place for {name}")
     unplaced = [f"perceived poses: {p.name}: {p.note}; it keeps its pose from the scene" for p in found if p.xy is None]
