@@ -19,9 +19,9 @@ class Photo:
     path: str
     size: tuple[int, int] | None = None
     fixed_boxes: tuple[tuple[str, tuple[float, float, float, float]], ...] = ()
-    #: the camera the import fitted to the photo (benchmark/photo_camera.PhotoCamera.to_record()), which
-    #: places boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
-    camera: dict[str, Any] | None = None
+    #: the camera the import fitted to the photo (a perception.photo_camera.PhotoCamera), which places
+    #: boxes drawn on the photo in this kitchen for perceived poses; None when none was fitted
+    camera: Any | None = None
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,7 @@ class EpisodeSpec:
     task: str | None = None
     problem_id: int | None = None
     scene_source: str | None = None  # where the scene came from (path or benchmark id)
-    #: the scene TAMP plans on when poses are perceived (a tamp.perceived_scene.PerceivedScene);
+    #: the scene TAMP plans on when poses are perceived (a perception.perceived_scene.PerceivedScene);
     #: None: the true scene's poses. `scene` stays the truth, for the interpreter and judging
     planning: Any | None = None
     #: the photo of the scene kept with the problem (None: only the rendered scene can be shown)

@@ -74,7 +74,7 @@ class MethodSettings:
 
         protocol_named(self.protocol)
         check_icl_source(self.icl_source)
-        from vilain_tamp.pipeline.perception import check_poses
+        from vilain_tamp.pipeline.planning_poses import check_poses
 
         check_poses(self.poses, self.box_noise)
         check_observation(self.observation)
@@ -267,19 +267,19 @@ def run_with(
     log = CallLog()
     models = _models(settings, log)
     shown = shown_image(spec, settings.observation, image_png, image_source)
-    if perceive is not None and shown.source == "photo":  # the model's boxes are on the photo
+    if perceive is not None and shown.source.kind == "photo":  # the model's boxes are on the photo
         common["perceive"] = _perceiver(spec, settings, seed, on_photo=True)
     icl_shown = icl_problems(spec.task, spec.problem_id, settings.icl, settings.icl_source, spec.benchmark)
     examples = icl_pairs(spec.task, spec.problem_id, settings.icl, domain, settings.icl_source, spec.benchmark)
     setup = replace(setup, models=models, examples=examples, shown=shown)
     try:
-        record = run_episode(method.make(setup), spec, image_png=shown.data, **common)
+        record = run_episode(method.make(setup), spec, image_png=shown.data, image_source=shown.source, **common)
     except ModelError as error:
         record = _errored(settings, spec, max_cp, seed, str(error))
     # which model answered, how it was sampled and asked: every episode says so (sweeps group by it)
     record.model_usage = ModelUsage(models.model_name, models.detector_name, models.sampling(settings.sample),
                                     settings.prompting(), log.totals())
-    record.observation = shown.to_dict()
+    record.observation = shown.source
     record.icl_examples = [problem.id for problem in icl_shown]  # which problems the model was shown, in order
     return record
 
@@ -291,7 +291,7 @@ def _perceiver(spec: EpisodeSpec, settings: MethodSettings, seed: int, on_photo:
     on the problem's photo, placed by the camera fitted to it."""
     if settings.poses == "truth":
         return None
-    from vilain_tamp.pipeline.perception import with_poses
+    from vilain_tamp.pipeline.planning_poses import with_poses
 
     def perceive(boxes: Sequence[tuple[str, Sequence[float]]] | None) -> EpisodeSpec:
         return with_poses(spec, settings.poses, box_noise=settings.box_noise, seed=seed, boxes=boxes,

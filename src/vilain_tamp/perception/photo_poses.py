@@ -2,7 +2,7 @@
 
 The import fitted this kitchen's pinhole camera model to the authors' photo and placed each food
 by where that camera sees it relative to its location (curation/importer/sizes.py, scene.py); the
-problem keeps that camera (benchmark/photo_camera.py). A box a model returns on the same photo
+problem keeps that camera (perception/photo_camera.py). A box a model returns on the same photo
 goes the same way: the ray through the box's centre meets the height of the food's centre above
 each location the camera placed, which says where on that location, relative to its centre, the
 food stands in the fitted camera's world; the location it stands on is the one it is nearest the
@@ -16,10 +16,11 @@ height in the authors' photos the fit cannot know), and the note says so.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Sequence
 
-from vilain_tamp.benchmark.photo_camera import PhotoCamera
+from vilain_tamp.perception.perceived_scene import PerceivedScene, noisy_boxes, placed_scene
+from vilain_tamp.perception.photo_camera import PhotoCamera
 from vilain_tamp.world.scene.types import Item, Location, Scene
 
 #: how far out a food may stand on a location and still be on it (1: at its edge)
@@ -57,6 +58,17 @@ def photo_positions(camera: PhotoCamera, scene: Scene,
         out.append(PhotoPosition(item.name, xy, name, f"on {name} as the camera fitted to the photo sees its box "
                                  f"({reach:.2f} of the way from its centre to its edge)"))
     return out
+
+
+def perceived_on_photo(camera: PhotoCamera, scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], *,
+                       box_noise: float = 0.0, seed: int = 0) -> PerceivedScene:
+    """The planning scene with the items where `camera` puts their boxes on its photo (shifted first
+    by `box_noise` drawn from `seed`, as `perceive` shifts them); an item it cannot place keeps its pose."""
+    found = photo_positions(camera, scene, noisy_boxes(boxes, scene.item_names, box_noise, seed))
+    positions = {p.name: (p.xy[0], p.xy[1], p.note) for p in found if p.xy is not None}
+    planning = placed_scene(scene, positions, "no box on the photo the fitted camera could place for {name}")
+    unplaced = [f"perceived poses: {p.name}: {p.note}; it keeps its pose from the scene" for p in found if p.xy is None]
+    return replace(planning, notes=planning.notes + unplaced)
 
 
 def _on(camera: PhotoCamera, item: Item, location: Location,

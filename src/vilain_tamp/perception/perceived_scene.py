@@ -2,7 +2,7 @@
 
 By default TAMP plans on the scene file's true poses. With perceived poses (`--poses perceived`)
 each movable item whose name matches a box gets its position from the depth pixels inside that
-box: they are lifted to 3-D points (world/camera_geometry.py), the points of the support (those
+box: they are lifted to 3-D points (perception/camera_geometry.py), the points of the support (those
 not above the surface under them by a margin) are dropped, the median of the rest is the
 centre in x, y, and the item keeps its known size, shape and yaw (the object characteristics)
 and is snapped onto the location whose region holds that centre. A wrong box so becomes a wrong
@@ -17,8 +17,8 @@ from typing import Sequence
 
 import numpy as np
 
+from vilain_tamp.perception.camera_geometry import CameraGeometry
 from vilain_tamp.world.camera import render
-from vilain_tamp.world.camera_geometry import CameraGeometry
 from vilain_tamp.world.model.kitchen import KitchenModel, build_model
 from vilain_tamp.world.scene.types import Item, Location, Pose, Scene
 from vilain_tamp.world.state import initial_state
@@ -132,7 +132,7 @@ def _centre(item: Item, seen_xy: np.ndarray, camera_xy: np.ndarray) -> tuple[flo
 
     The camera sees the near side of a solid, so the median lies short of the middle: it is
     pushed away from the camera by a quarter of the main shape's smaller extent (as
-    execution/observe.py starts its fit). Thin parts (a knife's blade) show few points, so the
+    perception/pose_reading.py starts its fit). Thin parts (a knife's blade) show few points, so the
     median is the main shape's (the grasped handle's) and no part offset is taken back."""
     away = seen_xy - camera_xy
     away = away / max(float(np.linalg.norm(away)), 1e-9)
@@ -170,7 +170,7 @@ def perceived_scene(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]], 
 def placed_scene(scene: Scene, positions: dict[str, tuple[float, float, str]], missing: str) -> PerceivedScene:
     """The scene with each item of `positions` (name -> x, y, how it was found) moved there, as
     `perceived_scene` moves them; `missing` says why another keeps its pose ("{name}" is filled in).
-    For positions found another way than the rendered depth (a photo's camera, pipeline/photo_poses.py)."""
+    For positions found another way than the rendered depth (a photo's camera, perception/photo_poses.py)."""
     return _moved(scene, {name: (x, y, 0, how) for name, (x, y, how) in positions.items()}, missing)
 
 
@@ -199,18 +199,21 @@ def _moved(scene: Scene, seen: dict[str, tuple[float, float, int, str]], missing
 
 
 def perceive(scene: Scene, boxes: Sequence[tuple[str, Sequence[float]]] | None = None, *,
-             model: KitchenModel | None = None, size: tuple[int, int] = PERCEIVE_SIZE) -> PerceivedScene:
-    """Render the true scene's depth and perceive it through `boxes` (default: the segmentation's boxes)."""
+             model: KitchenModel | None = None, size: tuple[int, int] = PERCEIVE_SIZE, box_noise: float = 0.0,
+             seed: int = 0) -> PerceivedScene:
+    """Render the true scene's depth and perceive it through `boxes` (default: the segmentation's
+    boxes), the items' boxes first shifted by `box_noise` drawn from `seed` (`noisy_boxes`)."""
     model = model or build_model(scene)
     frame = render(model, initial_state(model, scene), size=size)
-    chosen = frame.boxes if boxes is None else boxes
+    chosen = noisy_boxes(frame.boxes if boxes is None else boxes, scene.item_names, box_noise, seed)
     return perceived_scene(scene, chosen, frame.depth, CameraGeometry.of(model, size))
 
 
 def noisy_boxes(boxes: Sequence[tuple[str, Sequence[float]]], names: Sequence[str], sigma: float,
                 seed: int) -> list[tuple[str, list[float]]]:
     """The boxes with each box of `names` shifted by Gaussian noise of `sigma` (normalised units),
-    keeping its size and staying inside the image; drawn from `seed`, in the order of `boxes`."""
+    keeping its size and staying inside the image; drawn from `seed`, in the order of `boxes`
+    (with `sigma` 0 nothing is drawn: the boxes as given)."""
     rng = np.random.default_rng(seed)
     wanted = set(names)
     out: list[tuple[str, list[float]]] = []
