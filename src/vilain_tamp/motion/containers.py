@@ -14,7 +14,7 @@ from typing import Callable, Generator, Hashable, Iterator, Sequence
 
 from vilain_tamp.contract.budgets import HOPELESS
 from vilain_tamp.contract.failures import Failure
-from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
+from vilain_tamp.motion.core import BudgetExceeded, Connect, InterfaceState, Outcome, SearchContext, Stage, join
 
 
 class Container(Stage):
@@ -51,8 +51,7 @@ class Serial(Container):
             yield sofar
             return
         for step in self._children[index].expand(sofar.state, ctx):
-            joined = Outcome(step.state, sofar.segments + step.segments, sofar.cost + step.cost)
-            yield from self._chain(index + 1, joined, ctx)
+            yield from self._chain(index + 1, join(sofar, step), ctx)
 
 
 class Alternatives(Container):
@@ -181,7 +180,8 @@ class ActionContainer(Serial):
         produced = False
         for outcome in super()._expand(state, ctx):
             produced = True
-            yield replace(outcome, segments=tuple(replace(s, step=self.step.index) for s in outcome.segments))
+            yield replace(outcome, segments=tuple(replace(s, step=self.step.index) for s in outcome.segments),
+                          pending=tuple(replace(p, step=self.step.index) for p in outcome.pending))
         if produced:
             return
         if key is not None:
@@ -217,21 +217,69 @@ class Backjump(Exception):
 
 
 class Task(Serial):
-    """The top-level chain of action containers; it honours backjumps between its children."""
+    """The top-level chain of action containers; it honours backjumps between its children.
+
+    Transits are planned last (connect after both ends are known: MoveIt Task Constructor runs
+    generators before the connectors between them). While the task searches, every transit
+    yields a pending connect with the arm already at its goal (stages.Transit), so each action's
+    ends (grasp and place poses, skill poses, IK, collisions, fit) are found and checked before
+    any path between them is planned, and an end that fails costs no path planning. Once a
+    candidate reaches the end of the plan its pending transits are planned in plan order, each in
+    the start world it was asked to extend, exactly as the transit would have planned it. One that
+    finds no path is withdrawn from the solutions of the stages of its action (so the feedback
+    sees that action fail, as it did when transits were planned at once) and the search jumps
+    back to that action for its next outcome: the transit depends on that action's outcome and
+    the ones before only, so no later choice can fix it. Counted budgets bound the planning here
+    as anywhere (each planner attempt is spent).
+    """
 
     type_name = "Task"
 
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        deferred = ctx.defer_connects
+        ctx.defer_connects = True
+        try:
+            yield from super()._expand(state, ctx)
+        finally:
+            ctx.defer_connects = deferred
+
     def _chain(self, index: int, sofar: Outcome, ctx: SearchContext) -> Iterator[Outcome]:
         if index == len(self._children):
-            yield sofar
+            yield self._connected(sofar, ctx)
             return
         stream = self._children[index].expand(sofar.state, ctx)
         for step in stream:
-            joined = Outcome(step.state, sofar.segments + step.segments, sofar.cost + step.cost)
+            owned = replace(step, pending=tuple(replace(p, owner=index) for p in step.pending))
             try:
-                yield from self._chain(index + 1, joined, ctx)
+                yield from self._chain(index + 1, join(sofar, owned), ctx)
             except Backjump as jump:
                 if jump.target < index:  # the culprit is further back: unwind this action too
                     stream.close()
                     raise
                 # the culprit is this action: go on with its next outcome
+
+    def _connected(self, outcome: Outcome, ctx: SearchContext) -> Outcome:
+        """`outcome` with every pending transit planned in its place (Backjump on the first that fails)."""
+        planned: list[Outcome] = []
+        for pending in outcome.pending:
+            owner = pending.owner if pending.owner is not None else len(self._children) - 1
+            action = self._children[owner]
+            began = time.perf_counter()
+            path = pending.connect.resolve(ctx)
+            if isinstance(action, ActionContainer):
+                action.time_s += time.perf_counter() - began
+            if path is None:
+                self._withdraw(action, pending.connect)
+                raise Backjump(owner, f"a transit of {action.name} found no path")
+            planned.append(path)
+        segments = list(outcome.segments)
+        for pending, path in reversed(list(zip(outcome.pending, planned))):  # later places first: earlier ones hold
+            segments[pending.position:pending.position] = [replace(s, step=pending.step) for s in path.segments]
+        return Outcome(outcome.state, tuple(segments), outcome.cost + sum(p.cost for p in planned))
+
+    @staticmethod
+    def _withdraw(action: Stage, connect: Connect) -> None:
+        """Drop the outcomes that rely on a transit that found no path from the solutions of the
+        action's stages: they were never solutions."""
+        for stage in action.walk():
+            stage.solutions[:] = [o for o in stage.solutions if not any(p.connect is connect for p in o.pending)]

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Generator, Iterator, Mapping
+from typing import Any, Callable, Generator, Iterator, Mapping, Protocol
 
 import numpy as np
 
@@ -61,6 +61,9 @@ class SearchContext:
     meter: Callable[[], int] | None = None
     queries_at_start: int = 0
     wall_clock_limit_s: float = float("inf")
+    #: transits yield a pending connect instead of planning (set by the plan's `Task`, which
+    #: resolves them once every end of the plan is known; see `PendingConnect`)
+    defer_connects: bool = False
 
     @staticmethod
     def create(wall_clock_limit_s: float, max_attempts: int, seed: int, *, max_queries: int | None = None,
@@ -186,13 +189,64 @@ class Segment:
                        str(data.get("comment", "")), allowed=tuple(allowed), events=events)
 
 
+class Connector(Protocol):
+    """A stage that can plan a transit later, from the start state it was asked to extend."""
+
+    def connect(self, start: InterfaceState, ctx: SearchContext) -> "Outcome | None":
+        """Plan the transit from `start` as the stage would have when expanded (failures recorded
+        on its planners); None when no planner finds a path."""
+
+
+@dataclass(eq=False)
+class Connect:
+    """One transit still to plan: its stage and the start state it was asked to extend.
+
+    The answer is kept once planned (`resolve`), so an outcome shared by many later candidates
+    (a prefix of the plan) has its transit planned once; `failed` says a planned one found no path."""
+
+    stage: Connector
+    start: InterfaceState
+    planned: "Outcome | None" = None
+    failed: bool = False
+
+    def resolve(self, ctx: SearchContext) -> "Outcome | None":
+        if self.planned is None and not self.failed:
+            self.planned = self.stage.connect(self.start, ctx)
+            self.failed = self.planned is None
+        return self.planned
+
+
+@dataclass(frozen=True)
+class PendingConnect:
+    """A placeholder in an outcome's motion: the transit `connect` goes after the first
+    `position` segments of the outcome. `step` is the plan position of its action (set by the
+    action container, as on segments), `owner` the index of that action in the task (set by the
+    task when it joins the action's outcome)."""
+
+    connect: Connect
+    position: int = 0
+    step: int | None = None
+    owner: int | None = None
+
+
 @dataclass(frozen=True)
 class Outcome:
-    """A solution of a stage for one input state: where it ends, how it gets there, its cost."""
+    """A solution of a stage for one input state: where it ends, how it gets there, its cost.
+
+    `pending` are transits not planned yet (`PendingConnect`): the state already has the arm at
+    each one's goal, and the segments leave a place for its path."""
 
     state: InterfaceState
     segments: tuple[Segment, ...] = ()
     cost: float = 0.0
+    pending: tuple[PendingConnect, ...] = ()
+
+
+def join(first: Outcome, then: Outcome) -> Outcome:
+    """`then` continuing `first`: the state where `then` ends, both motions in order (the later
+    one's pending transits placed after the earlier one's segments), the costs added."""
+    moved = tuple(replace(p, position=p.position + len(first.segments)) for p in then.pending)
+    return Outcome(then.state, first.segments + then.segments, first.cost + then.cost, first.pending + moved)
 
 
 class Stage:

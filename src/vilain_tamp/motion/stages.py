@@ -17,7 +17,16 @@ import numpy as np
 from vilain_tamp.contract.budgets import COLLISION_QUERIES, RRT_MAX_CHECKS
 from vilain_tamp.contract.failures import collision_comment
 from vilain_tamp.motion.containers import Fallbacks, Limit
-from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Segment, Stage
+from vilain_tamp.motion.core import (
+    BudgetExceeded,
+    Connect,
+    InterfaceState,
+    Outcome,
+    PendingConnect,
+    SearchContext,
+    Segment,
+    Stage,
+)
 from vilain_tamp.motion.grasps import approach_offset
 from vilain_tamp.motion.planners import plan_rrt_connect
 from vilain_tamp.motion.world_view import MotionWorld
@@ -264,13 +273,51 @@ def _moved(state: InterfaceState, robot: str, path: list[np.ndarray], stage_path
     return Outcome(end, (seg,), cost)
 
 
+class Transit(Limit):
+    """Connect: move to a goal configuration with the first planner that finds a path
+    (interpolation, through home, RRT-Connect), one answer.
+
+    Inside a plan's task (`ctx.defer_connects`) it plans nothing when expanded: its outcome has
+    the arm at the goal and carries a pending connect (core.PendingConnect) that the task plans
+    once every end of the plan is known (containers.Task). Both ends are checked at once (one
+    validity query each): a transit from or to a collision cannot succeed, so then the planners
+    run at once and record why, and no search is built on a failing end.
+    """
+
+    def __init__(self, name: str, world: MotionWorld, robot: str, goal: str, rrt_checks: int = RRT_MAX_CHECKS) -> None:
+        super().__init__(name, Fallbacks(f"{name} planners", [
+            JointInterpolation("interpolate", world, robot, goal),
+            ViaHome("via home", world, robot, goal),
+            RRTConnect("rrt connect", world, robot, goal, rrt_checks),
+        ]), 1)
+        self.world, self.robot, self.goal = world, robot, goal
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        if not ctx.defer_connects:
+            yield from self.plan_now(state, ctx)
+            return
+        q0 = state.world.joint_values(self.robot)
+        q1 = _goal_config(state, self.goal, self.world, self.robot)
+        is_valid = self.world.validity(state.world, self.robot)
+        if not (is_valid(q0) and is_valid(q1)):
+            yield from self.plan_now(state, ctx)
+            return
+        end = state.with_world(state.world.with_joints(self.robot, q1))
+        yield Outcome(end, pending=(PendingConnect(Connect(self, state)),))
+
+    def plan_now(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        """The planners' first answer, planned now."""
+        yield from super()._expand(state, ctx)
+
+    def connect(self, start: InterfaceState, ctx: SearchContext) -> Outcome | None:
+        """The deferred transit from `start`, planned as `plan_now` plans it (None: no path)."""
+        return next(iter(self.plan_now(start, ctx)), None)
+
+
 def transit(name: str, world: MotionWorld, robot: str, goal: str, rrt_checks: int = RRT_MAX_CHECKS) -> Stage:
-    """Move to a goal configuration: interpolation first, RRT-Connect as the fallback, one answer."""
-    return Limit(name, Fallbacks(f"{name} planners", [
-        JointInterpolation("interpolate", world, robot, goal),
-        ViaHome("via home", world, robot, goal),
-        RRTConnect("rrt connect", world, robot, goal, rrt_checks),
-    ]), 1)
+    """Move to a goal configuration: interpolation first, RRT-Connect as the fallback, one answer
+    (planned once both ends of the plan are known, inside a task: `Transit`)."""
+    return Transit(name, world, robot, goal, rrt_checks)
 
 
 class MoveCartesian(Stage):
