@@ -144,3 +144,18 @@ def test_a_solved_plan_has_every_path_in_place_and_replays_clean(world, start):
     again = solve()  # the same seed, the same motions
     assert [[q.tolist() for q in s.waypoints] for s in again.segments] == \
         [[q.tolist() for q in s.waypoints] for s in solution.segments]
+
+
+def test_an_action_out_of_fresh_attempts_ends_the_search_without_asking_for_more_candidates():
+    made = []
+
+    def offer(stage, state, ctx):
+        for value in range(10):
+            made.append(value)
+            yield Outcome(state.with_properties(goal=value))
+
+    second = ActionContainer(StepRef(2, "fail", ("a_bot",)), [refuse("check")], type_name="Fail", max_calls=2)
+    root = Task("plan", [action(1, "reach", [FunctionStage("offer", offer)]), second])
+    result = plan_stages(root, InterfaceState(world=None))
+    assert not result.success and result.stop_reason is None  # an ordinary failure, not a budget stop
+    assert made == [0, 1, 2] and len(second.children[0].failures) == 2

@@ -173,7 +173,13 @@ class ActionContainer(Serial):
 
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         key = self.signature(state) if self.signature else None
-        if (key is not None and key in self._dead) or self.calls - self.skipped > self.max_calls:
+        if self.calls - self.skipped > self.max_calls:
+            # every later call would be skipped too, and each plan goes through this action: no
+            # earlier choice can lead anywhere now, so the search ends here rather than have the
+            # earlier actions make (and this one skip) every remaining candidate
+            self.skipped += 1
+            raise ActionExhausted(f"{self.name} has made its {self.max_calls} fresh attempts")
+        if key is not None and key in self._dead:
             self.skipped += 1
             return
         before = {id(stage): len(stage.failures) for stage in self.walk()}
@@ -195,6 +201,13 @@ class ActionContainer(Serial):
             target = self.culprit(state, fresh) if fresh else None
             if target is not None:
                 raise Backjump(target, f"{self.name} depends only on the choice of action {target + 1}")
+
+
+class ActionExhausted(Exception):
+    """The search has no way left: an action of the plan made all its fresh attempts (`max_calls`).
+
+    Not a budget stop: the search ends as it would have once every earlier candidate had been
+    skipped, with the same failures recorded, only without making those candidates."""
 
 
 class HopelessFailure(BudgetExceeded):

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
+from vilain_tamp.motion.containers import ActionExhausted
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
 
 
@@ -50,6 +51,8 @@ def plan_stages(
         solution = next(stream, None)
     except BudgetExceeded as error:  # includes HopelessFailure and WallClockLimit
         stopped = error
+    except ActionExhausted:  # no solution is left to find: an ordinary failure
+        pass
     finally:
         stream.close()
     return MotionResult(
