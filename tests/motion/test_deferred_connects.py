@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Iterator
 
+import pytest
+
 from vilain_tamp.contract.failures import Phase
 from vilain_tamp.motion import core
 from vilain_tamp.motion.actions import build_action, build_plan
@@ -159,3 +161,22 @@ def test_an_action_out_of_fresh_attempts_ends_the_search_without_asking_for_more
     result = plan_stages(root, InterfaceState(world=None))
     assert not result.success and result.stop_reason is None  # an ordinary failure, not a budget stop
     assert made == [0, 1, 2] and len(second.children[0].failures) == 2
+
+
+def _two_actions(culprit: bool) -> Task:
+    second = action(2, "fail", [refuse("check")])
+    if culprit:
+        second.culprit = lambda state, failures: 0  # the failure depends on action 1's choice only
+    return Task("plan", [action(1, "reach", [goals([0, 1])]), second])
+
+
+@pytest.mark.parametrize("culprit", [False, True])
+def test_a_resumed_search_that_must_choose_again_in_the_prefix_says_so(culprit):
+    searched = _two_actions(culprit)
+    plan_stages(searched, InterfaceState(world=None))
+    checkpoint = searched.checkpoints[1]
+    assert checkpoint.outcome.state.prop("goal") == 0 and checkpoint.attempts > 0
+    resumed = _two_actions(culprit)
+    result = plan_stages(resumed, InterfaceState(world=None), resume=checkpoint)
+    assert result.prefix_needed and not result.success
+    assert resumed.children[0].calls == 0 and len(resumed.children[1].children[0].failures) == 1

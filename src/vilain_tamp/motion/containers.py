@@ -248,6 +248,16 @@ class Task(Serial):
 
     type_name = "Task"
 
+    def __init__(self, name: str, children: Sequence[Stage], type_name: str | None = None) -> None:
+        super().__init__(name, children, type_name)
+        #: where the last search first reached each action (index >= 1), to resume a revised plan
+        self.checkpoints: dict[int, Checkpoint] = {}
+        self._floor: int | None = None  # the first action of a resumed search: below it is the prefix it skipped
+
+    def reset(self) -> None:
+        super().reset()
+        self.checkpoints.clear()
+
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         deferred = ctx.defer_connects
         ctx.defer_connects = True
@@ -256,10 +266,33 @@ class Task(Serial):
         finally:
             ctx.defer_connects = deferred
 
+    def resume(self, checkpoint: "Checkpoint", ctx: SearchContext) -> Generator[Outcome, None, None]:
+        """The search from a checkpoint another task of the same plan prefix recorded: the same
+        search the whole plan would make from the moment it first reached `checkpoint.index`
+        (the counted work spent by then restored), for as long as it does not need the prefix.
+        `PrefixNeeded` when it would go back into it: its outcome exhausted, or a backjump
+        (a transit of the prefix without a path among them) to an action before it."""
+        self.calls += 1
+        ctx.spend()
+        ctx.attempts = checkpoint.attempts
+        ctx.queries_at_start = (ctx.meter() if ctx.meter is not None else 0) - checkpoint.queries
+        deferred, ctx.defer_connects, self._floor = ctx.defer_connects, True, checkpoint.index
+        try:
+            for outcome in self._chain(checkpoint.index, checkpoint.outcome, ctx):
+                self.solutions.append(outcome)
+                yield outcome
+        except Backjump as jump:  # the resumed action's culprit is in the prefix
+            raise PrefixNeeded(f"action {jump.target + 1} of the prefix must choose again") from jump
+        finally:
+            ctx.defer_connects, self._floor = deferred, None
+        raise PrefixNeeded(f"every way on from action {checkpoint.index} needs another outcome of the prefix")
+
     def _chain(self, index: int, sofar: Outcome, ctx: SearchContext) -> Iterator[Outcome]:
         if index == len(self._children):
             yield self._connected(sofar, ctx)
             return
+        if index and index not in self.checkpoints:
+            self.checkpoints[index] = Checkpoint(index, unplanned(sofar), ctx.attempts, ctx.queries())
         stream = self._children[index].expand(sofar.state, ctx)
         for step in stream:
             owned = replace(step, pending=tuple(replace(p, owner=index) for p in step.pending))
@@ -268,6 +301,8 @@ class Task(Serial):
             except Backjump as jump:
                 if jump.target < index:  # the culprit is further back: unwind this action too
                     stream.close()
+                    if index == self._floor:
+                        raise PrefixNeeded(f"action {jump.target + 1} of the prefix must choose again") from jump
                     raise
                 # the culprit is this action: go on with its next outcome
 
@@ -296,3 +331,25 @@ class Task(Serial):
         action's stages: they were never solutions."""
         for stage in action.walk():
             stage.solutions[:] = [o for o in stage.solutions if not any(p.connect is connect for p in o.pending)]
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """Where a task's search first reached action `index` (from 0): the prefix's outcome, its
+    transits not planned (fresh connects: planning them again draws the same random numbers at
+    the same moment as a search of the whole plan would), and the counted work spent by then."""
+
+    index: int
+    outcome: Outcome
+    attempts: int
+    queries: int
+
+
+def unplanned(outcome: Outcome) -> Outcome:
+    """`outcome` with each pending transit a fresh connect (the same stage and start, not planned)."""
+    return replace(outcome, pending=tuple(replace(p, connect=Connect(p.connect.stage, p.connect.start))
+                                          for p in outcome.pending))
+
+
+class PrefixNeeded(Exception):
+    """A resumed search (`Task.resume`) would have to choose again in the prefix it skipped."""

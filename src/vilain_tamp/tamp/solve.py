@@ -8,18 +8,20 @@ feedback. `realise_plan` is the motion half alone (the VLM-as-a-planner baseline
 from __future__ import annotations
 
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field, replace
-from typing import Any, Mapping, Sequence
+from typing import Any, Hashable, Mapping, Sequence
 
 from vilain_tamp.contract.budgets import MAX_QUERIES, MAX_STAGE_ATTEMPTS, WALL_CLOCK_LIMIT_S
 from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.motion.actions import build_plan
-from vilain_tamp.motion.containers import ActionContainer, StepRef, Task
+from vilain_tamp.motion.containers import ActionContainer, Checkpoint, StepRef, Task
 from vilain_tamp.motion.core import InterfaceState, Segment
 from vilain_tamp.motion.feedback import motion_feedback, validation_feedback, with_perceived
 from vilain_tamp.motion.placement import judge_resting
-from vilain_tamp.motion.planning import plan_stages
+from vilain_tamp.motion.planning import MotionResult, plan_stages
+from vilain_tamp.motion.search_rules import state_signature
 from vilain_tamp.motion.skills import known_skill
 from vilain_tamp.motion.validation import replay_solution
 from vilain_tamp.motion.world_view import MAX_TRAVEL, MotionWorld
@@ -91,7 +93,8 @@ def result_dict(success: bool, plan: Sequence[PlanStep], trajectories: Sequence[
 
 
 class KitchenCache:
-    """Compiled models per scene, so repeated TAMP calls on one scene compile it once.
+    """Compiled models per scene, so repeated TAMP calls on one scene compile it once, and the
+    checkpoints of their motion searches (`prefixes`), so a revised plan resumes its unchanged prefix.
 
     `max_travel` (m) is the validation resolution of the worlds it makes (motion/world_view.py).
     """
@@ -99,6 +102,7 @@ class KitchenCache:
     def __init__(self, max_travel: float = MAX_TRAVEL) -> None:
         self._worlds: dict[int, tuple[Scene, MotionWorld]] = {}
         self.max_travel = max_travel
+        self.prefixes = PrefixStore()
 
     def world(self, scene: Scene) -> MotionWorld:
         key = id(scene)
@@ -107,6 +111,51 @@ class KitchenCache:
             hit = (scene, MotionWorld(build_model(scene), max_travel=self.max_travel))
             self._worlds[key] = hit
         return hit[1]
+
+
+
+
+class PrefixStore:
+    """Where earlier motion searches first reached each action of their plans (`Checkpoint`s), so
+    that a corrective round whose plan keeps the first k actions resumes there.
+
+    A checkpoint depends on nothing but the world, the start state, the budget (its counts and
+    seed) and the steps before it: the search until then is the same for every plan with that
+    prefix (the transits are not planned yet, and nothing but RRT-Connect draws random numbers),
+    and the checkpoint holds the counted work spent by then. So a plan resumed from one searches
+    exactly as the whole plan would, and gives the same answer, as long as the search stays after
+    the prefix. When it would have to choose again in the prefix (every way on from its first
+    outcome fails, or a transit of the prefix finds no path), the whole plan is searched from the
+    start instead: the answer is again the same, at the cost of the resumed part done twice.
+    The newest `size` prefixes are kept.
+    """
+
+    def __init__(self, size: int = 64) -> None:
+        self.size = size
+        self._entries: OrderedDict[Hashable, tuple[MotionWorld, Checkpoint]] = OrderedDict()
+
+    @staticmethod
+    def _key(world: MotionWorld, start: WorldState, budget: TampBudget, steps: Sequence[StepRef]) -> Hashable:
+        return id(world), state_signature(InterfaceState(start)), budget, tuple((s.action, s.args) for s in steps)
+
+    def remember(self, world: MotionWorld, start: WorldState, budget: TampBudget, steps: Sequence[StepRef],
+                 checkpoints: Mapping[int, Checkpoint]) -> None:
+        """Keep a search's checkpoints (`Task.checkpoints`) under the steps before each."""
+        for index, checkpoint in checkpoints.items():
+            key = self._key(world, start, budget, steps[:index])
+            self._entries[key] = (world, checkpoint)
+            self._entries.move_to_end(key)
+        while len(self._entries) > self.size:
+            self._entries.popitem(last=False)
+
+    def longest(self, world: MotionWorld, start: WorldState, budget: TampBudget,
+                steps: Sequence[StepRef]) -> Checkpoint | None:
+        """The checkpoint of the longest proper prefix of `steps` searched before, if any."""
+        for index in range(len(steps) - 1, 0, -1):
+            hit = self._entries.get(self._key(world, start, budget, steps[:index]))
+            if hit is not None and hit[0] is world:
+                return hit[1]
+        return None
 
 
 _DEFAULT_CACHE = KitchenCache()
@@ -143,6 +192,13 @@ def _with_task_planning(stats: Stats, planned: PlannerResult, total_s: float) ->
     return replace(stats, task_planning_s=round(planned.time_s, 6), tp_attempts=1, planner_status=planned.status,
                    planner_exit_code=planned.exit_code, planner_limit=planned.limit, plan_length=len(planned.steps),
                    total_s=total_s)
+
+
+def _plan_motion(root: Task, state: WorldState, budget: TampBudget, world: MotionWorld,
+                 checkpoint: Checkpoint | None) -> MotionResult:
+    return plan_stages(root, InterfaceState(state), wall_clock_limit_s=budget.motion_time_s,
+                       max_attempts=budget.max_stage_attempts, max_queries=budget.motion_queries,
+                       meter=world.queries, seed=budget.seed, resume=checkpoint)
 
 
 def _actions(root: Task) -> list[ActionContainer]:
@@ -186,9 +242,13 @@ def realise_plan(
     world = (cache or _DEFAULT_CACHE).world(scene)
     state = start if start is not None else initial_state(world.model, scene)
     root = build_plan(refs, world, state)
-    motion = plan_stages(root, InterfaceState(state), wall_clock_limit_s=budget.motion_time_s,
-                         max_attempts=budget.max_stage_attempts, max_queries=budget.motion_queries,
-                         meter=world.queries, seed=budget.seed)
+    prefixes = (cache or _DEFAULT_CACHE).prefixes
+    checkpoint = prefixes.longest(world, state, budget, refs)
+    motion = _plan_motion(root, state, budget, world, checkpoint)
+    if motion.prefix_needed:  # the search must choose again in the prefix: search the whole plan, afresh
+        root = build_plan(refs, world, state)
+        motion = _plan_motion(root, state, budget, world, None)
+    prefixes.remember(world, state, budget, refs, root.checkpoints)
     stats = Stats(
         mp_attempts=1, motion_planning_s=round(time.perf_counter() - began, 6), stage_attempts=motion.attempts,
         collision_queries=motion.queries, budget_exhausted=motion.budget_exhausted, stop_reason=motion.stop_reason,
