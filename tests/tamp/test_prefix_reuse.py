@@ -12,7 +12,7 @@ import pytest
 
 from vilain_tamp.benchmark.dataset import list_problems
 from vilain_tamp.symbolic.plans import PlanStep
-from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, realise_plan
+from vilain_tamp.tamp.solve import KitchenCache, PrefixStore, TampBudget, TampResult, realise_plan
 
 PICK = PlanStep("pick", ("b_bot", "apple", "tray"))
 
@@ -35,12 +35,14 @@ def same_answer(resumed: TampResult, scratch: TampResult) -> None:
 
 
 def rounds(scene, first_plate: str, revised_plate: str) -> tuple[TampResult, TampResult, TampResult]:
-    """The first round, its revision planned after it (one cache), and the revision planned alone."""
-    shared = KitchenCache()
-    first = realise_plan([PICK, PlanStep("place", ("b_bot", "apple", first_plate))], scene, TampBudget(), cache=shared)
+    """The first round, its revision planned after it (one store of checkpoints, as an episode
+    has), and the revision planned alone."""
+    cache, rounds = KitchenCache(), PrefixStore()
+    first = realise_plan([PICK, PlanStep("place", ("b_bot", "apple", first_plate))], scene, TampBudget(), cache=cache,
+                         prefixes=rounds)
     revised = [PICK, PlanStep("place", ("b_bot", "apple", revised_plate))]
-    resumed = realise_plan(revised, scene, TampBudget(), cache=shared)
-    return first, resumed, realise_plan(revised, scene, TampBudget(), cache=KitchenCache())
+    resumed = realise_plan(revised, scene, TampBudget(), cache=cache, prefixes=rounds)
+    return first, resumed, realise_plan(revised, scene, TampBudget(), cache=cache)
 
 
 def test_a_revision_keeping_the_pick_resumes_after_it_and_answers_as_from_scratch(scene):
@@ -58,9 +60,11 @@ def test_a_revision_that_needs_another_grasp_is_searched_whole(scene):
     same_answer(resumed, scratch)
 
 
-def test_another_budget_or_seed_does_not_resume(scene):
-    shared = KitchenCache()
-    realise_plan([PICK, PlanStep("place", ("b_bot", "apple", "plate"))], scene, TampBudget(), cache=shared)
+def test_another_seed_or_no_store_does_not_resume(scene):
+    cache, rounds = KitchenCache(), PrefixStore()
+    realise_plan([PICK, PlanStep("place", ("b_bot", "apple", "plate"))], scene, TampBudget(), cache=cache,
+                 prefixes=rounds)
     revised = [PICK, PlanStep("place", ("b_bot", "apple", "plate2"))]
-    other_seed = realise_plan(revised, scene, TampBudget(seed=1), cache=shared)
-    assert other_seed.stats.actions[0].calls == 1
+    other_seed = realise_plan(revised, scene, TampBudget(seed=1), cache=cache, prefixes=rounds)
+    alone = realise_plan(revised, scene, TampBudget(), cache=cache)
+    assert other_seed.stats.actions[0].calls == 1 and alone.stats.actions[0].calls == 1

@@ -39,7 +39,7 @@ from vilain_tamp.symbolic.domain import Domain, load_domain
 from vilain_tamp.symbolic.knowledge import DomainKnowledge, load_knowledge
 from vilain_tamp.symbolic.plans import PlanStep, validate_plan
 from vilain_tamp.symbolic.problem.parse import parse_problem
-from vilain_tamp.tamp.solve import KitchenCache, TampBudget, TampResult, realise_plan, solve
+from vilain_tamp.tamp.solve import KitchenCache, PrefixStore, TampBudget, TampResult, realise_plan, solve
 from vilain_tamp.world.scene.io import to_dict as scene_to_dict
 
 Progress = Callable[[Attempt], None]
@@ -67,14 +67,15 @@ def _interpreter_feedback(proposal: Proposal) -> Feedback:
 
 
 def _tamp(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBudget,
-          cache: KitchenCache, protocol: Protocol) -> TampResult:
+          cache: KitchenCache, protocol: Protocol, prefixes: PrefixStore) -> TampResult:
     text = proposal.problem_text or ""
     if proposal.error and (protocol.unusable_fails or not text.strip()):
         fb = _interpreter_feedback(proposal)
         return TampResult(False, (), (), fb, Stats(tp_attempts=1))
     if spec.planning is None:
-        return solve(domain, text, spec.scene, budget, cache=cache)
-    result = solve(domain, text, spec.planning.scene, budget, cache=cache, perceived=spec.planning.sentences())
+        return solve(domain, text, spec.scene, budget, cache=cache, prefixes=prefixes)
+    result = solve(domain, text, spec.planning.scene, budget, cache=cache, perceived=spec.planning.sentences(),
+                   prefixes=prefixes)
     poses = tuple(pose.to_dict() for pose in spec.planning.poses.values())
     return replace(result, stats=replace(result.stats, perceived_poses=poses))
 
@@ -133,8 +134,9 @@ def run_episode(
         if progress:
             progress(attempts[-1])
 
+    prefixes = PrefixStore()  # the rounds' motion checkpoints: a revision resumes its unchanged prefix
     loop = corrective_loop(proposer, context, initial,
-                           lambda proposal: _realise(domain, proposal, spec, budget, cache, protocol),
+                           lambda proposal: _realise(domain, proposal, spec, budget, cache, protocol, prefixes),
                            max_cp, policy=protocol.policy, key=proposal_key(domain), on_round=record)
     attempts[-1].notes.extend(loop.closing_notes)
     stop = loop.stop
@@ -172,11 +174,12 @@ def _context(proposer: Proposer, initial: Proposal, instruction: str, observatio
 
 
 def _realise(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBudget,
-             cache: KitchenCache, protocol: Protocol) -> TampResult:
-    """TAMP on a problem proposal; the motion level on a plan proposal."""
+             cache: KitchenCache, protocol: Protocol, prefixes: PrefixStore) -> TampResult:
+    """TAMP on a problem proposal; the motion level on a plan proposal (both resume the unchanged
+    prefix of an earlier round's plan from `prefixes`)."""
     if proposal.plan is not None:
-        return _realise_plan(proposal, spec, budget, cache, protocol)
-    return _tamp(domain, proposal, spec, budget, cache, protocol)
+        return _realise_plan(proposal, spec, budget, cache, protocol, prefixes)
+    return _tamp(domain, proposal, spec, budget, cache, protocol, prefixes)
 
 
 def _attempt(done: Round[TampResult]) -> Attempt:
@@ -282,15 +285,15 @@ def _with_solution(record: EpisodeRecord, result: TampResult, spec: EpisodeSpec,
 
 
 def _realise_plan(proposal: Proposal, spec: EpisodeSpec, budget: TampBudget, cache: KitchenCache,
-                  protocol: Protocol) -> TampResult:
+                  protocol: Protocol, prefixes: PrefixStore) -> TampResult:
     if proposal.error and (protocol.unusable_fails or not proposal.plan):
         fb = Feedback(FeedbackSource.TASK_PLANNER, FeedbackKind.INVALID_PLAN, f"No usable plan: {proposal.error}", "",
                       f"Planning has failed: the proposed plan could not be read ({proposal.error}).")
         return TampResult(False, (), (), fb)
     steps = [PlanStep(s.action, tuple(s.args)) for s in proposal.plan or ()]
     if spec.planning is None:
-        return realise_plan(steps, spec.scene, budget, cache=cache)
-    result = realise_plan(steps, spec.planning.scene, budget, cache=cache)
+        return realise_plan(steps, spec.scene, budget, cache=cache, prefixes=prefixes)
+    result = realise_plan(steps, spec.planning.scene, budget, cache=cache, prefixes=prefixes)
     return replace(result, feedback=with_perceived(result.feedback, spec.planning.sentences()))
 
 

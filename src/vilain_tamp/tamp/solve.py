@@ -93,8 +93,7 @@ def result_dict(success: bool, plan: Sequence[PlanStep], trajectories: Sequence[
 
 
 class KitchenCache:
-    """Compiled models per scene, so repeated TAMP calls on one scene compile it once, and the
-    checkpoints of their motion searches (`prefixes`), so a revised plan resumes its unchanged prefix.
+    """Compiled models per scene, so repeated TAMP calls on one scene compile it once.
 
     `max_travel` (m) is the validation resolution of the worlds it makes (motion/world_view.py).
     """
@@ -102,7 +101,6 @@ class KitchenCache:
     def __init__(self, max_travel: float = MAX_TRAVEL) -> None:
         self._worlds: dict[int, tuple[Scene, MotionWorld]] = {}
         self.max_travel = max_travel
-        self.prefixes = PrefixStore()
 
     def world(self, scene: Scene) -> MotionWorld:
         key = id(scene)
@@ -117,7 +115,9 @@ class KitchenCache:
 
 class PrefixStore:
     """Where earlier motion searches first reached each action of their plans (`Checkpoint`s), so
-    that a corrective round whose plan keeps the first k actions resumes there.
+    that a corrective round whose plan keeps the first k actions resumes there (one store an
+    episode: pipeline/run.py; `solve` and `realise_plan` resume only when given one, so a call
+    timed or repeated on its own searches the whole plan).
 
     A checkpoint depends on nothing but the world, the start state, the budget (its counts and
     seed) and the steps before it: the search until then is the same for every plan with that
@@ -170,11 +170,13 @@ def solve(
     start: WorldState | None = None,
     cache: KitchenCache | None = None,
     perceived: Mapping[str, str] | None = None,
+    prefixes: PrefixStore | None = None,
 ) -> TampResult:
     """TAMP(P): symbolic plan, then motions for it; feedback from whichever level failed.
 
     `perceived` (name -> "the apple was perceived at ...") is said in motion feedback when the
-    scene's poses came from perception (tamp/perceived_scene.py)."""
+    scene's poses came from perception (tamp/perceived_scene.py); `prefixes`, the checkpoints of
+    the episode's earlier rounds, let the motion search resume an unchanged prefix (`PrefixStore`)."""
     began = time.perf_counter()
     planned = plan_symbolically(domain, problem, time_limit_s=budget.task_time_limit_s,
                                 memory_limit_mb=budget.task_memory_limit_mb, search=budget.search)
@@ -182,7 +184,7 @@ def solve(
         stats = _with_task_planning(Stats(), planned, total_s=round(time.perf_counter() - began, 6))
         return TampResult(False, (), (), task_planner_feedback(planned), stats)
     goal = _goal_of(domain, problem)
-    result = realise_plan(planned.steps, scene, budget, start=start, cache=cache, goal=goal)
+    result = realise_plan(planned.steps, scene, budget, start=start, cache=cache, goal=goal, prefixes=prefixes)
     return replace(result, feedback=with_perceived(result.feedback, perceived or {}),
                    stats=_with_task_planning(result.stats, planned, total_s=round(time.perf_counter() - began, 6)))
 
@@ -226,9 +228,12 @@ def realise_plan(
     start: WorldState | None = None,
     cache: KitchenCache | None = None,
     goal: Sequence[Literal] = (),
+    prefixes: PrefixStore | None = None,
 ) -> TampResult:
     """The motion level for a given symbolic plan: ground it, then plan every action's motions;
-    a solution must survive the dense replay and leave the world showing `goal` (tamp/end_state.py)."""
+    a solution must survive the dense replay and leave the world showing `goal` (tamp/end_state.py).
+    With `prefixes`, the search resumes the longest prefix of the plan searched before, and keeps
+    this search's checkpoints there (`PrefixStore`: the answer is the same either way)."""
     began = time.perf_counter()
     steps = [PlanStep(s.action.lower(), tuple(a.lower() for a in s.args)) for s in steps]
     refs = [StepRef(i + 1, s.action, s.args) for i, s in enumerate(steps)]
@@ -242,13 +247,13 @@ def realise_plan(
     world = (cache or _DEFAULT_CACHE).world(scene)
     state = start if start is not None else initial_state(world.model, scene)
     root = build_plan(refs, world, state)
-    prefixes = (cache or _DEFAULT_CACHE).prefixes
-    checkpoint = prefixes.longest(world, state, budget, refs)
+    checkpoint = prefixes.longest(world, state, budget, refs) if prefixes is not None else None
     motion = _plan_motion(root, state, budget, world, checkpoint)
     if motion.prefix_needed:  # the search must choose again in the prefix: search the whole plan, afresh
         root = build_plan(refs, world, state)
         motion = _plan_motion(root, state, budget, world, None)
-    prefixes.remember(world, state, budget, refs, root.checkpoints)
+    if prefixes is not None:
+        prefixes.remember(world, state, budget, refs, root.checkpoints)
     stats = Stats(
         mp_attempts=1, motion_planning_s=round(time.perf_counter() - began, 6), stage_attempts=motion.attempts,
         collision_queries=motion.queries, budget_exhausted=motion.budget_exhausted, stop_reason=motion.stop_reason,
