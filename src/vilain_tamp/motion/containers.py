@@ -14,7 +14,7 @@ from typing import Callable, Generator, Hashable, Iterator, Sequence
 
 from vilain_tamp.contract.budgets import HOPELESS
 from vilain_tamp.contract.failures import Failure
-from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Stage
+from vilain_tamp.motion.core import BudgetExceeded, Connect, InterfaceState, Outcome, SearchContext, Stage, join
 
 
 class Container(Stage):
@@ -51,8 +51,7 @@ class Serial(Container):
             yield sofar
             return
         for step in self._children[index].expand(sofar.state, ctx):
-            joined = Outcome(step.state, sofar.segments + step.segments, sofar.cost + step.cost)
-            yield from self._chain(index + 1, joined, ctx)
+            yield from self._chain(index + 1, join(sofar, step), ctx)
 
 
 class Alternatives(Container):
@@ -174,14 +173,21 @@ class ActionContainer(Serial):
 
     def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
         key = self.signature(state) if self.signature else None
-        if (key is not None and key in self._dead) or self.calls - self.skipped > self.max_calls:
+        if self.calls - self.skipped > self.max_calls:
+            # every later call would be skipped too, and each plan goes through this action: no
+            # earlier choice can lead anywhere now, so the search ends here rather than have the
+            # earlier actions make (and this one skip) every remaining candidate
+            self.skipped += 1
+            raise ActionExhausted(f"{self.name} has made its {self.max_calls} fresh attempts")
+        if key is not None and key in self._dead:
             self.skipped += 1
             return
         before = {id(stage): len(stage.failures) for stage in self.walk()}
         produced = False
         for outcome in super()._expand(state, ctx):
             produced = True
-            yield replace(outcome, segments=tuple(replace(s, step=self.step.index) for s in outcome.segments))
+            yield replace(outcome, segments=tuple(replace(s, step=self.step.index) for s in outcome.segments),
+                          pending=tuple(replace(p, step=self.step.index) for p in outcome.pending))
         if produced:
             return
         if key is not None:
@@ -195,6 +201,13 @@ class ActionContainer(Serial):
             target = self.culprit(state, fresh) if fresh else None
             if target is not None:
                 raise Backjump(target, f"{self.name} depends only on the choice of action {target + 1}")
+
+
+class ActionExhausted(Exception):
+    """The search has no way left: an action of the plan made all its fresh attempts (`max_calls`).
+
+    Not a budget stop: the search ends as it would have once every earlier candidate had been
+    skipped, with the same failures recorded, only without making those candidates."""
 
 
 class HopelessFailure(BudgetExceeded):
@@ -217,21 +230,126 @@ class Backjump(Exception):
 
 
 class Task(Serial):
-    """The top-level chain of action containers; it honours backjumps between its children."""
+    """The top-level chain of action containers; it honours backjumps between its children.
+
+    Transits are planned last (connect after both ends are known: MoveIt Task Constructor runs
+    generators before the connectors between them). While the task searches, every transit
+    yields a pending connect with the arm already at its goal (stages.Transit), so each action's
+    ends (grasp and place poses, skill poses, IK, collisions, fit) are found and checked before
+    any path between them is planned, and an end that fails costs no path planning. Once a
+    candidate reaches the end of the plan its pending transits are planned in plan order, each in
+    the start world it was asked to extend, exactly as the transit would have planned it. One that
+    finds no path is withdrawn from the solutions of the stages of its action (so the feedback
+    sees that action fail, as it did when transits were planned at once) and the search jumps
+    back to that action for its next outcome: the transit depends on that action's outcome and
+    the ones before only, so no later choice can fix it. Counted budgets bound the planning here
+    as anywhere (each planner attempt is spent).
+    """
 
     type_name = "Task"
 
+    def __init__(self, name: str, children: Sequence[Stage], type_name: str | None = None) -> None:
+        super().__init__(name, children, type_name)
+        #: where the last search first reached each action (index >= 1), to resume a revised plan
+        self.checkpoints: dict[int, Checkpoint] = {}
+        self._floor: int | None = None  # the first action of a resumed search: below it is the prefix it skipped
+
+    def reset(self) -> None:
+        super().reset()
+        self.checkpoints.clear()
+
+    def _expand(self, state: InterfaceState, ctx: SearchContext) -> Iterator[Outcome]:
+        deferred = ctx.defer_connects
+        ctx.defer_connects = True
+        try:
+            yield from super()._expand(state, ctx)
+        finally:
+            ctx.defer_connects = deferred
+
+    def resume(self, checkpoint: "Checkpoint", ctx: SearchContext) -> Generator[Outcome, None, None]:
+        """The search from a checkpoint another task of the same plan prefix recorded: the same
+        search the whole plan would make from the moment it first reached `checkpoint.index`
+        (the counted work spent by then restored), for as long as it does not need the prefix.
+        `PrefixNeeded` when it would go back into it: its outcome exhausted, or a backjump
+        (a transit of the prefix without a path among them) to an action before it."""
+        self.calls += 1
+        ctx.spend()
+        ctx.attempts = checkpoint.attempts
+        ctx.queries_at_start = (ctx.meter() if ctx.meter is not None else 0) - checkpoint.queries
+        deferred, ctx.defer_connects, self._floor = ctx.defer_connects, True, checkpoint.index
+        try:
+            for outcome in self._chain(checkpoint.index, checkpoint.outcome, ctx):
+                self.solutions.append(outcome)
+                yield outcome
+        except Backjump as jump:  # the resumed action's culprit is in the prefix
+            raise PrefixNeeded(f"action {jump.target + 1} of the prefix must choose again") from jump
+        finally:
+            ctx.defer_connects, self._floor = deferred, None
+        raise PrefixNeeded(f"every way on from action {checkpoint.index} needs another outcome of the prefix")
+
     def _chain(self, index: int, sofar: Outcome, ctx: SearchContext) -> Iterator[Outcome]:
         if index == len(self._children):
-            yield sofar
+            yield self._connected(sofar, ctx)
             return
+        if index and index not in self.checkpoints:
+            self.checkpoints[index] = Checkpoint(index, unplanned(sofar), ctx.attempts, ctx.queries())
         stream = self._children[index].expand(sofar.state, ctx)
         for step in stream:
-            joined = Outcome(step.state, sofar.segments + step.segments, sofar.cost + step.cost)
+            owned = replace(step, pending=tuple(replace(p, owner=index) for p in step.pending))
             try:
-                yield from self._chain(index + 1, joined, ctx)
+                yield from self._chain(index + 1, join(sofar, owned), ctx)
             except Backjump as jump:
                 if jump.target < index:  # the culprit is further back: unwind this action too
                     stream.close()
+                    if index == self._floor:
+                        raise PrefixNeeded(f"action {jump.target + 1} of the prefix must choose again") from jump
                     raise
                 # the culprit is this action: go on with its next outcome
+
+    def _connected(self, outcome: Outcome, ctx: SearchContext) -> Outcome:
+        """`outcome` with every pending transit planned in its place (Backjump on the first that fails)."""
+        planned: list[Outcome] = []
+        for pending in outcome.pending:
+            owner = pending.owner if pending.owner is not None else len(self._children) - 1
+            action = self._children[owner]
+            began = time.perf_counter()
+            path = pending.connect.resolve(ctx)
+            if isinstance(action, ActionContainer):
+                action.time_s += time.perf_counter() - began
+            if path is None:
+                self._withdraw(action, pending.connect)
+                raise Backjump(owner, f"a transit of {action.name} found no path")
+            planned.append(path)
+        segments = list(outcome.segments)
+        for pending, path in reversed(list(zip(outcome.pending, planned))):  # later places first: earlier ones hold
+            segments[pending.position:pending.position] = [replace(s, step=pending.step) for s in path.segments]
+        return Outcome(outcome.state, tuple(segments), outcome.cost + sum(p.cost for p in planned))
+
+    @staticmethod
+    def _withdraw(action: Stage, connect: Connect) -> None:
+        """Drop the outcomes that rely on a transit that found no path from the solutions of the
+        action's stages: they were never solutions."""
+        for stage in action.walk():
+            stage.solutions[:] = [o for o in stage.solutions if not any(p.connect is connect for p in o.pending)]
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    """Where a task's search first reached action `index` (from 0): the prefix's outcome, its
+    transits not planned (fresh connects: planning them again draws the same random numbers at
+    the same moment as a search of the whole plan would), and the counted work spent by then."""
+
+    index: int
+    outcome: Outcome
+    attempts: int
+    queries: int
+
+
+def unplanned(outcome: Outcome) -> Outcome:
+    """`outcome` with each pending transit a fresh connect (the same stage and start, not planned)."""
+    return replace(outcome, pending=tuple(replace(p, connect=Connect(p.connect.stage, p.connect.start))
+                                          for p in outcome.pending))
+
+
+class PrefixNeeded(Exception):
+    """A resumed search (`Task.resume`) would have to choose again in the prefix it skipped."""
