@@ -197,9 +197,9 @@ def test_place_where_the_food_comes_to_rest_nowhere_is_refused_before_any_motion
     result, fb = failed(world, origin, "place a_bot cucumber bowl", picked.solution.state.world)
     assert fb.reason == "rests_on_rim" and fb.robot == "a_bot"
     (failure,) = fb.failures
-    assert failure.objects == ("cucumber", "bowl") and failure.details["location"] == "bowl"
+    assert failure.objects == ("cucumber", "bowl") and failure.location == "bowl"
     assert failure.comment == "the cucumber rests on the rim of the bowl"
-    assert failure.details["object_extent"][0] == pytest.approx(0.21, abs=1e-3)
+    assert failure.fit is not None and failure.fit.object_extent[0] == pytest.approx(0.21, abs=1e-3)
     assert "cannot succeed whatever" in result.budget_exhausted
 
 

@@ -73,8 +73,8 @@ def test_pick_from_the_wrong_location(start):
     assert isinstance(found, Mismatch)
     assert "on cutting_board, not on tray" in found.sentence
     assert found.obj == "cucumber" and found.expected == "on tray" and found.actual == "on cutting_board"
-    assert found.details() == {"object": "cucumber", "expected": "on tray", "actual": "on cutting_board",
-                               "expected_on": "tray", "actual_on": "cutting_board"}
+    assert found.record().to_details() == {"object": "cucumber", "expected": "on tray", "actual": "on cutting_board",
+                                           "expected_on": "tray", "actual_on": "cutting_board"}
     assert check_step(step("pick a_bot cucumber cutting_board"), state) is None
 
 

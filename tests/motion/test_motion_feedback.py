@@ -136,13 +136,13 @@ def test_a_scene_change_collision_says_when_it_happened():
 
 def test_the_arm_named_by_the_reason_wins_over_the_steps_arm():
     fb = planned(("collision", {**RECORDS["collision"], "robot": "b_bot"}))
-    assert fb.robot == "b_bot" and fb.details["step_robot"] == "a_bot"
+    assert fb.robot == "b_bot" and fb.step_robot == "a_bot"
 
 
 def test_a_budget_stop_is_said_and_kept():
     fb = planned(("no_ik", RECORDS["no_ik"]), budget_note="time budget exhausted")
     assert fb.message.splitlines()[-1] == "The search stopped early: time budget exhausted."
-    assert fb.details["budget_exhausted"] == "time budget exhausted"
+    assert fb.budget_exhausted == "time budget exhausted"
 
 
 def test_repeated_comments_are_counted_and_many_are_cut_short():
@@ -226,7 +226,7 @@ def test_feedback_and_its_failures_round_trip_through_json():
     again = Feedback.from_dict(data)
     assert again == fb and again.to_dict() == fb.to_dict() and again.render() == fb.render()
     for before, after in zip(fb.failures, again.failures):
-        assert after == before and after.details == before.details
+        assert after == before and after.to_dict() == before.to_dict()
         assert isinstance(after.collisions, tuple) and all(isinstance(pair, tuple) for pair in after.collisions)
     assert Failure.from_dict(json.loads(json.dumps(fb.failures[0].to_dict()))) == fb.failures[0]
 

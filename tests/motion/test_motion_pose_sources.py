@@ -83,7 +83,8 @@ def test_the_fit_check_refuses_a_knife_holder_by_physics_naming_the_cause_and_wh
     (failure,) = stage.failures
     assert failure.kind == "rests_on_rim" and failure.robot == "a_bot" and failure.objects == ("apple", "knife_holder")
     assert failure.comment == "the apple rests on the rim of the knife_holder"
-    assert failure.details["occupied_by"] == ["knife"] and failure.details["causes"] == {"rests_on_rim": failure.details["checked"]}
+    assert failure.fit is not None and failure.fit.occupied_by == ("knife",)
+    assert failure.details["causes"] == {"rests_on_rim": failure.details["checked"]}
 
 
 def test_the_fit_check_passes_a_cucumber_longer_than_the_plate_and_refuses_it_on_the_small_bowls_rim():
@@ -95,5 +96,5 @@ def test_the_fit_check_passes_a_cucumber_longer_than_the_plate_and_refuses_it_on
     assert list(stage.expand(InterfaceState(held), ctx())) == []
     (failure,) = stage.failures
     assert failure.kind == "rests_on_rim" and failure.objects == ("cucumber", "bowl")
-    assert failure.details["object_extent"] == pytest.approx([0.21, 0.045], abs=1e-4)
-    assert failure.details["location"] == "bowl" and failure.comment == "the cucumber rests on the rim of the bowl"
+    assert failure.fit is not None and failure.fit.object_extent == pytest.approx((0.21, 0.045), abs=1e-4)
+    assert failure.location == "bowl" and failure.comment == "the cucumber rests on the rim of the bowl"

@@ -63,7 +63,7 @@ def test_a_box_shifted_onto_the_plate_fails_at_the_motion_level_naming_the_perce
     assert feedback.source == FeedbackSource.MOTION
     x, y, _ = apple.xyz
     where = f"the apple was perceived at ({x:.3f}, {y:.3f}) on plate"
-    assert where in feedback.message and feedback.details["perceived"]["apple"] == where
+    assert where in feedback.message and dict(feedback.perceived)["apple"] == where
     assert scene.item("apple").on == "tray"  # the true scene is untouched
 
 

@@ -81,7 +81,7 @@ def test_a_bot_taking_the_knife_fails_with_reachability_feedback(scene):
     assert "equip_tool_" in fb.summary and "ComputeIK" in fb.summary
     assert "a_bot" in fb.message and "knife" in fb.message and "reach" in fb.message
     # the search stopped at once: the knife never moved, so no earlier choice could help
-    assert "cannot succeed whatever" in (fb.details.get("budget_exhausted") or "")
+    assert "cannot succeed whatever" in (fb.budget_exhausted or "")
 
 
 def test_an_arm_cannot_take_what_the_other_arm_holds_down():
@@ -94,7 +94,7 @@ def test_an_arm_cannot_take_what_the_other_arm_holds_down():
     fb = result.feedback
     assert fb.failed_step == 2 and fb.robot == "b_bot" and fb.reason == "state_mismatch"
     assert "held down by a_bot" in fb.message
-    assert "cannot succeed whatever" in (fb.details.get("budget_exhausted") or "")
+    assert "cannot succeed whatever" in (fb.budget_exhausted or "")
 
 
 def test_task_planner_failures_come_back_as_feedback(scene):
@@ -102,7 +102,7 @@ def test_task_planner_failures_come_back_as_feedback(scene):
     result = solve(DOMAIN, bad, scene)
     assert not result.success and result.feedback.source == "task_planner"
     assert result.feedback.kind == "invalid_problem"
-    assert any(i.get("suggestion") == "HandEmpty" for i in result.feedback.details["issues"])
+    assert any(i.suggestion == "HandEmpty" for i in result.feedback.issues or ())
     unsolvable = solve(DOMAIN, example_problem_path("unsolvable").read_text(), scene)
     assert unsolvable.feedback.kind == "unsolvable" and unsolvable.stats.mp_attempts == 0
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from vilain_tamp.benchmark.dataset import load_problem
+from vilain_tamp.contract.measures import StateMismatch
 from vilain_tamp.motion.core import InterfaceState, SearchContext
 from vilain_tamp.motion.planners import first_invalid
 from vilain_tamp.motion.stages import ModifyScene
@@ -40,9 +41,9 @@ def test_a_carrot_rests_on_the_rim_of_the_small_bowl():
     assert fb.failed_step == 2 and fb.reason == "rests_on_rim"
     assert "the carrot rests on the rim of the bowl; another location must be used" in fb.message
     record = next(f for f in fb.failures if f.kind == "rests_on_rim")
-    assert record.details["object_extent"][0] == pytest.approx(0.17, abs=1e-3)
+    assert record.fit is not None and record.fit.object_extent[0] == pytest.approx(0.17, abs=1e-3)
     # the size cannot change with earlier choices: the search stops at once
-    assert "cannot succeed whatever" in (fb.details.get("budget_exhausted") or "")
+    assert "cannot succeed whatever" in (fb.budget_exhausted or "")
 
 
 def _knife_in_hand():
@@ -141,8 +142,8 @@ def test_a_pick_from_where_the_object_is_not_is_a_state_mismatch():
     assert fb.reason == "state_mismatch" and fb.failed_step == 1
     assert "the cucumber is on cutting_board, not on tray" in fb.message
     record = next(f for f in fb.failures if f.kind == "state_mismatch")
-    assert record.details == {"object": "cucumber", "expected": "on tray", "actual": "on cutting_board",
-                              "expected_on": "tray", "actual_on": "cutting_board"}
+    assert record.mismatch == StateMismatch("cucumber", "on tray", "on cutting_board", expected_on="tray",
+                                            actual_on="cutting_board")
     # through solve(): a plan from the contradicting problem is refused the same way
     solved = solve(DOMAIN, write_problem(wrong), scene, BUDGET)
     assert not solved.success
@@ -179,4 +180,4 @@ def test_a_location_named_as_the_object_is_not_called_missing():
     fb = result.feedback
     assert fb.reason == "state_mismatch" and "the tray is not a movable object" in fb.message
     record = next(f for f in fb.failures if f.kind == "state_mismatch")
-    assert "present" not in record.details
+    assert record.mismatch is not None and record.mismatch.present

@@ -14,7 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.errors import InputError
+from vilain_tamp.pipeline.episode import Attempt
 from vilain_tamp.viewer.episode import load_episode
 from vilain_tamp.viewer.failures import failed_stages
 from vilain_tamp.viewer.geometry import body_shapes, capsule_mesh
@@ -74,9 +76,8 @@ def test_failed_stages_are_listed_once_with_comment_pair_and_configuration(faile
 
 
 def test_feedback_without_stage_failures_is_one_entry_of_its_attempt() -> None:
-    attempts = [{"index": 0, "feedback": {"source": "task_planner", "kind": "unsolvable", "reason": "unsolvable",
-                                          "message": "The task planner found no plan.\nmore", "failures": []}},
-                {"index": 1, "feedback": None}]
+    feedback = Feedback("task_planner", "unsolvable", "", "", "The task planner found no plan.\nmore")
+    attempts = [Attempt(0, "", [], False, feedback), Attempt(1, "", [], False, None)]
     listed, left_out = failed_stages(attempts)
     assert left_out == 0 and [(f.attempt, f.stage, f.comment) for f in listed] == [
         (0, "(task_planner)", "The task planner found no plan.")]

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
+from vilain_tamp.contract.measures import FitMeasure, Pose, StateMismatch, read_floats, read_pose, read_text
+
 __all__ = ["FAILURE_KINDS", "PLACEMENT_KINDS", "STAGE_FAILURE_KINDS", "Failure", "FailureKind", "Part", "Parts", "Phase", "collision_comment",
            "wall_hit"]
 
@@ -34,7 +36,7 @@ class FailureKind(StrEnum):
     SKILL_POSE_INFEASIBLE = "skill_pose_infeasible"  # a learned skill's start or end pose is unreachable or colliding
     UNKNOWN_OBJECT = "unknown_object"  # the action names something the scene does not have
     PRECONDITION = "precondition"  # the scene contradicts what the action needs (e.g. nothing grasped)
-    STATE_MISMATCH = "state_mismatch"  # the step's arguments contradict the world (`details`: object, expected, actual)
+    STATE_MISMATCH = "state_mismatch"  # the step's arguments contradict the world (`mismatch`: object, expected, actual)
     DOES_NOT_FIT = "does_not_fit"  # (records from before physics judged placements) the outline fits nowhere
     # -- a place or serving judged in physics (motion/placement.py): where the released object ends
     SLIDES_OFF = "slides_off"  # it slides or tips off the location's edge onto the table
@@ -140,7 +142,16 @@ class Failure:
     target that the object does not fit, the location whose wall a collision hit); `config` the
     arm's joint configuration of the moment (where it collided, where a straight move stopped);
     `moment` the index, in its feedback's `moments`, of the world its stage started from (stored
-    for the stages the feedback's summary shows; None for the others)."""
+    for the stages the feedback's summary shows; None for the others).
+
+    What the stage measured, for the layers that decide or draw by it: `fit` (why the object
+    does not rest at its target), `mismatch` (what the world holds instead of what the step
+    assumed), `target_tcp` (the pose no IK solution or straight move reached), `goal_q` (a
+    transit's goal configuration), `world_shows` (what the world shows where the end state
+    contradicts a goal literal). In JSON they are keys of `details`, as they always were
+    (`world_shows` as `world`); `details` itself holds only free-form extras that nobody decides
+    by (how far a straight move got, counts, the goal literal as text). A `details` given with one
+    of those keys is read into its field (records and fixtures written before the fields)."""
 
     stage_path: tuple[str, ...]
     kind: FailureKind
@@ -155,9 +166,20 @@ class Failure:
     location: str | None = None
     config: tuple[float, ...] | None = field(default=None, compare=False, hash=False)
     moment: int | None = field(default=None, compare=False, hash=False)
+    fit: FitMeasure | None = field(default=None, compare=False, hash=False)
+    mismatch: StateMismatch | None = field(default=None, compare=False, hash=False)
+    target_tcp: Pose | None = field(default=None, compare=False, hash=False)
+    goal_q: tuple[float, ...] | None = field(default=None, compare=False, hash=False)
+    world_shows: str | None = field(default=None, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kind", FailureKind(self.kind))
+        if any(key in self.details for key in MEASURED_KEYS):
+            details, measured = _measured(self.details, self.objects, "failure.details")
+            object.__setattr__(self, "details", details)
+            for name, value in measured.items():
+                if getattr(self, name) is None:
+                    object.__setattr__(self, name, value)
         if self.phase is not None:
             object.__setattr__(self, "phase", Phase(self.phase))
         if self.config is not None:
@@ -173,7 +195,7 @@ class Failure:
             "objects": list(self.objects),
             "collisions": [list(pair) for pair in self.collisions],
             "comment": self.comment,
-            "details": dict(self.details),
+            "details": {**self.details, **self._measures_as_details()},
             "phase": self.phase.value if self.phase is not None else None,
             "parts": parts_to_json(self.parts),
             "location": self.location,
@@ -192,7 +214,11 @@ class Failure:
         moment = data.get("moment")
         if moment is not None and (isinstance(moment, bool) or not isinstance(moment, int) or moment < 0):
             raise ValueError(f"{where}.moment: expected the index of a stored moment (a whole number >= 0), got {moment!r}")
-        details = dict(data.get("details", {}))
+        stored = data.get("details", {})
+        if not isinstance(stored, dict):
+            raise ValueError(f"{where}.details: expected an object, got {type(stored).__name__}")
+        objects = tuple(data.get("objects", ()))
+        details, measured = _measured(dict(stored), objects, f"{where}.details")
         config = data.get("config")
         if config is None:
             config = details.pop("q", None)
@@ -202,7 +228,7 @@ class Failure:
             kind=FailureKind(data["kind"]),
             comment=data.get("comment", ""),
             robot=data.get("robot"),
-            objects=tuple(data.get("objects", ())),
+            objects=objects,
             collisions=tuple((str(pair[0]), str(pair[1])) for pair in data.get("collisions", ())),
             stage_type=data.get("stage_type", ""),
             details=details,
@@ -211,7 +237,41 @@ class Failure:
             location=data.get("location"),
             config=tuple(config) if isinstance(config, (list, tuple)) else None,
             moment=moment,
+            **measured,
         )
+
+    def _measures_as_details(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if self.fit is not None:
+            out.update(self.fit.to_details())
+        if self.mismatch is not None:
+            out.update(self.mismatch.to_details())
+        if self.target_tcp is not None:
+            out["target_tcp"] = [list(row) for row in self.target_tcp]
+        if self.goal_q is not None:
+            out["goal_q"] = list(self.goal_q)
+        if self.world_shows is not None:
+            out["world"] = self.world_shows
+        return out
+
+
+#: The keys of a failure's `details` that may be its measured fields (`world` is `world_shows`).
+MEASURED_KEYS: frozenset[str] = frozenset({*FitMeasure.KEYS, *StateMismatch.KEYS, "target_tcp", "goal_q", "world"})
+
+
+def _measured(details: dict[str, Any], objects: tuple[str, ...], where: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """`details` without its measured keys, and the fields they are (ValueError naming the key
+    below `where` for a malformed one)."""
+    measured: dict[str, Any] = {
+        "fit": FitMeasure.from_details(details, where),
+        "mismatch": StateMismatch.from_details(details, where, objects[0] if objects else None),
+        "target_tcp": read_pose(details.get("target_tcp"), f"{where}.target_tcp"),
+        "goal_q": read_floats(details.get("goal_q"), f"{where}.goal_q"),
+        "world_shows": read_text(details.get("world"), f"{where}.world"),
+    }
+    read = {"target_tcp", "goal_q", "world", *(FitMeasure.KEYS if measured["fit"] else ()),
+            *(StateMismatch.KEYS if measured["mismatch"] else ())}
+    return {k: v for k, v in details.items() if k not in read}, measured
 
 
 def collision_comment(pairs: tuple[tuple[str, str], ...]) -> str:

@@ -14,6 +14,7 @@ from enum import StrEnum
 from typing import Any
 
 from vilain_tamp.contract.failures import Failure, FailureKind, Parts, parts_from_json, parts_to_json
+from vilain_tamp.contract.measures import ProblemIssue, StateMismatch, read_text, read_texts
 from vilain_tamp.contract.world_snapshot import WorldSnapshot
 
 __all__ = ["Feedback", "FeedbackKind", "FeedbackSource"]
@@ -60,6 +61,16 @@ class Feedback:
     shows started from, each stored once and named by its failures' `moment` index, so the episode
     page and the viewer draw a failure from the record alone; None when none were stored (feedback
     of other sources, and motion feedback written before moments were stored).
+
+    The parts other layers decide by are fields: `step_robot` (the failed step's own arm, which
+    `robot`, the arm of the reason, may differ from), `budget_exhausted` and `stop_reason` (why the
+    motion search stopped early), `perceived` (where perceived objects were thought to be, as
+    (name, sentence) pairs), `issues` (what is wrong with an invalid problem; None when the task
+    planner did not validate it), `unknown_objects` (what the plan names that the scene lacks) and
+    `mismatch` (what the world holds instead of what a step assumed). In JSON they are keys of
+    `details`, as they always were; `details` itself holds only free-form extras that nobody
+    decides by (the planner's status and exit code, ...). A `details` given with one of those
+    keys is read into its field (records and fixtures written before the fields).
     """
 
     source: FeedbackSource
@@ -77,8 +88,25 @@ class Feedback:
     details: dict[str, Any] = field(default_factory=dict)
     parts: Parts | None = None
     moments: tuple[WorldSnapshot, ...] | None = None
+    step_robot: str | None = None
+    budget_exhausted: str | None = None
+    stop_reason: str | None = None
+    perceived: tuple[tuple[str, str], ...] = ()
+    issues: tuple[ProblemIssue, ...] | None = None
+    unknown_objects: tuple[str, ...] = ()
+    mismatch: StateMismatch | None = None
 
     def __post_init__(self) -> None:
+        if any(key in self.details for key in _TYPED_KEYS):
+            details, typed = _typed(self.details, "feedback.details")
+            object.__setattr__(self, "details", details)
+            for name, value in typed.items():
+                if value is not None and getattr(self, name) in (None, ()):
+                    object.__setattr__(self, name, value)
+        object.__setattr__(self, "perceived", tuple((str(n), str(t)) for n, t in self.perceived))
+        object.__setattr__(self, "unknown_objects", tuple(self.unknown_objects))
+        if self.issues is not None:
+            object.__setattr__(self, "issues", tuple(self.issues))
         object.__setattr__(self, "source", FeedbackSource(self.source))
         object.__setattr__(self, "kind", FeedbackKind(self.kind))
         object.__setattr__(self, "failures", tuple(self.failures))
@@ -115,7 +143,7 @@ class Feedback:
             "objects": list(self.objects),
             "reason": self.reason.value if self.reason is not None else None,
             "collision": list(self.collision) if self.collision else None,
-            "details": dict(self.details),
+            "details": {**self.details, **self._typed_as_details()},
             "parts": parts_to_json(self.parts),
             **({"moments": [m.to_dict() for m in self.moments]} if self.moments is not None else {}),
         }
@@ -134,6 +162,10 @@ class Feedback:
             if failure.moment is not None and failure.moment >= len(moments or ()):
                 raise ValueError(f"{where}.failures[{i}].moment: expected the index of one of the {len(moments or ())} "
                                  f"stored moments, got {failure.moment}")
+        stored = data.get("details", {})
+        if not isinstance(stored, dict):
+            raise ValueError(f"{where}.details: expected an object, got {type(stored).__name__}")
+        details, typed = _typed(stored, f"{where}.details")
         return Feedback(
             source=FeedbackSource(data["source"]),
             kind=FeedbackKind(data["kind"]),
@@ -147,10 +179,62 @@ class Feedback:
             objects=tuple(data.get("objects", ())),
             reason=FailureKind(data["reason"]) if data.get("reason") else None,
             collision=(str(data["collision"][0]), str(data["collision"][1])) if data.get("collision") else None,
-            details=dict(data.get("details", {})),
+            details=details,
             parts=parts_from_json(data.get("parts")),
             moments=moments,
+            **typed,
         )
+
+    def _typed_as_details(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if self.issues is not None:
+            out["issues"] = [issue.to_dict() for issue in self.issues]
+        if self.unknown_objects:
+            out["unknown_objects"] = list(self.unknown_objects)
+        if self.step_robot is not None:
+            out["step_robot"] = self.step_robot
+        if self.budget_exhausted is not None:
+            out["budget_exhausted"] = self.budget_exhausted
+        if self.stop_reason is not None:
+            out["stop_reason"] = self.stop_reason
+        if self.perceived:
+            out["perceived"] = dict(self.perceived)
+        if self.mismatch is not None:
+            out.update(self.mismatch.to_details())
+        return out
+
+
+#: The keys of a feedback's `details` that may be its typed fields.
+_TYPED_KEYS = frozenset({"step_robot", "budget_exhausted", "stop_reason", "perceived", "issues", "unknown_objects",
+                         "unknown_object", "actual"})
+
+
+def _typed(details: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """`details` without the keys of the typed fields, and those fields (ValueError naming the
+    key below `where` for a malformed one). A mismatch is there when both `object` and `actual`
+    are; `unknown_object` (one name) is an older spelling of `unknown_objects`."""
+    issues = details.get("issues")
+    if issues is not None and not isinstance(issues, (list, tuple)):
+        raise ValueError(f"{where}.issues: expected a list of issues, got {type(issues).__name__}")
+    perceived = details.get("perceived")
+    if perceived is not None and (not isinstance(perceived, dict)
+                                  or not all(isinstance(k, str) and isinstance(v, str) for k, v in perceived.items())):
+        raise ValueError(f"{where}.perceived: expected an object of sentences by object name, got {perceived!r}")
+    one = read_text(details.get("unknown_object"), f"{where}.unknown_object")
+    mismatch = (StateMismatch.from_details(details, where)
+                if "actual" in details and isinstance(details.get("object"), str) else None)
+    typed: dict[str, Any] = {
+        "step_robot": read_text(details.get("step_robot"), f"{where}.step_robot"),
+        "budget_exhausted": read_text(details.get("budget_exhausted"), f"{where}.budget_exhausted"),
+        "stop_reason": read_text(details.get("stop_reason"), f"{where}.stop_reason"),
+        "perceived": tuple((perceived or {}).items()),
+        "issues": (tuple(ProblemIssue.from_dict(issue, f"{where}.issues[{i}]") for i, issue in enumerate(issues))
+                   if issues is not None else None),
+        "unknown_objects": read_texts(details.get("unknown_objects"), f"{where}.unknown_objects") + ((one,) if one else ()),
+        "mismatch": mismatch,
+    }
+    read = (_TYPED_KEYS - {"actual"}) | (set(StateMismatch.KEYS) if mismatch else set())
+    return {k: v for k, v in details.items() if k not in read}, typed
 
 
 def _moments(data: Any, where: str) -> tuple[WorldSnapshot, ...] | None:

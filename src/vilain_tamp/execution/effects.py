@@ -89,7 +89,7 @@ def judge(literal: Literal, state: WorldState, sim: Simulator) -> tuple[bool, st
     if predicate in _JUDGED_BY_END_STATE:
         positive = Literal(literal.atom, True)
         failures = goal_violations([positive], state)
-        shown = failures[0].details.get("world", "") if failures else "it does"
+        shown = (failures[0].world_shows or "") if failures else "it does"
         holds = not failures
         if predicate == "at" and holds:
             shown = f"the {literal.atom.args[0]} is on {literal.atom.args[1]}"

@@ -201,6 +201,6 @@ def _cause(feedback: Feedback | None) -> tuple[str, str, tuple[str, ...]] | None
     """What a motion failure is: the failed step, the reason and the pair (None for other feedback)."""
     if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_action is None:
         return None
-    robot = feedback.details.get("step_robot") or feedback.robot or ""
+    robot = feedback.step_robot or feedback.robot or ""
     step = " ".join([feedback.failed_action, str(robot), *feedback.objects])
     return step, str(feedback.reason), tuple(feedback.collision or ())

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Callable, Iterator
 
 from vilain_tamp.contract.failures import Phase
+from vilain_tamp.contract.measures import StateMismatch
 from vilain_tamp.motion.containers import StepRef
 from vilain_tamp.motion.core import InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.world.state import WorldState
@@ -38,14 +39,11 @@ class Mismatch:
     hold: str | None = None  # "held" or "fixtured"
     present: bool = True
 
-    def details(self) -> dict[str, object]:
-        data: dict[str, object] = {"object": self.obj, "expected": self.expected, "actual": self.actual}
-        for key in ("expected_on", "actual_on", "holder", "hold"):
-            if getattr(self, key) is not None:
-                data[key] = getattr(self, key)
-        if not self.present:
-            data["present"] = False
-        return data
+    def record(self, obj: str | None = None) -> StateMismatch:
+        """The contradiction as the failure records it; `obj` names the object as the problem
+        does (a food's slices are the food), by default as the check found it."""
+        return StateMismatch(obj or self.obj, self.expected, self.actual, self.expected_on, self.actual_on,
+                             self.holder, self.hold, self.present)
 
 
 def where(state: WorldState, name: str) -> str:
@@ -145,6 +143,6 @@ class CheckArguments(Stage):
             obj = state.world.model.item_of(mismatch.obj)  # a food's slices are the food in the problem
             self.fail("state_mismatch", f"the step '{self.step.text()}' contradicts the world: {mismatch.sentence}",
                       robot=self.step.args[0] if self.step.args else None, objects=(obj,),
-                      details={**mismatch.details(), "object": obj})
+                      mismatch=mismatch.record(obj))
             return
         yield Outcome(state)

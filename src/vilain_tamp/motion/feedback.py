@@ -169,8 +169,9 @@ def reason_sentence(reason: Failure, step: StepRef, collision: tuple[str, str] |
     if reason.kind is FailureKind.SKILL_POSE_INFEASIBLE:
         return f"the start or end pose of the learned skill is infeasible for {robot} ({reason.comment})"
     if reason.kind is FailureKind.STATE_MISMATCH:
-        actual = reason.details.get("actual")
-        fact = f" (the problem assumes '{reason.details.get('expected')}', the world has '{actual}')" if actual else ""
+        mismatch = reason.mismatch
+        fact = (f" (the problem assumes '{mismatch.expected}', the world has '{mismatch.actual}')"
+                if mismatch is not None and mismatch.actual else "")
         return f"the action's arguments contradict the world: {reason.comment.split(': ', 1)[-1]}{fact}"
     if reason.kind in PLACEMENT_KINDS:
         return reason.comment + "; another location must be used"
@@ -241,8 +242,9 @@ def motion_feedback(root: Stage, steps: Sequence[StepRef], budget_note: str | No
         reason=reason.kind if reason else None,
         collision=collision,
         parts=_parts_of(collision, [reason, *failures] if reason else failures),
-        details={"step_robot": robot, **({"budget_exhausted": budget_note} if budget_note else {}),
-                 **({"stop_reason": stop_reason} if stop_reason else {})},
+        step_robot=robot,
+        budget_exhausted=budget_note or None,
+        stop_reason=stop_reason or None,
         moments=moments,
     )
 
@@ -271,11 +273,11 @@ def with_perceived(feedback: Feedback | None, perceived: Mapping[str, str]) -> F
     """Motion feedback that says where its perceived objects were thought to be.
 
     The sentences of the objects the feedback names (all perceived ones when it names none) go
-    in `details["perceived"]` and after the message, in a new record; other feedback is returned
+    in `perceived` and after the message, in a new record; other feedback is returned
     as it is."""
     if feedback is None or not perceived or feedback.source is not FeedbackSource.MOTION:
         return feedback
     named = [name for name in feedback.objects if name in perceived] or sorted(perceived)
     sentences = {name: perceived[name] for name in named}
-    return replace(feedback, details={**feedback.details, "perceived": sentences},
+    return replace(feedback, perceived=tuple(sentences.items()),
                    message=feedback.message.rstrip() + " Perceived poses: " + "; ".join(sentences.values()) + ".")

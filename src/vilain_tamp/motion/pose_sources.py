@@ -14,6 +14,7 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
+from vilain_tamp.contract.measures import FitMeasure
 from vilain_tamp.motion.core import FunctionStage, InterfaceState, Outcome, SearchContext, Stage
 from vilain_tamp.motion.grasps import FINGERTIP_CLEARANCE, SCOOP_CLEARANCE, is_elongated, top_grasps
 from vilain_tamp.motion.placement import judge_release
@@ -135,9 +136,8 @@ def fit_check(world: MotionWorld, obj: str, location: str) -> Stage:
         occupants = sorted(world.model.item_of(n) for n in ws.objects_on(location) if n != obj)
         stage.fail(str(top), first.comment, robot=ws.attached_to(obj), objects=(world.model.item_of(obj), location),
                    location=location,
-                   details={"location": location, "object_extent": [round(v, 4) for v in extent],
-                            "occupied_by": occupants, "checked": len(verdicts),
-                            "causes": {str(cause): n for cause, n in sorted(causes.items())}})
+                   fit=FitMeasure(location, tuple(round(v, 4) for v in extent), occupied_by=tuple(occupants)),
+                   details={"checked": len(verdicts), "causes": {str(cause): n for cause, n in sorted(causes.items())}})
     return FunctionStage("check fit", check, type_name="CheckFit")
 
 

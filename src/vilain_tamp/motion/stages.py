@@ -16,6 +16,7 @@ import numpy as np
 
 from vilain_tamp.contract.budgets import COLLISION_QUERIES, RRT_MAX_CHECKS
 from vilain_tamp.contract.failures import collision_comment
+from vilain_tamp.contract.measures import Pose
 from vilain_tamp.motion.containers import Fallbacks, Limit
 from vilain_tamp.motion.core import BudgetExceeded, InterfaceState, Outcome, SearchContext, Segment, Stage
 from vilain_tamp.motion.grasps import approach_offset
@@ -37,6 +38,11 @@ PoseSource = Callable[[InterfaceState, MotionWorld], Iterable[tuple[np.ndarray, 
 def _rounded(q: np.ndarray) -> tuple[float, ...]:
     """A failure's joint configuration as it is recorded (4 decimals, radians)."""
     return tuple(float(v) for v in np.round(q, 4))
+
+
+def _rounded_pose(T: np.ndarray) -> Pose:
+    """A failure's target pose as it is recorded (4 x 4, row by row, 4 decimals)."""
+    return tuple((float(r[0]), float(r[1]), float(r[2]), float(r[3])) for r in np.round(T, 4))
 
 
 def _cost(q0: np.ndarray, q1: np.ndarray) -> float:
@@ -112,7 +118,7 @@ class ComputeIK(Stage):
         label = state.properties.get("label", "")
         if not solutions:
             self.fail("no_ik", f"no IK solution for {self.robot} at the pose for {' '.join(self.objects)} ({label})",
-                      robot=self.robot, objects=self.objects, details={"target_tcp": np.round(target, 4).tolist()})
+                      robot=self.robot, objects=self.objects, target_tcp=_rounded_pose(target))
             return
         goal_world = self.edit(world) if self.edit else world
         pre_target = _back_off(target, self.approach, self.approach_world_z)
@@ -127,7 +133,7 @@ class ComputeIK(Stage):
             if pre is None:
                 self.fail("no_ik", f"no IK solution for the approach pose of {self.robot} ({label})",
                           robot=self.robot, objects=self.objects,
-                          details={"target_tcp": np.round(pre_target, 4).tolist()}, config=_rounded(q))
+                          target_tcp=_rounded_pose(pre_target), config=_rounded(q))
                 continue
             pre_pairs = self.world.colliding_pairs(world.with_joints(self.robot, pre))
             if pre_pairs:
@@ -245,7 +251,7 @@ class RRTConnect(Stage):
                                      "(during an RRT-Connect search)", COLLISION_QUERIES)
             self.fail("no_path", f"RRT-Connect found no collision-free path for {self.robot} within {budget} "
                       f"validity check{'s' if budget != 1 else ''}", robot=self.robot,
-                      details={"goal_q": np.round(q1, 4).tolist()}, config=_rounded(q0))
+                      goal_q=_rounded(q1), config=_rounded(q0))
             return
         yield _moved(state, self.robot, path, self.path, "transit")
 
@@ -318,7 +324,7 @@ class MoveCartesian(Stage):
             self.fail("cartesian_incomplete",
                       f"straight-line motion stopped at {100 * (i - 1) / steps:.0f}% ({100 * done:.1f} of {100 * distance:.1f} cm): {reason}",
                       robot=self.robot, objects=self.objects, collisions=pairs,
-                      details={"fraction": (i - 1) / steps, "target_tcp": np.round(goal, 4).tolist()},
+                      details={"fraction": (i - 1) / steps}, target_tcp=_rounded_pose(goal),
                       config=_rounded(path[i - 1]))
             return
         seg = segment(self.path, self.kind, self.robot, path, world)

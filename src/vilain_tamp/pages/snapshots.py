@@ -120,7 +120,7 @@ def failure_snapshots(scene: Scene, feedback: Feedback | None, *, size: Sequence
 def _step_text(feedback: Feedback) -> str:
     """The failed step as text, "serve_food a_bot carrot cutting_board plate2" (the feedback
     names its action, its arm and its other arguments)."""
-    robot = feedback.details.get("step_robot") or feedback.robot
+    robot = feedback.step_robot or feedback.robot
     return " ".join([feedback.failed_action or "", *([str(robot)] if robot else []), *feedback.objects]).lower()
 
 
@@ -179,7 +179,7 @@ def _targets(failures: list[Failure]) -> list[np.ndarray]:
     """The distinct target poses of the failures, in order."""
     seen, out = set(), []
     for failure in failures:
-        T = failure.details.get("target_tcp")
+        T = failure.target_tcp
         if T is None:
             continue
         key = tuple(np.round(np.asarray(T, float)[:3].ravel(), 3))
@@ -221,7 +221,7 @@ def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, t
     moment = _Moment(state)
     if robot and kind in ("no_ik", "cartesian_incomplete"):
         moment.ghosts += [g for g in (_ghost(state, robot, T) for T in targets[:MAX_GHOSTS]) if g is not None]
-    goal_q = failure.details.get("goal_q")
+    goal_q = failure.goal_q
     if robot and kind == "no_path" and goal_q is not None:
         ghost = _ghost(state, robot, state.model.kinematics(robot).fk(np.asarray(goal_q, float)))
         moment.ghosts += [ghost] if ghost is not None else []
@@ -233,7 +233,8 @@ def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, t
         moment.markers = [(p, HIT_RGBA) for p in renderer.contacts(state, failure.collisions)[:40]]
     if robot:
         moment.tags.append((robot, triple(tuple(float(v) for v in state.tcp_pose(robot)[:3, 3])), WHITE))
-    named = list(failure.objects) + [str(v) for k, v in failure.details.items() if k in ("object", "location")]
+    named = list(failure.objects) + [name for name in (failure.mismatch.object if failure.mismatch else None,
+                                                       failure.fit.location if failure.fit else None) if name]
     for name in dict.fromkeys(named):
         shown = _present_name(state, name)
         position = renderer.body_position(state, shown) if shown else None

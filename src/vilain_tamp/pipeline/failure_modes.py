@@ -54,7 +54,8 @@ def failure_mode(success: bool, plan_found: bool, goal_reached: bool | None, sou
 
 
 def model_unavailable_feedback(error: Any) -> Feedback:
-    """The feedback of the attempt a `ModelError` ended."""
+    """The feedback of the attempt a `ModelError` ended (the error's kind, status and purpose
+    go in `details` for people; the episode's `Stop` carries them as fields)."""
     details = {name: getattr(error, name, None) for name in ("kind", "status", "attempts", "purpose")}
     return Feedback(
         source=FeedbackSource.MODEL,

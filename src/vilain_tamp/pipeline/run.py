@@ -63,7 +63,8 @@ def _interpreter_feedback(proposal: Proposal) -> Feedback:
         summary=f"The interpreter produced no usable problem: {proposal.error}",
         trace="",
         message=f"Task planning has failed: no valid PDDL problem was produced ({proposal.error}).",
-        details={"issues": [], "interpreter_error": proposal.error},
+        issues=(),
+        details={"interpreter_error": proposal.error},
     )
 
 

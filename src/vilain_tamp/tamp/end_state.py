@@ -73,5 +73,5 @@ def goal_violations(goal: Sequence[Literal], end: WorldState, last_action: str =
         out.append(Failure(("plan", last_action or "end state"), FailureKind.VALIDATION,
                            f"the goal {wanted} does not hold in the world the solution ends in: {shown}",
                            objects=tuple(a.lower() for a in literal.atom.args), stage_type="EndState",
-                           details={"goal": str(literal), "world": shown}))
+                           world_shows=shown, details={"goal": str(literal)}))
     return out

@@ -10,6 +10,7 @@ from typing import Any
 
 from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
+from vilain_tamp.contract.measures import ProblemIssue
 from vilain_tamp.symbolic.issues import render_issues
 from vilain_tamp.symbolic.planner import PlannerResult
 
@@ -38,7 +39,8 @@ def task_planner_feedback(result: PlannerResult) -> Feedback:
                 "Task planning has failed: the PDDL problem is not valid for the domain, so the "
                 f"planner was not run. {len(result.issues)} problem(s) must be fixed:\n" + issues
             ),
-            details={"issues": [issue.to_dict() for issue in result.issues], "status": result.status},
+            issues=tuple(ProblemIssue(i.kind, i.message, i.line, i.column, i.text, i.suggestion) for i in result.issues),
+            details={"status": result.status},
         )
     advice = _ADVICE.get(result.status, "")
     code = f" (exit code {result.exit_code}: {result.exit_meaning})" if result.exit_code is not None else ""
@@ -74,7 +76,7 @@ def unknown_objects_feedback(missing: list[tuple[int, str, str]], steps_text: li
         failed_step=missing[0][0],
         objects=tuple(names),
         reason=FailureKind.UNKNOWN_OBJECT,
-        details={"unknown_objects": names},
+        unknown_objects=tuple(names),
     )
 
 

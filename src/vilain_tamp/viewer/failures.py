@@ -4,15 +4,19 @@ Each attempt that failed carries its feedback (docs/episode-record.md): the stag
 their comments, arm, objects and collision pairs. A search tries many candidates, so the same
 stage often fails the same way many times; those are listed once with a count. Feedback without
 stage failures (the task planner's, an unknown object) is listed as one entry of its attempt, so
-every failed attempt shows up. A failure may store the arm configuration it failed in
-(`details.q` or `details.config` for its arm, `details.joints` per arm) and, when no IK solution
-reached it, the target pose (`details.target_tcp`); the viewer then shows exactly that pose.
+every failed attempt shows up. A failure may store the arm configuration it failed in (`config`)
+and, when no IK solution reached it, the target pose (`target_tcp`); the viewer then shows
+exactly that pose. The record's typed attempts are read (pipeline/episode.py reads the file).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Iterable
+from typing import Iterable
+
+from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.pipeline.episode import Attempt
 
 __all__ = ["FailedStage", "MAX_LISTED", "failed_stages", "stored_joints"]
 
@@ -50,93 +54,38 @@ class FailedStage:
         return tuple(dict.fromkeys(name for pair in self.collisions for name in pair))
 
 
-def _numbers(value: Any) -> tuple[float, ...] | None:
-    if isinstance(value, (list, tuple)) and len(value) == 6 and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-        return tuple(float(v) for v in value)
-    return None
+def stored_joints(failure: Failure) -> dict[str, tuple[float, ...]]:
+    """The arm configuration a failure stored ({its arm: its `config`}); empty when it stored none
+    (records written before failures had `config` kept it in `details`, which the contract reads
+    into `config`)."""
+    if failure.config is None or failure.robot is None or len(failure.config) != 6:
+        return {}
+    return {failure.robot: failure.config}
 
 
-def _details(failure: dict[str, Any]) -> dict[str, Any]:
-    found = failure.get("details")
-    return found if isinstance(found, dict) else {}
-
-
-def stored_joints(failure: dict[str, Any]) -> dict[str, tuple[float, ...]]:
-    """The arm configuration a failure stored: `details.joints` ({arm: six angles}), or `config`
-    (six angles of the failure's arm; `details.q` or `details.config` in records written before
-    failures had `config`); empty when it stored none."""
-    details = _details(failure)
-    out: dict[str, tuple[float, ...]] = {}
-    joints = details.get("joints")
-    if isinstance(joints, dict):
-        for robot, value in joints.items():
-            q = _numbers(value)
-            if isinstance(robot, str) and q is not None:
-                out[robot] = q
-    config = _numbers(failure.get("config")) or _numbers(details.get("q")) or _numbers(details.get("config"))
-    robot = failure.get("robot")
-    if config is not None and isinstance(robot, str):
-        out.setdefault(robot, config)
-    return out
-
-
-def _target(failure: dict[str, Any]) -> tuple[tuple[float, ...], ...] | None:
-    details = _details(failure)
-    rows = details.get("target_tcp")
-    if isinstance(rows, list) and len(rows) == 4 and all(
-            isinstance(r, list) and len(r) == 4 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
-                                                        for v in r) for r in rows):
-        return tuple(tuple(float(v) for v in r) for r in rows)
-    return None
-
-
-def _moment(failure: dict[str, Any]) -> int | None:
-    value = failure.get("moment")
-    return value if isinstance(value, int) and not isinstance(value, bool) and value >= 0 else None
-
-
-def _pairs(value: Any) -> tuple[tuple[str, str], ...]:
-    pairs = []
-    for pair in value or ():
-        if isinstance(pair, (list, tuple)) and len(pair) == 2 and all(isinstance(n, str) for n in pair):
-            pairs.append((pair[0], pair[1]))
-    return tuple(pairs)
-
-
-def _of_attempt(index: int, feedback: dict[str, Any]) -> Iterable[FailedStage]:
-    step = feedback.get("failed_step") if isinstance(feedback.get("failed_step"), int) else None
-    action = feedback.get("failed_action") if isinstance(feedback.get("failed_action"), str) else None
-    failures = [f for f in feedback.get("failures") or () if isinstance(f, dict)]
-    if not failures:
-        message = str(feedback.get("message") or feedback.get("summary") or "").strip()
-        pair = _pairs([feedback.get("collision")]) if feedback.get("collision") else ()
-        yield FailedStage(index, step, action, f"({feedback.get('source') or 'feedback'})",
-                          str(feedback.get("reason") or feedback.get("kind") or "failure"),
-                          feedback.get("robot") if isinstance(feedback.get("robot"), str) else None,
-                          tuple(str(o) for o in feedback.get("objects") or ()), pair,
+def _of_attempt(index: int, feedback: Feedback) -> Iterable[FailedStage]:
+    step, action = feedback.failed_step, feedback.failed_action
+    if not feedback.failures:
+        message = (feedback.message or feedback.summary).strip()
+        pair = (feedback.collision,) if feedback.collision else ()
+        yield FailedStage(index, step, action, f"({feedback.source.value})",
+                          (feedback.reason or feedback.kind).value, feedback.robot, feedback.objects, pair,
                           message.splitlines()[0] if message else "")
         return
-    for failure in failures:
-        path = failure.get("stage_path")
-        stage = "/".join(str(p) for p in path) if isinstance(path, list) else str(path or "")
-        yield FailedStage(index, step, action, stage, str(failure.get("kind") or "failure"),
-                          failure.get("robot") if isinstance(failure.get("robot"), str) else None,
-                          tuple(str(o) for o in failure.get("objects") or ()), _pairs(failure.get("collisions")),
-                          str(failure.get("comment") or ""), joints=stored_joints(failure), target=_target(failure),
-                          moment=_moment(failure))
+    for failure in feedback.failures:
+        yield FailedStage(index, step, action, "/".join(failure.stage_path), failure.kind.value, failure.robot,
+                          failure.objects, failure.collisions, failure.comment, joints=stored_joints(failure),
+                          target=failure.target_tcp, moment=failure.moment)
 
 
-def failed_stages(attempts: Iterable[Any]) -> tuple[list[FailedStage], int]:
-    """The failed stages of these attempts (records' `Attempt`s or their dicts), repeats merged,
-    at most MAX_LISTED; and how many distinct ones were left out."""
+def failed_stages(attempts: Iterable[Attempt]) -> tuple[list[FailedStage], int]:
+    """The failed stages of these attempts (an episode record's), repeats merged, at most
+    MAX_LISTED; and how many distinct ones were left out."""
     merged: dict[tuple, FailedStage] = {}
     for attempt in attempts:
-        data = attempt if isinstance(attempt, dict) else attempt.to_dict()
-        feedback = data.get("feedback")
-        if not isinstance(feedback, dict):
+        if attempt.feedback is None:
             continue
-        for entry in _of_attempt(int(data.get("index") or 0), feedback):
+        for entry in _of_attempt(attempt.index, attempt.feedback):
             key = (entry.attempt, entry.stage, entry.kind, entry.comment, entry.collisions,
                    tuple(sorted(entry.joints.items())), entry.target, entry.moment)
             seen = merged.get(key)

@@ -2,8 +2,8 @@
 
 A motion failure's feedback stores the world each stage of its summary started from
 (`Feedback.moments`, one index per failure, written where the feedback is built); a failure
-stores the failing arm's configuration (`config`, or `details.joints`) and, for a missing IK
-solution, the target pose (`details.target_tcp`). The viewer shows that stored world with the
+stores the failing arm's configuration (`config`) and, for a missing IK
+solution, the target pose (`target_tcp`). The viewer shows that stored world with the
 stored configuration set on the arm: nothing is planned again. A failure without a stored
 moment (a stage the summary does not show, another feedback, a record written before moments
 were stored) is shown where the verified plan stands before its step if the attempt began with

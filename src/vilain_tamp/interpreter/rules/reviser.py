@@ -150,14 +150,7 @@ def _undo_reach_facts(draft: Draft, chain: Sequence[str], domain: Domain) -> Non
 # --------------------------------------------------------------------------------- unknown objects
 def _unknown_names(feedback: Feedback, problem: Problem, scene_objects: Collection[str] | None) -> list[str]:
     """The objects the feedback says do not exist, in the problem's spelling."""
-    details = feedback.details or {}
-    named: list[str] = []
-    for key in ("unknown_objects", "unknown_object", "object"):
-        value = details.get(key)
-        if isinstance(value, str):
-            named.append(value)
-        elif isinstance(value, (list, tuple)):
-            named.extend(str(item) for item in value)
+    named: list[str] = list(feedback.unknown_objects)
     for failure in feedback.failures:
         if failure.kind == "unknown_object":
             named.extend(failure.objects)
@@ -186,7 +179,7 @@ def _drop_unknown_objects(
     if not unknown:
         draft.notes.append(
             f"the feedback reports an unknown object, but names none the problem declares "
-            f"(objects={list(feedback.objects)}, details={ {k: v for k, v in (feedback.details or {}).items()} }); "
+            f"(objects={list(feedback.objects)}, details={feedback.to_dict()['details']}); "
             "nothing is dropped"
         )
         return
@@ -203,25 +196,10 @@ class _Edit:
 
 
 def _issues_of(feedback: Feedback) -> list[Issue] | None:
-    raw = (feedback.details or {}).get("issues")
-    if not isinstance(raw, (list, tuple)):
+    """The task planner's issues as the symbolic level's (None when it reported none)."""
+    if feedback.issues is None:
         return None
-    issues: list[Issue] = []
-    for entry in raw:
-        if isinstance(entry, Issue):
-            issues.append(entry)
-        elif isinstance(entry, dict) and isinstance(entry.get("kind"), str):
-            issues.append(
-                Issue(
-                    entry["kind"],
-                    str(entry.get("message", "")),
-                    entry.get("line"),
-                    entry.get("column"),
-                    entry.get("text"),
-                    entry.get("suggestion"),
-                )
-            )
-    return issues
+    return [Issue(i.kind, i.message, i.line, i.column, i.text, i.suggestion) for i in feedback.issues]
 
 
 def _parsed(text: str, domain: Domain) -> tuple[Problem | None, list[Issue]]:

@@ -26,6 +26,7 @@ from typing import Sequence
 
 from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind
 from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.measures import FitMeasure
 from vilain_tamp.interpreter.rules.revision.draft import CAN_NOT_REACH, Draft, parse_latest, replace_problem
 from vilain_tamp.interpreter.rules.revision.reach import add_reach_facts
 from vilain_tamp.interpreter.rules.revision.wording import family_of, location_words
@@ -61,28 +62,18 @@ class Fit:
         return f"the {self.obj} ({max(self.object_extent):.3f} m) does not fit the {self.location} ({room} usable)"
 
 
-def _floats(value: object) -> tuple[float, ...]:
-    if not isinstance(value, (list, tuple)):
-        return ()
-    try:
-        return tuple(float(v) for v in value)
-    except (TypeError, ValueError):
-        return ()
-
-
 def read_fit(feedback: Feedback) -> Fit | None:
     """The first failure of a `PLACEMENT_KINDS` kind: its object (a serving is its food, as the
-    problem names it) and its location; sizes from its details."""
+    problem names it) and its location; sizes from its fit measure."""
     for failure in feedback.failures:
         if failure.kind not in PLACEMENT_KINDS:
             continue
-        details = failure.details or {}
-        location = failure.location or details.get("location") or (failure.objects[1] if len(failure.objects) > 1 else None)
-        occupants = details.get("occupied_by") if failure.kind is FailureKind.NO_ROOM or details.get("no_room") else None
+        measure = failure.fit or FitMeasure()
+        location = failure.location or measure.location or (failure.objects[1] if len(failure.objects) > 1 else None)
+        occupants = measure.occupied_by if failure.kind is FailureKind.NO_ROOM or measure.no_room else ()
         if failure.objects and location:
-            return Fit(failure.objects[0], str(location), _floats(details.get("object_extent")),
-                       _floats(details.get("usable_extent")), failure.comment,
-                       tuple(str(o) for o in occupants) if isinstance(occupants, list) else ())
+            return Fit(failure.objects[0], location, measure.object_extent, measure.usable_extent, failure.comment,
+                       occupants)
     return None
 
 

@@ -1,7 +1,7 @@
 """A step the world contradicts (`state_mismatch`) -> the initial facts corrected, or a reach fact.
 
 The motion level checks each step's arguments against the planning scene before any motion and
-reports what the world holds (`details`: object, expected, actual). Scenes start with empty
+reports what the world holds (the failure's `mismatch`: object, expected, actual). Scenes start with empty
 grippers and the plan is consistent with the problem, so when a step expects an object where the
 initial state put it and the world has it elsewhere, the initial `At` fact is what is wrong:
 it is replaced by the world's location (`isNotFree` follows). When another arm holds or
@@ -12,11 +12,12 @@ made again: the chain would loop.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Sequence
 
 from vilain_tamp.contract.failures import FailureKind, Phase
 from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.measures import StateMismatch
 from vilain_tamp.interpreter.rules.revision.draft import Draft, drop_objects, parse_latest, parsed, replace_problem
 from vilain_tamp.interpreter.rules.revision.reach import (
     add_first_reach_fact,
@@ -40,37 +41,38 @@ class Mismatch:
     expected: str
     actual: str
     comment: str = ""
-    data: Mapping[str, Any] = field(default_factory=dict)  # the record's structured details
+    record: StateMismatch | None = None  # the record's mismatch, with the locations and the holder as symbols
 
     @property
     def actual_location(self) -> str | None:
         """Where the world has the object standing (the record's `actual_on`)."""
-        value = self.data.get("actual_on")
-        return value if isinstance(value, str) else None
+        return self.record.actual_on if self.record is not None else None
 
     @property
     def expected_location(self) -> str | None:
-        value = self.data.get("expected_on")
-        return value if isinstance(value, str) else None
+        return self.record.expected_on if self.record is not None else None
 
     @property
     def holder(self) -> tuple[str, str] | None:
         """('held' | 'fixtured', robot) when the world has the object in an arm."""
-        how, robot = self.data.get("hold"), self.data.get("holder")
-        return (how, robot) if isinstance(how, str) and isinstance(robot, str) else None
+        record = self.record
+        return (record.hold, record.holder) if record is not None and record.hold and record.holder else None
+
+    @property
+    def absent(self) -> bool:
+        """Whether the world does not have the object at all."""
+        return self.record is not None and not self.record.present
 
 
 def read_mismatch(feedback: Feedback) -> Mismatch | None:
-    """The first state_mismatch failure with details, else the feedback's own details."""
+    """The first state_mismatch failure's mismatch, else the feedback's own."""
     for failure in feedback.failures:
-        details = failure.details or {}
-        if failure.kind is FailureKind.STATE_MISMATCH and isinstance(details.get("actual"), str):
-            obj = details.get("object") or (failure.objects[0] if failure.objects else "")
-            return Mismatch(str(obj), str(details.get("expected", "")), details["actual"], failure.comment, dict(details))
-    details = feedback.details or {}
-    if isinstance(details.get("actual"), str) and isinstance(details.get("object"), str):
-        return Mismatch(details["object"], str(details.get("expected", "")), details["actual"], feedback.message,
-                        dict(details))
+        found = failure.mismatch
+        if failure.kind is FailureKind.STATE_MISMATCH and found is not None:
+            return Mismatch(found.object, found.expected, found.actual, failure.comment, found)
+    found = feedback.mismatch
+    if found is not None:
+        return Mismatch(found.object, found.expected, found.actual, feedback.message, found)
     return None
 
 
@@ -97,7 +99,7 @@ def correct_state(draft: Draft, feedback: Feedback, chain: Sequence[str], domain
             "has no rule for what an arm holds in the middle of a plan; nothing is changed"
         )
         return
-    if mismatch.data.get("present") is False:
+    if mismatch.absent:
         drop_objects(draft, problem, [obj], f"the motion level reports the {obj} is not in the scene ({where})")
         return
     location = mismatch.actual_location
