@@ -46,7 +46,7 @@ _BELOW_PIPELINE = {"interpreter", "models"} | _BELOW_INTERPRETATION
 MAY_IMPORT: dict[str, set[str]] = {
     "contract": set(),
     "workers": set(),
-    "symbolic": set(),
+    "symbolic": set(_CONTRACT),  # its readers' Issue records are the task planner feedback's
     "world": set(_CONTRACT),  # a world state is written into records as a contract.WorldSnapshot
     "perception": {"world"} | _CONTRACT,
     "motion": {"world"} | _CONTRACT,

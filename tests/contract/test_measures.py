@@ -15,7 +15,7 @@ from vilain_tamp.contract import (
     FeedbackKind,
     FeedbackSource,
     FitMeasure,
-    ProblemIssue,
+    Issue,
     StateMismatch,
 )
 
@@ -70,7 +70,7 @@ def test_the_typed_parts_round_trip_through_json_under_their_old_detail_keys():
 
 
 def test_the_task_planners_issues_are_typed_and_an_empty_list_is_not_none():
-    issue = ProblemIssue("unknown_predicate", "no predicate HandEmtpy", 4, 7, "HandEmtpy", "HandEmpty")
+    issue = Issue("unknown_predicate", "no predicate HandEmtpy", 4, 7, "HandEmtpy", "HandEmpty")
     feedback = Feedback("task_planner", "invalid_problem", "", "", "m", issues=(issue,), details={"status": "invalid_input"})
     data = json.loads(json.dumps(feedback.to_dict()))
     assert data["details"] == {"status": "invalid_input", "issues": [issue.to_dict()]}

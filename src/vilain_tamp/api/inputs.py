@@ -14,10 +14,10 @@ from vilain_tamp.errors import InputError
 if TYPE_CHECKING:  # pragma: no cover - names for annotations only
     from vilain_tamp.benchmark.dataset import BenchmarkProblem
     from vilain_tamp.contract.feedback import Feedback
+    from vilain_tamp.contract.issues import Issue
     from vilain_tamp.contract.stats import Stats
     from vilain_tamp.motion.core import Segment
     from vilain_tamp.symbolic.domain import Domain
-    from vilain_tamp.symbolic.issues import Issue
     from vilain_tamp.symbolic.planner import PlannerResult
     from vilain_tamp.symbolic.plans import PlanStep
     from vilain_tamp.symbolic.problem.value import Problem

@@ -14,7 +14,8 @@ from enum import StrEnum
 from typing import Any
 
 from vilain_tamp.contract.failures import Failure, FailureKind, Parts, parts_from_json, parts_to_json
-from vilain_tamp.contract.measures import ProblemIssue, StateMismatch, read_text, read_texts
+from vilain_tamp.contract.issues import Issue
+from vilain_tamp.contract.measures import StateMismatch, read_text, read_texts
 from vilain_tamp.contract.world_snapshot import WorldSnapshot
 
 __all__ = ["Feedback", "FeedbackKind", "FeedbackSource"]
@@ -92,7 +93,7 @@ class Feedback:
     budget_exhausted: str | None = None
     stop_reason: str | None = None
     perceived: tuple[tuple[str, str], ...] = ()
-    issues: tuple[ProblemIssue, ...] | None = None
+    issues: tuple[Issue, ...] | None = None
     unknown_objects: tuple[str, ...] = ()
     mismatch: StateMismatch | None = None
 
@@ -228,7 +229,7 @@ def _typed(details: dict[str, Any], where: str) -> tuple[dict[str, Any], dict[st
         "budget_exhausted": read_text(details.get("budget_exhausted"), f"{where}.budget_exhausted"),
         "stop_reason": read_text(details.get("stop_reason"), f"{where}.stop_reason"),
         "perceived": tuple((perceived or {}).items()),
-        "issues": (tuple(ProblemIssue.from_dict(issue, f"{where}.issues[{i}]") for i, issue in enumerate(issues))
+        "issues": (tuple(Issue.from_dict(issue, f"{where}.issues[{i}]") for i, issue in enumerate(issues))
                    if issues is not None else None),
         "unknown_objects": read_texts(details.get("unknown_objects"), f"{where}.unknown_objects") + ((one,) if one else ()),
         "mismatch": mismatch,

@@ -3,7 +3,7 @@
 The motion level measures why an object does not rest at its target (`FitMeasure`), what the
 world holds where a step assumed something else (`StateMismatch`), and the poses and
 configurations a geometric stage did not reach; the task planner reports what is wrong with a
-problem (`ProblemIssue`). The reviser, the episode page and the viewer read these fields, never
+problem (`contract/issues.py`). The reviser, the episode page and the viewer read these fields, never
 keys of a free dict. In a record's JSON they stay where they always were, as keys of the
 failure's or the feedback's `details` (docs/episode-record.md); `read_*` below read those keys
 back and refuse a malformed part with a ValueError naming it (what, where, what was expected).
@@ -15,8 +15,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-__all__ = ["FitMeasure", "Pose", "ProblemIssue", "StateMismatch", "read_floats", "read_pose", "read_text",
-           "read_texts"]
+__all__ = ["FitMeasure", "Pose", "StateMismatch", "read_floats", "read_pose", "read_text", "read_texts", "read_whole"]
 
 #: A 4 x 4 homogeneous transform, row by row.
 Pose = tuple[tuple[float, float, float, float], ...]
@@ -106,36 +105,6 @@ class StateMismatch:
                              read_text(details.get("hold"), f"{where}.hold"), present)
 
 
-@dataclass(frozen=True)
-class ProblemIssue:
-    """One thing wrong with a PDDL problem, as the task planner's validation found it: its kind,
-    the message, where (1-based line and column) and the offending text with a suggested
-    replacement (the contract's copy of `symbolic.issues.Issue`, which it may not import)."""
-
-    kind: str
-    message: str
-    line: int | None = None
-    column: int | None = None
-    text: str | None = None
-    suggestion: str | None = None
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"kind": self.kind, "message": self.message, "line": self.line, "column": self.column,
-                "text": self.text, "suggestion": self.suggestion}
-
-    @staticmethod
-    def from_dict(data: Any, where: str) -> "ProblemIssue":
-        if not isinstance(data, Mapping):
-            raise ValueError(f"{where}: expected an issue (an object with kind and message), got {type(data).__name__}")
-        kind = read_text(data.get("kind"), f"{where}.kind")
-        if not kind:
-            raise ValueError(f"{where}.kind: expected the issue's kind (text), got {data.get('kind')!r}")
-        return ProblemIssue(kind, read_text(data.get("message"), f"{where}.message") or "",
-                            _whole(data.get("line"), f"{where}.line"), _whole(data.get("column"), f"{where}.column"),
-                            read_text(data.get("text"), f"{where}.text"),
-                            read_text(data.get("suggestion"), f"{where}.suggestion"))
-
-
 def read_text(value: Any, where: str) -> str | None:
     """A stored text (None when absent)."""
     if value is None or isinstance(value, str):
@@ -177,7 +146,7 @@ def _number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def _whole(value: Any, where: str) -> int | None:
+def read_whole(value: Any, where: str) -> int | None:
     if value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, int):

@@ -8,9 +8,9 @@ supports exactly the fragment our simulator executes: typed parameters, conjunct
 
 from __future__ import annotations
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import ROOT_TYPE, ActionSchema, Domain, TypedParam
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.sexpr import Node, SList, Symbol, read, source_of
 from vilain_tamp.symbolic.typed_list import split_typed_list

@@ -11,9 +11,9 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.errors import InputError
 from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic.issues import Issue
 
 MAX_PROBLEM_BYTES = 1_000_000
 

@@ -1,7 +1,7 @@
 """Issues: the structured record of everything wrong with a piece of PDDL (or a plan).
 
 Text written by a model is untrusted, so every reader in this package answers bad input with a
-list of `Issue` records instead of raising. An issue says what is wrong (`kind`, `message`),
+list of `Issue` records (contract/issues.py) instead of raising. An issue says what is wrong (`kind`, `message`),
 where (1-based `line` and `column`, and the offending `text`) and, when one exists, a
 `suggestion` that could replace `text` (the closest known name, a balanced form, ...). Text for
 people and for language models is rendered from these records, never parsed back.
@@ -9,8 +9,7 @@ people and for language models is rendered from these records, never parsed back
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
-from typing import Any
+from vilain_tamp.contract.issues import Issue
 
 # Issue kinds. Readers may only use these names, so that consumers can switch on them.
 SYNTAX = "syntax"  # the s-expression structure is wrong (parentheses, stray text, shape)
@@ -47,35 +46,6 @@ INTERNAL_ERROR = "internal_error"  # a bug in vilain-tamp, not a problem with th
 ALL_KINDS = frozenset(
     value for name, value in dict(globals()).items() if name.isupper() and isinstance(value, str)
 )
-
-
-@dataclass(frozen=True)
-class Issue:
-    """One thing wrong with an input: what, where, and what could replace the offending text."""
-
-    kind: str
-    message: str
-    line: int | None = None
-    column: int | None = None
-    text: str | None = None
-    suggestion: str | None = None
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON form used by the CLI and by feedback records."""
-        return asdict(self)
-
-    def render(self, source: str | None = None) -> str:
-        """Render like a compiler diagnostic: `file:line:col: kind: message (did you mean 'x'?)`."""
-        where = []
-        if source:
-            where.append(source)
-        if self.line is not None:
-            where.append(str(self.line))
-            if self.column is not None:
-                where.append(str(self.column))
-        prefix = ":".join(where) + ": " if where else ""
-        hint = f" (did you mean '{self.suggestion}'?)" if self.suggestion else ""
-        return f"{prefix}{self.kind}: {self.message}{hint}"
 
 
 def render_issues(issues: list[Issue], source: str | None = None) -> str:

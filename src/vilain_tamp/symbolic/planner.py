@@ -33,9 +33,9 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import fd_exit_codes as fd, fd_fast, issues as kinds, plan_cache
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.planner_result import PlannerResult
 from vilain_tamp.symbolic.plans import PlanStep, parse_plan_text, validate_plan
 from vilain_tamp.symbolic.problem.value import Problem

@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import fd_exit_codes as fd
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.plans import PlanStep
 from vilain_tamp.symbolic.search_choice import AUTO_SEARCH
 

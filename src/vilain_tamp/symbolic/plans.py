@@ -13,10 +13,11 @@ import re
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain import ActionSchema, Domain
 from vilain_tamp.symbolic.guard import check_text
-from vilain_tamp.symbolic.issues import Issue, shorten
+from vilain_tamp.symbolic.issues import shorten
 from vilain_tamp.symbolic.logic import Atom, Literal
 from vilain_tamp.symbolic.problem.value import Problem
 

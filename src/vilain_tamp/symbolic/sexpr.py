@@ -17,8 +17,9 @@ import re
 from dataclasses import dataclass, field
 from typing import Union
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic.issues import Issue, shorten
+from vilain_tamp.symbolic.issues import shorten
 
 MAX_DEPTH = 64
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.sexpr import Node, SList, Symbol, source_of
 
 

@@ -18,9 +18,10 @@ import re
 import threading
 from typing import Any
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.issues import Issue, shorten
+from vilain_tamp.symbolic.issues import shorten
 
 _POSITION = re.compile(r"line:?\s*(\d+),?\s*col:?\s*(\d+)", re.IGNORECASE)
 _SWAP = threading.Lock()  # the reader module's `up` is overlaid for one parse at a time

@@ -12,10 +12,11 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Any
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.guard import MAX_PROBLEM_BYTES, check_text
-from vilain_tamp.symbolic.issues import Issue, render_issues
+from vilain_tamp.symbolic.issues import render_issues
 from vilain_tamp.symbolic.problem.reader import read_problem_sections
 from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.symbolic.up_check import cross_check as up_cross_check

@@ -10,7 +10,6 @@ from typing import Any
 
 from vilain_tamp.contract.failures import FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
-from vilain_tamp.contract.measures import ProblemIssue
 from vilain_tamp.symbolic.issues import render_issues
 from vilain_tamp.symbolic.planner import PlannerResult
 
@@ -39,7 +38,7 @@ def task_planner_feedback(result: PlannerResult) -> Feedback:
                 "Task planning has failed: the PDDL problem is not valid for the domain, so the "
                 f"planner was not run. {len(result.issues)} problem(s) must be fixed:\n" + issues
             ),
-            issues=tuple(ProblemIssue(i.kind, i.message, i.line, i.column, i.text, i.suggestion) for i in result.issues),
+            issues=tuple(result.issues),
             details={"status": result.status},
         )
     advice = _ADVICE.get(result.status, "")

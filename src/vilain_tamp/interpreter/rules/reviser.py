@@ -32,6 +32,7 @@ from typing import Collection, Iterable, Sequence
 
 from vilain_tamp.contract.failures import PLACEMENT_KINDS
 from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.rules.revision.draft import (
     CAN_NOT_REACH,
@@ -47,7 +48,6 @@ from vilain_tamp.interpreter.rules.revision.fit import revise_for_fit
 from vilain_tamp.interpreter.rules.revision.reach import REACH_REASONS, add_reach_fact
 from vilain_tamp.interpreter.rules.revision.state import correct_state
 from vilain_tamp.symbolic.domain import Domain
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem.parse import parse_problem
 from vilain_tamp.symbolic.problem.value import Problem

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic.domain_value import Domain
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.problem.value import Problem
 from vilain_tamp.symbolic.validate import validate_problem
 

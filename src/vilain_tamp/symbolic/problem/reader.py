@@ -18,9 +18,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Iterator, Mapping
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import issues as kinds, names
 from vilain_tamp.symbolic.domain_value import Domain
-from vilain_tamp.symbolic.issues import Issue, shorten
+from vilain_tamp.symbolic.issues import shorten
 from vilain_tamp.symbolic.problem.init_goal import InitGoalReader
 from vilain_tamp.symbolic.problem.objects import ObjectsReader
 from vilain_tamp.symbolic.problem.syntax import (

@@ -7,9 +7,9 @@ declared objects and types so far, and the capped list of issues with their posi
 
 from __future__ import annotations
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic import names
 from vilain_tamp.symbolic.domain_value import Domain
-from vilain_tamp.symbolic.issues import Issue
 from vilain_tamp.symbolic.problem.syntax import MAX_ISSUES, MAX_SUGGESTION_CANDIDATES
 from vilain_tamp.symbolic.sexpr import Node, Positions, SList, Symbol, source_of
 

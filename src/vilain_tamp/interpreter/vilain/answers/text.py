@@ -13,8 +13,9 @@ import json
 import re
 from typing import Any, Sequence
 
+from vilain_tamp.contract.issues import Issue
 from vilain_tamp.symbolic.guard import check_text
-from vilain_tamp.symbolic.issues import Issue, shorten
+from vilain_tamp.symbolic.issues import shorten
 
 MAX_ANSWER_CHARS = 200_000  # a section, problem or plan of this domain is a few kilobytes
 
