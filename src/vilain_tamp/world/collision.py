@@ -263,7 +263,7 @@ class CollisionChecker:
             # NaN distance, which no comparison passes, too)
             if not (by_row >= EXACT_BELOW).all() and not self._free_as_loaded(state):
                 return collision
-            return np.maximum(np.nan_to_num(by_row, nan=0.0) - SLACK, 0.0)
+            return np.fmax(by_row - SLACK, 0.0)  # a NaN distance counts as touching: fmax gives 0 (and costs a tenth of nan_to_num)
 
         return clearance
 
