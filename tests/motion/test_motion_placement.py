@@ -18,7 +18,7 @@ from vilain_tamp.world.state import initial_state
 
 @pytest.fixture(scope="module")
 def world():
-    """slice_and_serve/07's kitchen (a 21 cm cucumber, a 17 cm carrot, a 20 cm plate, a 16 cm bowl),
+    """slice_and_serve/07's kitchen (a 21 cm cucumber, a 17 cm carrot, a 20.6 cm plate, a 16 cm bowl),
     with plate2 shrunk to a 6 cm saucer."""
     scene = load_problem("slice_and_serve", 7).scene()
     saucer = replace(scene.location("plate2"), size=(0.06, 0.06, 0.015))

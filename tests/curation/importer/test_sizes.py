@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from tests.support.authors_layout import kitchen_boxes, write_boxes, write_photo
-from vilain_tamp.benchmark.catalogue import FOODS
+from vilain_tamp.benchmark.catalogue import FOODS, LOCATION_SIZES
 from vilain_tamp.benchmark.dataset import load_problem
 from vilain_tamp.curation.importer.importer import import_dataset
 from vilain_tamp.curation.importer.layout import FileRefused
@@ -46,7 +46,8 @@ def test_the_camera_and_every_size_come_back_from_our_own_projection(photo):
     assert math.radians(fit.pitch_deg) == pytest.approx(math.atan2(0.67, 1.32), abs=0.01)
     assert fit.focal_px == pytest.approx(ours.focal, rel=0.01)
     assert fit.references == ("tray", "cutting_board", "knife_holder") and fit.left_out == ()
-    assert fit.diameters == pytest.approx({"plate": 0.2, "plate2": 0.2, "bowl": 0.16}, rel=0.01)
+    plate, bowl = LOCATION_SIZES["plate"][0], LOCATION_SIZES["bowl"][0]  # the kitchen the photo is rendered from
+    assert fit.diameters == pytest.approx({"plate": plate, "plate2": plate, "bowl": bowl}, rel=0.01)
     for name, food, factor, on, xy, _ in FOODS_SHOWN:
         estimate = estimate_food(fit, name, food, on, boxes[name])
         assert estimate.factor == pytest.approx(factor, rel=0.03), name
@@ -159,7 +160,7 @@ def test_the_import_sizes_foods_from_the_photo_and_keeps_it(tmp_path: Path):
     estimates = {e["food"]: e for e in entry["size_estimates"]}
     assert estimates["cucumber"]["measure"] == "length" and estimates["cucumber"]["applied"]
     assert estimates["cucumber"]["references"] == ["tray", "cutting_board", "knife_holder"]
-    assert entry["camera"]["photo"] == [1920, 1080] and entry["camera"]["diameters_m"]["plate"] == pytest.approx(0.2, rel=0.02)
+    assert entry["camera"]["photo"] == [1920, 1080] and entry["camera"]["diameters_m"]["plate"] == pytest.approx(LOCATION_SIZES["plate"][0], rel=0.02)
     assert [e["id"] for e in report.to_dict()["size_estimates"]] == ["pick_obstacle_dual/01"] * 2
 
 
