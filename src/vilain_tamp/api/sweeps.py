@@ -102,6 +102,7 @@ def evaluate(
     workers: int | None = None,
     backend: str = "local",
     address: str | None = None,
+    ray_workers: str | None = None,
     motion_time_s: float = WALL_CLOCK_LIMIT_S,
     motion_queries: int = MAX_QUERIES,
     resume: bool = False,
@@ -126,7 +127,8 @@ def evaluate(
     sweep (refused with `InputError` when this environment differs from the sweep's in the code,
     Python or an engine's version, unless `allow_environment_change`); `report_only` only rebuilds.
     `backend` "ray" runs the episodes as Ray tasks (the `ray` extra; on the cluster at `address`,
-    else on a local one started for the sweep; docs/ray.md), with the same results as "local".
+    else on a local one started for the sweep; docs/ray.md), with the same results as "local";
+    `ray_workers` "warm" (the default) or "fresh" says how (docs/ray.md).
     Methods that cannot run (no model endpoint, say) are left out and listed in `refused`; when
     none can run, `InputError`. `protocol` "paper" runs Algorithm 1 as written (a sweep runs one:
     out/protocol.json pins it); `from_recorded_failures` starts each problem's episodes from each of
@@ -184,7 +186,7 @@ def evaluate(
     refuse_unservable(jobs)
     from vilain_tamp.evaluation.sweep_pins import pin_sweep
 
-    check_backend(backend, address)  # before anything is written
+    check_backend(backend, address, ray_workers)  # before anything is written
     with SweepLock(folder):
         # the API asks the model as the CLI's defaults do (true poses, project prompts): pinned all the
         # same, so that a resume through the API of a CLI sweep that asked otherwise is refused
@@ -192,7 +194,7 @@ def evaluate(
                   icl_source=icl_source)
     local = backend == "local"
     outcome = run_sweep(jobs, folder, workers=workers or default_workers() if local else workers, resume=resume,
-                        show_progress=show_progress, backend=backend, address=address,
+                        show_progress=show_progress, backend=backend, address=address, ray_workers=ray_workers,
                         allow_environment_change=allow_environment_change)
     outputs = _rebuilt(folder, root)
     return Evaluation(folder, outputs.summary, outputs.summary_path, outputs.report_path, outcome, tuple(refused))

@@ -76,6 +76,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sweep.add_argument("--address", metavar="ADDR",
                        help="with --backend ray: the Ray cluster to run on (auto, HOST:PORT or ray://HOST:PORT); "
                        "without it a local cluster on 127.0.0.1 is started for the sweep")
+    sweep.add_argument("--ray-workers", choices=("warm", "fresh"),
+                       help="with --backend ray: warm (default) keeps one long-lived worker per CPU, each forking a "
+                       "fresh process per episode from a warm fork server; fresh starts a new Ray worker per "
+                       "episode (each imports everything cold); every episode runs in a fresh process either way")
     add_motion_budget(sweep, "each motion planning attempt")
     add_pose_arguments(sweep)  # one poses setting per sweep (DIR/poses.json): compare two sweeps
     add_protocol_argument(sweep)  # one protocol per sweep (DIR/protocol.json), as the poses
@@ -228,9 +232,10 @@ def run_eval(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise InputError(f"--out: {out} is a file, not a directory")
-    if args.address is not None and args.backend != "ray":
-        raise InputError("--address is the Ray cluster to run on: it needs --backend ray")
     from vilain_tamp.evaluation.results_file import SweepLock
+    from vilain_tamp.evaluation.runner import check_backend
+
+    check_backend(args.backend, args.address, args.ray_workers)
 
     try:
         if args.prices:  # kept beside the results, so every rebuild of the report prices the same way
@@ -289,7 +294,7 @@ def _sweep(args: argparse.Namespace, out: Path, jobs: list, workers: int | None,
 
     try:
         outcome = run_sweep(jobs, out, workers=workers, resume=args.resume, show_progress=not args.no_progress,
-                            backend=args.backend, address=args.address,
+                            backend=args.backend, address=args.address, ray_workers=args.ray_workers,
                             allow_environment_change=args.allow_environment_change)
     except KeyboardInterrupt:
         import gc

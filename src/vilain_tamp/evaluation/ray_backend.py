@@ -6,19 +6,26 @@ exactly as a local worker's does, so results.jsonl gets each episode once, a kil
 only the episodes in flight (its tasks die with it: Ray ends a dead driver's tasks) and `--resume`
 picks up from results.jsonl.
 
-Each episode gets a fresh worker process (`max_calls=1`), as locally: OMPL's global random state,
-MuJoCo models and caches never carry over, which is what makes the results independent of the
-backend and of the number of workers. The cost is a worker start per episode, about 1 s on a
-2-core machine (Python, Ray, MuJoCo and OMPL imported cold, where the local pool forks from a warm
-server), against episodes of seconds to minutes; reusing workers would save that second and lose
-the guarantee.
+Each episode runs in a fresh process, as locally: OMPL's global random state, MuJoCo models and
+caches never carry over, which is what makes the results independent of the backend and of the
+number of workers. Two ways (`ray_workers`):
+
+- "warm" (the default): one long-lived actor per CPU the sweep may use, each with a fork server
+  started once; every episode runs in a child forked from it (evaluation/ray_warm.py, which says
+  why nothing leaks). An episode costs a fork, as with the local runner.
+- "fresh": a new Ray worker per episode (`max_calls=1`, a task retried RETRIES times when its
+  worker or node dies). Each worker imports Python, Ray, MuJoCo and OMPL cold: seconds an episode
+  on a 2-core machine (benchmarks/warm_workers.py). Kept for clusters where long-lived actors are
+  unwelcome, and as the reference the warm workers are checked against.
 
 With `address` (or RAY_ADDRESS, as `ray job submit` sets it) the driver joins that cluster
 ("auto", "HOST:PORT", or "ray://HOST:PORT" through Ray Client); without, it starts a cluster of
 `workers` CPUs for the sweep, bound to 127.0.0.1, no dashboard, no usage reporting, and stops it
 at the end. At most `workers` episodes are in flight
-on a cluster when given (a shared cluster keeps room for others), else twice its CPUs (so the
-next episode is queued when one ends). Ctrl-C or an error cancels every task in flight.
+on a cluster when given (a shared cluster keeps room for others), else (fresh workers) twice its
+CPUs, so the next episode is queued when one ends, or (warm workers) one per CPU, each actor given
+its next episode as soon as it hands back one. Ctrl-C or an error cancels every task in flight
+(fresh) or kills every actor (warm).
 
 When an episode asks a model, the endpoints' limits (--max-concurrent, --rpm, --tpm, 429
 cool-downs) are held by one named actor per sweep (models/throttle_ray.py), created here on the
@@ -95,8 +102,9 @@ class Cluster:
 
 
 def run_on_ray(todo: list[EpisodeJob], out: Path, *, workers: int | None, address: str | None,
-               recorder: "EpisodeRecorder") -> str:
-    """Run `todo` as Ray tasks, each result recorded by `recorder` as it finishes; returns where they ran."""
+               recorder: "EpisodeRecorder", ray_workers: str = "warm") -> str:
+    """Run `todo` on Ray, on warm actors or fresh workers (`ray_workers`), each result recorded by
+    `recorder` as it finishes; returns where they ran."""
     with connected(address, workers) as cluster:
         import ray
 
@@ -106,9 +114,15 @@ def run_on_ray(todo: list[EpisodeJob], out: Path, *, workers: int | None, addres
         actor = start_limits_actor(place) if place is not None else None
         context = TaskContext(forwarded_environ(), ray.get_runtime_context().get_node_id(),
                               None if cluster.started_here else code_fingerprint())
+        jobs = [task_job(job, place) for job in todo]
+        limit = None if cluster.started_here else workers  # a cluster started here has `workers` CPUs
         try:
-            _run(ray, [task_job(job, place) for job in todo], context,
-                 _InFlight(None if cluster.started_here else workers), recorder)
+            if ray_workers == "fresh":
+                _run(ray, jobs, context, InFlight(limit, per_cpu=2), recorder)
+            else:
+                from vilain_tamp.evaluation.ray_warm import run_warm
+
+                run_warm(ray, jobs, context, limit, recorder)
         finally:
             if actor is not None:
                 ray.kill(actor)
@@ -131,7 +145,7 @@ def _episode_task() -> Any:
     return ray.remote(num_cpus=1, max_calls=1, max_retries=RETRIES)(run_episode)
 
 
-def _run(ray: Any, jobs: list[EpisodeJob], context: Any, limit: "_InFlight", recorder: "EpisodeRecorder") -> None:
+def _run(ray: Any, jobs: list[EpisodeJob], context: Any, limit: "InFlight", recorder: "EpisodeRecorder") -> None:
     """Keep up to `limit` tasks in flight, in key order, and record each as it finishes."""
     task = _episode_task()
     waiting = deque(jobs)
@@ -157,18 +171,18 @@ def _run(ray: Any, jobs: list[EpisodeJob], context: Any, limit: "_InFlight", rec
         raise
 
 
-class _InFlight:
-    """How many tasks may be in flight: `workers` when given, else twice the cluster's CPUs."""
+class InFlight:
+    """How many episodes may be in flight: `workers` when given, else `per_cpu` times the cluster's CPUs."""
 
-    def __init__(self, workers: int | None) -> None:
-        self.workers = workers
+    def __init__(self, workers: int | None, per_cpu: int) -> None:
+        self.workers, self.per_cpu = workers, per_cpu
         self._value, self._asked = 0, float("-inf")
 
     def now(self, ray: Any) -> int:
         if self.workers is not None:
             return self.workers
         if time.monotonic() - self._asked > CAPACITY_REFRESH_S:
-            self._value = 2 * max(1, int(ray.cluster_resources().get("CPU", 1)))
+            self._value = self.per_cpu * max(1, int(ray.cluster_resources().get("CPU", 1)))
             self._asked = time.monotonic()
         return self._value
 

@@ -12,6 +12,9 @@ filesystem): a worker that cannot read one says so in the episode's failure, nam
 instead of planning something else. A worker on another machine whose vilain-tamp differs from
 the driver's (another version, other local edits) refuses the episode the same way, so one sweep
 never mixes results of two codes.
+
+Importing this module does not import the episode's code (`worker`): a warm Ray worker
+(evaluation/ray_warm.py) only forwards jobs to its fork server, which has imported it.
 """
 
 from __future__ import annotations
@@ -21,9 +24,12 @@ import os
 import socket
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from vilain_tamp.evaluation.grid import EpisodeJob
-from vilain_tamp.evaluation.worker import JobOutcome, run_job
+
+if TYPE_CHECKING:  # the episode's code is imported where the episode runs (a warm worker's fork server)
+    from vilain_tamp.evaluation.worker import JobOutcome
 
 #: Environment variables that change what an episode calls and hold no secret: the driver's values
 #: go to every worker, so a sweep means the same on every machine. Keys are never among them.
@@ -70,21 +76,42 @@ def unreadable(job: EpisodeJob) -> str | None:
     return None
 
 
-def run_episode(job: EpisodeJob, context: TaskContext) -> JobOutcome:
-    """The body of a Ray task: check the machine can run the job as the driver would, then run it."""
+def machine_refusal(context: TaskContext) -> str | None:
+    """Why this worker's machine must not run the sweep's episodes (None when it may): on a node
+    other than the driver's, a vilain-tamp whose code differs from the driver's. Asked once per
+    warm worker, once per task of a fresh one."""
     import ray
 
-    if context.code is not None and ray.get_runtime_context().get_node_id() != context.driver_node:
-        mine = code_fingerprint()
-        if mine != context.code:
-            return JobOutcome(job.key, None, f"{socket.gethostname()} runs another vilain-tamp than the driver (code "
-                              f"{mine}, the driver's {context.code}): install the same one on every node")
-    problem = unreadable(job)
-    if problem is not None:
-        return JobOutcome(job.key, None, problem)
-    for name, value in context.environ.items():  # a fresh worker per episode: nothing outlives the task
+    if context.code is None or ray.get_runtime_context().get_node_id() == context.driver_node:
+        return None
+    mine = code_fingerprint()
+    if mine == context.code:
+        return None
+    return (f"{socket.gethostname()} runs another vilain-tamp than the driver (code {mine}, the driver's "
+            f"{context.code}): install the same one on every node")
+
+
+def apply_environ(environ: dict[str, str | None]) -> None:
+    """Set (or unset, for None) the driver's FORWARDED_ENV in this process, for it and what it starts."""
+    for name, value in environ.items():
         if value is None:
             os.environ.pop(name, None)
         else:
             os.environ[name] = value
+
+
+def run_checked(job: EpisodeJob, refusal: str | None) -> "JobOutcome":
+    """Run the job unless the machine is refused or cannot read the job's paths: then that is its failure."""
+    from vilain_tamp.evaluation.worker import JobOutcome, run_job
+
+    problem = refusal or unreadable(job)
+    if problem is not None:
+        return JobOutcome(job.key, None, problem)
     return run_job(job)
+
+
+def run_episode(job: EpisodeJob, context: TaskContext) -> "JobOutcome":
+    """The body of a fresh-worker Ray task: check the machine can run the job as the driver would, then run it."""
+    refusal = machine_refusal(context)
+    apply_environ(context.environ)  # a fresh worker per episode: nothing outlives the task
+    return run_checked(job, refusal)

@@ -48,6 +48,7 @@ if TYPE_CHECKING:
 
 WORKER_MODULE = "vilain_tamp.evaluation.worker"
 BACKENDS = ("local", "ray")
+RAY_WORKERS = ("warm", "fresh")  # how Ray runs the episodes (evaluation/ray_backend.py)
 
 
 def pending_jobs(jobs: list[EpisodeJob], existing: ReadResults, resume: bool, results_path: Path) -> list[EpisodeJob]:
@@ -105,38 +106,45 @@ def _with_workers(workers: int) -> str:
     return f"with {workers} worker{'s' if workers != 1 else ''}"
 
 
-def check_backend(backend: str, address: str | None) -> None:
-    """`InputError` unless `backend` is known and `address` is given only with Ray."""
+def check_backend(backend: str, address: str | None, ray_workers: str | None = None) -> None:
+    """`InputError` unless `backend` is known, and `address` and `ray_workers` are given only with Ray."""
     if backend not in BACKENDS:
         raise InputError(f"unknown backend {backend!r} (backends: {', '.join(BACKENDS)})")
     if address is not None and backend != "ray":
         raise InputError("--address is the Ray cluster to run on: it needs --backend ray")
+    if ray_workers is not None and ray_workers not in RAY_WORKERS:
+        raise InputError(f"unknown Ray workers {ray_workers!r} (choose from {', '.join(RAY_WORKERS)})")
+    if ray_workers is not None and backend != "ray":
+        raise InputError("--ray-workers says how Ray runs the episodes: it needs --backend ray")
 
 
 def run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool,
               show_progress: bool = True, backend: str = "local", address: str | None = None,
-              allow_environment_change: bool = False) -> SweepOutcome:
+              allow_environment_change: bool = False, ray_workers: str | None = None) -> SweepOutcome:
     """Run every job not yet in out/results.jsonl and append each as it finishes.
 
     `backend` is where the episodes run: "local" (`workers` processes, default the CPUs here) or
     "ray" (Ray tasks: on the cluster at `address`, else on a local cluster of `workers` CPUs
-    started for the sweep; docs/ray.md). The results do not depend on it.
+    started for the sweep; docs/ray.md). The results do not depend on it. With Ray, `ray_workers`
+    is "warm" (the default: long-lived actors, each forking a fresh child per episode from its fork
+    server) or "fresh" (a new Ray worker per episode); every episode runs in a fresh process either way.
     Holds out/.lock throughout: raises `InputError` naming the PID of another sweep holding it.
     A resume whose environment differs from the sweep's in what decides results raises `InputError`
     naming the difference, unless `allow_environment_change` (out/environment.json then lists both).
     """
-    check_backend(backend, address)
+    check_backend(backend, address, ray_workers)
     if backend == "ray":
         from vilain_tamp.evaluation.ray_backend import require_ray
 
         require_ray()
     with SweepLock(out):
         return _run_sweep(jobs, out, workers=workers, resume=resume, show_progress=show_progress, backend=backend,
-                          address=address, allow_environment_change=allow_environment_change)
+                          address=address, allow_environment_change=allow_environment_change,
+                          ray_workers=ray_workers or RAY_WORKERS[0])
 
 
 def _run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume: bool, show_progress: bool,
-               backend: str, address: str | None, allow_environment_change: bool) -> SweepOutcome:
+               backend: str, address: str | None, allow_environment_change: bool, ray_workers: str) -> SweepOutcome:
 
     started = time.perf_counter()
     results_path = out / RESULTS_NAME
@@ -158,7 +166,8 @@ def _run_sweep(jobs: list[EpisodeJob], out: Path, *, workers: int | None, resume
         if todo and backend == "ray":
             from vilain_tamp.evaluation.ray_backend import run_on_ray
 
-            outcome.ran_on = run_on_ray(todo, out, workers=workers, address=address, recorder=recorder)
+            outcome.ran_on = run_on_ray(todo, out, workers=workers, address=address, recorder=recorder,
+                                        ray_workers=ray_workers)
         elif todo:
             outcome.ran_on = run_local(todo, workers or default_workers(), recorder)
     outcome.wall_s = time.perf_counter() - started
