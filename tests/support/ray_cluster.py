@@ -27,11 +27,13 @@ def _alive(pid: int) -> bool:
 
 
 def _is_ray(pid: int) -> bool:
+    """Whether `pid` runs Ray's code: its program or script is Ray's (not merely an argument naming
+    a path of Ray's: a fork server started after `import ray` lists Ray's sys.path entries)."""
     try:
-        command = (_PROC / str(pid) / "cmdline").read_bytes().replace(b"\0", b" ")
+        argv = (_PROC / str(pid) / "cmdline").read_bytes().split(b"\0")
     except OSError:
         return False
-    return b"/ray/" in command or command.startswith(b"ray::")
+    return argv[0].startswith(b"ray::") or any(b"/ray/" in part for part in argv[:2])
 
 
 def descendants(root: int, only_ray: bool = True) -> set[int]:

@@ -5,22 +5,21 @@ over from one episode (or one labelled problem) to the next, so results do not d
 number of workers or on what a worker ran before. A fork server that has imported `preload`
 starts each child warm (spawn where there is no fork server), and each child first freezes what
 it inherited out of the garbage collector's sight (`gc.freeze`): a collection would otherwise walk
-every inherited object and so copy the pages they share with the fork server. Each child also
-asks the kernel to end it when its parent (the fork server) ends (`PR_SET_PDEATHSIG`): the fork
-server ends when the process that started the pool does, so a sweep killed by SIGKILL, or a Ray
-actor killed on Ctrl-C, leaves no episode running on unseen.
+every inherited object and so copy the pages they share with the fork server. Each child dies
+with its fork server (workers/fork_guard.py), which ends when the process that started the pool
+does: a sweep killed by SIGKILL, or a Ray actor killed on Ctrl-C, leaves no episode running on.
 """
 
 from __future__ import annotations
 
-import ctypes
 import gc
 import multiprocessing
 import os
-import signal
 from concurrent.futures import ProcessPoolExecutor
 
-_PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
+from vilain_tamp.workers.parent_death import die_with_parent
+
+FORK_GUARD = "vilain_tamp.workers.fork_guard"  # what the fork server imports besides the task's code
 
 
 def default_workers() -> int:
@@ -34,18 +33,32 @@ def default_workers() -> int:
 def _context(preload: str) -> multiprocessing.context.BaseContext:
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload([preload])
+        context.set_forkserver_preload([preload, FORK_GUARD])
         return context
     return multiprocessing.get_context("spawn")
 
 
+def _release_fork_server() -> None:
+    """Close this child's copy of its owner's end of the fork server's liveness pipe.
+
+    The fork server ends when that pipe reads end-of-file, i.e. when every copy of its write end
+    is closed; multiprocessing hands each child a copy (for pools the child might start itself),
+    so while a child lives, a dead owner's fork server would wait on it, and the child (which dies
+    with the fork server) on the fork server. This pool's children start no pools."""
+    from multiprocessing import forkserver
+
+    server = getattr(forkserver, "_forkserver", None)
+    alive = getattr(server, "_forkserver_alive_fd", None)
+    if server is not None and alive is not None:
+        os.close(alive)
+        server._forkserver_alive_fd = None
+
+
 def _start_child() -> None:
-    """A new child's first step: die with the fork server, and hide what it inherited from the GC."""
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)  # the running program's symbols: libc's prctl among them
-        libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-    except (OSError, AttributeError):  # pragma: no cover - not Linux: the child outlives a killed parent
-        pass
+    """A new child's first step: let its fork server end with the owner, die with its parent, and
+    hide what it inherited from the GC."""
+    _release_fork_server()  # no fd to close in a spawned child
+    die_with_parent()  # a spawned child (no fork server); a forked one did at its fork (fork_guard)
     gc.freeze()
 
 
