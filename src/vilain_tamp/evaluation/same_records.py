@@ -41,7 +41,7 @@ def first_difference(first: Any, second: Any, where: str = "") -> str | None:
         return None
     if isinstance(first, list) and isinstance(second, list):
         if len(first) != len(second):
-            return f"{where} ({len(first)} items against {len(second)})"
+            return f"{where or 'the list'} ({len(first)} items against {len(second)})"
         for index, (a, b) in enumerate(zip(first, second)):
             found = first_difference(a, b, f"{where}[{index}]")
             if found is not None:
