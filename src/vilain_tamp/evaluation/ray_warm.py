@@ -48,6 +48,10 @@ if TYPE_CHECKING:
     from vilain_tamp.evaluation.worker import JobOutcome
 
 WORKER_MODULE = "vilain_tamp.evaluation.worker"  # what the fork server imports (as the local runner's)
+#: the actor's main script: multiprocessing runs the owner's main script again in every child
+#: (as __mp_main__), and this one imports Ray: measured about 0.8 s a child until the fork server
+#: imported it first (the child's run of it then finds Ray imported)
+ACTOR_MAIN = "ray._private.workers.default_worker"
 _MANY_TASKS = 1 << 30  # the pool's size is bounded by its one worker, not by a number of tasks
 
 
@@ -67,7 +71,7 @@ class WarmEpisodeWorker:
         """The job's outcome, from a child forked for it alone (a dead child's job runs again, RETRIES times)."""
         died: BaseException | None = None
         for _ in range(1 + RETRIES):
-            pool = self._pool or fresh_process_pool(1, _MANY_TASKS, WORKER_MODULE)
+            pool = self._pool or fresh_process_pool(1, _MANY_TASKS, WORKER_MODULE, also=(ACTOR_MAIN,))
             self._pool = pool
             try:
                 return pool.submit(run_checked, job, self._refusal).result()

@@ -30,10 +30,10 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def _context(preload: str) -> multiprocessing.context.BaseContext:
+def _context(preload: tuple[str, ...]) -> multiprocessing.context.BaseContext:
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload([preload, FORK_GUARD])
+        context.set_forkserver_preload([*preload, FORK_GUARD])
         return context
     return multiprocessing.get_context("spawn")
 
@@ -62,9 +62,11 @@ def _start_child() -> None:
     gc.freeze()
 
 
-def fresh_process_pool(workers: int, tasks: int, preload: str) -> ProcessPoolExecutor:
-    """At most `workers` processes (no more than `tasks`), one task each; children preload `preload`."""
-    return ProcessPoolExecutor(max_workers=max(1, min(workers, tasks)), mp_context=_context(preload),
+def fresh_process_pool(workers: int, tasks: int, preload: str, also: tuple[str, ...] = ()) -> ProcessPoolExecutor:
+    """At most `workers` processes (no more than `tasks`), one task each; children preload `preload`
+    (and the modules `also`: what else each child would import first, such as the owner's main
+    script's imports, which multiprocessing has every child run again)."""
+    return ProcessPoolExecutor(max_workers=max(1, min(workers, tasks)), mp_context=_context((preload, *also)),
                                max_tasks_per_child=1, initializer=_start_child)
 
 
