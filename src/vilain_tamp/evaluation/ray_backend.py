@@ -137,7 +137,7 @@ def task_job(job: EpisodeJob, place: ActorPlace | None) -> EpisodeJob:
 
 
 @lru_cache(maxsize=1)
-def _episode_task() -> Any:
+def fresh_episode_task() -> Any:
     import ray
 
     from vilain_tamp.evaluation.ray_task import run_episode
@@ -147,7 +147,7 @@ def _episode_task() -> Any:
 
 def _run(ray: Any, jobs: list[EpisodeJob], context: Any, limit: "InFlight", recorder: "EpisodeRecorder") -> None:
     """Keep up to `limit` tasks in flight, in key order, and record each as it finishes."""
-    task = _episode_task()
+    task = fresh_episode_task()
     waiting = deque(jobs)
     running: dict[Any, EpisodeJob] = {}
     try:

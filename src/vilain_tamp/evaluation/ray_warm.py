@@ -82,14 +82,14 @@ class WarmEpisodeWorker:
                                  f"(the last: {died})")
 
 
-def _actor_class(ray: Any) -> Any:
+def warm_actor_class(ray: Any) -> Any:
     return ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=RETRIES)(WarmEpisodeWorker)
 
 
 def run_warm(ray: Any, jobs: list[EpisodeJob], context: TaskContext, workers: int | None,
              recorder: "EpisodeRecorder") -> None:
     """Run `jobs` in key order on warm actors, one in flight each, and record each as it finishes."""
-    actor_class = _actor_class(ray)
+    actor_class = warm_actor_class(ray)
     size = InFlight(workers, per_cpu=1)
     waiting = deque(jobs)
     idle: deque[Any] = deque()
