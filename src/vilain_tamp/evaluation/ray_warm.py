@@ -1,8 +1,9 @@
 """Warm Ray workers: a few long-lived actors, each running every episode in a fresh forked child.
 
 A fresh Ray worker per episode (`max_calls=1`, evaluation/ray_backend.py) imports Python, Ray,
-MuJoCo and OMPL cold each time: on 2 cores that cost several seconds an episode against about
-0.15 s with the local pool (issue 30). Here the sweep starts one actor per CPU it may use, and
+MuJoCo and OMPL cold each time: on 2 cores that cost a median 1.5 s an episode beyond the
+episode's own time, against 0.1 s with the local pool (benchmarks/warm_workers.py; issue 30 asks
+for 0.3 s at most). Warm actors cost 0.1 s too. Here the sweep starts one actor per CPU it may use, and
 each actor starts, once, the same fork server the local runner uses (`fresh_process_pool`,
 workers/pool.py, preloading evaluation/worker.py). Every episode then runs in a child forked from
 that server, so:
