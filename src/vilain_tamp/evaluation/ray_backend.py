@@ -40,7 +40,6 @@ import logging
 import os
 import re
 import socket
-import time
 from collections import deque
 from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, replace
@@ -50,6 +49,7 @@ from typing import TYPE_CHECKING, Any, Iterator
 
 from vilain_tamp.errors import InputError
 from vilain_tamp.evaluation.grid import EpisodeJob
+from vilain_tamp.evaluation.ray_in_flight import RETRIES, InFlight
 from vilain_tamp.models.throttle_ray import NAMESPACE, ActorPlace, start_limits_actor
 from vilain_tamp.workers import default_workers
 
@@ -57,9 +57,7 @@ if TYPE_CHECKING:
     from vilain_tamp.evaluation.recorder import EpisodeRecorder
 
 INSTALL_HINT = "pip install 'vilain-tamp[ray]'"
-RETRIES = 2  # a task whose worker or node died runs again (same job, same seed: the same result)
 LOCAL_STORE_BYTES = 512 * 1024 * 1024  # the local cluster's object store: results in flight only
-CAPACITY_REFRESH_S = 30.0  # how often the number of CPUs of a joined cluster (it may grow) is asked again
 _ADDRESS = re.compile(r"(auto|(ray://)?[A-Za-z0-9_.\-]+:\d{1,5}|(ray://)?\[[0-9A-Fa-f:.]+\]:\d{1,5})")
 #: set while the sweep's own cluster starts: its processes listen on 127.0.0.1 and report to nobody
 _LOOPBACK_ENV = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_USAGE_STATS_ENABLED": "0"}
@@ -169,22 +167,6 @@ def _run(ray: Any, jobs: list[EpisodeJob], context: Any, limit: "InFlight", reco
             except Exception:  # noqa: BLE001 - the cluster is going too: nothing left to cancel
                 pass
         raise
-
-
-class InFlight:
-    """How many episodes may be in flight: `workers` when given, else `per_cpu` times the cluster's CPUs."""
-
-    def __init__(self, workers: int | None, per_cpu: int) -> None:
-        self.workers, self.per_cpu = workers, per_cpu
-        self._value, self._asked = 0, float("-inf")
-
-    def now(self, ray: Any) -> int:
-        if self.workers is not None:
-            return self.workers
-        if time.monotonic() - self._asked > CAPACITY_REFRESH_S:
-            self._value = self.per_cpu * max(1, int(ray.cluster_resources().get("CPU", 1)))
-            self._asked = time.monotonic()
-        return self._value
 
 
 @contextmanager

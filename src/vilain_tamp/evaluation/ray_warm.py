@@ -40,7 +40,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any
 
 from vilain_tamp.evaluation.grid import EpisodeJob
-from vilain_tamp.evaluation.ray_backend import RETRIES, InFlight
+from vilain_tamp.evaluation.ray_in_flight import RETRIES, InFlight
 from vilain_tamp.evaluation.ray_task import TaskContext, apply_environ, machine_refusal, run_checked
 from vilain_tamp.workers import fresh_process_pool
 
