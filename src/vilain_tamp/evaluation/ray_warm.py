@@ -84,6 +84,7 @@ class WarmEpisodeWorker:
 
 
 def warm_actor_class(ray: Any) -> Any:
+    """The actor class: one CPU each; a dead actor is restarted and its episode run again."""
     return ray.remote(num_cpus=1, max_restarts=-1, max_task_retries=RETRIES)(WarmEpisodeWorker)
 
 

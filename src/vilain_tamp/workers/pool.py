@@ -8,6 +8,12 @@ it inherited out of the garbage collector's sight (`gc.freeze`): a collection wo
 every inherited object and so copy the pages they share with the fork server. Each child dies
 with its fork server (workers/fork_guard.py), which ends when the process that started the pool
 does: a sweep killed by SIGKILL, or a Ray actor killed on Ctrl-C, leaves no episode running on.
+
+Why not reuse a process for several tasks: measured on 2 cores (issue 30), a task costs about
+0.01-0.04 s to fork and 0.1 s of overhead in all, while a reused process saved a further 0.1 s
+of overhead and some of the episode's own time, all of it warm caches (parsed scenes, settled
+poses, compiled models): the very state that must not carry over, kept in modules others keep
+adding to, so no list of resets would stay complete.
 """
 
 from __future__ import annotations
