@@ -100,7 +100,7 @@ def build_one(spec: ProblemSpec, out: Path, render: bool = True) -> dict:
     else:
         report["error"] = " / ".join(errors)
         return report
-    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason not in PLACEMENT_KINDS and result.feedback.kind != "unsolvable")):
+    if spec.infeasible and (result.success or result.feedback is None or (result.feedback.reason not in PLACEMENT_KINDS and result.feedback.kind is not FeedbackKind.UNSOLVABLE)):
         why = "TAMP verified a plan" if result.success else f"TAMP failed for another reason ({result.feedback and result.feedback.reason})"
         report["error"] = f"posed as infeasible ({spec.infeasible}) but {why}"
         return report

@@ -130,7 +130,7 @@ def choose_reason(failures: Sequence[Failure]) -> Failure | None:
         pairs = Counter(f.collisions[0] for f in collisions)
         top = pairs.most_common(1)[0][0]
         return next(f for f in collisions if f.collisions[0] == top)
-    ranked = Counter(f.kind for f in failures if f.kind != "budget")
+    ranked = Counter(f.kind for f in failures if f.kind is not FailureKind.BUDGET)
     if ranked:
         kind = ranked.most_common(1)[0][0]
         return next(f for f in failures if f.kind == kind)

@@ -40,7 +40,7 @@ def unreachable_where_it_stood(start: WorldState, obj: str) -> Hopeless:
     object's pose; if no earlier action moved the object, no earlier choice can change it.
     """
     def hopeless(state: InterfaceState, failures: Sequence[Failure]) -> bool:
-        if any(f.kind != "no_ik" for f in failures):
+        if any(f.kind is not FailureKind.NO_IK for f in failures):
             return False
         ws = state.world
         if not ws.is_present(obj) or ws.attached_to(obj) or not start.is_present(obj) or start.attached_to(obj):
@@ -62,7 +62,7 @@ def grasp_culprit(steps: list[StepRef], position: int) -> Culprit:
     grabbers = [i for i in range(position) if _grasped(steps[i]) == obj and obj is not None]
 
     def culprit(state: InterfaceState, failures: Sequence[Failure]) -> int | None:
-        if obj is None or not grabbers or any(f.kind != "no_ik" for f in failures):
+        if obj is None or not grabbers or any(f.kind is not FailureKind.NO_IK for f in failures):
             return None
         if state.world.attached_to(obj) is None:
             return None
@@ -147,7 +147,7 @@ def destination_unreachable() -> Hopeless:
     def hopeless(state: InterfaceState, failures: Sequence[Failure]) -> bool:
         placing = [f for f in failures if f.phase is Phase.PLACE]
         later = [f for f in failures if f.phase in _AFTER_PLACE]
-        return bool(placing) and all(f.kind == "no_ik" for f in placing) and not later
+        return bool(placing) and all(f.kind is FailureKind.NO_IK for f in placing) and not later
 
     return hopeless
 

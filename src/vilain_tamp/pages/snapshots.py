@@ -21,7 +21,7 @@ from typing import Any, Sequence
 import numpy as np
 from PIL import Image
 
-from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.failures import Failure, FailureKind
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.pages.html import image_bytes
 from vilain_tamp.pages.render import GHOST_RGBA, HIT_RGBA, OTHER_HIT_RGBA, Ghost, crop_box, draw_labels, renderer_for
@@ -35,8 +35,13 @@ from vilain_tamp.world.state import WorldState
 __all__ = ["GEOMETRIC_KINDS", "PREDATES_MOMENTS", "Snapshot", "Snapshots", "failure_snapshots", "write_snapshots"]
 
 #: failure kinds with a geometric cause a picture can show
-GEOMETRIC_KINDS = ("no_ik", "collision", "cartesian_incomplete", "no_path", "skill_pose_infeasible",
-                   "state_mismatch", "does_not_fit", "no_place_pose", "no_grasp")
+GEOMETRIC_KINDS = (FailureKind.NO_IK, FailureKind.COLLISION, FailureKind.CARTESIAN_INCOMPLETE, FailureKind.NO_PATH,
+                   FailureKind.SKILL_POSE_INFEASIBLE, FailureKind.STATE_MISMATCH, FailureKind.DOES_NOT_FIT,
+                   FailureKind.NO_PLACE_POSE, FailureKind.NO_GRASP)
+#: the kinds whose picture shows the gripper's ghosts at the target poses it did not reach
+_GHOSTED_KINDS = (FailureKind.NO_IK, FailureKind.CARTESIAN_INCOMPLETE)
+#: the kinds whose picture tints the objects the failure names
+_FOCUSED_KINDS = (FailureKind.STATE_MISMATCH, FailureKind.DOES_NOT_FIT, FailureKind.NO_PLACE_POSE, FailureKind.NO_GRASP)
 #: the note of a motion failure whose record holds no moments (written before they were stored)
 PREDATES_MOMENTS = "no snapshots: this record predates stored failure moments"
 RENDER_SIZE = (1280, 720)  # rendered, then cropped and scaled down to the snapshot's size
@@ -52,7 +57,7 @@ class Snapshot:
     step: int
     action: str
     stage: str
-    kind: str
+    kind: FailureKind
     robot: str | None
     count: int
     comment: str
@@ -71,7 +76,7 @@ class Snapshot:
         return f"snapshot_{index:02d}_step{self.step}_{self.kind}.png"
 
     def to_dict(self) -> dict[str, Any]:
-        return {"step": self.step, "action": self.action, "stage": self.stage, "kind": self.kind, "robot": self.robot,
+        return {"step": self.step, "action": self.action, "stage": self.stage, "kind": self.kind.value, "robot": self.robot,
                 "count": self.count, "comment": self.comment, "caption": self.caption, "reason": self.reason,
                 "labels": list(self.labels)}
 
@@ -89,7 +94,7 @@ class _Group:
     """The failures of one kind in one decisive stage, and the stored world that stage started from."""
 
     stage: str
-    kind: str
+    kind: FailureKind
     moment: int
     failures: tuple[Failure, ...]
     reason: bool = False
@@ -102,7 +107,7 @@ def failure_snapshots(scene: Scene, feedback: Feedback | None, *, size: Sequence
     of one page; a moment that does not fit it is a ValueError."""
     if feedback is None or feedback.source is not FeedbackSource.MOTION or feedback.failed_step is None:
         return Snapshots([])
-    if feedback.kind is not FeedbackKind.MOTION_FAILURE or not any(f.kind.value in GEOMETRIC_KINDS for f in feedback.failures):
+    if feedback.kind is not FeedbackKind.MOTION_FAILURE or not any(f.kind in GEOMETRIC_KINDS for f in feedback.failures):
         return Snapshots([])  # the dense replay's violations (VALIDATION) store no moment
     if feedback.moments is None:
         return Snapshots([], PREDATES_MOMENTS)
@@ -127,13 +132,12 @@ def _step_text(feedback: Feedback) -> str:
 def _groups(feedback: Feedback) -> list[_Group]:
     """One group per decisive stage (its failures name a stored moment) and geometric kind, in
     the summary's order; the first group of the reason's kind first, as "the reason"."""
-    found: dict[tuple[str, str, int], list[Failure]] = {}
+    found: dict[tuple[str, FailureKind, int], list[Failure]] = {}
     for failure in feedback.failures:
-        if failure.moment is not None and failure.kind.value in GEOMETRIC_KINDS:
-            found.setdefault(("/".join(failure.stage_path), failure.kind.value, failure.moment), []).append(failure)
+        if failure.moment is not None and failure.kind in GEOMETRIC_KINDS:
+            found.setdefault(("/".join(failure.stage_path), failure.kind, failure.moment), []).append(failure)
     groups = [_Group(stage, kind, moment, tuple(failures)) for (stage, kind, moment), failures in found.items()]
-    reason = feedback.reason.value if feedback.reason is not None else None
-    first = next((g for g in groups if g.kind == reason), None)
+    first = next((g for g in groups if g.kind is feedback.reason), None)
     if first is None:
         return groups
     return [_Group(first.stage, first.kind, first.moment, first.failures, True)] + [g for g in groups if g is not first]
@@ -148,18 +152,18 @@ def _chosen(failures: list[Failure]) -> Failure:
     return next(f for f in hits if f.collisions[0] == top)
 
 
-def _kind_text(kind: str, robot: str, failure: Failure, poses: int, ghosts: int) -> str:
-    if kind == "no_ik":
+def _kind_text(kind: FailureKind, robot: str, failure: Failure, poses: int, ghosts: int) -> str:
+    if kind is FailureKind.NO_IK:
         shown = f", {ghosts} shown" if ghosts < poses else ""
         return f"{robot} has no IK at {poses} target pose{'s' if poses != 1 else ''} (blue ghosts{shown})"
     if failure.collisions:
         a, b = failure.collisions[0]
         more = f" (+{len(failure.collisions) - 1} pairs)" if len(failure.collisions) > 1 else ""
-        what = "straight move blocked" if kind == "cartesian_incomplete" else kind.replace("_", " ")
+        what = "straight move blocked" if kind is FailureKind.CARTESIAN_INCOMPLETE else kind.value.replace("_", " ")
         return f"{robot}: {what}: {a} hits {b}{more}"
-    if kind == "cartesian_incomplete":
+    if kind is FailureKind.CARTESIAN_INCOMPLETE:
         return f"{robot}: straight move stopped part-way (ghost: its goal)"
-    if kind == "no_path":
+    if kind is FailureKind.NO_PATH:
         return f"{robot}: no collision-free path (ghost: the goal)"
     return failure.comment
 
@@ -215,14 +219,14 @@ class _Moment:
     focus: list[tuple[float, float, float]] = field(default_factory=list)
 
 
-def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, targets: list[np.ndarray],
+def _moment(state: WorldState, robot: str | None, kind: FailureKind, failure: Failure, targets: list[np.ndarray],
             renderer: Any) -> _Moment:
     """Compose the picture of one failure in the world its stage started from."""
     moment = _Moment(state)
-    if robot and kind in ("no_ik", "cartesian_incomplete"):
+    if robot and kind in _GHOSTED_KINDS:
         moment.ghosts += [g for g in (_ghost(state, robot, T) for T in targets[:MAX_GHOSTS]) if g is not None]
     goal_q = failure.goal_q
-    if robot and kind == "no_path" and goal_q is not None:
+    if robot and kind is FailureKind.NO_PATH and goal_q is not None:
         ghost = _ghost(state, robot, state.model.kinematics(robot).fk(np.asarray(goal_q, float)))
         moment.ghosts += [ghost] if ghost is not None else []
     for pair in failure.collisions:
@@ -240,7 +244,7 @@ def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, t
         position = renderer.body_position(state, shown) if shown else None
         if shown and position is not None:
             moment.tags.append((shown if shown == name else f"{name} ({shown})", position, YELLOW))
-            if kind in ("state_mismatch", "does_not_fit", "no_place_pose", "no_grasp"):
+            if kind in _FOCUSED_KINDS:
                 moment.tints.setdefault(shown, FOCUS_RGBA)
     for body in dict.fromkeys(b for pair in failure.collisions[:3] for b in pair):
         position = renderer.body_position(state, body)
@@ -249,7 +253,7 @@ def _moment(state: WorldState, robot: str | None, kind: str, failure: Failure, t
     tips = ([triple(tuple(float(v) for v in (g.delta @ state.tcp_pose(robot))[:3, 3])) for g in moment.ghosts]
             if robot else [])
     if tips:
-        moment.tags.append(("target, no IK" if kind == "no_ik" else "goal", tips[0], CYAN))
+        moment.tags.append(("target, no IK" if kind is FailureKind.NO_IK else "goal", tips[0], CYAN))
     moment.focus = [p for _, p, _ in moment.tags] + tips + [p for p, _ in moment.markers]
     if robot:  # the elbow too, so that the picture shows which arm it is
         elbow = renderer.body_position(state, state.model.arm_links(robot)[3])
@@ -280,7 +284,7 @@ def _picture(start: WorldState, group: _Group, step: int, action: str, size: Seq
     if robot and q is not None and len(q) == 6:
         state = state.with_joints(robot, q)
     renderer = renderer_for(state.model, RENDER_SIZE, shadows=True)
-    targets = _targets(failures if group.kind == "no_ik" else [failure])
+    targets = _targets(failures if group.kind is FailureKind.NO_IK else [failure])
     moment = _moment(state, robot, group.kind, failure, targets, renderer)
     short = _kind_text(group.kind, robot or "the arm", failure, len(targets), len(moment.ghosts))
     caption = f"step {step} {action.split()[0]}: {short}"

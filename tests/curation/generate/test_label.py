@@ -13,6 +13,7 @@ import pytest
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from vilain_tamp.benchmark.spec import PICK_OBSTACLE  # noqa: E402
+from vilain_tamp.contract.feedback import FeedbackSource  # noqa: E402
 from vilain_tamp.curation.build import scene_for, verify  # noqa: E402
 from vilain_tamp.curation.generate.generator import budget_for, generate  # noqa: E402
 from vilain_tamp.curation.generate.label import LABELS, MAX_CP, label_spec, without_cannot_reach  # noqa: E402
@@ -50,7 +51,7 @@ def test_every_label_is_backed_by_planning_the_written_files(generated: Path) ->
             assert not result.success and instruction["infeasible"] == meta["reason"]
         elif meta["corrections"]:  # needs_correction: the ground truth fails at the motion level, then is corrected
             first = solve(DOMAIN, text, scene, budget)
-            assert not first.success and first.feedback.source == "motion"
+            assert not first.success and first.feedback.source is FeedbackSource.MOTION
             result, corrections = verify(DOMAIN, problem, scene, instruction["instruction"], MAX_CP, budget=budget)
             assert result.success and corrections == meta["corrections"] == instruction["ground_truth_needs_correction"]
         else:
@@ -58,9 +59,9 @@ def test_every_label_is_backed_by_planning_the_written_files(generated: Path) ->
             assert result.success and [str(step) for step in result.plan] == meta["plan"]
             bare = solve(DOMAIN, write_problem(without_cannot_reach(problem)), scene, budget)
             if meta["label"] == "needs_correction":
-                assert not bare.success and bare.feedback.source == "motion"
+                assert not bare.success and bare.feedback.source is FeedbackSource.MOTION
             else:
-                assert bare.success or bare.feedback.source != "motion"
+                assert bare.success or bare.feedback.source is not FeedbackSource.MOTION
     assert set(labels) == set(LABELS)
 
 
@@ -107,3 +108,38 @@ def test_a_verdict_the_wall_clock_decided_says_so() -> None:
     assert "wall-clock safety limit" in _why(motion)
     counted = TampResult(False, [], [], feedback, Stats(stage_attempts=1, stop_reason="collision_queries", planner_limit=None))
     assert "wall-clock" not in _why(counted)
+
+
+def test_a_motion_failure_is_said_in_the_messages_own_sentences() -> None:
+    # pick_and_place 8 without its CanNotReach facts: the arm its plan chooses cannot reach (no_ik)
+    from vilain_tamp.benchmark.dataset import load_problem
+    from vilain_tamp.curation.generate.label import _why
+    from vilain_tamp.tamp.solve import TampBudget
+
+    benchmark = load_problem("pick_and_place", 8)
+    result = solve(DOMAIN, write_problem(without_cannot_reach(benchmark.ground_truth(DOMAIN))), benchmark.scene(),
+                   TampBudget())
+    assert not result.success and result.feedback is not None and result.feedback.reason == "no_ik"
+    why = _why(result)
+    assert why.startswith("motion: no_ik: ")
+    action, reason = why.removeprefix("motion: no_ik: ").split(": ", 1)
+    lines = result.feedback.message.splitlines()
+    assert f"During motion planning, {action}." in lines
+    assert f"From the motion planner feedback, the reason for the action failure is because {reason}." in lines
+
+
+def test_a_rejected_finished_plan_is_said_by_its_first_violation() -> None:
+    from vilain_tamp.contract.failures import Failure
+    from vilain_tamp.curation.generate.label import _motion_words
+    from vilain_tamp.motion.containers import StepRef
+    from vilain_tamp.motion.feedback import validation_feedback
+
+    steps = [StepRef(1, "pick", ("a_bot", "apple", "tray")), StepRef(2, "place", ("a_bot", "apple", "plate"))]
+    first = Failure(("plan", "place_2", "lower object"), "validation", "Collision between 'apple' and 'plate_wall'",
+                    robot="a_bot", collisions=(("apple", "plate_wall"),), stage_type="Replay")
+    second = Failure(("plan", "place_2", "retreat"), "validation", "jump of 0.4 rad", robot="a_bot", stage_type="Replay")
+    assert _motion_words(validation_feedback([first, second], steps)) == (
+        "The re-validation of the finished solution found a violation in the 'place' action (step 2): "
+        "Collision between 'apple' and 'plate_wall': (1 more violation found.)")
+    assert _motion_words(validation_feedback([first], steps[:1])) == (
+        "The re-validation of the finished solution found a violation: Collision between 'apple' and 'plate_wall'")

@@ -19,8 +19,11 @@ from typing import Sequence
 from vilain_tamp.benchmark.dataset import LABELS  # noqa: F401  (the labels this module gives)
 from vilain_tamp.benchmark.spec import ProblemSpec
 from vilain_tamp.contract.budgets import WALL_CLOCK_LIMIT
-from vilain_tamp.contract.feedback import FeedbackSource
+from vilain_tamp.contract.failures import Failure
+from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.curation.build import ground_truth, verify
+from vilain_tamp.motion.containers import StepRef
+from vilain_tamp.motion.feedback import choose_reason, failed_action_sentence, reason_sentence
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.plans import PlanStep, validate_plan
 from vilain_tamp.symbolic.problem.value import Problem
@@ -60,26 +63,55 @@ def without_cannot_reach(problem: Problem) -> Problem:
     return Problem(problem.name, problem.domain_name, problem.objects, init, problem.goal, problem.requirements)
 
 
-_MOTION_PREFIXES = ("During motion planning, ", "From the motion planner feedback, the reason for the action failure is because ")
-_MOTION_SKIP = ("Motion planning has failed.", "Motion failed during", "The search stopped early")
-
-
 def _why(result: TampResult) -> str:
-    """Why TAMP failed, in one line: the source, the failure kind and the feedback message's words for
-    it (not the stage summary, which holds attempt counts)."""
+    """Why TAMP failed, in one line: the source, the failure kind and the feedback's words for it
+    (not the stage summary, which holds attempt counts)."""
     if result.feedback is None:
         return "TAMP failed without feedback"
     feedback = result.feedback
     kind = feedback.reason or feedback.kind
-    lines = [line.strip() for line in feedback.message.splitlines() if line.strip()]
-    if feedback.source == "motion":
-        words = [line for line in lines if not line.startswith(_MOTION_SKIP)]
-        for prefix in _MOTION_PREFIXES:
-            words = [line[len(prefix):] if line.startswith(prefix) else line for line in words]
-        text = ": ".join(line.rstrip(".") for line in words)
+    if feedback.source is FeedbackSource.MOTION:
+        text = _motion_words(feedback)
     else:
+        lines = [line.strip() for line in feedback.message.splitlines() if line.strip()]
         text = lines[0].split(". ")[0].rstrip(".") if lines else ""
-    return f"{feedback.source}: {kind}: {text or feedback.summary.splitlines()[0]}" + _clock_note(result)
+    fallback = next((line for line in (feedback.summary or feedback.message).splitlines() if line.strip()), "")
+    return f"{feedback.source}: {kind}: {text or fallback}" + _clock_note(result)
+
+
+def _motion_words(feedback: Feedback) -> str:
+    """The motion message's own sentences, built from the record's fields: which arm failed to do
+    what, and the reason (or, for a finished plan the dense re-check rejected, its first violation)."""
+    if feedback.kind is FeedbackKind.VALIDATION:
+        first = feedback.failures[0].comment if feedback.failures else ""
+        more = len(feedback.failures) - 1
+        where = (f" in the '{feedback.failed_action}' action (step {feedback.failed_step})"
+                 if feedback.failed_action is not None else "")
+        return (f"The re-validation of the finished solution found a violation{where}: {first}".rstrip(".")
+                + (f": ({more} more violation{'s' if more > 1 else ''} found.)" if more > 0 else ""))
+    if feedback.failed_action is None:
+        return ""
+    robot = feedback.step_robot or feedback.robot
+    step = StepRef(feedback.failed_step or 0, feedback.failed_action, ((robot,) if robot else ()) + feedback.objects)
+    words = [failed_action_sentence(step).rstrip(".")]
+    reason = _reason_failure(feedback)
+    if reason is not None:
+        words.append(reason_sentence(reason, step, feedback.collision).rstrip("."))
+    if feedback.perceived:
+        words[-1] += " Perceived poses: " + "; ".join(sentence for _, sentence in feedback.perceived)
+    return ": ".join(words)
+
+
+def _reason_failure(feedback: Feedback) -> Failure | None:
+    """The failure the message's reason was chosen from: motion's choice among the failures of the
+    decisive stages (those that name a stored moment), else the first of the reason's kind."""
+    if feedback.reason is None:
+        return None
+    decisive = [f for f in feedback.failures if f.moment is not None] or list(feedback.failures)
+    chosen = choose_reason(decisive)
+    if chosen is not None and chosen.kind is feedback.reason:
+        return chosen
+    return next((f for f in feedback.failures if f.kind is feedback.reason), None)
 
 
 def _clock_note(result: TampResult) -> str:
@@ -99,7 +131,7 @@ def label_problem(domain: Domain, problem: Problem, scene: Scene, budget: TampBu
     if not result.success:
         after = f"after correcting {', '.join(corrections)}: " if corrections else ""
         blocked = sorted(str(a) for a in problem.init if a.predicate == "CanNotReach" and a.args[1] != "knife")
-        hint = f" (given {', '.join(blocked)})" if blocked and result.feedback and result.feedback.source != FeedbackSource.MOTION else ""
+        hint = f" (given {', '.join(blocked)})" if blocked and result.feedback and result.feedback.source is not FeedbackSource.MOTION else ""
         return Label("infeasible", after + _why(result) + hint, tuple(corrections))
     plan = tuple(str(step) for step in result.plan)
     if corrections:
@@ -109,7 +141,7 @@ def label_problem(domain: Domain, problem: Problem, scene: Scene, budget: TampBu
     if bare.init == problem.init:
         return Label("feasible", "TAMP solves the ground truth (it has no CanNotReach facts)", plan=plan)
     stripped = solve(domain, write_problem(bare), scene, budget)
-    if not stripped.success and stripped.feedback is not None and stripped.feedback.source == FeedbackSource.MOTION:
+    if not stripped.success and stripped.feedback is not None and stripped.feedback.source is FeedbackSource.MOTION:
         first = _why(stripped)
         return Label("needs_correction", "without its CanNotReach facts the ground truth fails first at the motion "
                      f"level ({stripped.feedback.reason or stripped.feedback.kind})", without_cannot_reach=first, plan=plan)

@@ -30,8 +30,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Collection, Iterable, Sequence
 
-from vilain_tamp.contract.failures import PLACEMENT_KINDS
-from vilain_tamp.contract.feedback import Feedback
+from vilain_tamp.contract.failures import PLACEMENT_KINDS, FailureKind
+from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.issues import Issue
 from vilain_tamp.interpreter.base import History
 from vilain_tamp.interpreter.rules.revision.draft import (
@@ -47,6 +47,7 @@ from vilain_tamp.interpreter.rules.revision.draft import (
 from vilain_tamp.interpreter.rules.revision.fit import revise_for_fit
 from vilain_tamp.interpreter.rules.revision.reach import REACH_REASONS, add_reach_fact
 from vilain_tamp.interpreter.rules.revision.state import correct_state
+from vilain_tamp.symbolic import issues as issue_kinds
 from vilain_tamp.symbolic.domain import Domain
 from vilain_tamp.symbolic.logic import Atom
 from vilain_tamp.symbolic.problem.parse import parse_problem
@@ -79,26 +80,28 @@ def revise_problem(
     draft = Draft(chain[-1])
     round_name = "the initial problem" if len(chain) == 1 else f"revision {len(chain) - 1}"
     draft.notes.append(f"revising {round_name} after {feedback.source} feedback '{feedback.kind}'")
-    if feedback.kind == "unknown_object" or feedback.reason == "unknown_object":
+    motion = feedback.source is FeedbackSource.MOTION
+    task_planner = feedback.source is FeedbackSource.TASK_PLANNER
+    if feedback.kind is FeedbackKind.UNKNOWN_OBJECT or feedback.reason is FailureKind.UNKNOWN_OBJECT:
         _drop_unknown_objects(draft, feedback, domain, scene_objects)
-    elif feedback.source == "motion" and "validation" in (feedback.kind, feedback.reason):
+    elif motion and (feedback.kind is FeedbackKind.VALIDATION or feedback.reason is FailureKind.VALIDATION):
         draft.notes.append(
             "the finished plan failed the independent dense re-check of its motions"
             + (f" ({feedback.failures[0].comment})" if feedback.failures and feedback.failures[0].comment else "")
             + ": a fault of the motion planner, not of the problem; the rules reviser cannot fix it, so nothing "
             "is changed"
         )
-    elif feedback.source == "motion" and feedback.reason == "state_mismatch":
+    elif motion and feedback.reason is FailureKind.STATE_MISMATCH:
         correct_state(draft, feedback, chain, domain)
-    elif feedback.source == "motion" and feedback.reason in PLACEMENT_KINDS:
+    elif motion and feedback.reason in PLACEMENT_KINDS:
         revise_for_fit(draft, feedback, history.feedbacks, chain, domain, instruction)
-    elif feedback.source == "motion":
+    elif motion:
         add_reach_fact(draft, feedback, chain, domain)
-    elif feedback.source == "task_planner" and feedback.kind == "invalid_problem":
+    elif task_planner and feedback.kind is FeedbackKind.INVALID_PROBLEM:
         _fix_invalid(draft, feedback, domain)
-    elif feedback.source == "task_planner" and feedback.kind == "unsolvable":
+    elif task_planner and feedback.kind is FeedbackKind.UNSOLVABLE:
         _undo_reach_facts(draft, chain, domain)
-    elif feedback.kind == "timeout":
+    elif feedback.kind is FeedbackKind.TIMEOUT:
         draft.notes.append(
             "the task planner ran out of time; the problem itself is not known to be wrong, so nothing is changed"
         )
@@ -152,7 +155,7 @@ def _unknown_names(feedback: Feedback, problem: Problem, scene_objects: Collecti
     """The objects the feedback says do not exist, in the problem's spelling."""
     named: list[str] = list(feedback.unknown_objects)
     for failure in feedback.failures:
-        if failure.kind == "unknown_object":
+        if failure.kind is FailureKind.UNKNOWN_OBJECT:
             named.extend(failure.objects)
     if not named:
         if scene_objects is not None:
@@ -283,7 +286,7 @@ def _plan_edits(text: str, issues: Sequence[Issue], domain: Domain) -> tuple[lis
             unfixed.append(f"not fixed ({where}): {issue.kind}: {issue.message}")
             continue
         ancestors, node = found
-        if issue.kind == "wrong_arity" and isinstance(node, SList):
+        if issue.kind == issue_kinds.WRONG_ARITY and isinstance(node, SList):
             head = node.items[0] if node.items else None
             if isinstance(head, Symbol) and domain.predicate_name(head.text) == reach:
                 dropped = _fact_to_drop(ancestors, node)
@@ -292,7 +295,7 @@ def _plan_edits(text: str, issues: Sequence[Issue], domain: Domain) -> tuple[lis
                     continue
             unfixed.append(f"not fixed ({where}): {issue.message}")
             continue
-        if issue.kind == "unknown_object" and isinstance(node, Symbol) and not issue.suggestion:
+        if issue.kind == issue_kinds.UNKNOWN_OBJECT and isinstance(node, Symbol) and not issue.suggestion:
             fact = ancestors[-1] if ancestors else None
             dropped = _fact_to_drop(ancestors[:-1], fact) if fact is not None else None
             if dropped is not None:
