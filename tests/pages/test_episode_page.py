@@ -282,3 +282,22 @@ def test_a_malformed_stored_moment_is_one_line_saying_where(episode: tuple[Path,
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     assert "attempts[1].feedback.moments[0].joints.a_bot: expected a list of 6 finite numbers, got [0.0, 1.0]" in err
+
+
+def test_a_verified_record_without_trajectories_says_the_animation_is_not_available_without_planning(
+        episode: tuple[Path, Node], tmp_path: Path) -> None:
+    from vilain_tamp.pages.episode_page import NO_TRAJECTORIES
+
+    out, _ = episode
+    record = json.loads((out / "episode.json").read_text())
+    assert record["success"] and record.pop("trajectories_file")
+    (tmp_path / "episode.json").write_text(json.dumps(record), encoding="utf-8")
+    dom, searches = _page_of(tmp_path / "episode.json")
+    assert searches == 0
+    assert not dom.find("div", id="animation") and not dom.find("img", "frame")
+    notes = [p.all_text() for p in dom.find("p", "muted")]
+    assert NO_TRAJECTORIES in notes and "trajectories file" in NO_TRAJECTORIES and "--out" in NO_TRAJECTORIES
+    steps = [li.all_text() for li in dom.find("ol", "steps")[0].find("li")]
+    assert steps == record["plan"]
+    assert len(attempts(dom)) == 3 and attempts(dom)[0].find("figure", "snapshot")  # everything else is shown
+    assert dom.find("h2", id="times")

@@ -4,7 +4,8 @@ From top to bottom: the instruction and the observation with its boxes; per atte
 problem (with what changed against the previous one, each change linked to the feedback that
 caused it), the plan, the failure tree, the trace with [FAILURE], the message and snapshots of
 the failure; the final plan as an animation with a scrubber (frames from the stored
-trajectories; the execution video too when one is given); then times, attempts and model
+trajectories, which a record without them says instead: a page draws the record and never plans;
+the execution video too when one is given); then times, attempts and model
 usage. Images are embedded (JPEG at modest sizes), so the file can be mailed or archived; no
 network, no CDN. Everything is rendered offscreen, and only when a page is asked for.
 """
@@ -13,7 +14,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable, Sequence
+from typing import Any, Callable
 
 from vilain_tamp.pages.episode_sections import attempt_label, attempt_section
 from vilain_tamp.pages.html import data_uri, esc, image_bytes, page, table
@@ -21,14 +22,14 @@ from vilain_tamp.pages.problem_diff import diff_problems
 from vilain_tamp.pipeline.episode import EpisodeRecord
 from vilain_tamp.world.gl import RenderingUnavailable
 
-if TYPE_CHECKING:  # names for annotations only: the planner is imported when a plan is realised
-    from vilain_tamp.motion.core import Segment
-    from vilain_tamp.symbolic.plans import PlanStep
-
 __all__ = ["PAGE_NAME", "default_page", "episode_page_html", "record_file", "write_episode_page"]
 
 PAGE_NAME = "index.html"
 OBSERVATION_SIZE = (960, 540)
+#: what the page says of a verified plan whose record names no trajectories file: a page draws
+#: what the record holds and never plans, so there is nothing to animate
+NO_TRAJECTORIES = ("The animation is not available: the record has no trajectories file "
+                   "(`vilain-tamp run ... --out DIR` writes one).")
 
 CSS = """
 blockquote { font-size: 1.15em; margin: 4px 0 8px; padding: 6px 14px; border-left: 4px solid #0969da; background: #eef4fb; }
@@ -123,12 +124,13 @@ def _animation(record: EpisodeRecord, record_path: Path | None, scene: Any, worl
         media = (f'<img src="{esc(video)}" alt="the execution">' if tag == "img"
                  else f'<video controls preload="metadata" width="640" src="{esc(video)}"></video>')
         parts.append(f'<figure class="video">{media}<figcaption>the execution in physics ({esc(video)})</figcaption></figure>')
-    plan, segments, whence = (solution.plan, solution.segments, "the stored trajectories") if solution else (
-        *_realised(record, scene, world), "the plan realised again from the scene and seed (the record keeps none)")
-    if not segments:
+    if solution is None or not solution.segments:
         steps = "".join(f"<li><code>{esc(step)}</code></li>" for step in record.plan)
-        return "".join(parts) + f'<ol class="steps">{steps}</ol><p class="muted">No trajectories to animate.</p>'
-    frames = animation_frames(scene, plan, segments, model=world.model)
+        why = ("No trajectories to animate." if solution is not None else NO_TRAJECTORIES if not record.trajectories_file
+               else f"The animation is not available: its trajectories file ({record.trajectories_file}) is read "
+                    "beside the record, and the record's path was not given.")
+        return "".join(parts) + f'<ol class="steps">{steps}</ol><p class="muted">{esc(why)}</p>'
+    frames = animation_frames(scene, solution.plan, solution.segments, model=world.model)
     first_of: dict[int, int] = {}
     imgs = []
     for k, frame in enumerate(frames):
@@ -144,19 +146,8 @@ def _animation(record: EpisodeRecord, record_path: Path | None, scene: Any, worl
                 f'1/{len(frames)}: start</span>')
     return ("".join(parts) + f'<div class="final"><div id="animation" data-frames="{len(frames)}">{"".join(imgs)}'
             f'{controls}</div><div><ol class="steps">{steps}</ol><p class="muted">{len(frames)} frames replayed from '
-            f'{whence}: one at the end of each motion and halfway along each long transit. Click a step to '
+            f'the stored trajectories: one at the end of each motion and halfway along each long transit. Click a step to '
             f'jump to it, drag the scrubber, or play.</p></div></div>')
-
-
-def _realised(record: EpisodeRecord, scene: Any, world: Any) -> tuple[Sequence[PlanStep], Sequence[Segment]]:
-    """(plan, segments) of a record written before records kept trajectories: its plan planned
-    again from its scene with its seed, as `execute` does; no segments if that fails now."""
-    from vilain_tamp.symbolic.plans import parse_plan_text
-    from vilain_tamp.tamp.solve import TampBudget, realise_plan
-
-    steps = parse_plan_text("\n".join(record.plan)).steps
-    result = realise_plan(steps, scene, TampBudget(seed=record.seed))
-    return (result.plan, result.trajectories) if result.success else (steps, [])
 
 
 def _times(record: EpisodeRecord) -> str:
