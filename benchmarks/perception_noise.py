@@ -68,7 +68,7 @@ def main() -> None:
                     if not record.success:
                         modes[record.failure_mode or "none"] += 1
                     first = (record.attempts[0].stats.perceived_poses or ()) if record.attempts else ()
-                    errors += [p["error_m"] for p in first]
+                    errors += [p.error_m for p in first]
             every += times
             rate = sum(outcomes) / max(len(outcomes), 1)
             err = statistics.median(errors) if errors else float("nan")

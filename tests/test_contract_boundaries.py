@@ -33,7 +33,7 @@ SRC = Path(__file__).resolve().parent.parent / "src" / "vilain_tamp"
 #: the only file of records the code reads back; everything else passes the records themselves.
 FILE_READERS = {"pipeline/episode.py"}
 #: The typed records of the contract that only the contract and the file readers build from dicts.
-RECORDS = {"Feedback", "Failure", "Stats", "Stop", "ActionStats", "Part", "WorldSnapshot"}
+RECORDS = {"Feedback", "Failure", "Stats", "Stop", "ActionStats", "Part", "WorldSnapshot", "PerceivedPose"}
 
 #: Modules outside motion/ and world/ that may decode a name, each with why: they build the MuJoCo
 #: model whose names they read back, in the same module.

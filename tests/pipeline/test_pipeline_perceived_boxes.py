@@ -46,8 +46,8 @@ def test_the_models_box_on_the_plate_is_where_the_planner_thinks_the_apple_is(pr
     (attempt,) = record.attempts
     assert attempt.feedback.source == "motion"
     assert "the apple was perceived at (" in attempt.feedback.message and "on plate" in attempt.feedback.message
-    perceived = {p["name"]: p for p in attempt.stats.perceived_poses}
-    assert perceived["apple"]["support"] == "plate"  # the scene's own boxes would have put it on the tray
+    perceived = {p.name: p for p in attempt.stats.perceived_poses}
+    assert perceived["apple"].support == "plate"  # the scene's own boxes would have put it on the tray
 
 
 def test_the_models_right_box_plans(problem, tmp_path):

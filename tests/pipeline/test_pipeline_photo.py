@@ -120,8 +120,8 @@ def test_perceived_poses_place_the_photos_boxes_by_the_camera_fitted_to_it(impor
     for name, apple in (("tray", tray_apple), ("plate", on_plate)):
         answer = _qwen_answer((1280, 720), {"plate": plate, "apple": apple})
         record, _ = _run(spec, tmp_path / name, answer, INIT, GOAL, box_format="qwen", poses="perceived")
-        perceived = {p["name"]: p for p in record.attempts[0].stats.perceived_poses}
+        perceived = {p.name: p for p in record.attempts[0].stats.perceived_poses}
         supports[name] = perceived["apple"]
-    assert supports["tray"]["support"] == "tray" and supports["tray"]["error_m"] < 0.03
-    assert supports["plate"]["support"] == "plate"
-    assert "as the camera fitted to the photo sees its box" in supports["plate"]["note"]
+    assert supports["tray"].support == "tray" and supports["tray"].error_m < 0.03
+    assert supports["plate"].support == "plate"
+    assert "as the camera fitted to the photo sees its box" in supports["plate"].note

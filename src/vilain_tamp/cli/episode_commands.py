@@ -308,9 +308,9 @@ def _json_summary(args: argparse.Namespace, record: EpisodeRecord,
 def _print_verdict(record: EpisodeRecord) -> None:
     perceived = record.attempts[0].stats.perceived_poses if record.attempts else None
     for pose in perceived or ():  # planned on perceived poses: where each object was thought to be
-        x, y = pose["xyz"][:2]
-        print(f"perceived: {pose['name']} at ({x:.3f}, {y:.3f}) on {pose['support']} "
-              f"({100 * pose['error_m']:.1f} cm from the truth)")
+        x, y, _ = pose.xyz
+        print(f"perceived: {pose.name} at ({x:.3f}, {y:.3f}) on {pose.support} "
+              f"({100 * pose.error_m:.1f} cm from the truth)")
     if record.error:
         print(f"episode ended early: {record.error}")
     if record.stop:

@@ -1,7 +1,8 @@
 """The records every layer shares: failures, feedback and their kinds, the phases of an action,
 what a failed stage measured (`FitMeasure`, `StateMismatch`) and what is wrong with a problem
 (`Issue`),
-a TAMP call's statistics, why corrective planning stopped, the inputs of an episode
+a TAMP call's statistics and where the poses it planned on were perceived (`PerceivedPose`),
+why corrective planning stopped, the inputs of an episode
 (`EpisodeSpec`), a world state as plain data (`WorldSnapshot`, the moment of a failure), as enums and dataclasses with symbolic fields, and the environment fingerprint
 every record names (`environment_probe.current_environment()` collects this process's).
 
@@ -17,6 +18,7 @@ from vilain_tamp.contract.failures import Failure, FailureKind, Part, Phase, col
 from vilain_tamp.contract.feedback import Feedback, FeedbackKind, FeedbackSource
 from vilain_tamp.contract.issues import Issue
 from vilain_tamp.contract.measures import FitMeasure, Pose, StateMismatch
+from vilain_tamp.contract.perceived_pose import PerceivedPose
 from vilain_tamp.contract.skills import ExecutionClass, Role, SkillDeclaration
 from vilain_tamp.contract.stats import ActionStats, Stats
 from vilain_tamp.contract.stop import Stop, StopKind
@@ -35,6 +37,7 @@ __all__ = [
     "FitMeasure",
     "HeldObject",
     "Part",
+    "PerceivedPose",
     "Phase",
     "Pose",
     "Issue",

@@ -15,6 +15,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields
 from typing import Any, Sequence
 
+from vilain_tamp.contract.perceived_pose import PerceivedPose
+
 __all__ = ["ActionStats", "Stats", "Times"]
 
 
@@ -70,7 +72,7 @@ class Stats:
     replay_checks: int | None = None
     replay_covered: int | None = None
     total_s: float | None = None
-    perceived_poses: tuple[dict[str, Any], ...] | None = None  # perception/perceived_scene.py poses, as JSON
+    perceived_poses: tuple[PerceivedPose, ...] | None = None  # where the poses planned on were perceived
     reused_attempt: int | None = None  # the attempt whose result a revision that brought its problem back reused
     other: dict[str, Any] = field(default_factory=dict, compare=False)
 
@@ -94,20 +96,27 @@ class Stats:
             if name == "actions":
                 value = [action.to_dict() for action in value]
             elif name == "perceived_poses":
-                value = list(value)
+                value = [pose.to_dict() for pose in value]
             data[name] = value
         return {**data, **{key: value for key, value in self.other.items() if key not in data}}
 
     @staticmethod
-    def from_dict(data: dict[str, Any]) -> "Stats":
-        """The record `to_dict` wrote (any key may be missing; unknown ones go to `other`)."""
+    def from_dict(data: dict[str, Any], where: str = "stats") -> "Stats":
+        """The record `to_dict` wrote (any key may be missing; unknown ones go to `other`); a
+        malformed perceived pose is a ValueError naming it below `where`."""
         known = {name: data[name] for name in _NAMES if name in data}
         if known.get("actions") is not None:
             known["actions"] = tuple(ActionStats.from_dict(a) for a in known["actions"])
         if known.get("perceived_poses") is not None:
-            known["perceived_poses"] = tuple(known["perceived_poses"])
+            known["perceived_poses"] = _perceived_poses(known["perceived_poses"], f"{where}.perceived_poses")
         other = {key: value for key, value in data.items() if key not in _NAMES}
         return Stats(**known, other=other)
+
+
+def _perceived_poses(data: Any, where: str) -> tuple[PerceivedPose, ...]:
+    if not isinstance(data, list):
+        raise ValueError(f"{where}: expected a list of perceived poses, got {type(data).__name__}")
+    return tuple(PerceivedPose.from_dict(pose, f"{where}[{i}]") for i, pose in enumerate(data))
 
 
 _NAMES = tuple(f.name for f in fields(Stats) if f.name != "other")

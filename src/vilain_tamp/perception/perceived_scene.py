@@ -17,6 +17,7 @@ from typing import Sequence
 
 import numpy as np
 
+from vilain_tamp.contract.perceived_pose import PerceivedPose
 from vilain_tamp.perception.camera_geometry import CameraGeometry
 from vilain_tamp.world.camera import render
 from vilain_tamp.world.model.kitchen import KitchenModel, build_model
@@ -33,27 +34,6 @@ MIN_POINTS = 5
 SLOT_SNAP_M = 0.05  # a tool perceived this close to its holder's slot is in the slot
 
 Box = tuple[float, float, float, float]
-
-
-@dataclass(frozen=True)
-class PerceivedPose:
-    """Where one item was perceived: centre, support, how many points said so, and the truth's offset."""
-
-    name: str
-    xyz: tuple[float, float, float]
-    support: str
-    points: int
-    error_m: float  # |perceived - true| in x, y (for the record: the planner never sees it)
-    note: str
-
-    def sentence(self) -> str:
-        """The words feedback uses for it."""
-        x, y, _ = self.xyz
-        return f"the {self.name} was perceived at ({x:.3f}, {y:.3f}) on {self.support}"
-
-    def to_dict(self) -> dict:
-        return {"name": self.name, "xyz": [round(v, 4) for v in self.xyz], "support": self.support,
-                "points": self.points, "error_m": round(self.error_m, 4), "note": self.note}
 
 
 @dataclass(frozen=True)

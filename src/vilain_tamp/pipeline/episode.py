@@ -76,7 +76,7 @@ class Attempt:
         fields_["feedback"] = Feedback.from_dict(feedback, f"{where}.feedback") if feedback is not None else None
         fields_["time"] = times = Times.from_dict(data.get("time") or {}, f"{where}.time")
         fields_["stats"] = Stats.from_dict({**(data.get("stats") or {}), "task_planning_s": times.task_planning_s,
-                                            "motion_planning_s": times.motion_planning_s})
+                                            "motion_planning_s": times.motion_planning_s}, f"{where}.stats")
         return Attempt(**fields_)
 
     @classmethod

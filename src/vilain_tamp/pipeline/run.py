@@ -78,7 +78,7 @@ def _tamp(domain: Domain, proposal: Proposal, spec: EpisodeSpec, budget: TampBud
         return solve(domain, text, spec.scene, budget, cache=cache, prefixes=prefixes)
     result = solve(domain, text, spec.planning.scene, budget, cache=cache, perceived=spec.planning.sentences(),
                    prefixes=prefixes)
-    poses = tuple(pose.to_dict() for pose in spec.planning.poses.values())
+    poses = tuple(pose.as_recorded() for pose in spec.planning.poses.values())
     return replace(result, stats=replace(result.stats, perceived_poses=poses))
 
 
