@@ -39,6 +39,9 @@ def test_a_world_no_motion_plan_fits_is_an_execution_failure_in_three_levels(mov
     assert " 1) pick a_bot apple tray [FAILURE]" in feedback.trace
     assert "a_bot failed to pick the apple from the tray" in feedback.message
     assert Feedback.from_dict(record.to_dict()["feedback"]) == feedback and "final_belief" not in record.to_dict()
+    (failure,) = record.failures  # the motion planner's own feedback from the observed state, typed
+    assert failure.replan_feedback == replan.feedback and failure.replan_feedback.source == "motion"
+    assert Feedback.from_dict(record.to_dict()["failures"][0]["details"]["feedback"]) == failure.replan_feedback
 
 
 def test_the_observed_world_becomes_the_scene_of_a_corrective_round_whose_plan_executes(moved):

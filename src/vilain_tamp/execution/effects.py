@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any, Sequence
 
 from vilain_tamp.contract.failures import FailureKind
+from vilain_tamp.contract.feedback import Feedback
 from vilain_tamp.execution.simulator import Simulator
 from vilain_tamp.perception.belief import holder_by_touch
 from vilain_tamp.symbolic.domain import Domain
@@ -32,7 +33,11 @@ _JUDGED_BY_END_STATE = {"at", "served", "issliced"}
 
 @dataclass
 class ExecutionFailure:
-    """Something execution found that the plan did not expect (kind `execution_failure`)."""
+    """Something execution found that the plan did not expect (kind `execution_failure`).
+
+    A failed replan (`REPLAN_FAILED`) keeps the motion planner's own feedback from the observed
+    state in `replan_feedback` (None when it gave none); the record writes it as
+    `details.feedback`, where execution.json has always had it."""
 
     action: str  # the plan step, as text
     position: int  # 1-based position in the plan
@@ -40,10 +45,33 @@ class ExecutionFailure:
     observed: str
     reason: FailureKind = FailureKind.EFFECT_VIOLATED  # or SKILL_END_NOT_REACHED, REPLAN_FAILED
     kind: str = "execution_failure"
-    details: dict[str, Any] = field(default_factory=dict)
+    details: dict[str, Any] = field(default_factory=dict)  # free-form extras nobody decides by
+    replan_feedback: Feedback | None = None
 
     def __post_init__(self) -> None:
         self.reason = FailureKind(self.reason)
+        if self.replan_feedback is not None and not isinstance(self.replan_feedback, Feedback):
+            raise TypeError(f"execution failure at step {self.position}: replan_feedback must be a Feedback, "
+                            f"got {type(self.replan_feedback).__name__}")
+        if self.replan_feedback is not None and self.reason is not FailureKind.REPLAN_FAILED:
+            raise ValueError(f"execution failure at step {self.position}: only a failed replan has replan feedback "
+                             f"(the reason is {self.reason})")
+        if "feedback" in self.details:
+            raise ValueError(f"execution failure at step {self.position}: details.feedback is written from "
+                             "replan_feedback; give the replan's Feedback there")
+
+    def written_details(self) -> dict[str, Any]:
+        """`details` as the record writes them: a failed replan's feedback under `feedback`."""
+        if self.reason is not FailureKind.REPLAN_FAILED:
+            return dict(self.details)
+        feedback = self.replan_feedback.to_dict() if self.replan_feedback is not None else None
+        return {"feedback": feedback, **self.details}
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON form (an execution record's `failures`), with the keys it always had."""
+        return {"action": self.action, "position": self.position, "expected": self.expected,
+                "observed": self.observed, "reason": self.reason.value, "kind": self.kind,
+                "details": self.written_details()}
 
     def message(self) -> str:
         return f"step {self.position} {self.action}: expected {self.expected}, observed {self.observed}"

@@ -265,7 +265,7 @@ class _Run:
             summary = result.feedback.summary if result.feedback else "no motion plan"
             return self._halt(ExecutionFailure(str(self.steps[position - 1]), position,
                                                "a motion plan from the observed state", summary, reason=FailureKind.REPLAN_FAILED,
-                                               details={"feedback": replan.feedback.to_dict() if replan.feedback else None}))
+                                               replan_feedback=replan.feedback))
         new = action_programs(sub_steps, result.trajectories, start, first_position=position)
         for p, prog in zip(rest, new):
             self.programs[p - 1] = prog

@@ -30,10 +30,10 @@ def execution_feedback(failure: ExecutionFailure, steps: Sequence[PlanStep]) -> 
     """The feedback of one execution failure of the plan `steps`."""
     refs = [StepRef(i, s.action, tuple(s.args)) for i, s in enumerate(steps, 1)]
     step = refs[failure.position - 1] if 0 < failure.position <= len(refs) else None
-    replan = failure.details.get("feedback") if isinstance(failure.details.get("feedback"), dict) else None
+    replan = failure.replan_feedback
     summary = [f"Execution failures:\n step {failure.position} {failure.action}: expected {failure.expected}"]
     if replan is not None:  # the motion planner's own three levels, from the observed state
-        summary.append("Replanning from the observed state:\n" + str(replan.get("summary") or replan.get("message", "")))
+        summary.append("Replanning from the observed state:\n" + (replan.summary or replan.message))
     else:
         summary[0] += f"; observed {failure.observed}"
     why = _REASONS.get(failure.reason, failure.reason.replace("_", " "))
@@ -42,7 +42,7 @@ def execution_feedback(failure: ExecutionFailure, steps: Sequence[PlanStep]) -> 
     if step is not None:
         lines.append("While executing, " + failed_action_sentence(step))
     if replan is not None:
-        lines.append(f"The reason is that {why}: " + str(replan.get("message", "")).replace("\n", " "))
+        lines.append(f"The reason is that {why}: " + replan.message.replace("\n", " "))
     else:
         lines.append(f"The reason is that {why}: expected {failure.expected}, the camera shows {failure.observed}.")
     return Feedback(
@@ -56,5 +56,5 @@ def execution_feedback(failure: ExecutionFailure, steps: Sequence[PlanStep]) -> 
         robot=step.args[0] if step and step.args else None,
         objects=tuple(step.args[1:]) if step else (),
         reason=failure.reason,
-        details={"expected": failure.expected, "observed": failure.observed, **failure.details},
+        details={"expected": failure.expected, "observed": failure.observed, **failure.written_details()},
     )

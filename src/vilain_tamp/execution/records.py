@@ -114,6 +114,7 @@ class ExecutionRecord:
             self.final_belief = belief
         data.pop("final_belief")
         data["feedback"] = self.feedback.to_dict() if self.feedback is not None else None
+        data["failures"] = [failure.to_dict() for failure in self.failures]
         for replan, written in zip(self.replans, data["replans"]):
             written["feedback"] = replan.feedback.to_dict() if replan.feedback is not None else None
         data["observations"] = [o.to_dict() for o in self.observations]
