@@ -32,15 +32,18 @@ from vilain_tamp.api.inputs import (
     solve,
 )
 from vilain_tamp.api.runs import episode_spec, run_episode
+from vilain_tamp.api.sources import ProblemSource, list_example_problems, read_domain_argument, read_problem_source
 from vilain_tamp.api.sweeps import Evaluation, evaluate
 
 __all__ = [
     "Evaluation",
     "ProblemError",
+    "ProblemSource",
     "SolveResult",
     "episode_spec",
     "evaluate",
     "execute",
+    "list_example_problems",
     "list_problems",
     "list_scenes",
     "load_benchmark_problem",
@@ -48,6 +51,8 @@ __all__ = [
     "load_scene",
     "parse_problem",
     "plan",
+    "read_domain_argument",
+    "read_problem_source",
     "render",
     "run_episode",
     "solve",

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Mapping, Sequence, Union
 
+from vilain_tamp.api.sources import ProblemSource
 from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 
@@ -27,7 +28,7 @@ if TYPE_CHECKING:  # pragma: no cover - names for annotations only
 
 __all__ = ["ProblemError", "SolveResult", "list_problems", "list_scenes", "load_benchmark_problem", "load_domain", "load_scene", "parse_problem", "plan", "render", "solve"]
 
-ProblemLike = Union["Problem", str, Path]
+ProblemLike = Union["Problem", ProblemSource, str, Path]
 SceneLike = Union["Scene", str, Path, Mapping[str, Any]]
 
 
@@ -85,11 +86,14 @@ def load_scene(scene: SceneLike) -> Scene:
 
 
 def _problem_input(problem: ProblemLike) -> tuple[Problem | str, str | None]:
-    """A `Problem` as is, or the PDDL text of text / a file / a built-in example, with its source."""
+    """A `Problem` as is, or the PDDL text of text / a file / a built-in example / a
+    `ProblemSource` (a command line's problem), with its source."""
     from vilain_tamp.symbolic.problem.value import Problem
 
     if isinstance(problem, Problem):
         return problem, None
+    if isinstance(problem, ProblemSource):
+        return problem.text, problem.shown
     if isinstance(problem, str) and "(" in problem:
         return problem, None
     if isinstance(problem, (str, Path)):
@@ -136,14 +140,16 @@ def plan(
     memory_limit_mb: int = 2048,
     search: str | None = None,
 ) -> PlannerResult:
-    """Fast Downward on a problem (text, file, example name or `Problem`): status, steps, time.
+    """Fast Downward on a problem (text, file, example name, `ProblemSource` or `Problem`):
+    status, steps, time.
 
     Never raises for a bad problem: an invalid one comes back with status `invalid_input` and its
-    issues, an unsolvable one with status `unsolvable`.
+    issues, an unsolvable one with status `unsolvable`. A `ProblemSource`'s bytes are read as they
+    are, so that the strict reader names bytes that are not UTF-8.
     """
     from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as fast_downward
 
-    value, _ = _problem_input(problem)
+    value: Problem | str | bytes = problem.data if isinstance(problem, ProblemSource) else _problem_input(problem)[0]
     return fast_downward(domain or load_domain(), value, time_limit_s, memory_limit_mb, search or DEFAULT_SEARCH)
 
 

@@ -8,9 +8,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from vilain_tamp import api
 from vilain_tamp.cli.arguments import add_motion_budget, output_dir, path_text, problem_source, seed
-from vilain_tamp.cli.symbolic_commands import domain_argument, read_problem
-from vilain_tamp.world.scene.examples import list_example_scenes, resolve_scene
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -24,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("problem", metavar="PROBLEM", type=problem_source,
                         help="a PDDL problem file or a built-in example name")
     parser.add_argument("--scene", required=True, metavar="SCENE", type=path_text,
-                        help=f"a scene file or an example scene ({', '.join(list_example_scenes())})")
+                        help=f"a scene file or an example scene ({', '.join(api.list_scenes())})")
     parser.add_argument("--domain", metavar="D", type=path_text,
                         help="PDDL domain file (default: the built-in cooking domain)")
     add_motion_budget(parser)
@@ -38,14 +37,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    domain = domain_argument(args.domain)
-    from vilain_tamp.tamp.solve import TampBudget, solve
-
-    scene = resolve_scene(args.scene)
-    _, data = read_problem(args.problem)
-    text = data.decode("utf-8", errors="replace")
-    result = solve(domain, text, scene, TampBudget(motion_time_s=args.motion_time, seed=args.seed,
-                                                      motion_queries=args.motion_queries))
+    domain = api.read_domain_argument(args.domain)
+    scene = api.load_scene(args.scene)
+    source = api.read_problem_source(args.problem)
+    result = api.solve(source, scene, domain=domain, seed=args.seed, motion_time_s=args.motion_time,
+                       motion_queries=args.motion_queries)
     if args.out:
         from vilain_tamp.cli.report_command import write_tamp_pictures
 
