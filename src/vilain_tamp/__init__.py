@@ -77,12 +77,12 @@ def _lazy_exports(package: str, exports: dict[str, str]) -> tuple[Callable[[str]
 
 
 _EXPORTS = {
-    # the API (vilain_tamp/api/: inputs.py, sources.py, runs.py, sweeps.py, execution.py)
+    # the API (vilain_tamp/api/: inputs.py, sources.py, observation_files.py, runs.py, sweeps.py, execution.py)
     **{name: ".api" for name in (
-        "Evaluation", "ProblemError", "ProblemSource", "SolveResult", "episode_spec", "evaluate", "execute",
-        "list_example_problems", "list_problems", "list_scenes", "load_benchmark_problem", "load_domain",
-        "load_scene", "parse_problem", "plan", "read_domain_argument", "read_problem_source", "render",
-        "run_episode", "solve",
+        "Evaluation", "ProblemError", "ProblemSource", "RenderingUnavailable", "SolveResult", "WrittenObservation",
+        "episode_spec", "evaluate", "execute", "list_example_problems", "list_problems", "list_scenes",
+        "load_benchmark_problem", "load_domain", "load_scene", "parse_problem", "plan", "read_domain_argument",
+        "read_problem_source", "render", "render_to_files", "run_episode", "solve",
     )},
     # the types its functions take and return
     "InputError": ".errors",

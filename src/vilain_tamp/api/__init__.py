@@ -31,6 +31,7 @@ from vilain_tamp.api.inputs import (
     render,
     solve,
 )
+from vilain_tamp.api.observation_files import RenderingUnavailable, WrittenObservation, render_to_files
 from vilain_tamp.api.runs import episode_spec, run_episode
 from vilain_tamp.api.sources import ProblemSource, list_example_problems, read_domain_argument, read_problem_source
 from vilain_tamp.api.sweeps import Evaluation, evaluate
@@ -39,7 +40,9 @@ __all__ = [
     "Evaluation",
     "ProblemError",
     "ProblemSource",
+    "RenderingUnavailable",
     "SolveResult",
+    "WrittenObservation",
     "episode_spec",
     "evaluate",
     "execute",
@@ -54,6 +57,7 @@ __all__ = [
     "read_domain_argument",
     "read_problem_source",
     "render",
+    "render_to_files",
     "run_episode",
     "solve",
 ]

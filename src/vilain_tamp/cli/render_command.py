@@ -10,8 +10,8 @@ from __future__ import annotations
 import argparse
 import re
 import sys
-from pathlib import Path
 
+from vilain_tamp import api
 from vilain_tamp.cli.arguments import path_text
 from vilain_tamp.errors import InputError
 
@@ -46,44 +46,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_render(args: argparse.Namespace) -> int:
-    """Load, build, render, write."""
-    import vilain_tamp.world  # noqa: F401 - sets MUJOCO_GL before MuJoCo loads
-    from vilain_tamp.world.scene.examples import list_example_scenes, resolve_scene
-
+    """Read the flags, render and write through the API, say what was written."""
     if args.list:
-        for name in list_example_scenes():
+        for name in api.list_scenes():
             print(name)
         return 0
     if not args.scene:
-        raise InputError("missing SCENE (a scene file or one of: " + ", ".join(list_example_scenes()) + ")")
+        raise InputError("missing SCENE (a scene file or one of: " + ", ".join(api.list_scenes()) + ")")
     if args.out is None:
         raise InputError("missing --out PNG")
-    args.out = Path(args.out)
-    args.boxes = Path(args.boxes) if args.boxes is not None else None
-    for path in (args.out, args.boxes):
-        if path is not None and path.is_dir():
-            raise InputError(f"{path}: is a directory, not a file name")
-        if path is not None and path.parent != Path("") and not path.parent.is_dir():
-            raise InputError(f"{path}: the folder {path.parent} does not exist")
-    scene = resolve_scene(args.scene)
-
-    from vilain_tamp.world.camera import RenderingUnavailable, render, save_boxes, save_png
-    from vilain_tamp.world.model.kitchen import build_model
-    from vilain_tamp.world.state import initial_state
-
-    model = build_model(scene)
     try:
-        frame = render(model, initial_state(model), size=args.size, annotate=args.annotate)
-    except RenderingUnavailable as error:
+        written = api.render_to_files(args.scene, args.out, boxes=args.boxes, size=args.size, annotate=args.annotate)
+    except api.RenderingUnavailable as error:
         print(f"vilain-tamp render: error: {error}", file=sys.stderr)
         return 3
-    try:
-        save_png(frame.rgb, args.out)
-        if args.boxes is not None:
-            save_boxes(frame.boxes, args.boxes)
-    except OSError as error:
-        raise InputError(f"cannot write output: {error}") from None
-    print(f"wrote {args.out} ({frame.size[0]}x{frame.size[1]}, {len(frame.boxes)} boxes)")
-    if args.boxes is not None:
-        print(f"wrote {args.boxes}")
+    print(f"wrote {written.image} ({written.size[0]}x{written.size[1]}, {written.box_count} boxes)")
+    if written.boxes is not None:
+        print(f"wrote {written.boxes}")
     return 0
