@@ -32,12 +32,14 @@ from vilain_tamp.api.inputs import (
     solve,
 )
 from vilain_tamp.api.observation_files import RenderingUnavailable, WrittenObservation, render_to_files
+from vilain_tamp.api.pddl import PlannerDefaults, explain_issues, planner_defaults, validate_problem
 from vilain_tamp.api.runs import episode_spec, run_episode
 from vilain_tamp.api.sources import ProblemSource, list_example_problems, read_domain_argument, read_problem_source
 from vilain_tamp.api.sweeps import Evaluation, evaluate
 
 __all__ = [
     "Evaluation",
+    "PlannerDefaults",
     "ProblemError",
     "ProblemSource",
     "RenderingUnavailable",
@@ -46,6 +48,7 @@ __all__ = [
     "episode_spec",
     "evaluate",
     "execute",
+    "explain_issues",
     "list_example_problems",
     "list_problems",
     "list_scenes",
@@ -54,10 +57,12 @@ __all__ = [
     "load_scene",
     "parse_problem",
     "plan",
+    "planner_defaults",
     "read_domain_argument",
     "read_problem_source",
     "render",
     "render_to_files",
     "run_episode",
     "solve",
+    "validate_problem",
 ]

@@ -150,7 +150,7 @@ def plan(
     from vilain_tamp.symbolic.planner import DEFAULT_SEARCH, plan as fast_downward
 
     value: Problem | str | bytes = problem.data if isinstance(problem, ProblemSource) else _problem_input(problem)[0]
-    return fast_downward(domain or load_domain(), value, time_limit_s, memory_limit_mb, search or DEFAULT_SEARCH)
+    return fast_downward(domain or load_domain(), value, time_limit_s, memory_limit_mb, DEFAULT_SEARCH if search is None else search)
 
 
 @dataclass(frozen=True)
