@@ -33,12 +33,21 @@ from vilain_tamp.api.inputs import (
 )
 from vilain_tamp.api.observation_files import RenderingUnavailable, WrittenObservation, render_to_files
 from vilain_tamp.api.pddl import PlannerDefaults, explain_issues, planner_defaults, validate_problem
+from vilain_tamp.api.pictures import (
+    FailureSnapshots,
+    KeyFrames,
+    write_episode_key_frames,
+    write_episode_page,
+    write_solve_pictures,
+)
 from vilain_tamp.api.runs import episode_spec, run_episode
 from vilain_tamp.api.sources import ProblemSource, list_example_problems, read_domain_argument, read_problem_source
 from vilain_tamp.api.sweeps import Evaluation, evaluate
 
 __all__ = [
     "Evaluation",
+    "FailureSnapshots",
+    "KeyFrames",
     "PlannerDefaults",
     "ProblemError",
     "ProblemSource",
@@ -65,4 +74,7 @@ __all__ = [
     "run_episode",
     "solve",
     "validate_problem",
+    "write_episode_key_frames",
+    "write_episode_page",
+    "write_solve_pictures",
 ]

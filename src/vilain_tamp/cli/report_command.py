@@ -16,11 +16,13 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
+from vilain_tamp import api
 from vilain_tamp.cli.arguments import input_file, output_file, path_text
-from vilain_tamp.errors import InputError
-from vilain_tamp.world.gl import RenderingUnavailable
+
+if TYPE_CHECKING:  # pragma: no cover - names for annotations only
+    from vilain_tamp.pipeline.episode import EpisodeRecord
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -54,16 +56,7 @@ def _size(path: Path) -> str:
 def write_report(episode_dir: str | Path, out: str | None = None, video: str | None = None, pictures: bool = True,
                  quiet: bool = False) -> Path:
     """Write the episode page and say where; a directory without episode.json is bad input."""
-    from vilain_tamp.pages.episode_page import record_file, write_episode_page
-
-    record_path = record_file(episode_dir)
-    if not record_path.is_file():
-        where = f"{episode_dir}: no episode.json here" if Path(episode_dir).is_dir() else f"{episode_dir}: no such record"
-        raise InputError(f"{where} (write one with `vilain-tamp run --out DIR`)")
-    try:
-        path = write_episode_page(record_path, out, video=video, pictures=pictures)
-    except (ValueError, KeyError, TypeError) as error:  # a record or trajectories file that does not read
-        raise InputError(f"{record_path}: cannot make its page: {error}") from None
+    path = api.write_episode_page(episode_dir, out, video=video, pictures=pictures)
     _say(f"wrote {path} ({_size(path)})", quiet)
     return path
 
@@ -83,50 +76,32 @@ def executed_video(video: str | None) -> str | None:
     return None
 
 
-def write_run_key_frames(out: str | Path, record: Any, quiet: bool = False) -> list[Path]:
+def write_run_key_frames(out: str | Path, record: EpisodeRecord, quiet: bool = False) -> list[Path]:
     """`run --out`: one PNG per action of the verified plan in OUT/keyframes/ (none without one)."""
-    from vilain_tamp.pages.frames import key_frames, write_key_frames
-    from vilain_tamp.pipeline.solution import load_solution
-    from vilain_tamp.world.scene.reader import parse as parse_scene
-
-    if not record.plan_found or not record.scene or not record.trajectories_file:
-        return []
-    try:
-        solution = load_solution(Path(out) / "episode.json", record.trajectories_file)
-        if solution is None:
-            return []
-        frames = key_frames(parse_scene(record.scene, "the episode's scene"), solution.plan, solution.segments)
-    except RenderingUnavailable as error:
-        _say(f"note: no key frames ({error})", quiet)
-        return []
-    written = write_key_frames(out, frames)
-    if written:
-        _say(f"wrote {len(written)} key frames to {written[0].parent}", quiet)
-    return written
+    frames = api.write_episode_key_frames(out, record)
+    if frames.unavailable is not None:
+        _say(f"note: no key frames ({frames.unavailable})", quiet)
+    elif frames.written:
+        _say(f"wrote {len(frames.written)} key frames to {frames.folder}", quiet)
+    return list(frames.written)
 
 
-def write_tamp_pictures(out: str | Path, scene: Any, result: Any, quiet: bool = False) -> list[Path]:
+def write_tamp_pictures(out: str | Path, result: api.SolveResult, quiet: bool = False) -> list[Path]:
     """`tamp --out`: snapshots of the failures (PNG and snapshots.json, drawn from the moments
     the feedback stores), or the key frames of a verified plan."""
-    from vilain_tamp.pages.frames import key_frames, write_key_frames
-    from vilain_tamp.pages.snapshots import failure_snapshots, write_snapshots
-
-    Path(out).mkdir(parents=True, exist_ok=True)
-    try:
-        if result.success:
-            written = write_key_frames(out, key_frames(scene, result.plan, result.trajectories))
-            _say(f"wrote {len(written)} key frames to {Path(out) / 'keyframes'}", quiet)
-            return written
-        found = failure_snapshots(scene, result.feedback)
-    except RenderingUnavailable as error:
-        _say(f"note: no pictures ({error})", quiet)
+    pictures = api.write_solve_pictures(out, result)
+    if pictures.unavailable is not None:
+        _say(f"note: no pictures ({pictures.unavailable})", quiet)
         return []
-    if found.note:
-        _say(f"note: {found.note}", quiet)
-    if not found.items:
+    if isinstance(pictures, api.KeyFrames):
+        _say(f"wrote {len(pictures.written)} key frames to {pictures.folder}", quiet)
+        return list(pictures.written)
+    if pictures.note:
+        _say(f"note: {pictures.note}", quiet)
+    if not pictures.found:
         _say("no failure with a geometric cause to picture", quiet)
         return []
-    written = write_snapshots(out, found.items)
+    written = pictures.written
     _say(f"wrote {len(written)} failure snapshot{'s' if len(written) != 1 else ''} to {out}: "
          + ", ".join(p.name for p in written), quiet)
-    return written
+    return list(written)

@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         from vilain_tamp.cli.report_command import write_tamp_pictures
 
-        write_tamp_pictures(args.out, scene, result, quiet=args.json)
+        write_tamp_pictures(args.out, result, quiet=args.json)
     if args.json:
         print(json.dumps(result.to_dict(with_trajectories=args.trajectories), indent=2))
         return 0 if result.success else 1
