@@ -77,14 +77,16 @@ def _lazy_exports(package: str, exports: dict[str, str]) -> tuple[Callable[[str]
 
 
 _EXPORTS = {
-    # the API (vilain_tamp/api/: inputs.py, sources.py, pddl.py, observation_files.py, pictures.py, runs.py, sweeps.py, execution.py)
+    # the API (vilain_tamp/api/: inputs.py, sources.py, pddl.py, observation_files.py, pictures.py, datasets.py, runs.py, sweeps.py, execution.py)
     **{name: ".api" for name in (
         "Evaluation", "PlannerDefaults", "ProblemError", "ProblemSource", "RenderingUnavailable", "SolveResult",
         "WrittenObservation", "episode_spec", "evaluate", "execute", "explain_issues", "list_example_problems",
         "list_problems", "list_scenes", "load_benchmark_problem", "load_domain", "load_scene", "parse_problem",
         "plan", "planner_defaults", "read_domain_argument", "read_problem_source", "render", "render_to_files",
         "run_episode", "solve", "validate_problem", "FailureSnapshots", "KeyFrames",
-        "write_episode_key_frames", "write_episode_page", "write_solve_pictures",
+        "write_episode_key_frames", "write_episode_page", "write_solve_pictures", "GenerationChoices",
+        "benchmark_tasks", "generate_problems", "generation_choices", "generation_params", "import_dataset",
+        "import_report_path",
     )},
     # the types its functions take and return
     "InputError": ".errors",

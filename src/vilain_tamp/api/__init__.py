@@ -17,6 +17,15 @@ that need them, when they are called.
 
 from __future__ import annotations
 
+from vilain_tamp.api.datasets import (
+    GenerationChoices,
+    benchmark_tasks,
+    generate_problems,
+    generation_choices,
+    generation_params,
+    import_dataset,
+    import_report_path,
+)
 from vilain_tamp.api.execution import execute
 from vilain_tamp.api.inputs import (
     ProblemError,
@@ -47,6 +56,7 @@ from vilain_tamp.api.sweeps import Evaluation, evaluate
 __all__ = [
     "Evaluation",
     "FailureSnapshots",
+    "GenerationChoices",
     "KeyFrames",
     "PlannerDefaults",
     "ProblemError",
@@ -54,10 +64,16 @@ __all__ = [
     "RenderingUnavailable",
     "SolveResult",
     "WrittenObservation",
+    "benchmark_tasks",
     "episode_spec",
     "evaluate",
     "execute",
     "explain_issues",
+    "generate_problems",
+    "generation_choices",
+    "generation_params",
+    "import_dataset",
+    "import_report_path",
     "list_example_problems",
     "list_problems",
     "list_scenes",

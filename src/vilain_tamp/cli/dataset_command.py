@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
-from vilain_tamp.benchmark.dataset import ALL_TASKS, list_problems, load_problem
+from vilain_tamp import api
 from vilain_tamp.cli.arguments import add_motion_budget, count, output_dir, path_text
 
 _BENCHMARK_HELP = "a benchmark directory in this layout (e.g. written by `dataset import`) instead of the packaged one"
@@ -16,13 +15,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser("dataset", help="list, show and import benchmark problems",
                                    description="The five-task cooking benchmark (paper Section V).")
     sub = parser.add_subparsers(dest="dataset_command", metavar="{list,show,import,generate}")
+    tasks = api.benchmark_tasks()
     lister = sub.add_parser("list", help="every problem, one line each")
-    lister.add_argument("--task", choices=ALL_TASKS, help="only this task")
+    lister.add_argument("--task", choices=tasks, help="only this task")
     lister.add_argument("--benchmark", metavar="DIR", type=path_text, help=_BENCHMARK_HELP)
     lister.add_argument("--json", action="store_true", help="print JSON")
     lister.set_defaults(func=run_list)
     shower = sub.add_parser("show", help="one problem: files, instruction, paraphrases")
-    shower.add_argument("task", choices=ALL_TASKS, metavar="TASK", help=f"one of {', '.join(ALL_TASKS)}")
+    shower.add_argument("task", choices=tasks, metavar="TASK", help=f"one of {', '.join(tasks)}")
     shower.add_argument("number", type=count(1), metavar="N", help="problem number (from 1)")
     shower.add_argument("--benchmark", metavar="DIR", type=path_text, help=_BENCHMARK_HELP)
     shower.add_argument("--json", action="store_true", help="print JSON")
@@ -52,7 +52,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run_list(args: argparse.Namespace) -> int:
-    problems = list_problems(args.task, args.benchmark)
+    problems = api.list_problems(args.task, args.benchmark)
     if args.json:
         print(json.dumps([p.to_dict() for p in problems], indent=2))
         return 0
@@ -68,7 +68,7 @@ def run_list(args: argparse.Namespace) -> int:
 
 
 def run_show(args: argparse.Namespace) -> int:
-    p = load_problem(args.task, args.number, args.benchmark)
+    p = api.load_benchmark_problem(args.task, args.number, args.benchmark)
     data = p.to_dict()
     data["scene"] = str(p.scene_path)
     data["problem"] = str(p.problem_path)
@@ -94,17 +94,13 @@ def run_show(args: argparse.Namespace) -> int:
 
 
 def run_import(args: argparse.Namespace) -> int:
-    from vilain_tamp.curation.importer.importer import import_dataset
-
-    report = import_dataset(args.source, args.out, force=args.force)
+    report = api.import_dataset(args.source, args.out, force=args.force)
     if args.json:
         print(report.dumps(), end="")
     else:
         print(report.render(details=not args.brief))
         if report.imported:
-            from vilain_tamp.curation.importer.report import REPORT_NAME
-
-            print(f"wrote {args.out} (the report is {Path(args.out) / REPORT_NAME}); try: vilain-tamp dataset list "
+            print(f"wrote {args.out} (the report is {api.import_report_path(args.out)}); try: vilain-tamp dataset list "
                   f"--benchmark {args.out}")
         else:
             print(f"nothing could be imported; nothing was written to {args.out}")
@@ -127,28 +123,28 @@ def _foods_range(text: str) -> tuple[int, int]:
 
 
 def _register_generate(sub: argparse._SubParsersAction) -> None:
-    from vilain_tamp.curation.generate.params import GENERATED_TASKS, LABEL_QUERIES, LABEL_WALL_CLOCK_S, SHAPES, TRAPS
+    choices = api.generation_choices()
 
     gen = sub.add_parser(
         "generate", help="sample new problems in the benchmark layout, each labelled by planning it",
-        description=f"Sample N problems of TASK ({', '.join(GENERATED_TASKS)}) and write OUT/<task>/<NN>/{{scene.json, "
+        description=f"Sample N problems of TASK ({', '.join(choices.tasks)}) and write OUT/<task>/<NN>/{{scene.json, "
         "instruction.json, problem.pddl, boxes.json, generated.json}, with --observation also observation.png, and "
         "OUT/generate_report_TASK.json. With --traps, each problem draws none, one or two of the named traps that apply to "
         "its task. Each problem is labelled feasible, needs_correction or infeasible by planning it, in --workers "
         "processes at once; the same seed gives the same files, whatever the number of workers.")
-    gen.add_argument("--task", required=True, metavar="TASK", help=", ".join(GENERATED_TASKS))
+    gen.add_argument("--task", required=True, metavar="TASK", help=", ".join(choices.tasks))
     gen.add_argument("--n", required=True, type=count(1, MAX_GENERATED), metavar="N",
                      help=f"how many problems (at most {MAX_GENERATED})")
     gen.add_argument("--seed", type=count(0), default=0, metavar="S", help="the generator's seed (default 0)")
     gen.add_argument("--foods", type=_foods_range, default=(1, 2), metavar="MIN..MAX",
                      help="foods in each scene, the goal's first (default 1..2); an occupied target or two servings "
                      "add the foods they need")
-    gen.add_argument("--shapes", default=",".join(SHAPES), metavar="LIST",
-                     help=f"draw only foods of these shapes, a comma list of {', '.join(SHAPES)} (default all)")
+    gen.add_argument("--shapes", default=",".join(choices.shapes), metavar="LIST",
+                     help=f"draw only foods of these shapes, a comma list of {', '.join(choices.shapes)} (default all)")
     gen.add_argument("--traps", default="", metavar="LIST",
-                     help=f"traps a problem may draw, a comma list of {', '.join(TRAPS)}, or all (default none)")
+                     help=f"traps a problem may draw, a comma list of {', '.join(choices.traps)}, or all (default none)")
     gen.add_argument("--distractors", type=count(0), default=0, metavar="K", help="boxes on the table (default 0)")
-    add_motion_budget(gen, "each labelling motion search", LABEL_QUERIES, LABEL_WALL_CLOCK_S, "--motion-s")
+    add_motion_budget(gen, "each labelling motion search", choices.label_queries, choices.label_wall_clock_s, "--motion-s")
     gen.add_argument("--workers", type=count(1, 256), default=None, metavar="N",
                      help="problems labelled at once, each in its own process (default: the CPUs available)")
     gen.add_argument("--observation", action="store_true", help="also write observation.png, the camera's image")
@@ -158,16 +154,13 @@ def _register_generate(sub: argparse._SubParsersAction) -> None:
 
 
 def run_generate(args: argparse.Namespace) -> int:
-    from vilain_tamp.curation.generate.generator import generate
-    from vilain_tamp.curation.generate.params import SHAPES, TRAPS, Params, names_list
-
-    shapes = names_list(args.shapes, SHAPES, "--shapes")
-    traps = names_list(args.traps, TRAPS, "--traps") if args.traps.strip() else ()
-    params = Params(args.task, args.n, args.seed, tuple(args.foods), args.distractors, args.motion_s, shapes, traps,
-                    args.observation, args.motion_queries)
+    params = api.generation_params(args.task, args.n, seed=args.seed, foods=tuple(args.foods),
+                                   distractors=args.distractors, motion_s=args.motion_s, shapes=args.shapes,
+                                   traps=args.traps, observation=args.observation,
+                                   motion_queries=args.motion_queries)
     log = None if args.json else (lambda row: print(f"{row['id']:26s} {row['label']:17s} {row['seconds']:5.1f}s  "
                                                     f"[{', '.join(row['traps']) or 'no trap'}] {row['reason']}", flush=True))
-    report = generate(params, args.out, log=log, workers=args.workers)
+    report = api.generate_problems(params, args.out, log=log, workers=args.workers)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
