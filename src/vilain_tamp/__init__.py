@@ -86,7 +86,7 @@ _EXPORTS = {
         "run_episode", "solve", "validate_problem", "FailureSnapshots", "KeyFrames",
         "write_episode_key_frames", "write_episode_page", "write_solve_pictures", "GenerationChoices",
         "benchmark_tasks", "generate_problems", "generation_choices", "generation_params", "import_dataset",
-        "import_report_path",
+        "import_report_path", "read_disturbances", "read_episode_record",
     )},
     # the types its functions take and return
     "InputError": ".errors",

@@ -26,7 +26,7 @@ from vilain_tamp.api.datasets import (
     import_dataset,
     import_report_path,
 )
-from vilain_tamp.api.execution import execute
+from vilain_tamp.api.execution import execute, read_disturbances, read_episode_record
 from vilain_tamp.api.inputs import (
     ProblemError,
     SolveResult,
@@ -83,7 +83,9 @@ __all__ = [
     "parse_problem",
     "plan",
     "planner_defaults",
+    "read_disturbances",
     "read_domain_argument",
+    "read_episode_record",
     "read_problem_source",
     "render",
     "render_to_files",

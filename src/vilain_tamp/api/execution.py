@@ -8,10 +8,11 @@ from typing import TYPE_CHECKING
 from vilain_tamp.errors import InputError
 
 if TYPE_CHECKING:  # pragma: no cover - names for annotations only
+    from vilain_tamp.execution.disturb import Disturbances
     from vilain_tamp.execution.records import ExecutionRecord
     from vilain_tamp.pipeline.episode import EpisodeRecord
 
-__all__ = ["execute"]
+__all__ = ["execute", "read_disturbances", "read_episode_record"]
 
 
 def execute(
@@ -42,16 +43,32 @@ def execute(
     if isinstance(episode, EpisodeRecord):
         record = episode
     else:
-        path = Path(episode)
-        record_path = path / "episode.json" if path.is_dir() else path
-        if not record_path.is_file():
-            raise InputError(f"no episode record at {record_path}")
-        try:
-            record = EpisodeRecord.read(record_path)
-        except (ValueError, TypeError, KeyError) as error:
-            raise InputError(f"{record_path}: not an episode record ({error})") from None
+        record, record_path = read_episode_record(episode)
     try:
         return execute_episode(record, disturb=disturb, adaptive=adaptive, seed=seed,
                                video=str(video) if video is not None else None, record_path=record_path)
     except PlanNotRealised as why:
         raise InputError(str(why)) from None
+
+
+def read_episode_record(episode: str | Path) -> tuple["EpisodeRecord", Path]:
+    """The record of an episode directory (its `episode.json`, from `run --out`) or a record
+    file, and where it was; no record there, or one that does not read, is an `InputError`."""
+    from vilain_tamp.pipeline.episode import EpisodeRecord
+
+    path = Path(episode)
+    path = path / "episode.json" if path.is_dir() else path
+    if not path.is_file():
+        raise InputError(f"no episode record at {path}")
+    try:
+        return EpisodeRecord.read(path), path
+    except (ValueError, TypeError, KeyError) as error:
+        raise InputError(f"{path}: not an episode record ({error})") from None
+
+
+def read_disturbances(text: str | None) -> "Disturbances":
+    """`--disturb`'s `KIND=VALUE,...` (or none) as seeded disturbances; a bad part is an
+    `InputError` naming it, so that bad input is refused before anything is planned."""
+    from vilain_tamp.execution.disturb import parse_disturbances
+
+    return parse_disturbances(text)

@@ -18,6 +18,7 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from vilain_tamp import api
 from vilain_tamp.cli.arguments import count, output_file, path_text, positive, seed
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.execute_episode import PlanNotRealised, execute_episode
@@ -60,39 +61,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _read_record(episode: str) -> tuple[EpisodeRecord, Path]:
-    from vilain_tamp.pipeline.episode import EpisodeRecord
-
-    path = Path(episode)
-    path = path / "episode.json" if path.is_dir() else path
-    if not path.is_file():
-        raise InputError(f"no episode record at {path}")
-    try:
-        return EpisodeRecord.read(path), path
-    except (ValueError, TypeError, KeyError) as error:
-        raise InputError(f"{path}: not an episode record ({error})") from None
-
-
 def _plan(args: argparse.Namespace) -> tuple[EpisodeRecord | None, Path | None, str]:
     """(episode record or None, where its record file is, where it came from) -- or an InputError."""
     if args.episode:
         if args.task or args.problem is not None:
             raise InputError("give either EPISODE_DIR or --task/--problem, not both")
-        record, path = _read_record(args.episode)
+        record, path = api.read_episode_record(args.episode)
         return record, path, str(path)
     if not args.task or args.problem is None:
         raise InputError("say what to execute: EPISODE_DIR, or --task TASK --problem N")
-    from vilain_tamp.api import run_episode
-
-    record = run_episode(task=args.task, number=args.problem, benchmark=args.benchmark, max_cp=3, seed=args.seed)
+    record = api.run_episode(task=args.task, number=args.problem, benchmark=args.benchmark, max_cp=3, seed=args.seed)
     source = record.scene_source or f"{args.task}/{args.problem}"  # a benchmark episode always names its source
     return record if record.success else None, None, source
 
 
 def run(args: argparse.Namespace) -> int:
-    from vilain_tamp.execution.disturb import parse_disturbances
-
-    parse_disturbances(args.disturb)  # bad input is refused before anything is planned
+    api.read_disturbances(args.disturb)  # bad input is refused before anything is planned
     if not args.fps > 0 or args.fps > 1000:
         raise InputError(f"--fps must be a positive number up to 1000, got {args.fps}")
     if args.seed < 0:
