@@ -18,9 +18,9 @@ import sys
 from typing import Sequence
 
 from vilain_tamp import __version__
+from vilain_tamp.api import RenderingUnavailable
 from vilain_tamp.cli.arguments import OneLineParser, flagged, one_line
 from vilain_tamp.errors import InputError
-from vilain_tamp.world.gl import RenderingUnavailable
 
 __all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
