@@ -77,7 +77,7 @@ def _lazy_exports(package: str, exports: dict[str, str]) -> tuple[Callable[[str]
 
 
 _EXPORTS = {
-    # the API (vilain_tamp/api/: inputs.py, sources.py, pddl.py, observation_files.py, pictures.py, datasets.py, runs.py, sweeps.py, execution.py)
+    # the API (vilain_tamp/api/: inputs.py, sources.py, pddl.py, observation_files.py, pictures.py, datasets.py, budgets.py, runs.py, sweeps.py, execution.py)
     **{name: ".api" for name in (
         "Evaluation", "PlannerDefaults", "ProblemError", "ProblemSource", "RenderingUnavailable", "SolveResult",
         "WrittenObservation", "episode_spec", "evaluate", "execute", "explain_issues", "list_example_problems",
@@ -86,7 +86,8 @@ _EXPORTS = {
         "run_episode", "solve", "validate_problem", "FailureSnapshots", "KeyFrames",
         "write_episode_key_frames", "write_episode_page", "write_solve_pictures", "GenerationChoices",
         "benchmark_tasks", "generate_problems", "generation_choices", "generation_params", "import_dataset",
-        "import_report_path", "read_disturbances", "read_episode_record",
+        "import_report_path", "read_disturbances", "read_episode_record", "MotionBudget",
+        "default_motion_budget", "tamp_budget",
     )},
     # the types its functions take and return
     "InputError": ".errors",

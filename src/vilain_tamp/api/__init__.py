@@ -17,6 +17,7 @@ that need them, when they are called.
 
 from __future__ import annotations
 
+from vilain_tamp.api.budgets import MotionBudget, default_motion_budget, tamp_budget
 from vilain_tamp.api.datasets import (
     GenerationChoices,
     benchmark_tasks,
@@ -58,6 +59,7 @@ __all__ = [
     "FailureSnapshots",
     "GenerationChoices",
     "KeyFrames",
+    "MotionBudget",
     "PlannerDefaults",
     "ProblemError",
     "ProblemSource",
@@ -65,6 +67,7 @@ __all__ = [
     "SolveResult",
     "WrittenObservation",
     "benchmark_tasks",
+    "default_motion_budget",
     "episode_spec",
     "evaluate",
     "execute",
@@ -91,6 +94,7 @@ __all__ = [
     "render_to_files",
     "run_episode",
     "solve",
+    "tamp_budget",
     "validate_problem",
     "write_episode_key_frames",
     "write_episode_page",

@@ -18,7 +18,6 @@ import sys
 from pathlib import Path
 from typing import Callable, Iterable, NoReturn, Sequence
 
-from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 
 MAX_SEED = 2**32 - 1  # numpy's and OMPL's seeds are 32-bit
@@ -138,10 +137,14 @@ def counts(minimum: int = 0, maximum: int | None = None) -> Callable[[str], tupl
 
 
 def add_motion_budget(parser: argparse.ArgumentParser | argparse._ArgumentGroup, what: str = "each motion search",
-                      queries: int = MAX_QUERIES, limit_s: float = WALL_CLOCK_LIMIT_S,
+                      queries: int | None = None, limit_s: float | None = None,
                       time_flag: str = "--motion-time") -> None:
     """--motion-queries, the counted budget that decides a motion search, and `time_flag`, only its
-    outer wall-clock safety limit (contract/budgets.py)."""
+    outer wall-clock safety limit (default: the API's default motion budget)."""
+    from vilain_tamp.api.budgets import default_motion_budget
+
+    queries = default_motion_budget().queries if queries is None else queries
+    limit_s = default_motion_budget().wall_clock_s if limit_s is None else limit_s
     parser.add_argument("--motion-queries", type=count(1), default=queries, metavar="N",
                         help=f"collision queries {what} may make (default {queries}): the counted budget "
                         "that decides it, so the answer is the same on a quiet or a loaded machine")

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from vilain_tamp import api
 from vilain_tamp.cli.arguments import (
     MAX_ROUNDS,
     add_motion_budget,
@@ -21,14 +22,13 @@ from vilain_tamp.cli.arguments import (
     seed,
 )
 from vilain_tamp.cli.model_flags import add_sampling_arguments, sampling_flags
-from vilain_tamp.contract.budgets import MAX_QUERIES, WALL_CLOCK_LIMIT_S
 from vilain_tamp.errors import InputError
 from vilain_tamp.pipeline.episode import Attempt, EpisodeRecord, EpisodeSpec
 from vilain_tamp.pipeline.methods import INTERPRETERS, METHODS, MethodSettings
 
 if TYPE_CHECKING:
+    from vilain_tamp.api.budgets import TampBudget
     from vilain_tamp.pipeline.execution_loop import ExecutionRound
-    from vilain_tamp.tamp.solve import TampBudget
 
 DEMO_TASK, DEMO_PROBLEM = "slice_and_serve", 6
 
@@ -256,9 +256,9 @@ def add_pose_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup
 
 def _budget(args: argparse.Namespace) -> TampBudget:
     """The TAMP budget of the command's flags (the planner is imported only when an episode runs)."""
-    from vilain_tamp.tamp.solve import TampBudget
+    from vilain_tamp.api.budgets import tamp_budget
 
-    return TampBudget(motion_time_s=args.motion_time, seed=args.seed, motion_queries=args.motion_queries)
+    return tamp_budget(motion_time_s=args.motion_time, seed=args.seed, motion_queries=args.motion_queries)
 
 
 def _execute_with_correction(args: argparse.Namespace, spec: EpisodeSpec, settings: MethodSettings,
@@ -333,7 +333,8 @@ def run_demo(args: argparse.Namespace) -> int:
 
     spec = episode_spec(task=DEMO_TASK, number=DEMO_PROBLEM)
     print(f"vilain-tamp demo: {spec.scene_source}: \"{spec.instruction}\" (rules interpreter, offline, N_CP,max = 3)")
-    ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=WALL_CLOCK_LIMIT_S, motion_queries=MAX_QUERIES)
+    motion = api.default_motion_budget()
+    ns = argparse.Namespace(max_cp=3, seed=args.seed, motion_time=motion.wall_clock_s, motion_queries=motion.queries)
     record = _episode(ns, spec, MethodSettings(), args.out, verbose=True)
     _print_verdict(record)
     print(f"wrote {Path(args.out) / 'episode.json'} and {Path(args.out) / 'observation.png'}")
