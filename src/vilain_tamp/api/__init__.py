@@ -17,7 +17,17 @@ that need them, when they are called.
 
 from __future__ import annotations
 
-from vilain_tamp.api.execution import execute
+from vilain_tamp.api.budgets import MotionBudget, default_motion_budget, tamp_budget
+from vilain_tamp.api.datasets import (
+    GenerationChoices,
+    benchmark_tasks,
+    generate_problems,
+    generation_choices,
+    generation_params,
+    import_dataset,
+    import_report_path,
+)
+from vilain_tamp.api.execution import execute, read_disturbances, read_episode_record
 from vilain_tamp.api.inputs import (
     ProblemError,
     SolveResult,
@@ -31,16 +41,43 @@ from vilain_tamp.api.inputs import (
     render,
     solve,
 )
+from vilain_tamp.api.observation_files import RenderingUnavailable, WrittenObservation, render_to_files
+from vilain_tamp.api.pddl import PlannerDefaults, explain_issues, planner_defaults, validate_problem
+from vilain_tamp.api.pictures import (
+    FailureSnapshots,
+    KeyFrames,
+    write_episode_key_frames,
+    write_episode_page,
+    write_solve_pictures,
+)
 from vilain_tamp.api.runs import episode_spec, run_episode
+from vilain_tamp.api.sources import ProblemSource, list_example_problems, read_domain_argument, read_problem_source
 from vilain_tamp.api.sweeps import Evaluation, evaluate
 
 __all__ = [
     "Evaluation",
+    "FailureSnapshots",
+    "GenerationChoices",
+    "KeyFrames",
+    "MotionBudget",
+    "PlannerDefaults",
     "ProblemError",
+    "ProblemSource",
+    "RenderingUnavailable",
     "SolveResult",
+    "WrittenObservation",
+    "benchmark_tasks",
+    "default_motion_budget",
     "episode_spec",
     "evaluate",
     "execute",
+    "explain_issues",
+    "generate_problems",
+    "generation_choices",
+    "generation_params",
+    "import_dataset",
+    "import_report_path",
+    "list_example_problems",
     "list_problems",
     "list_scenes",
     "load_benchmark_problem",
@@ -48,7 +85,18 @@ __all__ = [
     "load_scene",
     "parse_problem",
     "plan",
+    "planner_defaults",
+    "read_disturbances",
+    "read_domain_argument",
+    "read_episode_record",
+    "read_problem_source",
     "render",
+    "render_to_files",
     "run_episode",
     "solve",
+    "tamp_budget",
+    "validate_problem",
+    "write_episode_key_frames",
+    "write_episode_page",
+    "write_solve_pictures",
 ]
